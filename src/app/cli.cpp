@@ -1,0 +1,182 @@
+#include "app/cli.h"
+
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "app/pipeline.h"
+#include "compose/color_transfer.h"
+#include "compose/image_io.h"
+
+namespace panomap {
+namespace {
+
+void parse_size(const std::string& s, Config& c) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
+      w < 16 || h < 16 || w > 30000 || h > 30000)
+    throw InputError("--size " + s + ": expected WIDTHxHEIGHT with each side from 16 to 30000, e.g. 1920x1080");
+  c.width = w;
+  c.height = h;
+}
+
+std::array<double, 4> parse_crop(const std::string& s) {
+  std::array<double, 4> v{};
+  char extra = 0;
+  if (std::sscanf(s.c_str(), "%lf,%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &v[3], &extra) != 4 ||
+      !(v[2] > v[0]) || !(v[3] > v[1]))
+    throw InputError("--crop " + s + ": expected MINX,MINY,MAXX,MAXY with MAX > MIN");
+  return v;
+}
+
+struct Flags {
+  std::string dem, landcover, style = "berann", scene, size, crop, crop_crs = "lonlat", output,
+              layers, stats, color_target;
+  std::vector<std::string> sets;
+  int64_t seed = -1;
+  int threads = 0, dem_max = 0;
+  double pixel_size = 0, max_memory = 0;
+  bool quiet = false, preview = false;
+};
+
+void add_common(CLI::App* cmd, Flags& f) {
+  cmd->add_option("DEM", f.dem, "elevation raster (GeoTIFF, .dem, .hgt, .asc, ...)")->required();
+  cmd->add_option("--landcover", f.landcover, "land-cover raster (NLCD codes by default)");
+  cmd->add_option("--style", f.style, "berann, niehues or a style .toml");
+  cmd->add_option("--scene", f.scene, "scene .toml (camera, light, terrain, ...)");
+  cmd->add_option("--set", f.sets, "override any key: section.key=value");
+  cmd->add_option("--size", f.size, "output size WIDTHxHEIGHT");
+  cmd->add_option("--pixel-size", f.pixel_size, "cell size in metres for a raster with no georeference");
+  cmd->add_option("--crop", f.crop, "MINX,MINY,MAXX,MAXY window of the DEM");
+  cmd->add_option("--crop-crs", f.crop_crs, "lonlat (default) or native: the CRS of --crop");
+  cmd->add_option("--dem-max", f.dem_max, "downsample the DEM so its longer side is at most N");
+  cmd->add_option("--threads", f.threads, "threads (default: all cores)");
+  cmd->add_flag("--quiet", f.quiet, "no progress output");
+}
+
+RenderRequest make_request(const Flags& f, bool for_render) {
+  RenderRequest rq;
+  rq.dem = f.dem;
+  rq.landcover = f.landcover;
+  Config c;
+  apply_file(c, resolve_style(f.style));
+  c.style_name = f.style;
+  if (!f.scene.empty()) apply_file(c, f.scene);
+  for (const auto& s : f.sets) apply_set(c, s);
+  if (f.preview) {
+    c.width = 1280;
+    c.height = 720;
+    rq.dem_options.dem_max = 1280;
+  }
+  if (!f.size.empty()) parse_size(f.size, c);
+  if (f.seed >= 0) c.seed = uint64_t(f.seed);
+  rq.config = c;
+  if (f.pixel_size != 0) rq.dem_options.pixel_size_m = f.pixel_size;
+  if (!f.crop.empty()) {
+    rq.dem_options.crop = parse_crop(f.crop);
+    if (f.crop_crs != "lonlat" && f.crop_crs != "native")
+      throw InputError("--crop-crs " + f.crop_crs + ": expected lonlat or native");
+    rq.dem_options.crop_lonlat = f.crop_crs == "lonlat";
+  }
+  if (f.dem_max < 0) throw InputError("--dem-max " + std::to_string(f.dem_max) + ": expected a positive number");
+  if (f.dem_max > 0) {
+    if (f.dem_max < 3) throw InputError("--dem-max " + std::to_string(f.dem_max) + ": expected at least 3");
+    rq.dem_options.dem_max = f.dem_max;
+  }
+  if (f.threads < 0) throw InputError("--threads " + std::to_string(f.threads) + ": expected 0 (all) or more");
+  rq.threads = f.threads;
+  rq.quiet = f.quiet;
+  if (for_render) {
+    rq.output = f.output;
+    rq.layers_dir = f.layers;
+    rq.stats_path = f.stats;
+    rq.color_target = f.color_target;
+    if (f.max_memory < 0) throw InputError("--max-memory: expected a positive number of GB");
+    rq.max_memory_gb = f.max_memory;
+  }
+  return rq;
+}
+
+}  // namespace
+
+int run_cli(int argc, char** argv) {
+  auto logger = spdlog::stderr_color_mt("panomap");
+  spdlog::set_default_logger(logger);
+  spdlog::set_pattern("panomap: %v");
+  CLI::App app{"panomap: panorama maps painted from GIS data (Bratkova, Shirley, Thompson)"};
+  app.set_version_flag("--version", std::string("panomap ") + PANOMAP_VERSION);
+  app.require_subcommand(1);
+  Flags f;
+  CLI::App* render = app.add_subcommand("render", "paint a panorama map");
+  add_common(render, f);
+  render->add_option("-o,--output", f.output, "output painting (.png 8-bit or .tif 16-bit)");
+  render->add_option("--seed", f.seed, "seed of every random choice");
+  render->add_option("--layers", f.layers, "folder for the layer files and G-buffer channels");
+  render->add_option("--stats", f.stats, "write a JSON report (docs/stats.schema.json)");
+  render->add_option("--color-target", f.color_target, "painting whose colours to transfer (Reinhard)");
+  render->add_option("--max-memory", f.max_memory, "memory limit in GB (default: what is available)");
+  render->add_flag("--preview", f.preview, "a quick 1280x720 painting of the same scene");
+  CLI::App* info = app.add_subcommand("info", "describe a DEM and the view render would choose");
+  add_common(info, f);
+  std::string src, tgt, out, space = "lab";
+  CLI::App* transfer = app.add_subcommand("transfer", "colour transfer (Reinhard et al. 2001)");
+  transfer->add_option("SOURCE", src, "image to recolour")->required();
+  transfer->add_option("TARGET", tgt, "image whose colour statistics to take")->required();
+  transfer->add_option("-o,--output", out, "output image")->required();
+  transfer->add_option("--space", space, "lab (Reinhard) or rgb (the paper)");
+  bool markdown = false;
+  CLI::App* keys = app.add_subcommand("keys", "list every scene and style key");
+  keys->add_flag("--markdown", markdown, "as the docs/scene.md table");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::string msg = e.what();
+    for (auto& ch : msg) if (ch == '\n') ch = ' ';
+    std::fprintf(stderr, "panomap: error: %s (see panomap --help)\n", msg.c_str());
+    return 2;
+  }
+  try {
+    if (f.quiet) spdlog::set_level(spdlog::level::warn);
+    if (*render) {
+      if (f.output.empty() && f.layers.empty() && f.stats.empty()) f.output = "panomap.png";
+      render_painting(make_request(f, true));
+    } else if (*info) {
+      Report r = terrain_info(make_request(f, false));
+      std::fputs(r.text.c_str(), stdout);
+    } else if (*transfer) {
+      if (space != "lab" && space != "rgb") throw InputError("--space " + space + ": expected lab or rgb");
+      check_output_path(out);
+      Image<Rgba8> s = read_rgba(src), t = read_rgba(tgt);
+      write_rgba(out, color_transfer(s, t, space == "lab" ? TransferSpace::lab : TransferSpace::rgb), false);
+    } else if (*keys) {
+      if (markdown) std::fputs(scene_markdown().c_str(), stdout);
+      else
+        for (const KeyDoc& k : documented_keys())
+          std::printf("%s = %s  # %s\n", k.key.c_str(), k.default_value.c_str(), k.meaning.c_str());
+    }
+    return 0;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "panomap: error: %s\n", e.what());
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "panomap: error: out of memory; lower --size or --dem-max\n");
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "panomap: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace panomap

@@ -1,0 +1,70 @@
+// Scene and style configuration: every parameter the paper names, as a key with a default,
+// a unit and the paper section it comes from. TOML files and --set overrides go through one
+// registry, so a key that nothing reads is an error naming the file, line and key.
+#pragma once
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "compose/color_transfer.h"
+#include "render/camera.h"
+#include "render/gbuffer.h"
+#include "shade/base_colour.h"
+#include "strokes/skeletal_strokes.h"
+#include "strokes/trees.h"
+#include "terrain/surface.h"
+#include "terrain/terrain.h"
+
+namespace panomap {
+
+// Pixel-valued parameters are given for a painting this wide (the paper's 5284 px) and
+// scaled with the output width, at least 1 px (notes A11).
+constexpr double kReferenceWidth = 5284;
+
+struct Config {
+  SurfaceOptions surface;
+  ClassifyOptions classify;
+  LandcoverTable landcover = nlcd_table();
+  CameraOptions camera;
+  LightOptions light;
+  RenderOptions render;
+  int smoothing_radius_px = -1;  // class boundary smoothing; -1 = auto (one DEM cell)
+  BaseOptions base;
+  int tree_length_px = 50;       // fall-line cap for forest classes (paper §5: 50)
+  int cliff_length_px = 70;      // for rock and snow (paper §5: 70)
+  int field_smoothing_px = -1;   // direction-field smoothing; -1 = auto (one DEM cell)
+  TreeOptions trees;
+  std::array<std::vector<std::string>, kClassCount> brushes;  // per class
+  std::array<Palette, kClassCount> stroke_colors{};
+  StrokeOptions rock, snow;
+  WaterOptions water;
+  TransferSpace transfer_space = TransferSpace::lab;
+  std::string transfer_target;
+  int width = 1920, height = 1300;
+  uint64_t seed = 1;
+  std::string style_name = "berann";
+};
+
+// One documented key.
+struct KeyDoc {
+  std::string key, type, unit, default_value, section, meaning;
+};
+std::vector<KeyDoc> documented_keys();
+// docs/scene.md, generated from the registry (a test keeps the committed file in step).
+std::string scene_markdown();
+
+// Folder holding styles/ and brushes/ (PANOMAP_DATA_DIR, next to the binary, or the source).
+std::string data_dir();
+
+// Applies a TOML file (a style or scene). Style files may start from another with
+// `base = "berann"`. Throws InputError "file:line: key: ...".
+void apply_file(Config& config, const std::string& path);
+// --set section.key=value
+void apply_set(Config& config, const std::string& assignment);
+// --style NAME|FILE.toml: the built-in styles live in data_dir()/styles.
+std::string resolve_style(const std::string& name_or_path);
+// The default style applied first (berann).
+Config default_config();
+
+}  // namespace panomap

@@ -1,0 +1,41 @@
+// The whole painting as one call: what `panomap render` and `panomap info` run. The CLI only
+// fills a RenderRequest; tests and benchmarks call the same functions.
+#pragma once
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/config.h"
+
+namespace panomap {
+
+struct RenderRequest {
+  std::string dem;
+  std::string landcover;
+  Config config = default_config();
+  DemOptions dem_options;
+  std::string output;        // .png or .tif; empty = none
+  std::string layers_dir;    // --layers
+  std::string stats_path;    // --stats
+  std::string color_target;  // --color-target (overrides transfer.target)
+  int threads = 0;           // 0 = all cores
+  double max_memory_gb = 0;  // 0 = what the machine has
+  bool quiet = false;
+};
+
+// Everything `info` prints and `--stats` records, as ordered JSON text fragments.
+struct Report {
+  std::string json;  // the --stats document
+  std::string text;  // the human summary (info)
+};
+
+struct Prepared;  // terrain through light, shared by info and render
+
+Report render_painting(const RenderRequest& request);
+Report terrain_info(const RenderRequest& request);
+
+// Estimated peak memory of a render, bytes (the memory guard).
+double estimate_memory(int64_t dem_cells, int width, int height);
+
+}  // namespace panomap

@@ -1,0 +1,55 @@
+#include "compose/composite.h"
+
+#include <tbb/parallel_for.h>
+
+#include "core/check.h"
+
+namespace panomap {
+
+Rgba8 over(Rgba8 top, Rgba8 bottom) {
+  const float ta = top.a / 255.0f, ba = bottom.a / 255.0f;
+  const float oa = ta + ba * (1 - ta);
+  if (oa <= 0) return {};
+  const Rgb c = (to_rgb(top) * ta + to_rgb(bottom) * (ba * (1 - ta))) * (1.0f / oa);
+  return to_rgba8(c, oa);
+}
+
+Image<Rgba8> composite(const std::vector<const Image<Rgba8>*>& layers) {
+  PANOMAP_CHECK(!layers.empty());
+  const int W = layers[0]->width(), H = layers[0]->height();
+  for (const auto* l : layers) PANOMAP_CHECK(l->width() == W && l->height() == H);
+  Image<Rgba8> out(W, H);
+  tbb::parallel_for(0, H, [&](int y) {
+    for (int x = 0; x < W; ++x) {
+      // Accumulate in float so the 8-bit rounding happens once per pixel.
+      float r = 0, g = 0, b = 0, a = 0;
+      for (const auto* l : layers) {
+        const Rgba8 p = (*l)(x, y);
+        const float ta = p.a / 255.0f;
+        if (ta <= 0) continue;
+        const float oa = ta + a * (1 - ta);
+        r = (p.r / 255.0f * ta + r * a * (1 - ta)) / oa;
+        g = (p.g / 255.0f * ta + g * a * (1 - ta)) / oa;
+        b = (p.b / 255.0f * ta + b * a * (1 - ta)) / oa;
+        a = oa;
+      }
+      out(x, y) = to_rgba8(Rgb{r, g, b}, 1.0f);
+    }
+  });
+  return out;
+}
+
+void tint(Image<Rgba8>& layer, const Image<float>& strength, Rgb color, float amount) {
+  tbb::parallel_for(0, layer.height(), [&](int y) {
+    for (int x = 0; x < layer.width(); ++x) {
+      float s = strength(x, y) * amount;
+      Rgba8& p = layer(x, y);
+      if (s <= 0 || p.a == 0) continue;
+      Rgba8 q = to_rgba8(mix(to_rgb(p), color, clamp01(s)), p.a / 255.0f);
+      q.a = p.a;
+      p = q;
+    }
+  });
+}
+
+}  // namespace panomap

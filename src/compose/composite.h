@@ -1,0 +1,20 @@
+// Compositing (paper §4.4): layers, bottom to top, with the straight-alpha "over" operator.
+#pragma once
+#include <vector>
+
+#include "core/color.h"
+#include "core/image.h"
+
+namespace panomap {
+
+// out = top over bottom, per pixel (straight alpha).
+Rgba8 over(Rgba8 top, Rgba8 bottom);
+
+// Composites the layers in order (first = bottom) into an opaque image.
+Image<Rgba8> composite(const std::vector<const Image<Rgba8>*>& layers);
+
+// Mixes a per-pixel strength into a layer's colour: towards `color` by strength * amount
+// (used for silhouette halos and lines on the base layer).
+void tint(Image<Rgba8>& layer, const Image<float>& strength, Rgb color, float amount);
+
+}  // namespace panomap

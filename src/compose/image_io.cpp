@@ -1,0 +1,149 @@
+#include "compose/image_io.h"
+
+#include <OpenImageIO/imageio.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+#include "core/check.h"
+
+namespace panomap {
+namespace fs = std::filesystem;
+namespace {
+
+std::string lower_ext(const std::string& path) {
+  std::string e = fs::path(path).extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), ::tolower);
+  return e;
+}
+
+std::string temp_name(const std::string& path) {
+  fs::path p(path);
+  return (p.parent_path() / ("." + p.filename().string() + ".tmp" + std::to_string(::getpid()) +
+                             p.extension().string()))
+      .string();
+}
+
+// Writes through a temporary file, then renames it into place.
+template <typename Fn>
+void atomic_write(const std::string& path, Fn&& write) {
+  check_output_path(path);
+  const std::string tmp = temp_name(path);
+  try {
+    write(tmp);
+    fs::rename(tmp, path);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
+  }
+}
+
+void write_oiio(const std::string& path, int w, int h, int nch, OIIO::TypeDesc type,
+                const void* data, OIIO::TypeDesc file_type) {
+  atomic_write(path, [&](const std::string& tmp) {
+    auto out = OIIO::ImageOutput::create(path);  // format from the real name's extension
+    if (!out) throw InputError(path + ": unsupported output format; use .png or .tif");
+    OIIO::ImageSpec spec(w, h, nch, file_type);
+    if (nch == 4) spec.alpha_channel = 3;
+    const std::string ext = lower_ext(path);
+    if (ext == ".png") spec.attribute("png:compressionLevel", 2);  // level 6 costs 1 s more at poster size
+    if (ext == ".tif" || ext == ".tiff") spec.attribute("compression", "lzw");
+    if (!out->open(tmp, spec) || !out->write_image(type, data) || !out->close())
+      throw InputError(path + ": could not write the image (" + out->geterror() + ")");
+  });
+}
+
+}  // namespace
+
+void check_output_path(const std::string& path) {
+  if (path.empty()) throw InputError("output path is empty");
+  fs::path p(path);
+  std::error_code ec;
+  if (fs::is_directory(p, ec))
+    throw InputError(path + ": the output path is a folder; expected a file name such as map.png");
+  fs::path dir = p.parent_path();
+  if (!dir.empty() && !fs::is_directory(dir, ec))
+    throw InputError(path + ": the output folder " + dir.string() + " does not exist");
+}
+
+void write_rgba(const std::string& path, const Image<Rgba8>& img, bool with_alpha) {
+  const std::string ext = lower_ext(path);
+  const bool tiff = ext == ".tif" || ext == ".tiff";
+  if (ext != ".png" && !tiff)
+    throw InputError(path + ": unsupported output format '" + ext + "'; use .png or .tif");
+  const int nch = with_alpha ? 4 : 3;
+  if (tiff) {
+    std::vector<uint16_t> px(img.size() * size_t(nch));
+    for (size_t i = 0; i < img.size(); ++i) {
+      const Rgba8 p = img[i];
+      const uint8_t v[4] = {p.r, p.g, p.b, p.a};
+      for (int c = 0; c < nch; ++c) px[i * size_t(nch) + size_t(c)] = uint16_t(v[c] * 257);
+    }
+    write_oiio(path, img.width(), img.height(), nch, OIIO::TypeDesc::UINT16, px.data(),
+               OIIO::TypeDesc::UINT16);
+    return;
+  }
+  if (with_alpha) {
+    write_oiio(path, img.width(), img.height(), 4, OIIO::TypeDesc::UINT8, img.data(),
+               OIIO::TypeDesc::UINT8);
+  } else {
+    std::vector<uint8_t> px(img.size() * 3);
+    for (size_t i = 0; i < img.size(); ++i) {
+      px[3 * i] = img[i].r;
+      px[3 * i + 1] = img[i].g;
+      px[3 * i + 2] = img[i].b;
+    }
+    write_oiio(path, img.width(), img.height(), 3, OIIO::TypeDesc::UINT8, px.data(),
+               OIIO::TypeDesc::UINT8);
+  }
+}
+
+void write_gray8(const std::string& path, const Image<uint8_t>& img) {
+  write_oiio(path, img.width(), img.height(), 1, OIIO::TypeDesc::UINT8, img.data(),
+             OIIO::TypeDesc::UINT8);
+}
+void write_float(const std::string& path, const Image<float>& img) {
+  write_oiio(path, img.width(), img.height(), 1, OIIO::TypeDesc::FLOAT, img.data(),
+             OIIO::TypeDesc::FLOAT);
+}
+void write_float2(const std::string& path, const Image<Vec2>& img) {
+  write_oiio(path, img.width(), img.height(), 2, OIIO::TypeDesc::FLOAT, img.data(),
+             OIIO::TypeDesc::FLOAT);
+}
+void write_uint32(const std::string& path, const Image<uint32_t>& img) {
+  write_oiio(path, img.width(), img.height(), 1, OIIO::TypeDesc::UINT32, img.data(),
+             OIIO::TypeDesc::UINT32);
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  atomic_write(path, [&](const std::string& tmp) {
+    std::ofstream f(tmp, std::ios::binary);
+    f << text;
+    f.close();
+    if (!f) throw InputError(path + ": could not write the file");
+  });
+}
+
+Image<Rgba8> read_rgba(const std::string& path) {
+  if (!fs::is_regular_file(path)) throw InputError(path + ": image not found");
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw InputError(path + ": could not read the image (" + OIIO::geterror() + ")");
+  const OIIO::ImageSpec& spec = in->spec();
+  const int nc = spec.nchannels;
+  std::vector<uint8_t> px(size_t(spec.width) * size_t(spec.height) * size_t(nc));
+  if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::UINT8, px.data()))
+    throw InputError(path + ": could not read the image (" + in->geterror() + ")");
+  Image<Rgba8> img(spec.width, spec.height);
+  for (size_t i = 0; i < img.size(); ++i) {
+    const uint8_t* p = &px[i * size_t(nc)];
+    if (nc >= 3) img[i] = {p[0], p[1], p[2], nc >= 4 ? p[3] : uint8_t(255)};
+    else img[i] = {p[0], p[0], p[0], nc == 2 ? p[1] : uint8_t(255)};
+  }
+  return img;
+}
+
+}  // namespace panomap

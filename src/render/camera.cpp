@@ -1,0 +1,76 @@
+#include "render/camera.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/check.h"
+
+namespace panomap {
+
+Camera make_camera(const Surface& s, int width, int height, const CameraOptions& o) {
+  Camera c;
+  c.width = width;
+  c.height = height;
+  c.heading_deg = o.heading_deg;
+  c.tilt_deg = o.tilt_deg;
+  const double hd = deg2rad(o.heading_deg), tl = deg2rad(o.tilt_deg);
+  c.forward = normalize(Vec3d{std::sin(hd) * std::cos(tl), std::cos(hd) * std::cos(tl),
+                              -std::sin(tl)});
+  c.right = normalize(cross(c.forward, Vec3d{0, 0, 1}));
+  c.up = cross(c.right, c.forward);
+
+  // Terrain box (vertices that are in the picture).
+  Vec3d lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  const int step = std::max(1, std::max(s.width, s.height) / 256);
+  auto for_vertices = [&](auto&& fn) {
+    for (int j = 0; j < s.height; j += step)
+      for (int i = 0; i < s.width; i += step)
+        if (s.state(i, j) != CellState::outside) fn(to_d(s.position[s.index(i, j)]));
+    for (int j = 0; j < s.height; ++j)  // always include the edges
+      for (int i : {0, s.width - 1})
+        if (s.state(i, j) != CellState::outside) fn(to_d(s.position[s.index(i, j)]));
+    for (int i = 0; i < s.width; ++i)
+      for (int j : {0, s.height - 1})
+        if (s.state(i, j) != CellState::outside) fn(to_d(s.position[s.index(i, j)]));
+  };
+  for_vertices([&](Vec3d p) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  });
+  PANOMAP_CHECK(hi.x >= lo.x);
+  c.target = (lo + hi) * 0.5;
+  const double extent = std::max({hi.x - lo.x, hi.y - lo.y, 1.0});
+  c.distance_m = o.distance_m.value_or(o.distance_factor * extent);
+  c.eye = c.target - c.forward * c.distance_m;
+
+  // Normalised image-plane extent of the terrain as seen from the eye.
+  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+  for_vertices([&](Vec3d p) {
+    Vec3d d = p - c.eye;
+    double z = dot(d, c.forward);
+    if (z <= 1) return;
+    double X = dot(d, c.right) / z, Y = dot(d, c.up) / z;
+    xmin = std::min(xmin, X); xmax = std::max(xmax, X);
+    ymin = std::min(ymin, Y); ymax = std::max(ymax, Y);
+  });
+  if (!(xmax > xmin) || !(ymax > ymin))
+    throw InputError("camera: the terrain is not in front of the camera; check "
+                     "camera.distance_m and camera.tilt_deg");
+  if (o.fov_deg) {
+    c.focal_px = width / 2.0 / std::tan(deg2rad(*o.fov_deg) / 2);
+  } else {
+    // Fit the width; the terrain then fills the picture below the sky band.
+    c.focal_px = width / (xmax - xmin);
+  }
+  c.fov_deg = rad2deg(2 * std::atan(width / 2.0 / c.focal_px));
+  c.cx = width / 2.0 - c.focal_px * (xmin + xmax) / 2;
+  // Top of the terrain at the bottom of the sky band; if the terrain is then shorter than the
+  // picture, lower it to the bottom edge (more sky rather than a blank foreground).
+  const double top = o.sky_band * height;
+  c.cy = top + c.focal_px * ymax;
+  const double bottom = c.cy - c.focal_px * ymin;
+  if (bottom < height) c.cy += height - bottom;
+  return c;
+}
+
+}  // namespace panomap

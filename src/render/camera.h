@@ -1,0 +1,55 @@
+// Perspective camera with a shifted principal point, so automatic framing can place the
+// terrain in the picture without tilting the view (a shift lens, as panorama painters use).
+#pragma once
+#include <optional>
+
+#include "core/vec.h"
+#include "terrain/surface.h"
+
+namespace panomap {
+
+struct CameraOptions {
+  double heading_deg = 0;                 // compass direction the viewer looks toward
+  double tilt_deg = 35;                   // angle below horizontal
+  std::optional<double> fov_deg;          // horizontal field of view; auto: fit the terrain
+  std::optional<double> distance_m;       // eye to terrain centre; auto: a far viewpoint
+  double distance_factor = 3.0;           // auto distance = factor * terrain extent
+  double sky_band = 0.12;                 // share of the picture height kept for sky
+};
+
+struct Camera {
+  int width = 0, height = 0;
+  Vec3d eye, forward, right, up;
+  double focal_px = 1;   // focal length in pixels
+  double cx = 0, cy = 0; // principal point (pixels; y down)
+  double heading_deg = 0, tilt_deg = 0, distance_m = 0, fov_deg = 0;
+  Vec3d target;
+
+  // Unit direction of the ray through the pixel position (x, y) (pixel centres at +0.5).
+  Vec3d ray(double x, double y) const {
+    return normalize(forward * focal_px + right * (x - cx) - up * (y - cy));
+  }
+  // Image position of a world point; false when it is behind the eye.
+  bool project(Vec3d p, double& x, double& y) const {
+    Vec3d d = p - eye;
+    double z = dot(d, forward);
+    if (z <= 1e-9) return false;
+    x = cx + focal_px * dot(d, right) / z;
+    y = cy - focal_px * dot(d, up) / z;
+    return true;
+  }
+  // Image-plane direction of a 3D direction w at p: the Jacobian of the projection applied
+  // to w (notes §1.2), in pixels per metre, image y down.
+  Vec2 project_direction(Vec3d p, Vec3d w) const {
+    Vec3d d = p - eye;
+    double z = dot(d, forward), wz = dot(w, forward);
+    double jx = focal_px * (dot(w, right) * z - dot(d, right) * wz) / (z * z);
+    double jy = -focal_px * (dot(w, up) * z - dot(d, up) * wz) / (z * z);
+    return {float(jx), float(jy)};
+  }
+};
+
+// Builds the camera for an output size; framing comes from the surface's vertices.
+Camera make_camera(const Surface& surface, int width, int height, const CameraOptions& options);
+
+}  // namespace panomap

@@ -1,0 +1,101 @@
+#include "render/scene.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "core/check.h"
+
+namespace panomap {
+namespace {
+
+void device_error(void*, RTCError code, const char* str) {
+  spdlog::error("embree error {}: {}", int(code), str ? str : "");
+}
+
+}  // namespace
+
+// Cells of nodata on the raster's edge are filled for normals but left out of the picture:
+// rays pass through them as if they were not there.
+void TerrainScene::filter_outside(const RTCFilterFunctionNArguments* args) {
+  const auto* self = static_cast<const TerrainScene*>(args->geometryUserPtr);
+  const Surface& s = self->surface_;
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    float gx, gy;
+    self->grid_coords(RTCHitN_u(args->hit, args->N, i), RTCHitN_v(args->hit, args->N, i), gx,
+                      gy);
+    int x = std::clamp(int(gx + 0.5f), 0, s.width - 1);
+    int y = std::clamp(int(gy + 0.5f), 0, s.height - 1);
+    if (s.state(x, y) == CellState::outside) args->valid[i] = 0;
+  }
+}
+
+TerrainScene::TerrainScene(const Surface& s) : surface_(s) {
+  PANOMAP_CHECK(s.width >= 2 && s.height >= 2 && s.width <= 32767 && s.height <= 32767);
+  device_ = rtcNewDevice(nullptr);
+  PANOMAP_CHECK_MSG(device_ != nullptr, "could not create an Embree device");
+  rtcSetDeviceErrorFunction(device_, device_error, nullptr);
+  scene_ = rtcNewScene(device_);
+  rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);
+  RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_GRID);
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), s.position.size()));
+  PANOMAP_CHECK(vertices != nullptr);
+  std::memcpy(vertices, s.position.data(), s.position.size() * sizeof(Vec3));
+  auto* grid = static_cast<RTCGrid*>(
+      rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_GRID, 0, RTC_FORMAT_GRID, sizeof(RTCGrid), 1));
+  grid->startVertexID = 0;
+  grid->stride = unsigned(s.width);
+  grid->width = uint16_t(s.width);
+  grid->height = uint16_t(s.height);
+  const bool any_outside = std::any_of(s.state.pixels().begin(), s.state.pixels().end(),
+                                       [](CellState c) { return c == CellState::outside; });
+  if (any_outside) {
+    rtcSetGeometryUserData(geom, this);
+    rtcSetGeometryIntersectFilterFunction(geom, filter_outside);
+    rtcSetGeometryOccludedFilterFunction(geom, filter_outside);
+  }
+  rtcCommitGeometry(geom);
+  rtcAttachGeometry(scene_, geom);
+  rtcReleaseGeometry(geom);
+  rtcCommitScene(scene_);
+  PANOMAP_CHECK_MSG(rtcGetDeviceError(device_) == RTC_ERROR_NONE, "embree scene build failed");
+}
+
+TerrainScene::~TerrainScene() {
+  if (scene_) rtcReleaseScene(scene_);
+  if (device_) rtcReleaseDevice(device_);
+}
+
+GridHit TerrainScene::intersect(Vec3 o, Vec3 d, float tfar) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh{};
+  rh.ray.org_x = o.x; rh.ray.org_y = o.y; rh.ray.org_z = o.z;
+  rh.ray.dir_x = d.x; rh.ray.dir_y = d.y; rh.ray.dir_z = d.z;
+  rh.ray.tnear = 0; rh.ray.tfar = tfar; rh.ray.mask = ~0u;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(scene_, &ctx, &rh);
+  GridHit h;
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return h;
+  grid_coords(rh.hit.u, rh.hit.v, h.gx, h.gy);
+  h.t = rh.ray.tfar;
+  h.ng = {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
+  return h;
+}
+
+bool TerrainScene::occluded(Vec3 o, Vec3 d, float tfar) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRay r{};
+  r.org_x = o.x; r.org_y = o.y; r.org_z = o.z;
+  r.dir_x = d.x; r.dir_y = d.y; r.dir_z = d.z;
+  r.tnear = 0; r.tfar = tfar; r.mask = ~0u;
+  rtcOccluded1(scene_, &ctx, &r);
+  return r.tfar < 0;
+}
+
+}  // namespace panomap

@@ -1,0 +1,155 @@
+#include "shade/base_colour.h"
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace panomap {
+
+Image<float> normalised_distance(const GBuffer& g) {
+  std::vector<float> sample;
+  sample.reserve(g.flags.size() / 7 + 1);
+  for (size_t i = 0; i < g.flags.size(); i += 7)
+    if (g.is_terrain(i)) sample.push_back(g.distance[i]);
+  Image<float> out(g.width, g.height, 1.0f);
+  if (sample.empty()) return out;
+  auto pct = [&](double q) {
+    size_t k = std::min(sample.size() - 1, size_t(q * double(sample.size() - 1)));
+    std::nth_element(sample.begin(), sample.begin() + long(k), sample.end());
+    return sample[k];
+  };
+  const float lo = pct(0.01), hi = pct(0.99);
+  const float inv = hi > lo ? 1.0f / (hi - lo) : 0.0f;
+  tbb::parallel_for(0, g.height, [&](int y) {
+    for (int x = 0; x < g.width; ++x) {
+      size_t i = out.index(x, y);
+      if (g.is_terrain(i)) out[i] = clamp01((g.distance[i] - lo) * inv);
+    }
+  });
+  return out;
+}
+
+Rgb aerial(Rgb c, float t, const AerialOptions& a, Rgb haze) {
+  const float grey = luminance(c);
+  c = mix(c, Rgb{grey, grey, grey}, float(a.desaturation) * t);
+  return mix(c, haze, float(a.strength) * t);
+}
+
+Image<float> silhouettes(const GBuffer& g, const SilhouetteOptions& o, double width_px) {
+  const int W = g.width, H = g.height;
+  Image<float> s(W, H, 0.0f);
+  if (o.mode == SilhouetteMode::none) return s;
+  const int r = std::max(1, int(std::lround(width_px)));
+  // A pixel is on a silhouette when a neighbour is on a nearer, separate surface (far side),
+  // or, for lines, when a neighbour is farther and separate (near crest) or sky above it.
+  tbb::parallel_for(0, H, [&](int y) {
+    for (int x = 0; x < W; ++x) {
+      const size_t i = s.index(x, y);
+      if (!g.is_terrain(i)) continue;
+      float near_t = 0;
+      bool edge = false;
+      for (int dy = -1; dy <= 1 && !edge; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          int xx = x + dx, yy = y + dy;
+          if ((dx == 0 && dy == 0) || !g.flags.contains(xx, yy)) continue;
+          size_t j = s.index(xx, yy);
+          if (o.mode == SilhouetteMode::line) {
+            if (g.is_terrain(j) && g.distance[j] > g.distance[i] && !g.continuous(i, j)) {
+              edge = true;
+              break;
+            }
+          } else if (g.is_terrain(j) && g.distance[j] < g.distance[i] && !g.continuous(i, j)) {
+            edge = true;
+            near_t = g.distance[j];
+            break;
+          }
+        }
+      if (!edge) continue;
+      if (o.mode == SilhouetteMode::line) {
+        s[i] = 1.0f;
+        continue;
+      }
+      // Halo: fade over r pixels into the far surface (rows above the crest, in practice).
+      (void)near_t;
+      s[i] = std::max(s[i], 1.0f);
+    }
+  });
+  if (o.mode == SilhouetteMode::halo) {
+    // Spread the edge upward/outward with a linear falloff, onto far pixels only.
+    Image<float> spread = s;
+    tbb::parallel_for(0, H, [&](int y) {
+      for (int x = 0; x < W; ++x) {
+        const size_t i = s.index(x, y);
+        if (!g.is_terrain(i)) continue;
+        float best = 0;
+        for (int d = 1; d <= r; ++d) {
+          int yy = y + d;  // the crest lies below the far slope it occludes
+          if (yy >= H) break;
+          size_t j = s.index(x, yy);
+          if (s[j] > 0 && g.continuous(i, j, float(d)) && g.is_terrain(j)) {
+            best = std::max(best, 1.0f - float(d) / float(r + 1));
+            break;
+          }
+        }
+        spread[i] = std::max(spread[i], best);
+      }
+    });
+    return spread;
+  }
+  return s;
+}
+
+Image<Rgba8> base_colour(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
+                         const Image<float>& depth01, const BaseOptions& o) {
+  Image<Rgba8> out(g.width, g.height);
+  tbb::parallel_for(0, g.height, [&](int y) {
+    for (int x = 0; x < g.width; ++x) {
+      const size_t i = out.index(x, y);
+      if (!g.is_terrain(i) || tone[i] == kNoTone) continue;
+      const float t = depth01[i];
+      Rgb c = o.colors[size_t(classes[i])].at(g.in_shade(i), tone[i], t);
+      out[i] = to_rgba8(aerial(c, t, o.aerial, o.sky.horizon), 1.0f);
+    }
+  });
+  return out;
+}
+
+Image<Rgba8> sky(const Camera& cam, const SkyOptions& o) {
+  Image<Rgba8> out(cam.width, cam.height);
+  if (!o.image.empty()) {
+    OIIO::ImageBuf src(o.image);
+    if (!src.read(0, 0, true, OIIO::TypeDesc::FLOAT))
+      throw InputError(o.image + ": could not read the sky image (" + src.geterror() + ")");
+    const auto& spec = src.spec();
+    // Cover the picture, keeping the image's aspect (crop the excess, centred).
+    double sc = std::max(double(cam.width) / spec.width, double(cam.height) / spec.height);
+    int rw = std::max(cam.width, int(std::ceil(spec.width * sc)));
+    int rh = std::max(cam.height, int(std::ceil(spec.height * sc)));
+    OIIO::ImageBuf resized = OIIO::ImageBufAlgo::resize(src, "", 0, OIIO::ROI(0, rw, 0, rh, 0, 1, 0, spec.nchannels));
+    const int ox = (rw - cam.width) / 2, oy = (rh - cam.height) / 2;
+    std::vector<float> px(size_t(std::max(3, spec.nchannels)));
+    for (int y = 0; y < cam.height; ++y)
+      for (int x = 0; x < cam.width; ++x) {
+        resized.getpixel(x + ox, y + oy, px.data(), spec.nchannels);
+        Rgb c = spec.nchannels >= 3 ? Rgb{px[0], px[1], px[2]} : Rgb{px[0], px[0], px[0]};
+        out(x, y) = to_rgba8(c, 1.0f);
+      }
+    return out;
+  }
+  const double span = std::max(1.0, o.gradient_deg);
+  tbb::parallel_for(0, cam.height, [&](int y) {
+    for (int x = 0; x < cam.width; ++x) {
+      Vec3d d = cam.ray(x + 0.5, y + 0.5);
+      double elev = rad2deg(std::asin(std::clamp(d.z, -1.0, 1.0)));
+      float t = float(std::pow(std::clamp(elev / span, 0.0, 1.0), 0.7));
+      out(x, y) = to_rgba8(mix(o.horizon, o.zenith, t), 1.0f);
+    }
+  });
+  return out;
+}
+
+}  // namespace panomap

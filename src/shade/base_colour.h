@@ -1,0 +1,60 @@
+// Base shading (paper §4.2): each pixel gets its tone's colour, blended near-to-far by
+// distance, with aerial perspective; a sky composited underneath; silhouettes (principle 4).
+#pragma once
+#include <array>
+#include <optional>
+#include <string>
+
+#include "render/gbuffer.h"
+#include "shade/palette.h"
+
+namespace panomap {
+
+struct AerialOptions {
+  double strength = 0.35;      // blend towards the haze colour at the far end
+  double desaturation = 0.25;  // loss of saturation at the far end
+};
+
+enum class SilhouetteMode { none, halo, line };
+struct SilhouetteOptions {
+  SilhouetteMode mode = SilhouetteMode::halo;
+  double width_px = 6;        // at the 5284-px reference width, scaled by the caller
+  double strength = 0.45;
+  Rgb line_color{0.25f, 0.22f, 0.2f};
+};
+
+struct SkyOptions {
+  Rgb horizon{0.86f, 0.89f, 0.92f};  // also the aerial-perspective haze colour
+  Rgb zenith{0.42f, 0.58f, 0.80f};
+  double gradient_deg = 25;          // elevation above the horizon where zenith is reached
+  std::string image;                 // optional sky image, fitted to the picture
+};
+
+struct BaseOptions {
+  std::array<Palette, kClassCount> colors{};
+  AerialOptions aerial;
+  SilhouetteOptions silhouette;
+  SkyOptions sky;
+};
+
+// Distance normalised over the terrain in view (1st-99th percentile), so near and far
+// really differ under a far camera (notes A5, A6). 0 near, 1 far; sky gets 1.
+Image<float> normalised_distance(const GBuffer& g);
+
+// Base colour layer: terrain pixels opaque, sky transparent.
+Image<Rgba8> base_colour(const GBuffer& g, const Image<Class>& classes,
+                         const Image<uint8_t>& tone, const Image<float>& depth01,
+                         const BaseOptions& options);
+
+// Applies aerial perspective to one colour at normalised distance t.
+Rgb aerial(Rgb c, float t, const AerialOptions& a, Rgb haze);
+
+// Silhouette strength per pixel in [0, 1] (0 = none): where depth jumps between overlapping
+// ridges, on the far side (halo) or on the near crest (line).
+Image<float> silhouettes(const GBuffer& g, const SilhouetteOptions& options, double width_px);
+
+// Sky layer, opaque everywhere: a gradient from the horizon to the zenith by ray elevation,
+// or the user's image resized to cover the picture.
+Image<Rgba8> sky(const Camera& camera, const SkyOptions& options);
+
+}  // namespace panomap

@@ -1,0 +1,75 @@
+#include "shade/boundary_smoothing.h"
+
+#include <tbb/parallel_for.h>
+
+#include <array>
+
+namespace panomap {
+
+Image<Class> smooth_class_boundaries(const GBuffer& g, int radius) {
+  const int W = g.width, H = g.height;
+  Image<Class> out = g.classes;
+  if (radius <= 0) return out;
+  // Only pixels within `radius` of a class edge can change: find them with a separable
+  // dilation of the edge mask, then filter just those.
+  Image<uint8_t> edge(W, H, 0);
+  tbb::parallel_for(0, H, [&](int y) {
+    for (int x = 0; x < W; ++x) {
+      size_t i = g.classes.index(x, y);
+      if (!g.is_terrain(i)) continue;
+      Class c = g.classes[i];
+      if ((x + 1 < W && g.is_terrain(i + 1) && g.classes[i + 1] != c) ||
+          (y + 1 < H && g.is_terrain(i + size_t(W)) && g.classes[i + size_t(W)] != c))
+        edge[i] = 1;
+    }
+  });
+  Image<uint8_t> near_h(W, H, 0), near(W, H, 0);
+  tbb::parallel_for(0, H, [&](int y) {
+    int last = -1000000;
+    for (int x = 0; x < W; ++x) {
+      if (edge(x, y)) last = x;
+      if (x - last <= radius + 1) near_h(x, y) = 1;
+    }
+    last = 1000000;
+    for (int x = W - 1; x >= 0; --x) {
+      if (edge(x, y)) last = x;
+      if (last - x <= radius + 1) near_h(x, y) = 1;
+    }
+  });
+  tbb::parallel_for(0, W, [&](int x) {
+    int last = -1000000;
+    for (int y = 0; y < H; ++y) {
+      if (near_h(x, y)) last = y;
+      if (y - last <= radius + 1) near(x, y) = 1;
+    }
+  });
+  tbb::parallel_for(0, H, [&](int y) {
+    for (int x = 0; x < W; ++x) {
+      const size_t i = g.classes.index(x, y);
+      if (!near(x, y) || !g.is_terrain(i)) continue;
+      std::array<int, kClassCount> count{};
+      for (int dy = -radius; dy <= radius; ++dy) {
+        int yy = y + dy;
+        if (yy < 0 || yy >= H) continue;
+        for (int dx = -radius; dx <= radius; ++dx) {
+          int xx = x + dx;
+          if (xx < 0 || xx >= W) continue;
+          size_t j = g.classes.index(xx, yy);
+          if (!g.is_terrain(j)) continue;
+          float sep = float(std::max(std::abs(dx), std::abs(dy)));
+          if (!g.continuous(i, j, sep)) continue;
+          count[size_t(g.classes[j])]++;
+        }
+      }
+      const Class own = g.classes[i];
+      int best = count[size_t(own)];
+      Class pick = own;
+      for (int c = 1; c < kClassCount; ++c)
+        if (count[size_t(c)] > best) { best = count[size_t(c)]; pick = Class(c); }
+      out[i] = pick;
+    }
+  });
+  return out;
+}
+
+}  // namespace panomap

@@ -1,0 +1,39 @@
+// Twelve colours per class (paper §4.2): {light, shade} x {light, medium, dark tone} x
+// {foreground, background}. The same shape serves base colours and stroke colours (§4.3).
+#pragma once
+#include <algorithm>
+#include <array>
+
+#include "core/color.h"
+
+namespace panomap {
+
+enum Tone : uint8_t { kLight = 0, kMedium = 1, kDark = 2, kNoTone = 255 };
+
+struct Palette {
+  // [in shade][tone][far]
+  std::array<std::array<std::array<Rgb, 2>, 3>, 2> c{};
+
+  // The tone's colour, blended near-to-far by the normalised distance t01.
+  Rgb at(bool shade, int tone, float t01) const {
+    const auto& pair = c[shade ? 1 : 0][size_t(tone)];
+    return mix(pair[0], pair[1], t01);
+  }
+  // "The closest darker colour" (§4.3), read as in notes §1.8: the next darker of the six
+  // distance-blended colours of this class by luminance; the darkest goes towards itself x0.8.
+  Rgb next_darker(bool shade, int tone, float t01) const {
+    const Rgb self = at(shade, tone, t01);
+    const float ls = luminance(self);
+    Rgb best = self * 0.8f;
+    float best_l = -1;
+    for (int s = 0; s < 2; ++s)
+      for (int k = 0; k < 3; ++k) {
+        Rgb o = at(s == 1, k, t01);
+        float lo = luminance(o);
+        if (lo < ls && lo > best_l) { best_l = lo; best = o; }
+      }
+    return best;
+  }
+};
+
+}  // namespace panomap

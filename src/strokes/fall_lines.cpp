@@ -1,0 +1,238 @@
+#include "strokes/fall_lines.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/check.h"
+
+namespace panomap {
+
+FallField fall_field(const GBuffer& g, const Image<Class>& classes, int radius) {
+  FallField f;
+  f.width = g.width;
+  f.height = g.height;
+  f.classes = &classes;
+  f.gbuffer = &g;
+  f.dir = g.gradient;
+  if (radius <= 0) return f;
+  const int W = g.width, H = g.height;
+  // Box smoothing of the unit vectors, separable, masked by class and depth continuity
+  // with the centre pixel, then renormalised; two passes approximate a Gaussian.
+  Image<Vec2> tmp(W, H);
+  for (int pass = 0; pass < 2; ++pass) {
+    tbb::parallel_for(0, H, [&](int y) {
+      for (int x = 0; x < W; ++x) {
+        size_t i = tmp.index(x, y);
+        if (!g.is_terrain(i)) continue;
+        Vec2 sum{0, 0};
+        for (int d = -radius; d <= radius; ++d) {
+          int xx = x + d;
+          if (xx < 0 || xx >= W) continue;
+          size_t j = tmp.index(xx, y);
+          if (classes[j] != classes[i] || !g.is_terrain(j) || !g.continuous(i, j, float(std::abs(d))))
+            continue;
+          sum = sum + f.dir[j];
+        }
+        tmp[i] = sum;
+      }
+    });
+    tbb::parallel_for(0, H, [&](int y) {
+      for (int x = 0; x < W; ++x) {
+        size_t i = tmp.index(x, y);
+        if (!g.is_terrain(i)) continue;
+        Vec2 sum{0, 0};
+        for (int d = -radius; d <= radius; ++d) {
+          int yy = y + d;
+          if (yy < 0 || yy >= H) continue;
+          size_t j = tmp.index(x, yy);
+          if (classes[j] != classes[i] || !g.is_terrain(j) || !g.continuous(i, j, float(std::abs(d))))
+            continue;
+          sum = sum + tmp[j];
+        }
+        float l = length(sum);
+        f.dir[i] = l > 1e-6f ? sum * (1.0f / l) : Vec2{0, 0};
+      }
+    });
+  }
+  return f;
+}
+
+namespace {
+
+// Class- and depth-masked bilinear sample of the field (notes A1): only neighbours of the
+// path's class on the surface of the current pixel contribute.
+bool sample(const FallField& f, Class cls, size_t home, Vec2 q, Vec2& out) {
+  const float fx = q.x - 0.5f, fy = q.y - 0.5f;
+  const int x0 = int(std::floor(fx)), y0 = int(std::floor(fy));
+  const float ax = fx - float(x0), ay = fy - float(y0);
+  Vec2 sum{0, 0};
+  float wsum = 0;
+  const GBuffer& g = *f.gbuffer;
+  for (int k = 0; k < 4; ++k) {
+    int x = x0 + (k & 1), y = y0 + (k >> 1);
+    if (x < 0 || y < 0 || x >= f.width || y >= f.height) continue;
+    size_t j = size_t(y) * size_t(f.width) + size_t(x);
+    if ((*f.classes)[j] != cls || !g.is_terrain(j) || !g.continuous(home, j, 2)) continue;
+    Vec2 d = f.dir[j];
+    if (d.x == 0 && d.y == 0) continue;
+    float w = ((k & 1) ? ax : 1 - ax) * ((k >> 1) ? ay : 1 - ay);
+    sum = sum + d * w;
+    wsum += w;
+  }
+  if (wsum <= 1e-6f) return false;
+  float l = length(sum);
+  if (l < 1e-6f) return false;
+  out = sum * (1.0f / l);
+  return true;
+}
+
+}  // namespace
+
+bool advance(const FallField& f, Class cls, Vec2& pos, int& px, int& py) {
+  const size_t home = size_t(py) * size_t(f.width) + size_t(px);
+  for (int sub = 0; sub < 3; ++sub) {
+    Vec2 k1, k2, k3, k4;
+    if (!sample(f, cls, home, pos, k1)) return false;
+    if (!sample(f, cls, home, pos + k1 * 0.5f, k2)) return false;
+    if (!sample(f, cls, home, pos + k2 * 0.5f, k3)) return false;
+    if (!sample(f, cls, home, pos + k3, k4)) return false;
+    Vec2 step = (k1 + k2 * 2 + k3 * 2 + k4) * (1.0f / 6);
+    if (length(step) < 0.3f) return false;  // pit or saddle: the field folds back on itself
+    pos = pos + step;
+    int nx = int(std::floor(pos.x)), ny = int(std::floor(pos.y));
+    if (nx < 0 || ny < 0 || nx >= f.width || ny >= f.height) return false;
+    if (nx == px && ny == py) continue;
+    size_t j = size_t(ny) * size_t(f.width) + size_t(nx);
+    if ((*f.classes)[j] != cls || !f.gbuffer->is_terrain(j) || !f.gbuffer->continuous(home, j, 1.5f))
+      return false;
+    px = nx;
+    py = ny;
+    return true;
+  }
+  return false;  // stalled inside one pixel
+}
+
+FallLines fall_lines(const FallField& f, const FallLineOptions& o) {
+  const GBuffer& g = *f.gbuffer;
+  const int W = f.width, H = f.height;
+  FallLines out;
+  out.width = W;
+  out.height = H;
+  Image<uint8_t> claimed(W, H, 0);
+
+  struct ClassPaths {
+    std::vector<uint32_t> pixels;
+    std::vector<uint32_t> start, len;
+  };
+  std::vector<Class> classes;
+  for (int c = 1; c < kClassCount; ++c)
+    if (o.max_length[size_t(c)] > 0) classes.push_back(Class(c));
+  std::vector<ClassPaths> per(classes.size());
+
+  // Classes are independent (their pixels are disjoint), so they run in parallel.
+  tbb::parallel_for(size_t(0), classes.size(), [&](size_t ci) {
+    const Class cls = classes[ci];
+    const int cap = o.max_length[size_t(cls)];
+    std::vector<uint32_t> members;
+    float lo = 1e30f, hi = -1e30f;
+    for (size_t i = 0; i < g.flags.size(); ++i)
+      if (g.is_terrain(i) && (*f.classes)[i] == cls) {
+        members.push_back(uint32_t(i));
+        lo = std::min(lo, g.elevation[i]);
+        hi = std::max(hi, g.elevation[i]);
+      }
+    if (members.empty()) return;
+    // Stable counting sort into elevation buckets, highest first.
+    const int nb = std::max(1, o.elevation_buckets);
+    const float sc = hi > lo ? float(nb) / (hi - lo) : 0.0f;
+    auto bucket = [&](uint32_t i) { return nb - 1 - std::min(nb - 1, int((g.elevation[i] - lo) * sc)); };
+    std::vector<uint32_t> count(size_t(nb) + 1, 0);
+    for (uint32_t i : members) count[size_t(bucket(i)) + 1]++;
+    for (int b = 0; b < nb; ++b) count[size_t(b) + 1] += count[size_t(b)];
+    std::vector<uint32_t> order(members.size());
+    for (uint32_t i : members) order[count[size_t(bucket(i))]++] = i;
+    members.clear();
+    members.shrink_to_fit();
+
+    ClassPaths& cp = per[ci];
+    for (uint32_t p : order) {
+      if (claimed[p]) continue;
+      claimed[p] = 1;
+      cp.start.push_back(uint32_t(cp.pixels.size()));
+      cp.pixels.push_back(p);
+      uint32_t n = 1;
+      int px = int(p % uint32_t(W)), py = int(p / uint32_t(W));
+      Vec2 pos{float(px) + 0.5f, float(py) + 0.5f};
+      while (int(n) < cap && advance(f, cls, pos, px, py)) {
+        uint32_t q = uint32_t(py) * uint32_t(W) + uint32_t(px);
+        if (claimed[q]) break;
+        claimed[q] = 1;
+        cp.pixels.push_back(q);
+        ++n;
+      }
+      cp.len.push_back(n);
+    }
+  });
+
+  // Counting sort of all paths by length, longest first; ties keep class, then origin order.
+  size_t max_len = 0, total = 0, paths = 0;
+  for (const auto& cp : per) {
+    for (uint32_t l : cp.len) max_len = std::max(max_len, size_t(l));
+    total += cp.pixels.size();
+    paths += cp.len.size();
+  }
+  std::vector<uint32_t> by_len(max_len + 2, 0);
+  for (const auto& cp : per)
+    for (uint32_t l : cp.len) by_len[max_len - l + 1]++;
+  for (size_t k = 0; k + 1 < by_len.size(); ++k) by_len[k + 1] += by_len[k];
+  std::vector<uint32_t> first(by_len.begin(), by_len.end());  // path slot by length rank
+  std::vector<std::pair<uint32_t, uint32_t>> slot(paths);     // (class index, path index)
+  for (size_t ci = 0; ci < per.size(); ++ci)
+    for (size_t k = 0; k < per[ci].len.size(); ++k)
+      slot[first[max_len - per[ci].len[k]]++] = {uint32_t(ci), uint32_t(k)};
+  out.pixels.reserve(total);
+  out.offset.reserve(paths + 1);
+  for (auto [ci, k] : slot) {
+    const ClassPaths& cp = per[ci];
+    out.pixels.insert(out.pixels.end(), cp.pixels.begin() + cp.start[k],
+                      cp.pixels.begin() + cp.start[k] + cp.len[k]);
+    out.offset.push_back(uint32_t(out.pixels.size()));
+  }
+  return out;
+}
+
+std::vector<Vec2> path_positions(const FallField& f, std::span<const uint32_t> path) {
+  std::vector<Vec2> pos;
+  if (path.empty()) return pos;
+  const uint32_t W = uint32_t(f.width);
+  int px = int(path[0] % W), py = int(path[0] / W);
+  const Class cls = (*f.classes)[path[0]];
+  Vec2 p{float(px) + 0.5f, float(py) + 0.5f};
+  pos.push_back(p);
+  for (size_t k = 1; k < path.size(); ++k) {
+    Vec2 q = p;
+    int qx = px, qy = py;
+    if (advance(f, cls, q, qx, qy) && uint32_t(qy) * W + uint32_t(qx) == path[k]) {
+      p = q;
+      px = qx;
+      py = qy;
+    } else {  // cannot happen for paths from fall_lines(); keep the pixel centre
+      px = int(path[k] % W);
+      py = int(path[k] / W);
+      p = {float(px) + 0.5f, float(py) + 0.5f};
+    }
+    pos.push_back(p);
+  }
+  return pos;
+}
+
+Image<uint32_t> path_ids(const FallLines& lines) {
+  Image<uint32_t> ids(lines.width, lines.height, 0);
+  for (size_t k = 0; k < lines.count(); ++k)
+    for (uint32_t p : lines.path(k)) ids[p] = uint32_t(k + 1);
+  return ids;
+}
+
+}  // namespace panomap

@@ -1,0 +1,62 @@
+// Fall lines (paper §4.3, Algorithm 1): paths down the image-plane projected negative
+// gradient, integrated with RK4, pruned to unique paths that cover each stroke pixel of their
+// class exactly once, sorted longest first.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "render/gbuffer.h"
+
+namespace panomap {
+
+// The direction field the paths follow: the G-buffer's unit downhill directions, smoothed
+// over about one DEM cell (notes §5.1), with the class and depth masks used for sampling.
+struct FallField {
+  int width = 0, height = 0;
+  Image<Vec2> dir;            // unit, (0,0) where undefined
+  const Image<Class>* classes = nullptr;
+  const GBuffer* gbuffer = nullptr;
+};
+FallField fall_field(const GBuffer& g, const Image<Class>& classes, int smoothing_radius);
+
+struct FallLineOptions {
+  std::array<int, kClassCount> max_length{};  // path length cap per class, pixels; 0 = none
+  int elevation_buckets = 1024;
+};
+
+// Paths as one flat pixel list: path k covers pixels[offset[k] .. offset[k+1]), from its
+// origin downhill. ids (1-based) follow this order: longest first, ties by class then origin
+// order. About 4 bytes per stroke pixel (notes §5.1 budget: <= 8).
+struct FallLines {
+  int width = 0, height = 0;
+  std::vector<uint32_t> pixels;
+  std::vector<uint32_t> offset{0};
+  size_t count() const { return offset.size() - 1; }
+  std::span<const uint32_t> path(size_t k) const {
+    return std::span<const uint32_t>(pixels).subspan(offset[k], offset[k + 1] - offset[k]);
+  }
+  size_t length(size_t k) const { return offset[k + 1] - offset[k]; }
+};
+
+// Variant B of notes §5.1: stroke pixels are visited upstream first (descending elevation,
+// bucketed; raster order within a bucket); each unclaimed pixel starts a path that claims
+// pixels until it meets a claimed one, leaves its class or surface, stalls, or hits the cap.
+// At a merge the path that arrived first (from higher ground) keeps the pixel: first arrival,
+// not the paper's "most elements so far". It covers every pixel exactly once by
+// construction, needs no uphill rule and is cache-friendly; the paper's rule needs stored raw
+// paths (gigabytes) or an elevation-ordered sweep that is 3x slower (notes §4.3).
+FallLines fall_lines(const FallField& field, const FallLineOptions& options);
+
+// One RK4 step of unit length on the masked field from `pos`, repeated (at most 3 times)
+// until the pixel changes. Returns false where the path must end.
+bool advance(const FallField& field, Class cls, Vec2& pos, int& px, int& py);
+
+// The continuous positions along a path (re-traced from its origin; same steps as tracing).
+std::vector<Vec2> path_positions(const FallField& field, std::span<const uint32_t> path);
+
+// Per-pixel path id (0 = none), for the fall_lines_id layer.
+Image<uint32_t> path_ids(const FallLines& lines);
+
+}  // namespace panomap

@@ -1,0 +1,54 @@
+// Cliff and snow textures (paper §4.3 "Cliff and snow textures"): skeletal strokes (Hsu et
+// al. 1993) along the pruned fall lines of a class, with occupancy footprints.
+#pragma once
+#include <vector>
+
+#include "shade/palette.h"
+#include "strokes/brush.h"
+#include "strokes/fall_lines.h"
+
+namespace panomap {
+
+struct StrokeOptions {
+  std::vector<double> widths_px{3, 4, 5, 6};  // picked at random per stroke (paper §5: 3-6)
+  double overlap_px = 1;     // drawn strokes may overlap by this much
+  double min_run_px = 4;     // visible runs shorter than this are dropped (specks)
+  double darken_max = 0.5;   // random blend towards the next darker colour, 0..this
+  double opacity = 0.9;
+  uint64_t seed = 1;
+};
+
+struct StrokeLayer {
+  Image<Rgba8> layer;
+  Image<uint32_t> occupancy;  // stroke id (path id) owning each footprint pixel, 0 = free
+  int64_t count = 0;          // strokes with at least one visible run
+  double coverage = 0;        // share of the class's pixels under a stroke
+};
+
+// Paths are processed longest first. At each path point the occupancy footprint, a disc of
+// diameter max(1, width - overlap), is tested: where it is free it is marked and that part of
+// the brush is drawn; where it is occupied the stroke skips the point and keeps testing to
+// the path's end (notes §1.7 reading (b)). The brush is resampled to the whole path's length
+// and the stroke's width and bent along the path. Colour from the path origin's tone, light
+// or shade and distance.
+StrokeLayer skeletal_strokes(Class cls, const FallLines& lines, const FallField& field,
+                             const Image<uint8_t>& tone, const Image<float>& depth01,
+                             const std::vector<Brush>& brushes, const Palette& colors,
+                             const StrokeOptions& options);
+
+struct WaterOptions {
+  double row_spacing_px = 10;  // at the reference width
+  double min_length_px = 24;
+  double max_length_px = 160;
+  double width_px = 4;
+  double opacity = 0.7;
+  uint64_t seed = 1;
+};
+
+// Water (§4.3 "Water"): horizontal strokes of varying length over the water pixels, clipped
+// to the water; colour between the sky's darkest and lightest colours by the water's
+// normalised base luminance.
+StrokeLayer water_strokes(const GBuffer& g, const Image<Class>& classes, const Image<Rgba8>& sky,
+                          const WaterOptions& options);
+
+}  // namespace panomap

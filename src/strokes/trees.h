@@ -1,0 +1,71 @@
+// Forest textures (paper §4.3 "Forest textures", Algorithm 2, Fig. 15).
+#pragma once
+#include <array>
+#include <vector>
+
+#include "render/gbuffer.h"
+#include "shade/palette.h"
+#include "strokes/brush.h"
+#include "strokes/fall_lines.h"
+
+namespace panomap {
+
+struct TreeOptions {
+  double spacing_px = 8;         // treeSpacing: stride along a path on a surface facing the viewer
+  double brush_width_px = 7;     // tree brush width at the near end
+  double pad_px = 3;             // paper §5: "pad the shape by 3 pixels" to control spacing
+  double perspective = 0.6;      // scale of the farthest trees (principle 1: not true perspective)
+  double darken_max = 0.3;       // random blend towards the next darker colour, 0..this
+  uint64_t seed = 1;
+};
+
+struct TreeSeed {
+  float x = 0, y = 0;       // pixel position (the seed pixel's centre)
+  float distance = 0;       // ray distance, metres
+  float facing = 0;         // dot(-ray, n)
+  float scale = 1;          // brush scale s(p)
+  Class cls = Class::none;
+  uint8_t tone = 0;
+  bool shade = false;
+  uint32_t index = 0;       // order of placement, the id for randomness
+};
+
+// Brush scale at normalised distance t: lerp(1, perspective, t) (notes A5).
+inline float tree_scale(const TreeOptions& o, float t01) {
+  return float(1.0 + (o.perspective - 1.0) * double(t01));
+}
+// Occupancy radius: half the brush width plus the pad, scaled with the tree (notes A4).
+inline float tree_radius(const TreeOptions& o, float scale) {
+  return float(o.brush_width_px / 2 + o.pad_px) * scale;
+}
+// Stride after a seed: max(1, round(spacing * s * clamp(facing, 0, 1))) (notes §1.6).
+inline int tree_stride(const TreeOptions& o, float scale, float facing) {
+  return std::max(1, int(std::lround(o.spacing_px * scale * clamp01(facing))));
+}
+
+// Algorithm 2. One availability mask shared by both forest classes, whose paths are walked
+// together longest first. CircleAvailable is the *centre* test (notes §1.6 reading (b)): a
+// seed may go where its centre pixel is forest and not yet USED; the disc of radius r around
+// it is then marked USED. So no seed lies within an earlier seed's radius.
+std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
+                                 const Image<Class>& classes, const Image<uint8_t>& tone,
+                                 const Image<float>& depth01, const TreeOptions& options);
+
+// Paints the tree brushes back to front (texel occlusion, principle 3), anchored bottom-centre,
+// upright; one brush picked at random per tree; colour from the class's 12 tree colours.
+Image<Rgba8> paint_trees(const std::vector<TreeSeed>& seeds, const Image<float>& depth01,
+                         const std::array<std::vector<Brush>, kClassCount>& brushes,
+                         const std::array<Palette, kClassCount>& colors,
+                         const TreeOptions& options, int width, int height);
+
+// Coefficient of variation of trees per square metre of rendered surface across the deciles
+// of dot(-ray, n) over forest pixels (issue: density_cv; notes A15).
+// A pixel's rendered surface area is t^2 / (focal^2 * facing).
+double density_cv(const std::vector<uint32_t>& tree_pixels, const GBuffer& g,
+                  const Image<Class>& classes, double focal_px);
+// Image-space stratified jittered sampling of the forest with about `count` trees, the
+// paper's Fig. 15 comparison.
+std::vector<uint32_t> jittered_tree_pixels(const GBuffer& g, const Image<Class>& classes,
+                                           size_t count, uint64_t seed);
+
+}  // namespace panomap

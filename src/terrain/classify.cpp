@@ -1,0 +1,147 @@
+// Automatic classification from the DEM alone, for when no land cover is given (or it
+// covers only part of the DEM). Rules a panorama painter would use: water in flat closed
+// depressions and at sea level; snow above a relief-derived snowline, lower on slopes turned
+// from the sun, never on cliffs; rock on steep slopes and above the treeline; forest on
+// moderate slopes below it; grass on valley floors and gentle slopes.
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "core/vec.h"
+#include "terrain/terrain.h"
+
+namespace panomap {
+
+Image<float> slope_degrees(const Image<float>& z, double dx, double dy) {
+  const int w = z.width(), h = z.height();
+  Image<float> s(w, h);
+  tbb::parallel_for(0, h, [&](int y) {
+    for (int x = 0; x < w; ++x) {
+      int xa = std::max(0, x - 1), xb = std::min(w - 1, x + 1);
+      int ya = std::max(0, y - 1), yb = std::min(h - 1, y + 1);
+      double gx = (z(xb, y) - z(xa, y)) / ((xb - xa) * dx);
+      double gy = (z(x, ya) - z(x, yb)) / ((yb - ya) * dy);
+      s(x, y) = float(rad2deg(std::atan(std::hypot(gx, gy))));
+    }
+  });
+  return s;
+}
+
+namespace {
+
+// Lakes: connected flat areas (every neighbour within the tolerance) of at least the minimum
+// area, closed all round by higher ground, so rivers and terraces that drain are not lakes.
+void mark_lakes(const Terrain& t, const ClassifyOptions& o, Image<uint8_t>& water) {
+  const Image<float>& z = t.height;
+  const int w = z.width(), h = z.height();
+  const float tol = float(o.lake_flat_tolerance_m);
+  Image<uint8_t> flat(w, h, 0);
+  for (int y = 1; y + 1 < h; ++y)
+    for (int x = 1; x + 1 < w; ++x) {
+      if (t.state(x, y) == CellState::outside) continue;
+      bool f = true;
+      for (int dy = -1; dy <= 1 && f; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          if (std::abs(z(x + dx, y + dy) - z(x, y)) > tol) { f = false; break; }
+      flat(x, y) = f;
+    }
+  Image<int32_t> comp(w, h, -1);
+  std::vector<int> stack, members;
+  const int64_t min_cells = std::max<int64_t>(4, int64_t(o.lake_min_area_m2 / (t.dx * t.dy)));
+  int id = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (!flat(x, y) || comp(x, y) >= 0) continue;
+      const float level = z(x, y);
+      members.clear();
+      stack.assign(1, int(z.index(x, y)));
+      comp(x, y) = id;
+      bool closed = true;
+      while (!stack.empty()) {
+        int i = stack.back();
+        stack.pop_back();
+        members.push_back(i);
+        int cx = i % w, cy = i / w;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            int nx = cx + dx, ny = cy + dy;
+            if (!z.contains(nx, ny)) { closed = false; continue; }
+            if (t.state(nx, ny) == CellState::outside) { closed = false; continue; }
+            if (flat(nx, ny) && comp(nx, ny) < 0 && std::abs(z(nx, ny) - level) <= tol) {
+              comp(nx, ny) = id;
+              stack.push_back(int(z.index(nx, ny)));
+            } else if (comp(nx, ny) != id && z(nx, ny) < level - tol) {
+              closed = false;  // drains to lower ground
+            }
+          }
+      }
+      ++id;
+      if (!closed || int64_t(members.size()) < min_cells) continue;
+      for (int i : members) {
+        int cx = i % w, cy = i / w;
+        // include the shoreline ring, which is not flat by definition but is water
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx)
+            if (z.contains(cx + dx, cy + dy) && z(cx + dx, cy + dy) <= level + tol)
+              water(cx + dx, cy + dy) = 1;
+      }
+    }
+}
+
+}  // namespace
+
+void classify(Terrain& t, const ClassifyOptions& o) {
+  const Image<float>& z = t.height;
+  const int w = z.width(), h = z.height();
+  // Slopes from a lightly smoothed surface, so single noisy cells do not flip classes.
+  Image<float> zs(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      float sum = 0;
+      int n = 0;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          if (z.contains(x + dx, y + dy)) { sum += z(x + dx, y + dy); ++n; }
+      zs(x, y) = sum / float(n);
+    }
+  const Image<float> slope = slope_degrees(zs, t.dx, t.dy);
+  Image<uint8_t> water(w, h, 0);
+  mark_lakes(t, o, water);
+
+  const double relief = t.max_height - t.min_height;
+  const double snowline =
+      o.snowline_m.value_or(t.min_height + o.snowline_fraction * relief);
+  const double treeline = snowline - o.treeline_below_snow_m;
+  const double deciduous_top = t.min_height + o.deciduous_fraction * (treeline - t.min_height);
+  const float pole = t.georef.center_lat >= 0 ? 1.0f : -1.0f;  // +y is north
+
+  tbb::parallel_for(0, h, [&](int y) {
+    for (int x = 0; x < w; ++x) {
+      if (t.classes(x, y) != Class::none || t.state(x, y) == CellState::outside) continue;
+      const float hz = z(x, y), s = slope(x, y);
+      Class c;
+      if (water(x, y) || hz <= o.sea_level_m) {
+        c = Class::water;
+      } else {
+        // Downhill direction in plan; poleward-facing slopes get less sun and hold snow lower.
+        int xa = std::max(0, x - 1), xb = std::min(w - 1, x + 1);
+        int ya = std::max(0, y - 1), yb = std::min(h - 1, y + 1);
+        float gx = float((zs(xb, y) - zs(xa, y)) / ((xb - xa) * t.dx));
+        float gy = float((zs(x, ya) - zs(x, yb)) / ((yb - ya) * t.dy));
+        float gl = std::hypot(gx, gy);
+        float facing_pole = gl > 1e-4f ? (-gy / gl) * pole : 0.0f;  // downhill . poleward
+        double local_snow = snowline - o.snow_aspect_shift_m * facing_pole;
+        if (hz >= local_snow && s <= o.snow_max_slope_deg) c = Class::snow;
+        else if (s >= o.rock_slope_deg || hz >= treeline) c = Class::rock;
+        else if (s <= o.grass_slope_deg) c = Class::grass;
+        else if (hz <= deciduous_top) c = Class::deciduous;
+        else c = Class::evergreen;
+      }
+      t.classes(x, y) = c;
+    }
+  });
+}
+
+}  // namespace panomap

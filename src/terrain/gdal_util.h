@@ -1,0 +1,33 @@
+// Small RAII helpers around GDAL handles, shared by the DEM and land-cover readers.
+#pragma once
+#include <gdal.h>
+#include <gdal_priv.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace panomap {
+
+struct DatasetCloser {
+  void operator()(GDALDataset* ds) const {
+    if (ds) GDALClose(GDALDataset::ToHandle(ds));
+  }
+};
+using DatasetPtr = std::unique_ptr<GDALDataset, DatasetCloser>;
+
+// Registers drivers once and keeps GDAL from printing to stderr: its messages are folded
+// into our own one-line errors instead.
+void gdal_init();
+
+// Opens a raster or throws InputError naming the file.
+DatasetPtr open_raster(const std::string& path, const char* what);
+
+// Runs GDALWarp with gdalwarp-style arguments into a MEM dataset; throws InputError with
+// GDAL's reason on failure.
+DatasetPtr warp_to_memory(GDALDataset* src, const std::vector<std::string>& args,
+                          const std::string& path);
+
+std::string last_gdal_error();
+
+}  // namespace panomap

@@ -1,0 +1,96 @@
+// Land cover (issue "Foundation"): any categorical raster on any grid and CRS, warped
+// nearest-neighbour onto the DEM grid, codes mapped through a table.
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "core/check.h"
+#include "terrain/gdal_util.h"
+#include "terrain/terrain.h"
+
+namespace panomap {
+
+LandcoverTable nlcd_table() {
+  LandcoverTable t;
+  t.codes[11] = Class::water;
+  t.codes[12] = Class::snow;
+  t.codes[31] = Class::rock;
+  t.codes[41] = Class::deciduous;
+  t.codes[42] = Class::evergreen;
+  t.codes[43] = Class::deciduous;  // mixed forest: painted as deciduous (its broadleaf part
+                                   // is what sets it apart from pure evergreen stands)
+  for (int c : {52, 71, 81, 82, 90, 95}) t.codes[c] = Class::grass;
+  for (int c : {21, 22, 23, 24}) t.codes[c] = Class::grass;  // developed: open ground at map
+                                                             // scale, painted as grass
+  return t;
+}
+
+LandcoverResult load_landcover(const std::string& path, const Terrain& terrain,
+                               const LandcoverTable& table) {
+  DatasetPtr src = open_raster(path, "land cover");
+  const int w = terrain.height.width(), h = terrain.height.height();
+  LandcoverResult r;
+  r.classes = Image<Class>(w, h, Class::none);
+  Image<int32_t> codes(w, h, -1);
+
+  if (!terrain.georef.has_crs) {
+    // A plain heightmap: the land cover must be on the same grid.
+    if (src->GetRasterXSize() != terrain.source_width ||
+        src->GetRasterYSize() != terrain.source_height || w != terrain.source_width)
+      throw InputError(fmt::format(
+          "{}: the DEM has no georeference, so the land cover must have its exact size {}x{} "
+          "(it is {}x{})",
+          path, terrain.source_width, terrain.source_height, src->GetRasterXSize(),
+          src->GetRasterYSize()));
+    if (src->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, w, h, codes.data(), w, h, GDT_Int32, 0,
+                                        0) != CE_None)
+      throw InputError(path + ": could not read the land cover (" + last_gdal_error() + ")");
+  } else {
+    double gt[6];
+    if (src->GetGeoTransform(gt) != CE_None || !src->GetSpatialRef())
+      throw InputError(path + ": the land cover has no georeference; it needs a CRS and a "
+                              "geotransform to be placed on the DEM");
+    const auto& g = terrain.georef.geotransform;
+    const double minx = g[0], maxy = g[3];
+    const double maxx = g[0] + g[1] * w, miny = g[3] + g[5] * h;
+    std::vector<std::string> args = {
+        "-of", "MEM", "-ot", "Int32", "-r", "near", "-dstnodata", "-1",
+        "-wo", "INIT_DEST=NO_DATA", "-t_srs", terrain.georef.crs_wkt,
+        "-te", fmt::format("{:.10g}", minx), fmt::format("{:.10g}", miny),
+        fmt::format("{:.10g}", maxx), fmt::format("{:.10g}", maxy),
+        "-ts", std::to_string(w), std::to_string(h)};
+    DatasetPtr warped;
+    try {
+      warped = warp_to_memory(src.get(), args, path);
+    } catch (const InputError&) {
+      throw InputError(path + ": the land cover does not overlap the DEM (it could not be "
+                              "placed on the DEM's grid); expected a land cover of the same area");
+    }
+    if (warped->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, w, h, codes.data(), w, h, GDT_Int32,
+                                           0, 0) != CE_None)
+      throw InputError(path + ": could not read the land cover (" + last_gdal_error() + ")");
+  }
+
+  int64_t covered = 0, cells = 0;
+  for (size_t i = 0; i < codes.size(); ++i) {
+    if (terrain.state[i] == CellState::outside) continue;
+    ++cells;
+    int c = codes[i];
+    if (c < 0) continue;
+    ++covered;
+    auto it = table.codes.find(c);
+    if (it != table.codes.end()) {
+      r.classes[i] = it->second;
+    } else {
+      r.unknown[c]++;
+      r.classes[i] = table.default_class.value_or(Class::none);
+    }
+  }
+  r.coverage = cells ? double(covered) / double(cells) : 0;
+  if (covered == 0)
+    throw InputError(path + ": the land cover does not overlap the DEM; expected a land cover "
+                            "of the same area");
+  return r;
+}
+
+}  // namespace panomap

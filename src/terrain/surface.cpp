@@ -1,0 +1,149 @@
+#include "terrain/surface.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/check.h"
+
+namespace panomap {
+
+double Exaggeration::local_scale(double h) const {
+  double r = h_max - h_min;
+  double t = r > 0 ? std::clamp((h - h_min) / r, 0.0, 1.0) : 0.0;
+  return s_low + (s_high - s_low) * t;
+}
+
+double Exaggeration::operator()(double h) const {
+  // Closed form of h_min*s_low + integral of the linear local scale.
+  double r = h_max - h_min;
+  double d = h - h_min;
+  if (r <= 0) return h * s_low;
+  if (d <= 0) return h_min * s_low + d * s_low;
+  if (d >= r) return h_min * s_low + r * (s_low + s_high) / 2 + (d - r) * s_high;
+  return h_min * s_low + s_low * d + (s_high - s_low) * d * d / (2 * r);
+}
+
+BaseBend BaseBend::from_angle(double far_angle_deg, double length) {
+  BaseBend b;
+  b.length = length;
+  double th = deg2rad(std::clamp(far_angle_deg, 0.0, 80.0));
+  if (th <= 0 || length <= 0) return b;
+  // At the far edge X = tan(th)/(2a); s(X) = S gives a = (tan*sec + asinh(tan)) / (4S).
+  double tn = std::tan(th);
+  b.a = (tn / std::cos(th) + std::asinh(tn)) / (4 * length);
+  return b;
+}
+
+double BaseBend::x_of_arc(double s) const {
+  if (a <= 0) return s;
+  double x = s;
+  for (int k = 0; k < 8; ++k) {
+    double q = std::sqrt(1 + 4 * a * a * x * x);
+    double f = x * q / 2 + std::asinh(2 * a * x) / (4 * a) - s;
+    x -= f / q;  // ds/dx = sqrt(1 + 4a^2x^2)
+    if (std::abs(f) < 1e-9 * (1 + std::abs(s))) break;
+  }
+  return x;
+}
+
+std::vector<Vec3> flat_gradients(const std::vector<float>& e, int w, int h, double dx,
+                                 double dy) {
+  std::vector<Vec3> g(e.size());
+  tbb::parallel_for(0, h, [&](int j) {
+    for (int i = 0; i < w; ++i) {
+      int ia = std::max(0, i - 1), ib = std::min(w - 1, i + 1);
+      int ja = std::max(0, j - 1), jb = std::min(h - 1, j + 1);
+      // rows run north to south, so +y (north) is -j
+      double hx = (e[size_t(j) * w + ib] - e[size_t(j) * w + ia]) / ((ib - ia) * dx);
+      double hy = (e[size_t(ja) * w + i] - e[size_t(jb) * w + i]) / ((jb - ja) * dy);
+      g[size_t(j) * w + i] = {float(hx), float(hy), float(hx * hx + hy * hy)};
+    }
+  });
+  return g;
+}
+
+std::vector<Vec3> vertex_normals(const std::vector<Vec3>& p, int w, int h) {
+  // Neighbours counter-clockwise seen from above (grid j runs south).
+  static const int di[8] = {1, 1, 0, -1, -1, -1, 0, 1};
+  static const int dj[8] = {0, -1, -1, -1, 0, 1, 1, 1};
+  std::vector<Vec3> n(p.size());
+  tbb::parallel_for(0, h, [&](int j) {
+    for (int i = 0; i < w; ++i) {
+      const Vec3 c = p[size_t(j) * w + i];
+      Vec3 sum{0, 0, 0};
+      for (int k = 0; k < 8; ++k) {
+        int i0 = i + di[k], j0 = j + dj[k], i1 = i + di[(k + 1) % 8], j1 = j + dj[(k + 1) % 8];
+        if (i0 < 0 || j0 < 0 || i0 >= w || j0 >= h || i1 < 0 || j1 < 0 || i1 >= w || j1 >= h)
+          continue;
+        Vec3 t = cross(p[size_t(j0) * w + i0] - c, p[size_t(j1) * w + i1] - c);
+        sum += normalize(t);
+      }
+      n[size_t(j) * w + i] = normalize(sum);
+    }
+  });
+  return n;
+}
+
+Surface build_surface(const Terrain& t, const SurfaceOptions& o) {
+  Surface s;
+  const int w = t.height.width(), h = t.height.height();
+  PANOMAP_CHECK(w >= 2 && h >= 2);
+  s.width = w;
+  s.height = h;
+  s.dx = t.dx;
+  s.dy = t.dy;
+  s.classes = t.classes;
+  s.state = t.state;
+
+  Exaggeration ex{t.min_height, t.max_height, o.exaggeration_low, o.exaggeration_high};
+  s.elevation.resize(size_t(w) * h);
+  for (size_t k = 0; k < s.elevation.size(); ++k) s.elevation[k] = float(ex(t.height[k]));
+  const std::vector<Vec3> g_flat = flat_gradients(s.elevation, w, h, t.dx, t.dy);
+
+  const double hd = deg2rad(o.heading_deg);
+  const Vec2 f{float(std::sin(hd)), float(std::cos(hd))};  // horizontal view axis
+  const Vec2 l{f.y, -f.x};                                 // to the viewer's right
+  s.forward = f;
+  const double cx = (w - 1) / 2.0, cy = (h - 1) / 2.0;
+  auto plan = [&](int i, int j) { return Vec2{float((i - cx) * t.dx), float((cy - j) * t.dy)}; };
+  double umin = 1e300, umax = -1e300;
+  for (int j : {0, h - 1})
+    for (int i : {0, w - 1}) {
+      double u = dot(plan(i, j), f);
+      umin = std::min(umin, u);
+      umax = std::max(umax, u);
+    }
+  s.near_u = umin;
+  s.bend = BaseBend::from_angle(o.curvature_deg, umax - umin);
+
+  s.position.resize(s.elevation.size());
+  s.gradient.resize(s.elevation.size());
+  tbb::parallel_for(0, h, [&](int j) {
+    for (int i = 0; i < w; ++i) {
+      const size_t k = s.index(i, j);
+      const Vec2 q = plan(i, j);
+      const double u = dot(q, f), v = dot(q, l), e = s.elevation[k];
+      const double X = s.bend.x_of_arc(u - umin);
+      const double th = s.bend.angle(X), kap = s.bend.curvature(X);
+      const double ct = std::cos(th), st = std::sin(th);
+      // Base point (along, up) = (X, aX^2); base normal N = (-sin, cos); tangent T = (cos, sin).
+      const double along = umin + X - e * st;
+      const double up = s.bend.a * X * X + e * ct;
+      s.position[k] = {float(f.x * along + l.x * v), float(f.y * along + l.y * v), float(up)};
+      // Exact Jacobian of (s, v, h') -> P: R(theta) * diag(1 - h'kappa, 1, 1) (notes §1.3).
+      const Vec3 g = g_flat[k];
+      const double gu = g.x * f.x + g.y * f.y, gv = g.x * l.x + g.y * l.y, gz = g.z;
+      const double ga = gu * (1 - e * kap);
+      const double g_along = ga * ct - gz * st;
+      const double g_up = ga * st + gz * ct;
+      s.gradient[k] = {float(f.x * g_along + l.x * gv), float(f.y * g_along + l.y * gv),
+                       float(g_up)};
+    }
+  });
+  s.normal = vertex_normals(s.position, w, h);
+  return s;
+}
+
+}  // namespace panomap

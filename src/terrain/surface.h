@@ -1,0 +1,68 @@
+// The preliminary stage's geometry (paper §4.1): vertical exaggeration, first-order
+// derivatives, the curved base plane, per-vertex normals. Value in, value out.
+#pragma once
+#include <vector>
+
+#include "core/vec.h"
+#include "terrain/terrain.h"
+
+namespace panomap {
+
+struct SurfaceOptions {
+  double exaggeration_low = 2.0;   // scale at the lowest terrain (paper: 1.5 to 5)
+  double exaggeration_high = 1.5;  // scale at the highest terrain
+  double curvature_deg = 20;       // bend angle of the base at the far edge (0 = flat)
+  double heading_deg = 0;          // compass direction the viewer looks toward
+};
+
+// Exaggeration by a *local* scale s(h) blended linearly between the lowest and highest
+// terrain: h' = h_min*s_low + integral_{h_min}^{h} s(t) dt (notes §1.5). Monotone for any
+// positive scales (the paper's literal h*s(h) folds when s_low > s_high), and equal to plain
+// scaling when both scales are equal.
+struct Exaggeration {
+  double h_min = 0, h_max = 1, s_low = 1, s_high = 1;
+  double operator()(double h) const;
+  double local_scale(double h) const;
+};
+
+// The bend y = a*x^2 of the base along the horizontal view axis, keeping arc length
+// (§4.1 "Geometry curving", Fig. 13). x is measured from the near edge; the far side lifts.
+struct BaseBend {
+  double a = 0;       // parabola coefficient, 1/m (0 = flat)
+  double length = 0;  // arc length S of the base along the view axis, m
+  // Along-axis position X for arc length s (Newton on s(X) = X*sqrt(1+4a^2X^2)/2 +
+  // asinh(2aX)/(4a)).
+  double x_of_arc(double s) const;
+  double angle(double x) const { return std::atan(2 * a * x); }
+  double curvature(double x) const {
+    double q = 1 + 4 * a * a * x * x;
+    return 2 * a / (q * std::sqrt(q));
+  }
+  static BaseBend from_angle(double far_angle_deg, double length);
+};
+
+struct Surface {
+  int width = 0, height = 0;        // grid vertices
+  double dx = 1, dy = 1;            // metres
+  std::vector<Vec3> position;       // curved, exaggerated, world (x east, y north, z up)
+  std::vector<Vec3> normal;         // unit, from the 8 triangles around each vertex
+  std::vector<Vec3> gradient;       // g = (h'x, h'y, |grad h'|^2), carried through the bend
+  std::vector<float> elevation;     // h', exaggerated metres (orders fall lines upstream-first)
+  Image<Class> classes;
+  Image<CellState> state;
+  Vec2 forward{0, 1};               // horizontal view axis the base is bent along
+  BaseBend bend;
+  double near_u = 0;                // along-axis coordinate of the near edge
+  size_t index(int i, int j) const { return size_t(j) * size_t(width) + size_t(i); }
+};
+
+Surface build_surface(const Terrain& terrain, const SurfaceOptions& options);
+
+// The paper's first-order derivatives: central differences in metres per metre on the
+// exaggerated heights, g = (h'x, h'y, h'x^2 + h'y^2), the uphill tangent (notes §1.1).
+std::vector<Vec3> flat_gradients(const std::vector<float>& elevation, int width, int height,
+                                 double dx, double dy);
+// Per-vertex normals: the average of the unit normals of the 8 triangles around each vertex.
+std::vector<Vec3> vertex_normals(const std::vector<Vec3>& position, int width, int height);
+
+}  // namespace panomap

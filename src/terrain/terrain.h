@@ -1,0 +1,89 @@
+// Terrain: the output of the input stage. Heights in metres on a north-up grid with square
+// (or at least metric) cells; everything downstream sees metres only (style.md).
+#pragma once
+#include <array>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+
+#include "core/image.h"
+#include "terrain/classes.h"
+
+namespace panomap {
+
+// Per-cell provenance of a height.
+enum class CellState : uint8_t {
+  outside = 0,  // nodata connected to the raster edge: left out of the picture
+  valid = 1,    // measured
+  filled = 2,   // an interior void, filled smoothly
+};
+
+struct Georef {
+  std::string crs_wkt;       // metric CRS of the grid ("" for a plain heightmap)
+  std::string crs_name;      // human-readable
+  std::array<double, 6> geotransform{0, 1, 0, 0, 0, -1};  // GDAL convention, in crs units
+  double center_lat = 45;    // degrees, for the hemisphere-aware classifier (45 if unknown)
+  double center_lon = 0;
+  bool has_crs = false;
+};
+
+struct Terrain {
+  Image<float> height;       // metres above sea level
+  Image<CellState> state;
+  Image<Class> classes;      // filled by landcover and/or classify()
+  double dx = 1, dy = 1;     // cell size in metres (x east, y south-to-north along rows)
+  Georef georef;
+  // Facts about the source, for `info` and --stats.
+  int source_width = 0, source_height = 0;
+  double nodata_fraction = 0;  // share of source cells that were nodata
+  std::string source_crs_name;
+  double min_height = 0, max_height = 0;  // over cells that are not outside
+};
+
+struct DemOptions {
+  std::optional<double> pixel_size_m;  // --pixel-size, for rasters with no georeference
+  std::optional<std::array<double, 4>> crop;  // minx, miny, maxx, maxy
+  bool crop_lonlat = true;             // crop in lon/lat (else in the DEM's CRS)
+  int dem_max = 0;                     // downsample so the longer side is at most this (0: off)
+  int64_t max_cells = 64'000'000;      // refuse larger grids before allocating
+};
+
+// Reads any raster GDAL can read, makes it metric, north-up and void-free.
+Terrain load_dem(const std::string& path, const DemOptions& options);
+
+struct LandcoverTable {
+  std::map<int, Class> codes;           // land-cover code -> class
+  std::optional<Class> default_class;   // unknown codes; nullopt = automatic classifier
+};
+LandcoverTable nlcd_table();
+
+struct LandcoverResult {
+  Image<Class> classes;            // Class::none where the land cover has no data
+  std::map<int, int64_t> unknown;  // unknown code -> cells, for the warning
+  double coverage = 0;             // share of terrain cells the land cover covers
+};
+// Warps a categorical raster nearest-neighbour onto the terrain grid and maps its codes.
+LandcoverResult load_landcover(const std::string& path, const Terrain& terrain,
+                               const LandcoverTable& table);
+
+struct ClassifyOptions {
+  std::optional<double> snowline_m;  // auto: from the relief
+  double snowline_fraction = 0.5;    // auto snowline = min + fraction * relief
+  double snow_aspect_shift_m = 250;  // snowline lowered this much on shaded (poleward) slopes
+  double snow_max_slope_deg = 42;    // steeper than this: no snow holds, it is rock
+  double treeline_below_snow_m = 500;
+  double rock_slope_deg = 38;
+  double grass_slope_deg = 5;
+  double deciduous_fraction = 0.35;  // lowest share of the forest belt is deciduous
+  double lake_min_area_m2 = 200'000;
+  double lake_flat_tolerance_m = 0.5;
+  double sea_level_m = 0;
+};
+// Automatic classification from the DEM alone; writes only cells that are Class::none.
+void classify(Terrain& terrain, const ClassifyOptions& options);
+
+// Slope in degrees from central differences on metric heights.
+Image<float> slope_degrees(const Image<float>& height, double dx, double dy);
+
+}  // namespace panomap

@@ -1,0 +1,129 @@
+// Generates the brush images in brushes/ (run once; the PNGs are committed). Shapes follow
+// the paper's Fig. 10 and 17: Berann's trees simple, elongated, a little fatter at the
+// bottom; Niehues' evergreens spiky cones and his deciduous trees round crowns; cliff
+// strokes long and tapered (Berann: varied, streaky; Niehues: simple, uniform).
+#include <OpenImageIO/imageio.h>
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace {
+
+constexpr double kPi = 3.14159265358979;
+
+double h01(int a, int b) {
+  unsigned x = unsigned(a) * 374761393u + unsigned(b) * 668265263u;
+  x = (x ^ (x >> 13)) * 1274126177u;
+  return double(x ^ (x >> 16)) / 4294967296.0;
+}
+
+// coverage(u, v) in [0,1] with u across, v down (both 0..1); tone(u, v) multiplies colour.
+void write(const std::string& path, int w, int h, std::function<double(double, double)> cover,
+           std::function<double(double, double)> tone) {
+  std::vector<unsigned char> px(size_t(w) * h * 4);
+  const int ss = 4;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      double a = 0, t = 0;
+      for (int sy = 0; sy < ss; ++sy)
+        for (int sx = 0; sx < ss; ++sx) {
+          double u = (x + (sx + 0.5) / ss) / w, v = (y + (sy + 0.5) / ss) / h;
+          double c = std::clamp(cover(u, v), 0.0, 1.0);
+          a += c;
+          t += c * tone(u, v);
+        }
+      a /= ss * ss;
+      double tt = a > 0 ? t / (ss * ss) / a : 1;
+      unsigned char g = (unsigned char)std::lround(std::clamp(tt, 0.0, 1.0) * 255);
+      unsigned char* p = &px[(size_t(y) * w + x) * 4];
+      p[0] = p[1] = p[2] = g;
+      p[3] = (unsigned char)std::lround(a * 255);
+    }
+  auto out = OIIO::ImageOutput::create(path);
+  OIIO::ImageSpec spec(w, h, 4, OIIO::TypeDesc::UINT8);
+  spec.alpha_channel = 3;
+  out->open(path, spec);
+  out->write_image(OIIO::TypeDesc::UINT8, px.data());
+  out->close();
+  std::printf("%s\n", path.c_str());
+}
+
+double smooth(double e, double x) { return std::clamp(0.5 + x / e, 0.0, 1.0); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string dir = argc > 1 ? argv[1] : "brushes";
+  // Left-lit volume: lighter on the left, darker on the right and towards the bottom.
+  auto lit = [](double u, double v) { return 1.0 - 0.35 * u - 0.15 * v; };
+  // Berann trees: elongated, fatter at the bottom, rounded top.
+  for (int k = 0; k < 3; ++k) {
+    double fat = 0.42 + 0.05 * k, lean = (k - 1) * 0.03;
+    write(dir + "/berann/tree_" + std::to_string(k + 1) + ".png", 16, 40,
+          [=](double u, double v) {
+            double half = fat * std::pow(std::sin(std::min(1.0, v * 1.15) * kPi / 2), 0.8) *
+                          (0.75 + 0.25 * v);
+            double d = half - std::abs(u - 0.5 - lean * (1 - v));
+            return smooth(0.06, d) * smooth(0.04, 0.97 - v);
+          },
+          lit);
+  }
+  // Niehues evergreens: spiky cones.
+  for (int k = 0; k < 3; ++k) {
+    write(dir + "/niehues/evergreen_" + std::to_string(k + 1) + ".png", 16, 40,
+          [=](double u, double v) {
+            double tiers = 4 + k;
+            double saw = std::fmod(v * tiers, 1.0);
+            double half = 0.46 * v * (0.7 + 0.3 * saw);
+            return smooth(0.05, half - std::abs(u - 0.5)) * smooth(0.04, 0.96 - v);
+          },
+          lit);
+  }
+  // Niehues deciduous: round crowns on a short trunk.
+  for (int k = 0; k < 3; ++k) {
+    write(dir + "/niehues/deciduous_" + std::to_string(k + 1) + ".png", 20, 26,
+          [=](double u, double v) {
+            double cy = 0.40, r = 0.36 + 0.03 * k;
+            double bump = 0.03 * std::sin(std::atan2(v - cy, u - 0.5) * (5 + k));
+            double crown = r + bump - std::hypot((u - 0.5) * 1.0, (v - cy) * 0.8);
+            double trunk = std::min(0.06 - std::abs(u - 0.5), 0.98 - v) * (v > 0.6 ? 1 : -1);
+            return std::max(smooth(0.05, crown), smooth(0.03, trunk));
+          },
+          lit);
+  }
+  // Cliff strokes: length along u, width along v. Berann: tapered, streaky, varied.
+  for (int k = 0; k < 3; ++k) {
+    write(dir + "/berann/cliff_" + std::to_string(k + 1) + ".png", 128, 16,
+          [=](double u, double v) {
+            double taper = std::pow(std::sin(kPi * u), 0.5 + 0.3 * k) * (1 - 0.3 * u);
+            double across = taper * 0.5 - std::abs(v - 0.5);
+            double streak = 0.75 + 0.25 * std::sin(v * 23 + k * 1.7) * std::sin(u * 9 + k);
+            double grain = 0.85 + 0.15 * h01(int(u * 128), int(v * 16) + 31 * k);
+            return smooth(0.08, across) * streak * grain;
+          },
+          [](double, double v) { return 1.05 - 0.2 * v; });
+  }
+  // Niehues cliff strokes: simple, uniform lines.
+  for (int k = 0; k < 2; ++k) {
+    write(dir + "/niehues/cliff_" + std::to_string(k + 1) + ".png", 128, 16,
+          [=](double u, double v) {
+            double taper = std::min(1.0, std::min(u, 1 - u) * (6 + 4 * k));
+            return smooth(0.1, taper * 0.42 - std::abs(v - 0.5));
+          },
+          [](double, double) { return 1.0; });
+  }
+  // Snow strokes: soft, broad, feathered.
+  for (int k = 0; k < 2; ++k) {
+    write(dir + "/snow_" + std::to_string(k + 1) + ".png", 128, 16,
+          [=](double u, double v) {
+            double taper = std::pow(std::sin(kPi * u), 0.6);
+            double across = taper * 0.5 - std::abs(v - 0.5);
+            return smooth(0.25, across) * (0.8 + 0.2 * std::sin(u * 13 + k * 2.1));
+          },
+          [](double, double) { return 1.0; });
+  }
+  return 0;
+}
