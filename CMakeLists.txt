@@ -55,6 +55,7 @@ enable_testing()
 file(GLOB PANOMAP_TESTS CONFIGURE_DEPENDS src/*/*_test.cpp tests/*_test.cpp)
 add_executable(panomap_tests ${PANOMAP_TESTS})
 target_link_libraries(panomap_tests PRIVATE panomap_lib panomap_warnings GTest::gtest_main)
+target_include_directories(panomap_tests PRIVATE tests)
 target_compile_definitions(panomap_tests PRIVATE
   PANOMAP_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
   PANOMAP_BINARY="$<TARGET_FILE:panomap>")

@@ -12,13 +12,14 @@ namespace panomap {
 
 Image<float> normalised_distance(const GBuffer& g) {
   std::vector<float> sample;
-  sample.reserve(g.flags.size() / 7 + 1);
-  for (size_t i = 0; i < g.flags.size(); i += 7)
+  const size_t stride = std::max<size_t>(1, g.flags.size() / 400000);  // ~400k samples
+  sample.reserve(g.flags.size() / stride + 1);
+  for (size_t i = 0; i < g.flags.size(); i += stride)
     if (g.is_terrain(i)) sample.push_back(g.distance[i]);
   Image<float> out(g.width, g.height, 1.0f);
   if (sample.empty()) return out;
   auto pct = [&](double q) {
-    size_t k = std::min(sample.size() - 1, size_t(q * double(sample.size() - 1)));
+    size_t k = std::min(sample.size() - 1, size_t(std::lround(q * double(sample.size() - 1))));
     std::nth_element(sample.begin(), sample.begin() + long(k), sample.end());
     return sample[k];
   };

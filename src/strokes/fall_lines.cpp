@@ -92,26 +92,29 @@ bool sample(const FallField& f, Class cls, size_t home, Vec2 q, Vec2& out) {
 
 bool advance(const FallField& f, Class cls, Vec2& pos, int& px, int& py) {
   const size_t home = size_t(py) * size_t(f.width) + size_t(px);
-  for (int sub = 0; sub < 3; ++sub) {
-    Vec2 k1, k2, k3, k4;
-    if (!sample(f, cls, home, pos, k1)) return false;
-    if (!sample(f, cls, home, pos + k1 * 0.5f, k2)) return false;
-    if (!sample(f, cls, home, pos + k2 * 0.5f, k3)) return false;
-    if (!sample(f, cls, home, pos + k3, k4)) return false;
-    Vec2 step = (k1 + k2 * 2 + k3 * 2 + k4) * (1.0f / 6);
-    if (length(step) < 0.3f) return false;  // pit or saddle: the field folds back on itself
-    pos = pos + step;
-    int nx = int(std::floor(pos.x)), ny = int(std::floor(pos.y));
-    if (nx < 0 || ny < 0 || nx >= f.width || ny >= f.height) return false;
-    if (nx == px && ny == py) continue;
-    size_t j = size_t(ny) * size_t(f.width) + size_t(nx);
-    if ((*f.classes)[j] != cls || !f.gbuffer->is_terrain(j) || !f.gbuffer->continuous(home, j, 1.5f))
-      return false;
-    px = nx;
-    py = ny;
-    return true;
-  }
-  return false;  // stalled inside one pixel
+  // RK4 on the unit field with an L-infinity step: the dominant axis advances exactly one
+  // pixel per step (notes A2), so parallel neighbours stay one pixel apart instead of
+  // drifting into each other, which keeps pruned paths long at generic angles; and every
+  // step lands in an 8-neighbour, so a path is a chain with no repeated pixel.
+  Vec2 k1, k2, k3, k4;
+  if (!sample(f, cls, home, pos, k1)) return false;
+  const float h = 1.0f / std::max(std::abs(k1.x), std::abs(k1.y));
+  if (!sample(f, cls, home, pos + k1 * (0.5f * h), k2)) return false;
+  if (!sample(f, cls, home, pos + k2 * (0.5f * h), k3)) return false;
+  if (!sample(f, cls, home, pos + k3 * h, k4)) return false;
+  const Vec2 v = (k1 + k2 * 2 + k3 * 2 + k4) * (1.0f / 6);
+  const float m = std::max(std::abs(v.x), std::abs(v.y));
+  if (length(v) < 0.3f || m <= 0) return false;  // pit or saddle: the field folds back
+  pos = pos + v * (1.0f / m);
+  const int nx = int(std::floor(pos.x)), ny = int(std::floor(pos.y));
+  if (nx < 0 || ny < 0 || nx >= f.width || ny >= f.height) return false;
+  if (nx == px && ny == py) return false;
+  const size_t j = size_t(ny) * size_t(f.width) + size_t(nx);
+  if ((*f.classes)[j] != cls || !f.gbuffer->is_terrain(j) || !f.gbuffer->continuous(home, j, 1.5f))
+    return false;
+  px = nx;
+  py = ny;
+  return true;
 }
 
 FallLines fall_lines(const FallField& f, const FallLineOptions& o) {

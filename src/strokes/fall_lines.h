@@ -49,8 +49,8 @@ struct FallLines {
 // paths (gigabytes) or an elevation-ordered sweep that is 3x slower (notes §4.3).
 FallLines fall_lines(const FallField& field, const FallLineOptions& options);
 
-// One RK4 step of unit length on the masked field from `pos`, repeated (at most 3 times)
-// until the pixel changes. Returns false where the path must end.
+// One RK4 step on the masked field from `pos`, scaled so the dominant axis moves one pixel;
+// returns false where the path must end (image edge, class or surface change, stall).
 bool advance(const FallField& field, Class cls, Vec2& pos, int& px, int& py);
 
 // The continuous positions along a path (re-traced from its origin; same steps as tracing).

@@ -79,6 +79,7 @@ StrokeLayer skeletal_strokes(Class cls, const FallLines& lines, const FallField&
         for (int x = cx - fri; x <= cx + fri; ++x)
           if (out.occupancy.contains(x, y) && in_disc(x, y)) out.occupancy(x, y) = id;
       drawn[i] = 1;
+      out.footprints.push_back({pos[i].x, pos[i].y, fw <= 1 ? 0.0f : fr, id});
     }
     // Drop visible runs shorter than min_run (specks); their footprints stay claimed.
     for (size_t i = 0; i < pos.size();) {

@@ -18,8 +18,15 @@ struct StrokeOptions {
   uint64_t seed = 1;
 };
 
+// An accepted occupancy footprint: a disc of radius r around (x, y), owned by stroke `id`.
+struct Footprint {
+  float x, y, r;
+  uint32_t id;
+};
+
 struct StrokeLayer {
   Image<Rgba8> layer;
+  std::vector<Footprint> footprints;
   Image<uint32_t> occupancy;  // stroke id (path id) owning each footprint pixel, 0 = free
   int64_t count = 0;          // strokes with at least one visible run
   double coverage = 0;        // share of the class's pixels under a stroke

@@ -78,6 +78,11 @@ void mark_lakes(const Terrain& t, const ClassifyOptions& o, Image<uint8_t>& wate
           }
       }
       ++id;
+      // A flat area reaching the raster's edge may drain off the map: not a closed basin.
+      for (int i : members) {
+        int cx = i % w, cy = i / w;
+        if (cx <= 1 || cy <= 1 || cx >= w - 2 || cy >= h - 2) { closed = false; break; }
+      }
       if (!closed || int64_t(members.size()) < min_cells) continue;
       for (int i : members) {
         int cx = i % w, cy = i / w;
@@ -91,6 +96,15 @@ void mark_lakes(const Terrain& t, const ClassifyOptions& o, Image<uint8_t>& wate
 }
 
 }  // namespace
+
+double climatic_snowline(double lat) {
+  // A rough fit of the permanent snowline against latitude: about 5000 m in the tropics,
+  // 2500 m at 47 degrees (Alps, Cascades), 500 m at 70 degrees.
+  const double a = std::abs(lat);
+  if (a <= 20) return 5000;
+  if (a <= 47) return 5000 - (a - 20) / 27 * 2500;
+  return std::max(0.0, 2500 - (a - 47) / 23 * 2000);
+}
 
 void classify(Terrain& t, const ClassifyOptions& o) {
   const Image<float>& z = t.height;
@@ -112,7 +126,8 @@ void classify(Terrain& t, const ClassifyOptions& o) {
 
   const double relief = t.max_height - t.min_height;
   const double snowline =
-      o.snowline_m.value_or(t.min_height + o.snowline_fraction * relief);
+      o.snowline_m.value_or(std::max(t.min_height + o.snowline_fraction * relief,
+                                     0.8 * climatic_snowline(t.georef.center_lat)));
   const double treeline = snowline - o.treeline_below_snow_m;
   const double deciduous_top = t.min_height + o.deciduous_fraction * (treeline - t.min_height);
   const float pole = t.georef.center_lat >= 0 ? 1.0f : -1.0f;  // +y is north

@@ -68,7 +68,7 @@ LandcoverResult load_landcover(const std::string& path, const Terrain& terrain,
                                const LandcoverTable& table);
 
 struct ClassifyOptions {
-  std::optional<double> snowline_m;  // auto: from the relief
+  std::optional<double> snowline_m;  // auto: max(min + fraction*relief, 0.8*climatic)
   double snowline_fraction = 0.5;    // auto snowline = min + fraction * relief
   double snow_aspect_shift_m = 250;  // snowline lowered this much on shaded (poleward) slopes
   double snow_max_slope_deg = 42;    // steeper than this: no snow holds, it is rock
@@ -80,6 +80,10 @@ struct ClassifyOptions {
   double lake_flat_tolerance_m = 0.5;
   double sea_level_m = 0;
 };
+// Permanent snowline in metres at a latitude (the classifier's floor for its relief-derived
+// snowline, so low hills do not turn to snow and rock).
+double climatic_snowline(double lat_deg);
+
 // Automatic classification from the DEM alone; writes only cells that are Class::none.
 void classify(Terrain& terrain, const ClassifyOptions& options);
 

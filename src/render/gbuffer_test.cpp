@@ -1,0 +1,166 @@
+#include "render/gbuffer.h"
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include "synthetic.h"
+
+namespace panomap {
+using namespace test;
+
+namespace {
+
+struct Rig {
+  Surface surface;
+  std::unique_ptr<TerrainScene> scene;
+  Camera camera;
+};
+
+Rig rig(const Terrain& t, double heading, double tilt, int w = 160, int h = 120,
+        double distance_factor = 3) {
+  Rig r;
+  r.surface = build_surface(t, flat_options(heading));
+  r.scene = std::make_unique<TerrainScene>(r.surface);
+  CameraOptions co;
+  co.heading_deg = heading;
+  co.tilt_deg = tilt;
+  co.distance_factor = distance_factor;
+  co.sky_band = 0;
+  r.camera = make_camera(r.surface, w, h, co);
+  return r;
+}
+
+Vec3 hit_point(const Camera& c, const GBuffer& g, int x, int y) {
+  Vec3d d = c.ray(x + 0.5, y + 0.5);
+  return to_f(c.eye + d * double(g.distance(x, y)));
+}
+
+}  // namespace
+
+TEST(GBuffer, ProjectedGradientOnAConeFromAboveIsRadial) {
+  Terrain cone = synthetic_terrain(121, 121, 20, [](double x, double y) { return 2000 - 0.7 * std::hypot(x, y); });
+  Rig r = rig(cone, 0, 89.5, 200, 200);
+  GBuffer g = render(*r.scene, r.camera, Light{225, 40}, RenderOptions{});
+  double apex_x, apex_y;
+  ASSERT_TRUE(r.camera.project(Vec3d{0, 0, 2000}, apex_x, apex_y));
+  double sum = 0;
+  int n = 0;
+  for (int y = 0; y < 200; ++y)
+    for (int x = 0; x < 200; ++x) {
+      size_t i = g.flags.index(x, y);
+      double dx = x + 0.5 - apex_x, dy = y + 0.5 - apex_y;
+      double rr = std::hypot(dx, dy);
+      if (!g.is_terrain(i) || rr < 8 || rr > 80) continue;
+      Vec2 d = g.gradient[i];
+      double c = (d.x * dx + d.y * dy) / rr;
+      sum += rad2deg(std::acos(std::clamp(c, -1.0, 1.0)));
+      ++n;
+    }
+  ASSERT_GT(n, 1000);
+  EXPECT_LT(sum / n, 2.0);
+}
+
+TEST(GBuffer, ProjectedGradientOnATiltedPlaneAtThirtyDegrees) {
+  // z = x: a 45-degree slope rising to the east, seen from the south at 30 degrees tilt.
+  // Downhill w = -(1, 0, 1); orthographic image direction (-1, cos 30) (notes §1.2), not the
+  // plan-view (-1, 0).
+  Terrain plane = synthetic_terrain(101, 101, 10, [](double x, double) { return 1000 + x; });
+  Rig r = rig(plane, 0, 30, 200, 200, 40);
+  GBuffer g = render(*r.scene, r.camera, Light{225, 40}, RenderOptions{});
+  const Vec2 d = g.gradient(100, 100);
+  ASSERT_TRUE(g.is_terrain(g.flags.index(100, 100)));
+  const double expected = rad2deg(std::atan2(std::cos(deg2rad(30)), -1.0));
+  const double got = rad2deg(std::atan2(d.y, d.x));
+  EXPECT_NEAR(got, expected, 1.0);
+}
+
+TEST(GBuffer, WallCastsAShadowWhereGeometrySays) {
+  // A 300 m north-south wall at x = 0; light from the west at 20 degrees: shadow 824 m long.
+  Terrain t = synthetic_terrain(161, 161, 20, [](double x, double) {
+    return std::abs(x) < 30 ? 300.0 : 0.0;
+  });
+  Rig r = rig(t, 0, 60, 240, 240);
+  GBuffer g = render(*r.scene, r.camera, Light{270, 20}, RenderOptions{});
+  const double len = 300 / std::tan(deg2rad(20));
+  int shade_in = 0, in = 0, lit_out = 0, out = 0;
+  for (int y = 0; y < 240; ++y)
+    for (int x = 0; x < 240; ++x) {
+      size_t i = g.flags.index(x, y);
+      if (!g.is_terrain(i)) continue;
+      Vec3 p = hit_point(r.camera, g, x, y);
+      if (p.z > 1 || std::abs(p.y) > 1200) continue;
+      if (p.x > 80 && p.x < 0.8 * len) { ++in; shade_in += g.in_shade(i); }
+      if (p.x > 1.2 * len || p.x < -80) { ++out; lit_out += !g.in_shade(i); }
+    }
+  ASSERT_GT(in, 100);
+  ASSERT_GT(out, 100);
+  EXPECT_GT(double(shade_in) / in, 0.97);
+  EXPECT_GT(double(lit_out) / out, 0.97);
+}
+
+TEST(GBuffer, AmbientOcclusionOpenPlaneVersusValley) {
+  RenderOptions o;
+  o.ambient = 1.0;
+  o.ao_distance_m = 5000;
+  const Light below{0, -30};  // everything in shade: luminance is AO
+  Terrain plane = synthetic_terrain(81, 81, 25, [](double, double) { return 100.0; });
+  Rig rp = rig(plane, 0, 50);
+  GBuffer gp = render(*rp.scene, rp.camera, below, o);
+  double sum = 0;
+  int n = 0;
+  for (size_t i = 0; i < gp.flags.size(); ++i)
+    if (gp.is_terrain(i)) { sum += gp.luminance[i]; ++n; }
+  ASSERT_GT(n, 100);
+  EXPECT_GT(sum / n, 0.97);
+  Terrain valley = synthetic_terrain(81, 81, 25, [](double x, double) { return 100 + std::abs(x); });
+  Rig rv = rig(valley, 0, 50);
+  GBuffer gv = render(*rv.scene, rv.camera, below, o);
+  double vsum = 0;
+  int vn = 0;
+  for (int y = 0; y < gv.height; ++y)
+    for (int x = 0; x < gv.width; ++x) {
+      size_t i = gv.flags.index(x, y);
+      if (!gv.is_terrain(i)) continue;
+      Vec3 p = hit_point(rv.camera, gv, x, y);
+      if (std::abs(p.x) < 200 && std::abs(p.y) < 600) { vsum += gv.luminance[i]; ++vn; }
+    }
+  ASSERT_GT(vn, 20);
+  EXPECT_LT(vsum / vn, 0.8);
+}
+
+TEST(GBuffer, SameSceneOneAndTwoThreadsIdentical) {
+  Terrain t = synthetic_terrain(90, 90, 30, [](double x, double y) {
+    return 800 + 300 * std::sin(x / 300) * std::cos(y / 400) + 0.2 * x;
+  });
+  Rig r = rig(t, 20, 35);
+  GBuffer a, b;
+  {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    a = render(*r.scene, r.camera, Light{240, 25}, RenderOptions{});
+  }
+  {
+    tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
+    b = render(*r.scene, r.camera, Light{240, 25}, RenderOptions{});
+  }
+  EXPECT_EQ(a.luminance, b.luminance);
+  EXPECT_EQ(a.flags, b.flags);
+  EXPECT_EQ(a.gradient, b.gradient);
+  EXPECT_EQ(a.distance, b.distance);
+  EXPECT_EQ(a.classes, b.classes);
+}
+
+TEST(Light, AutomaticLightBalancesShade) {
+  Terrain t = synthetic_terrain(120, 120, 50, [](double x, double y) {
+    return 1500 + 600 * std::sin(x / 700 + y / 1400);  // ridges running diagonal-ish
+  });
+  Rig r = rig(t, 0, 35);
+  LightOptions lo;
+  LightChoice c = choose_light(*r.scene, r.camera, lo);
+  EXPECT_GT(c.shade_fraction, 0.1);
+  EXPECT_LT(c.shade_fraction, 0.5);
+  // From the viewer's left (heading 0: the west half of the compass).
+  EXPECT_GT(c.light.azimuth_deg, 180);
+  EXPECT_LT(c.light.azimuth_deg, 360);
+}
+
+}  // namespace panomap

@@ -1,0 +1,118 @@
+#include "shade/base_colour.h"
+
+#include <gtest/gtest.h>
+
+#include "compose/composite.h"
+#include "synthetic.h"
+
+namespace panomap {
+using namespace test;
+
+namespace {
+Palette two_tone() {
+  Palette p;
+  for (int s = 0; s < 2; ++s)
+    for (int t = 0; t < 3; ++t) {
+      p.c[size_t(s)][size_t(t)][0] = Rgb{1, 0, 0} * (1.0f - 0.2f * t - 0.3f * s);
+      p.c[size_t(s)][size_t(t)][1] = Rgb{0, 0, 1} * (1.0f - 0.2f * t - 0.3f * s);
+    }
+  return p;
+}
+}  // namespace
+
+TEST(BaseColour, LookupAndDistanceBlendAtBothEnds) {
+  Palette p = two_tone();
+  EXPECT_EQ(p.at(false, kLight, 0), (Rgb{1, 0, 0}));
+  EXPECT_EQ(p.at(false, kLight, 1), (Rgb{0, 0, 1}));
+  Rgb mid = p.at(true, kDark, 0.5f);
+  EXPECT_NEAR(mid.r, 0.5f * 0.3f, 1e-6);
+  EXPECT_NEAR(mid.b, 0.5f * 0.3f, 1e-6);
+  // Next darker by luminance among the six: medium in light (0.8) -> light in shade (0.7);
+  // the darkest goes to itself x 0.8.
+  EXPECT_NEAR(luminance(p.next_darker(false, kMedium, 0)), luminance(p.at(true, kLight, 0)), 1e-6);
+  const Rgb darkest = p.at(true, kDark, 0);
+  EXPECT_NEAR(luminance(p.next_darker(true, kDark, 0)), 0.8f * luminance(darkest), 1e-6);
+
+  GBuffer g = blank_gbuffer(10, 1);
+  for (int x = 0; x < 10; ++x) g.distance(x, 0) = 1000.0f + 100.0f * x;
+  Image<float> d01 = normalised_distance(g);
+  EXPECT_NEAR(d01(0, 0), 0, 1e-6);
+  EXPECT_NEAR(d01(9, 0), 1, 1e-6);
+  BaseOptions o;
+  o.aerial.strength = 0;
+  o.aerial.desaturation = 0;
+  o.colors[size_t(Class::rock)] = p;
+  Image<uint8_t> tone(10, 1, kLight);
+  Image<Rgba8> base = base_colour(g, g.classes, tone, d01, o);
+  EXPECT_EQ(base(0, 0), (Rgba8{255, 0, 0, 255}));
+  EXPECT_EQ(base(9, 0), (Rgba8{0, 0, 255, 255}));
+}
+
+TEST(BaseColour, AerialPerspectiveMonotoneInDistance) {
+  AerialOptions a;
+  const Rgb haze{0.85f, 0.88f, 0.92f};
+  const Rgb c{0.3f, 0.5f, 0.1f};
+  auto dist = [&](Rgb x) { return std::abs(x.r - haze.r) + std::abs(x.g - haze.g) + std::abs(x.b - haze.b); };
+  auto sat = [](Rgb x) { return std::max({x.r, x.g, x.b}) - std::min({x.r, x.g, x.b}); };
+  double prev_d = 1e9, prev_s = 1e9;
+  for (float t = 0; t <= 1.0f; t += 0.05f) {
+    Rgb v = aerial(c, t, a, haze);
+    EXPECT_LE(dist(v), prev_d + 1e-6);
+    EXPECT_LE(sat(v), prev_s + 1e-6);
+    prev_d = dist(v);
+    prev_s = sat(v);
+  }
+}
+
+TEST(BaseColour, SkyFillsExactlyThePixelsWithNoTerrain) {
+  GBuffer g = blank_gbuffer(50, 40);
+  for (int y = 0; y < 12; ++y)
+    for (int x = 0; x < 50; ++x) g.flags(x, y) = kSky;
+  Camera cam;
+  cam.width = 50;
+  cam.height = 40;
+  cam.forward = {0, 1, 0};
+  cam.right = {1, 0, 0};
+  cam.up = {0, 0, 1};
+  cam.focal_px = 40;
+  cam.cx = 25;
+  cam.cy = 20;
+  Image<Rgba8> s = sky(cam, SkyOptions{});
+  Image<uint8_t> tone(50, 40, kMedium);
+  for (int y = 0; y < 12; ++y)
+    for (int x = 0; x < 50; ++x) tone(x, y) = kNoTone;
+  Image<Rgba8> base = base_colour(g, g.classes, tone, normalised_distance(g), BaseOptions{});
+  Image<Rgba8> out = composite({&s, &base});
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 50; ++x) {
+      bool sky_px = y < 12;
+      EXPECT_EQ(base(x, y).a, sky_px ? 0 : 255);
+      if (sky_px) EXPECT_EQ(out(x, y), s(x, y));
+      else EXPECT_EQ(out(x, y), base(x, y));
+    }
+}
+
+TEST(Silhouettes, OnARidgeInFrontOfAFartherRidgeOnly) {
+  // Near ridge in the lower half (1000 m), a far slope behind it (5000 m).
+  GBuffer g = blank_gbuffer(60, 60);
+  for (int y = 0; y < 60; ++y)
+    for (int x = 0; x < 60; ++x) g.distance(x, y) = y >= 30 ? 1000.0f + y : 5000.0f + y;
+  SilhouetteOptions o;
+  Image<float> s = silhouettes(g, o, 4);
+  int on = 0;
+  for (int x = 0; x < 60; ++x) on += s(x, 29) > 0.5f;  // far side, just above the crest
+  EXPECT_EQ(on, 60);
+  EXPECT_EQ(s(30, 45), 0.0f);
+  EXPECT_EQ(s(30, 5), 0.0f);
+  // A single continuous slope: none anywhere.
+  GBuffer slope = blank_gbuffer(60, 60);
+  for (int y = 0; y < 60; ++y)
+    for (int x = 0; x < 60; ++x) slope.distance(x, y) = 1000.0f + 3.0f * (60 - y);
+  Image<float> none = silhouettes(slope, o, 4);
+  for (size_t i = 0; i < none.size(); ++i) ASSERT_EQ(none[i], 0.0f);
+  o.mode = SilhouetteMode::line;
+  Image<float> line = silhouettes(g, o, 4);
+  EXPECT_GT(line(30, 30), 0.5f);  // the near crest
+}
+
+}  // namespace panomap

@@ -1,0 +1,150 @@
+#include "strokes/fall_lines.h"
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <set>
+
+#include "synthetic.h"
+
+namespace panomap {
+using namespace test;
+
+namespace {
+
+// A cone seen from straight above: downhill is radially outward in the image.
+GBuffer cone_gbuffer(int w, int h) {
+  GBuffer g = blank_gbuffer(w, h);
+  const float cx = w / 2.0f, cy = h / 2.0f;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      Vec2 d{x + 0.5f - cx, y + 0.5f - cy};
+      float r = length(d);
+      g.gradient(x, y) = r > 0 ? d * (1 / r) : Vec2{0, 0};
+      g.elevation(x, y) = -r;
+    }
+  return g;
+}
+
+// Converging and diverging flow, two classes: a harder case for pruning.
+GBuffer wavy_gbuffer(int w, int h) {
+  GBuffer g = blank_gbuffer(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      float a = 1.3f + 0.8f * std::sin(x / 9.0f) * std::cos(y / 13.0f);
+      g.gradient(x, y) = {std::cos(a), std::sin(a)};
+      g.elevation(x, y) = -(std::cos(1.3f) * x + std::sin(1.3f) * y) + 3 * std::sin(x / 9.0f);
+      if ((x / 40 + y / 50) % 2) g.classes(x, y) = Class::snow;
+    }
+  return g;
+}
+
+FallLineOptions caps(int len) {
+  FallLineOptions o;
+  o.max_length[size_t(Class::rock)] = len;
+  o.max_length[size_t(Class::snow)] = len;
+  return o;
+}
+
+}  // namespace
+
+TEST(FallLines, RadialOnAConeFromAbove) {
+  GBuffer g = cone_gbuffer(240, 240);
+  FallField f = fall_field(g, g.classes, 0);
+  FallLines lines = fall_lines(f, caps(60));
+  double sum = 0;
+  int n = 0;
+  for (size_t k = 0; k < lines.count(); ++k) {
+    if (lines.length(k) < 10) continue;
+    std::vector<Vec2> p = path_positions(f, lines.path(k));
+    Vec2 dir = p.back() - p.front();
+    Vec2 mid = (p.front() + p.back()) * 0.5f - Vec2{120, 120};
+    if (length(mid) < 5) continue;
+    double c = dot(dir, mid) / (length(dir) * length(mid));
+    sum += rad2deg(std::acos(std::clamp(c, -1.0, 1.0)));
+    ++n;
+  }
+  ASSERT_GT(n, 100);
+  EXPECT_LT(sum / n, 2.0);
+}
+
+TEST(FallLines, DisjointCoveringSortedConnected) {
+  GBuffer g = wavy_gbuffer(230, 170);
+  for (int x = 0; x < 230; ++x) g.flags(x, 0) = kSky;  // some sky, not covered
+  FallField f = fall_field(g, g.classes, 2);
+  FallLines lines = fall_lines(f, caps(50));
+  Image<int> cover(230, 170, 0);
+  for (size_t k = 0; k < lines.count(); ++k) {
+    auto p = lines.path(k);
+    ASSERT_GE(p.size(), 1u);
+    ASSERT_LE(p.size(), 50u);
+    if (k > 0) ASSERT_LE(lines.length(k), lines.length(k - 1)) << "sorted longest first";
+    const Class c = g.classes[p[0]];
+    for (size_t i = 0; i < p.size(); ++i) {
+      cover[p[i]]++;
+      ASSERT_EQ(g.classes[p[i]], c) << "a path stays in its class";
+      if (i > 0) {
+        int dx = int(p[i] % 230) - int(p[i - 1] % 230), dy = int(p[i] / 230) - int(p[i - 1] / 230);
+        ASSERT_TRUE(std::max(std::abs(dx), std::abs(dy)) == 1) << "8-connected chain";
+      }
+    }
+  }
+  for (size_t i = 0; i < cover.size(); ++i) ASSERT_EQ(cover[i], g.is_terrain(i) ? 1 : 0) << i;
+}
+
+// A plain reference of the same rule: trace every pixel's raw path first (Algorithm 1), then
+// prune upstream-first, first arrival keeps a pixel.
+TEST(FallLines, MatchesAPlainReferenceOn200x200) {
+  GBuffer g = wavy_gbuffer(200, 200);
+  FallField f = fall_field(g, g.classes, 1);
+  const int L = 40;
+  FallLines lines = fall_lines(f, caps(L));
+  std::vector<std::vector<uint32_t>> raw(g.flags.size());
+  for (uint32_t p = 0; p < raw.size(); ++p) {
+    int x = int(p % 200), y = int(p / 200);
+    Vec2 pos{x + 0.5f, y + 0.5f};
+    raw[p].push_back(p);
+    while (int(raw[p].size()) < L && advance(f, g.classes[p], pos, x, y)) raw[p].push_back(uint32_t(y * 200 + x));
+  }
+  std::set<std::vector<uint32_t>> reference;
+  for (Class c : {Class::rock, Class::snow}) {
+    std::vector<uint32_t> members;
+    float lo = 1e30f, hi = -1e30f;
+    for (uint32_t i = 0; i < raw.size(); ++i)
+      if (g.classes[i] == c) { members.push_back(i); lo = std::min(lo, g.elevation[i]); hi = std::max(hi, g.elevation[i]); }
+    auto bucket = [&](uint32_t i) { return 1023 - std::min(1023, int((g.elevation[i] - lo) * 1024 / (hi - lo))); };
+    std::stable_sort(members.begin(), members.end(), [&](uint32_t a, uint32_t b) { return bucket(a) < bucket(b); });
+    std::vector<char> claimed(raw.size(), 0);
+    for (uint32_t p : members) {
+      if (claimed[p]) continue;
+      std::vector<uint32_t> path;
+      for (uint32_t q : raw[p]) {
+        if (claimed[q]) break;
+        claimed[q] = 1;
+        path.push_back(q);
+      }
+      reference.insert(path);
+    }
+  }
+  std::set<std::vector<uint32_t>> ours;
+  for (size_t k = 0; k < lines.count(); ++k) ours.insert({lines.path(k).begin(), lines.path(k).end()});
+  EXPECT_EQ(ours.size(), reference.size());
+  EXPECT_TRUE(ours == reference);
+}
+
+TEST(FallLines, SameForOneAndTwoThreads) {
+  GBuffer g = wavy_gbuffer(180, 140);
+  FallField f = fall_field(g, g.classes, 2);
+  std::vector<uint32_t> a, b;
+  {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    a = fall_lines(f, caps(50)).pixels;
+  }
+  {
+    tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
+    b = fall_lines(f, caps(50)).pixels;
+  }
+  EXPECT_EQ(a, b);
+}
+
+}  // namespace panomap

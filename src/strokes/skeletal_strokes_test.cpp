@@ -1,0 +1,145 @@
+#include "strokes/skeletal_strokes.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "synthetic.h"
+
+namespace panomap {
+using namespace test;
+
+namespace {
+
+Brush solid_brush() {
+  Brush b;
+  b.alpha = Image<float>(32, 8, 1.0f);
+  b.tone = Image<float>(32, 8, 1.0f);
+  for (int x = 0; x < 32; ++x) b.alpha(x, 0) = b.alpha(x, 7) = 0.5f;
+  return b;
+}
+
+// Dominant orientation (degrees, image y down, in [0, 180)) of the features in an alpha map,
+// from its structure tensor: features run across the dominant gradient.
+double orientation(const Image<Rgba8>& layer) {
+  double jxx = 0, jxy = 0, jyy = 0;
+  for (int y = 1; y + 1 < layer.height(); ++y)
+    for (int x = 1; x + 1 < layer.width(); ++x) {
+      double gx = (layer(x + 1, y).a - layer(x - 1, y).a) / 2.0;
+      double gy = (layer(x, y + 1).a - layer(x, y - 1).a) / 2.0;
+      jxx += gx * gx; jxy += gx * gy; jyy += gy * gy;
+    }
+  double grad = 0.5 * std::atan2(2 * jxy, jxx - jyy);
+  double o = rad2deg(grad) + 90;
+  while (o < 0) o += 180;
+  while (o >= 180) o -= 180;
+  return o;
+}
+
+struct Slope {
+  GBuffer g;
+  FallField field;
+  FallLines lines;
+};
+Slope slope(double angle_deg) {
+  Slope s;
+  s.g = blank_gbuffer(200, 160);
+  const float a = float(deg2rad(angle_deg));
+  for (int y = 0; y < 160; ++y)
+    for (int x = 0; x < 200; ++x) {
+      s.g.gradient(x, y) = {std::cos(a), std::sin(a)};
+      s.g.elevation(x, y) = -(std::cos(a) * x + std::sin(a) * y);
+    }
+  s.field = fall_field(s.g, s.g.classes, 0);
+  FallLineOptions o;
+  o.max_length[size_t(Class::rock)] = 70;
+  s.lines = fall_lines(s.field, o);
+  return s;
+}
+
+}  // namespace
+
+TEST(SkeletalStrokes, FootprintsNeverOverlap) {
+  Slope s = slope(63);
+  StrokeOptions o;
+  Image<uint8_t> tone(200, 160, kMedium);
+  Image<float> d01(200, 160, 0.0f);
+  StrokeLayer l = skeletal_strokes(Class::rock, s.lines, s.field, tone, d01, {solid_brush()}, Palette{}, o);
+  ASSERT_GT(l.count, 20);
+  std::map<uint32_t, uint32_t> owner;  // pixel -> stroke
+  for (const Footprint& f : l.footprints) {
+    const int cx = int(std::floor(f.x)), cy = int(std::floor(f.y)), ri = int(std::ceil(f.r));
+    for (int y = cy - ri; y <= cy + ri; ++y)
+      for (int x = cx - ri; x <= cx + ri; ++x) {
+        bool in = f.r == 0 ? (x == cx && y == cy)
+                           : (x + 0.5f - f.x) * (x + 0.5f - f.x) + (y + 0.5f - f.y) * (y + 0.5f - f.y) <= f.r * f.r;
+        if (!in || x < 0 || y < 0 || x >= 200 || y >= 160) continue;
+        auto [it, fresh] = owner.emplace(uint32_t(y * 200 + x), f.id);
+        ASSERT_TRUE(fresh || it->second == f.id) << "pixel " << x << "," << y << " in two strokes";
+      }
+  }
+  EXPECT_GT(l.coverage, 0.8);
+}
+
+// A brush that is dense along its spine and fades across, so a stroke's direction shows.
+Brush ridge_brush() {
+  Brush b;
+  b.alpha = Image<float>(32, 9, 0.0f);
+  b.tone = Image<float>(32, 9, 1.0f);
+  for (int y = 0; y < 9; ++y)
+    for (int x = 0; x < 32; ++x) b.alpha(x, y) = float(std::pow(std::sin(kPi * (y + 0.5) / 9), 4));
+  return b;
+}
+
+TEST(SkeletalStrokes, FollowTheFallLines) {
+  for (double angle : {30.0, 63.0, 100.0}) {
+    Slope s = slope(angle);
+    Image<uint8_t> tone(200, 160, kMedium);
+    Image<float> d01(200, 160, 0.0f);
+    StrokeOptions o;
+    o.widths_px = {5};
+    o.overlap_px = 0;
+    StrokeLayer l = skeletal_strokes(Class::rock, s.lines, s.field, tone, d01, {ridge_brush()}, Palette{}, o);
+    double err = std::abs(orientation(l.layer) - angle);
+    err = std::min(err, 180 - err);
+    EXPECT_LT(err, 5.0) << angle;
+    // And geometrically: consecutive footprints of one stroke step along the fall line.
+    double sum = 0;
+    int n = 0;
+    for (size_t k = 1; k < l.footprints.size(); ++k) {
+      const Footprint &a = l.footprints[k - 1], &b = l.footprints[k];
+      if (a.id != b.id) continue;
+      double d = rad2deg(std::atan2(b.y - a.y, b.x - a.x)) - angle;
+      while (d > 180) d -= 360;
+      while (d < -180) d += 360;
+      sum += std::abs(d);
+      ++n;
+    }
+    ASSERT_GT(n, 100);
+    EXPECT_LT(sum / n, 5.0) << angle;
+  }
+}
+
+TEST(WaterStrokes, HorizontalAndClippedToTheWater) {
+  GBuffer g = blank_gbuffer(240, 160, Class::water);
+  for (int y = 0; y < 160; ++y)
+    for (int x = 0; x < 240; ++x) {
+      g.luminance(x, y) = 0.3f + 0.002f * x;
+      if (std::hypot(x - 120, (y - 80) * 1.5) > 70) g.classes(x, y) = Class::grass;
+    }
+  Image<Rgba8> sky(240, 160, Rgba8{200, 210, 230, 255});
+  for (int x = 0; x < 240; ++x) sky(x, 0) = Rgba8{60, 90, 160, 255};
+  WaterOptions o;
+  o.row_spacing_px = 4;
+  o.min_length_px = 10;
+  o.max_length_px = 40;
+  o.width_px = 2;
+  StrokeLayer l = water_strokes(g, g.classes, sky, o);
+  ASSERT_GT(l.count, 30);
+  for (size_t i = 0; i < l.layer.size(); ++i)
+    if (l.layer[i].a > 0) ASSERT_EQ(g.classes[i], Class::water);
+  double o_deg = orientation(l.layer);
+  EXPECT_LT(std::min(o_deg, 180 - o_deg), 2.0);
+}
+
+}  // namespace panomap

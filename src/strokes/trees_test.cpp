@@ -1,0 +1,115 @@
+#include "strokes/trees.h"
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include "synthetic.h"
+
+namespace panomap {
+using namespace test;
+
+namespace {
+struct Forest {
+  GBuffer g;
+  FallLines lines;
+  Image<uint8_t> tone;
+  Image<float> depth01;
+};
+Forest forest(int w, int h) {
+  Forest f;
+  f.g = blank_gbuffer(w, h, Class::evergreen);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      Vec2 d{0.15f * std::sin(float(x) / 20.0f), 1.0f};
+      f.g.gradient(x, y) = d * (1.0f / length(d));
+      f.g.elevation(x, y) = float(-y - 0.3 * x);
+      f.g.facing(x, y) = 0.2f + 0.8f * float(x) / float(w);  // turns away towards the left
+      if (x > w / 2 && y < h / 3) f.g.classes(x, y) = Class::deciduous;
+    }
+  FallLineOptions o;
+  o.max_length[size_t(Class::evergreen)] = o.max_length[size_t(Class::deciduous)] = 50;
+  FallField field = fall_field(f.g, f.g.classes, 0);
+  f.lines = fall_lines(field, o);
+  f.tone = Image<uint8_t>(w, h, kMedium);
+  f.depth01 = Image<float>(w, h, 0.0f);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) f.depth01(x, y) = 1.0f - float(y) / float(h);
+  return f;
+}
+}  // namespace
+
+TEST(TreeSeeds, CentreTestSpacing) {
+  Forest f = forest(200, 150);
+  TreeOptions o;
+  std::vector<TreeSeed> seeds = tree_seeds(f.lines, f.g, f.g.classes, f.tone, f.depth01, o);
+  ASSERT_GT(seeds.size(), 100u);
+  // No seed lies within an earlier seed's occupancy radius (pixel centres).
+  for (size_t k = 0; k < seeds.size(); ++k)
+    for (size_t j = 0; j < k; ++j) {
+      float r = tree_radius(o, seeds[j].scale);
+      float dx = seeds[k].x - seeds[j].x, dy = seeds[k].y - seeds[j].y;
+      ASSERT_GT(dx * dx + dy * dy, r * r) << k << " within " << j;
+    }
+  // Both forest classes share one mask: trees on both.
+  int dec = 0;
+  for (const auto& s : seeds) dec += s.cls == Class::deciduous;
+  EXPECT_GT(dec, 5);
+  // Far trees are smaller (perspective factor).
+  for (const auto& s : seeds) ASSERT_NEAR(s.scale, tree_scale(o, f.depth01(int(s.x), int(s.y))), 1e-6);
+}
+
+TEST(TreeSeeds, StrideShrinksWhereTheSurfaceTurnsAwayAndNeverBelowOne) {
+  TreeOptions o;
+  o.spacing_px = 12;
+  int prev = 1 << 30;
+  for (float facing = 1.0f; facing >= -0.5f; facing -= 0.05f) {
+    int s = tree_stride(o, 1.0f, facing);
+    EXPECT_GE(s, 1);
+    EXPECT_LE(s, prev);
+    prev = s;
+  }
+  EXPECT_EQ(tree_stride(o, 1.0f, 1.0f), 12);
+  EXPECT_EQ(tree_stride(o, 1.0f, -0.3f), 1);
+  EXPECT_EQ(tree_stride(o, 0.5f, 1.0f), 6);
+}
+
+TEST(TreeSeeds, SameTreesLayerForOneAndTwoThreads) {
+  Forest f = forest(160, 120);
+  TreeOptions o;
+  std::array<std::vector<Brush>, kClassCount> brushes;
+  Brush b;
+  b.alpha = Image<float>(4, 8, 1.0f);
+  b.tone = Image<float>(4, 8, 1.0f);
+  brushes[size_t(Class::evergreen)] = {b};
+  brushes[size_t(Class::deciduous)] = {b, b};
+  std::array<Palette, kClassCount> colors{};
+  Image<Rgba8> a, c;
+  {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    auto s = tree_seeds(f.lines, f.g, f.g.classes, f.tone, f.depth01, o);
+    a = paint_trees(s, f.depth01, brushes, colors, o, 160, 120);
+  }
+  {
+    tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
+    auto s = tree_seeds(f.lines, f.g, f.g.classes, f.tone, f.depth01, o);
+    c = paint_trees(s, f.depth01, brushes, colors, o, 160, 120);
+  }
+  EXPECT_EQ(a, c);
+}
+
+TEST(TreeSeeds, DensityCvBeatsJitteredSampling) {
+  // Facing varies across the image: image-space jitter ignores it, Algorithm 2 does not.
+  Forest f = forest(400, 300);
+  TreeOptions o;
+  o.spacing_px = 14;
+  o.pad_px = 1;
+  o.brush_width_px = 4;
+  auto seeds = tree_seeds(f.lines, f.g, f.g.classes, f.tone, f.depth01, o);
+  std::vector<uint32_t> px;
+  for (const auto& s : seeds) px.push_back(uint32_t(f.g.flags.index(int(s.x), int(s.y))));
+  double ours = density_cv(px, f.g, f.g.classes, 1000);
+  double jit = density_cv(jittered_tree_pixels(f.g, f.g.classes, seeds.size(), 1), f.g, f.g.classes, 1000);
+  EXPECT_LT(ours, jit);
+}
+
+}  // namespace panomap

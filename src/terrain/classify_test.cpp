@@ -1,0 +1,65 @@
+#include <gtest/gtest.h>
+
+#include "synthetic.h"
+#include "terrain/terrain.h"
+
+namespace panomap {
+using namespace test;
+
+namespace {
+Terrain unclassified(Terrain t) {
+  t.classes = Image<Class>(t.height.width(), t.height.height(), Class::none);
+  return t;
+}
+}  // namespace
+
+TEST(Classify, ConeWithALakeAtItsFoot) {
+  // A 3000 m volcano rising from a plain at 500 m; a flat closed basin 20 m deep to its east.
+  Terrain t = unclassified(synthetic_terrain(161, 161, 50, [](double x, double y) {
+    double r = std::hypot(x, y);
+    double h = std::max(500.0, 3500 - 0.75 * r);
+    double lr = std::hypot(x - 2800, y);
+    if (lr < 500) h = 480;                                       // lake surface, flat
+    else if (lr < 700) h = std::max(h, 480 + (lr - 500) * 0.2);  // rim above it
+    return h + 0.3 * std::sin(x / 97.0) * std::cos(y / 83.0);   // a little texture
+  }));
+  classify(t, ClassifyOptions{});
+  auto at = [&](double x, double y) {
+    int i = int(std::lround(x / 50 + 80)), j = int(std::lround(80 - y / 50));
+    return t.classes(i, j);
+  };
+  EXPECT_EQ(at(2800, 0), Class::water);   // lake
+  EXPECT_EQ(at(0, 200), Class::snow);     // summit
+  EXPECT_NE(at(-3500, -3500), Class::snow);
+  EXPECT_EQ(at(-3700, -3700), Class::grass);  // flat plain
+  // Forest belt on the moderate lower slopes.
+  int forest = 0;
+  for (int i = 0; i < 161; ++i)
+    for (int j = 0; j < 161; ++j) forest += is_forest(t.classes(i, j));
+  EXPECT_GT(forest, 500);
+}
+
+TEST(Classify, GentlePlaneIsGrassNotWater) {
+  Terrain t = unclassified(synthetic_terrain(60, 60, 30, [](double x, double) { return 800 + 0.02 * x; }));
+  classify(t, ClassifyOptions{});
+  for (size_t i = 0; i < t.classes.size(); ++i) ASSERT_EQ(t.classes[i], Class::grass);
+}
+
+TEST(Classify, CliffIsRock) {
+  // Plain, a 60-degree wall, plateau.
+  Terrain t = unclassified(synthetic_terrain(80, 40, 20, [](double x, double) {
+    return x < -100 ? 600 : x > 100 ? 600 + 200 * std::tan(deg2rad(60)) : 600 + (x + 100) * std::tan(deg2rad(60));
+  }));
+  classify(t, ClassifyOptions{});
+  EXPECT_EQ(t.classes(40, 20), Class::rock);
+  EXPECT_NE(t.classes(5, 20), Class::rock);
+}
+
+TEST(Classify, KeepsLandcoverClasses) {
+  Terrain t = unclassified(synthetic_terrain(20, 20, 30, [](double, double) { return 100.0; }));
+  t.classes(3, 3) = Class::rock;
+  classify(t, ClassifyOptions{});
+  EXPECT_EQ(t.classes(3, 3), Class::rock);
+}
+
+}  // namespace panomap

@@ -1,0 +1,137 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gdal_fixtures.h"
+#include "synthetic.h"
+#include "terrain/terrain.h"
+
+namespace panomap {
+using namespace test;
+
+struct Expect {
+  const char* file;
+  double cell_m, cell_tol;
+  double lo, hi, range_tol;
+  double nodata, nodata_tol;
+};
+
+// Facts from ../shared/data/README.md: metres per pixel after preparation, elevation range in
+// metres (St. Helens is stored in feet), nodata share, square cells after warping lat/lon.
+TEST(LoadDem, EveryFileInSharedData) {
+  const Expect cases[] = {
+      {"zion_srtm.tif", std::sqrt(74.0 * 92.6), 2.0, 1024, 2892, 25, 0.0, 1e-9},
+      {"mt_rainier_srtm3.tif", std::sqrt(64.3 * 92.6), 2.0, 263, 4371, 25, 0.0063, 0.0005},
+      {"mt_everest_srtm3.tif", std::sqrt(82.0 * 92.6), 2.0, 192, 8642, 60, 0.0908, 0.001},
+      {"mt_st_helens_10m.dem", 10.0, 0.01, 680, 2550, 3, 0.0224, 0.001},
+  };
+  for (const Expect& e : cases) {
+    SCOPED_TRACE(e.file);
+    Terrain t = load_dem(shared_data(e.file), DemOptions{});
+    EXPECT_NEAR(t.dx, e.cell_m, e.cell_tol);
+    EXPECT_NEAR(t.dy, t.dx, 1e-6 * t.dx) << "cells must be square";
+    EXPECT_NEAR(t.min_height, e.lo, e.range_tol);
+    EXPECT_NEAR(t.max_height, e.hi, e.range_tol);
+    EXPECT_NEAR(t.nodata_fraction, e.nodata, e.nodata_tol);
+    for (size_t i = 0; i < t.height.size(); ++i)
+      ASSERT_TRUE(std::isfinite(t.height[i])) << "voids must be filled";
+  }
+}
+
+TEST(LoadDem, EdgeNodataIsLeftOutAndVoidsAreFilled) {
+  TiffSpec s;
+  s.width = s.height = 20;
+  s.nodata = -9999;
+  for (int y = 0; y < 20; ++y)
+    for (int x = 0; x < 20; ++x) {
+      bool edge = x + y < 4;                          // ragged corner
+      bool hole = x >= 9 && x <= 11 && y >= 9 && y <= 11;  // interior void
+      s.values.push_back(edge || hole ? -9999.0f : float(500 + x * 5));
+    }
+  Terrain t = load_dem(write_tiff("voids.tif", s), DemOptions{});
+  EXPECT_EQ(t.state(0, 0), CellState::outside);
+  EXPECT_EQ(t.state(10, 10), CellState::filled);
+  EXPECT_NEAR(t.height(10, 10), 550, 10);  // smooth fill, not a pit
+  EXPECT_EQ(t.state(15, 15), CellState::valid);
+}
+
+TEST(LoadDem, RefusesWhatIsNotAHeight) {
+  TiffSpec nan;
+  nan.values.assign(64, 100.0f);
+  nan.values[9] = std::nanf("");
+  EXPECT_THROW(load_dem(write_tiff("nan.tif", nan), DemOptions{}), InputError);
+  TiffSpec huge;
+  huge.values.assign(64, 100.0f);
+  huge.values[3] = 1e30f;
+  EXPECT_THROW(load_dem(write_tiff("huge.tif", huge), DemOptions{}), InputError);
+  TiffSpec tiny;
+  tiny.width = tiny.height = 1;
+  tiny.values = {5};
+  EXPECT_THROW(load_dem(write_tiff("tiny.tif", tiny), DemOptions{}), InputError);
+  TiffSpec empty;
+  empty.nodata = 0;
+  empty.values.assign(64, 0.0f);
+  EXPECT_THROW(load_dem(write_tiff("allnodata.tif", empty), DemOptions{}), InputError);
+}
+
+TEST(LoadDem, PlainHeightmapNeedsPixelSize) {
+  TiffSpec s;
+  s.georef = false;
+  const std::string p = write_tiff("plain.tif", s);
+  EXPECT_THROW(load_dem(p, DemOptions{}), InputError);
+  DemOptions o;
+  o.pixel_size_m = 25;
+  Terrain t = load_dem(p, o);
+  EXPECT_EQ(t.dx, 25);
+  EXPECT_EQ(t.height.width(), 8);
+}
+
+TEST(LoadDem, ConstantDemIsValid) {
+  TiffSpec s;
+  s.values.assign(64, 1234.0f);
+  Terrain t = load_dem(write_tiff("flat.tif", s), DemOptions{});
+  EXPECT_EQ(t.min_height, 1234);
+  EXPECT_EQ(t.max_height, 1234);
+}
+
+TEST(LoadDem, DemMaxDownsamples) {
+  DemOptions o;
+  o.dem_max = 300;
+  Terrain t = load_dem(shared_data("mt_st_helens_10m.dem"), o);
+  EXPECT_LE(std::max(t.height.width(), t.height.height()), 301);
+  EXPECT_NEAR(t.dx, 14000.0 / 300, 1.0);
+}
+
+TEST(Landcover, ZionSharesMatchTheNlcdFile) {
+  Terrain t = load_dem(shared_data("zion_srtm.tif"), DemOptions{});
+  LandcoverTable table = nlcd_table();
+  LandcoverResult r = load_landcover(shared_data("zion_nlcd2011.tif"), t, table);
+  EXPECT_GT(r.coverage, 0.97);
+  // Shares in the file itself (README pixel counts, mapped through the same table).
+  const std::map<int, double> counts = {{11, 1209},   {21, 14149}, {22, 3173},  {23, 195},
+                                        {31, 106070}, {41, 196044}, {42, 564668}, {43, 6825},
+                                        {52, 545771}, {71, 4878},  {81, 8460},  {82, 268},
+                                        {90, 6422},   {95, 75}};
+  std::array<double, kClassCount> expect{};
+  double total = 0;
+  for (auto [code, n] : counts) {
+    expect[size_t(table.codes.at(code))] += n;
+    total += n;
+  }
+  std::array<double, kClassCount> got{};
+  double covered = 0;
+  for (size_t i = 0; i < r.classes.size(); ++i)
+    if (r.classes[i] != Class::none) { got[size_t(r.classes[i])]++; covered++; }
+  for (int k = 1; k < kClassCount; ++k)
+    EXPECT_NEAR(got[size_t(k)] / covered, expect[size_t(k)] / total, 0.02) << kClassNames[size_t(k)];
+}
+
+TEST(Landcover, NoOverlapIsAnError) {
+  Terrain t = load_dem(shared_data("zion_srtm.tif"), DemOptions{});
+  TiffSpec far;  // UTM 45N, the other side of the globe
+  far.epsg = 32645;
+  far.values.assign(64, 42.0f);
+  EXPECT_THROW(load_landcover(write_tiff("far_lc.tif", far), t, nlcd_table()), InputError);
+}
+
+}  // namespace panomap

@@ -1,0 +1,57 @@
+// Small rasters written with GDAL for the input tests.
+#pragma once
+#include <gdal_priv.h>
+#include <ogr_spatialref.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "terrain/gdal_util.h"
+
+namespace panomap::test {
+
+struct TiffSpec {
+  int width = 8, height = 8;
+  std::vector<float> values;              // width*height, row-major; empty = ramp
+  bool georef = true;                     // EPSG:32610 UTM grid at 30 m
+  std::optional<double> nodata;
+  std::array<double, 6> gt{500000, 30, 0, 5200000, 0, -30};
+  int epsg = 32610;
+  GDALDataType type = GDT_Float32;
+};
+
+inline std::string temp_dir() {
+  auto d = std::filesystem::temp_directory_path() / ("panomap_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(d);
+  return d.string();
+}
+
+inline std::string write_tiff(const std::string& name, const TiffSpec& s) {
+  gdal_init();
+  const std::string path = temp_dir() + "/" + name;
+  GDALDriver* drv = GetGDALDriverManager()->GetDriverByName("GTiff");
+  GDALDataset* ds = drv->Create(path.c_str(), s.width, s.height, 1, s.type, nullptr);
+  std::vector<float> v = s.values;
+  if (v.empty())
+    for (int y = 0; y < s.height; ++y)
+      for (int x = 0; x < s.width; ++x) v.push_back(float(100 + 3 * x + 2 * y));
+  if (s.georef) {
+    double gt[6];
+    std::copy(s.gt.begin(), s.gt.end(), gt);
+    ds->SetGeoTransform(gt);
+    OGRSpatialReference srs;
+    srs.importFromEPSG(s.epsg);
+    ds->SetSpatialRef(&srs);
+  }
+  if (s.nodata) ds->GetRasterBand(1)->SetNoDataValue(*s.nodata);
+  CPLErr e = ds->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, s.width, s.height, v.data(), s.width,
+                                           s.height, GDT_Float32, 0, 0);
+  (void)e;
+  GDALClose(ds);
+  return path;
+}
+
+}  // namespace panomap::test
