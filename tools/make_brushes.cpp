@@ -45,6 +45,7 @@ void write(const std::string& path, int w, int h, std::function<double(double, d
   auto out = OIIO::ImageOutput::create(path);
   OIIO::ImageSpec spec(w, h, 4, OIIO::TypeDesc::UINT8);
   spec.alpha_channel = 3;
+  spec.attribute("oiio:UnassociatedAlpha", 1);  // grey tone and alpha stored independently
   out->open(path, spec);
   out->write_image(OIIO::TypeDesc::UINT8, px.data());
   out->close();

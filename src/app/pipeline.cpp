@@ -280,7 +280,7 @@ Report render_painting(const RenderRequest& rq) {
     tint(base, sil, c.base.sky.horizon, float(c.base.silhouette.strength));
   else if (c.base.silhouette.mode == SilhouetteMode::line)
     tint(base, sil, c.base.silhouette.line_color, float(c.base.silhouette.strength));
-  Image<Rgba8> sky_layer = sky(s.camera, c.base.sky);
+  Image<Rgba8> sky_layer = sky(s.camera, c.base.sky, horizon_row(g));
   tm.stage("base");
 
   FallLineOptions fo;

@@ -48,7 +48,10 @@ void write_oiio(const std::string& path, int w, int h, int nch, OIIO::TypeDesc t
     auto out = OIIO::ImageOutput::create(path);  // format from the real name's extension
     if (!out) throw InputError(path + ": unsupported output format; use .png or .tif");
     OIIO::ImageSpec spec(w, h, nch, file_type);
-    if (nch == 4) spec.alpha_channel = 3;
+    if (nch == 4) {
+      spec.alpha_channel = 3;
+      spec.attribute("oiio:UnassociatedAlpha", 1);  // our layers are straight alpha
+    }
     const std::string ext = lower_ext(path);
     if (ext == ".png") spec.attribute("png:compressionLevel", 2);  // level 6 costs 1 s more at poster size
     if (ext == ".tif" || ext == ".tiff") spec.attribute("compression", "lzw");
@@ -65,6 +68,9 @@ void check_output_path(const std::string& path) {
   std::error_code ec;
   if (fs::is_directory(p, ec))
     throw InputError(path + ": the output path is a folder; expected a file name such as map.png");
+  const std::string ext = lower_ext(path);
+  if (ext != ".png" && ext != ".tif" && ext != ".tiff" && ext != ".json" && ext != ".csv")
+    throw InputError(path + ": unsupported output format '" + ext + "'; use .png or .tif");
   fs::path dir = p.parent_path();
   if (!dir.empty() && !fs::is_directory(dir, ec))
     throw InputError(path + ": the output folder " + dir.string() + " does not exist");
@@ -130,7 +136,9 @@ void write_text(const std::string& path, const std::string& text) {
 
 Image<Rgba8> read_rgba(const std::string& path) {
   if (!fs::is_regular_file(path)) throw InputError(path + ": image not found");
-  auto in = OIIO::ImageInput::open(path);
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);  // keep straight alpha as stored
+  auto in = OIIO::ImageInput::open(path, &config);
   if (!in) throw InputError(path + ": could not read the image (" + OIIO::geterror() + ")");
   const OIIO::ImageSpec& spec = in->spec();
   const int nc = spec.nchannels;

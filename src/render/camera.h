@@ -10,11 +10,13 @@ namespace panomap {
 
 struct CameraOptions {
   double heading_deg = 0;                 // compass direction the viewer looks toward
-  double tilt_deg = 35;                   // angle below horizontal
+  double tilt_deg = 30;                   // angle below horizontal
   std::optional<double> fov_deg;          // horizontal field of view; auto: fit the terrain
   std::optional<double> distance_m;       // eye to terrain centre; auto: a far viewpoint
   double distance_factor = 3.0;           // auto distance = factor * terrain extent
   double sky_band = 0.12;                 // share of the picture height kept for sky
+  double fill = 1.0;                      // 0: the whole terrain fits the width; 1: the far
+                                          // band fills it (near corners cropped)
 };
 
 struct Camera {

@@ -119,7 +119,19 @@ Image<Rgba8> base_colour(const GBuffer& g, const Image<Class>& classes, const Im
   return out;
 }
 
-Image<Rgba8> sky(const Camera& cam, const SkyOptions& o) {
+double horizon_row(const GBuffer& g) {
+  std::vector<int> first;
+  for (int x = 0; x < g.width; ++x) {
+    int y = 0;
+    while (y < g.height && !g.is_terrain(g.flags.index(x, y))) ++y;
+    first.push_back(y);
+  }
+  if (first.empty()) return g.height;
+  std::nth_element(first.begin(), first.begin() + long(first.size() / 2), first.end());
+  return first[first.size() / 2];
+}
+
+Image<Rgba8> sky(const Camera& cam, const SkyOptions& o, double horizon) {
   Image<Rgba8> out(cam.width, cam.height);
   if (!o.image.empty()) {
     OIIO::ImageBuf src(o.image);
@@ -141,14 +153,13 @@ Image<Rgba8> sky(const Camera& cam, const SkyOptions& o) {
       }
     return out;
   }
-  const double span = std::max(1.0, o.gradient_deg);
+  // The gradient spans from the horizon row up to gradient_deg/25 of that height (so a
+  // larger angle stretches it), with a soft haze band right above the terrain.
+  const double span = std::max(1.0, horizon) * std::clamp(o.gradient_deg / 25.0, 0.2, 4.0);
   tbb::parallel_for(0, cam.height, [&](int y) {
-    for (int x = 0; x < cam.width; ++x) {
-      Vec3d d = cam.ray(x + 0.5, y + 0.5);
-      double elev = rad2deg(std::asin(std::clamp(d.z, -1.0, 1.0)));
-      float t = float(std::pow(std::clamp(elev / span, 0.0, 1.0), 0.7));
-      out(x, y) = to_rgba8(mix(o.horizon, o.zenith, t), 1.0f);
-    }
+    const float t = float(std::pow(std::clamp((horizon - (y + 0.5)) / span, 0.0, 1.0), 0.8));
+    const Rgba8 c = to_rgba8(mix(o.horizon, o.zenith, t), 1.0f);
+    for (int x = 0; x < cam.width; ++x) out(x, y) = c;
   });
   return out;
 }

@@ -53,8 +53,12 @@ Rgb aerial(Rgb c, float t, const AerialOptions& a, Rgb haze);
 // ridges, on the far side (halo) or on the near crest (line).
 Image<float> silhouettes(const GBuffer& g, const SilhouetteOptions& options, double width_px);
 
-// Sky layer, opaque everywhere: a gradient from the horizon to the zenith by ray elevation,
-// or the user's image resized to cover the picture.
-Image<Rgba8> sky(const Camera& camera, const SkyOptions& options);
+// Sky layer, opaque everywhere: a gradient from the horizon colour at `horizon_row` (the top
+// of the terrain in the picture) to the zenith colour at the top edge, or the user's image
+// resized to cover the picture. The view looks down, so rows, not ray elevations, carry it.
+Image<Rgba8> sky(const Camera& camera, const SkyOptions& options, double horizon_row);
+
+// The row where the terrain meets the sky: the median over columns of the first terrain row.
+double horizon_row(const GBuffer& g);
 
 }  // namespace panomap

@@ -77,7 +77,9 @@ TEST(BaseColour, SkyFillsExactlyThePixelsWithNoTerrain) {
   cam.focal_px = 40;
   cam.cx = 25;
   cam.cy = 20;
-  Image<Rgba8> s = sky(cam, SkyOptions{});
+  Image<Rgba8> s = sky(cam, SkyOptions{}, horizon_row(g));
+  EXPECT_EQ(horizon_row(g), 12);
+  EXPECT_NE(s(0, 0), s(0, 11));  // a gradient, zenith at the top
   Image<uint8_t> tone(50, 40, kMedium);
   for (int y = 0; y < 12; ++y)
     for (int x = 0; x < 50; ++x) tone(x, y) = kNoTone;

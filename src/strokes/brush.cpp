@@ -25,7 +25,9 @@ float Brush::sample(const Image<float>& im, float u, float v) {
 Brush load_brush(const std::string& path) {
   if (!std::filesystem::is_regular_file(path))
     throw InputError(path + ": brush image not found");
-  OIIO::ImageBuf buf(path);
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);  // tone must not be premultiplied by alpha
+  OIIO::ImageBuf buf(path, 0, 0, nullptr, &config);
   if (!buf.read(0, 0, true, OIIO::TypeDesc::FLOAT))
     throw InputError(path + ": could not read the brush image (" + buf.geterror() + ")");
   const auto& spec = buf.spec();

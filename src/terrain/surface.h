@@ -11,7 +11,7 @@ namespace panomap {
 struct SurfaceOptions {
   double exaggeration_low = 2.0;   // scale at the lowest terrain (paper: 1.5 to 5)
   double exaggeration_high = 1.5;  // scale at the highest terrain
-  double curvature_deg = 20;       // bend angle of the base at the far edge (0 = flat)
+  double curvature_deg = 30;       // bend angle of the base at the far edge (0 = flat)
   double heading_deg = 0;          // compass direction the viewer looks toward
 };
 

@@ -1,0 +1,83 @@
+#include "app/config.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "gdal_fixtures.h"
+
+namespace panomap {
+
+namespace {
+std::string write_file(const std::string& name, const std::string& text) {
+  std::string p = test::temp_dir() + "/" + name;
+  std::ofstream(p) << text;
+  return p;
+}
+std::string error_of(const std::function<void()>& fn) {
+  try {
+    fn();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(Config, DefaultsAndOverrides) {
+  Config c = default_config();
+  EXPECT_EQ(c.render.ao_samples, 16);
+  EXPECT_FALSE(c.camera.fov_deg.has_value());
+  apply_set(c, "camera.tilt_deg=40");
+  apply_set(c, "camera.fov_deg=20");
+  apply_set(c, "silhouette.mode=line");
+  apply_set(c, "landcover.codes.99=rock");
+  EXPECT_EQ(c.camera.tilt_deg, 40);
+  EXPECT_EQ(*c.camera.fov_deg, 20);
+  EXPECT_EQ(c.base.silhouette.mode, SilhouetteMode::line);
+  EXPECT_EQ(c.landcover.codes.at(99), Class::rock);
+  EXPECT_EQ(c.landcover.codes.at(42), Class::evergreen);
+  apply_set(c, "camera.fov_deg=\"auto\"");
+  EXPECT_FALSE(c.camera.fov_deg.has_value());
+}
+
+TEST(Config, ErrorsNameFileLineAndKey) {
+  Config c = default_config();
+  std::string e = error_of([&] { apply_file(c, write_file("u.toml", "[camera]\ntilt_deg = 30\nzoom = 2\n")); });
+  EXPECT_NE(e.find("u.toml:3"), std::string::npos) << e;
+  EXPECT_NE(e.find("camera.zoom"), std::string::npos) << e;
+  e = error_of([&] { apply_file(c, write_file("t.toml", "[render]\nao_samples = \"many\"\n")); });
+  EXPECT_NE(e.find("t.toml:2"), std::string::npos) << e;
+  EXPECT_NE(e.find("render.ao_samples"), std::string::npos) << e;
+  e = error_of([&] { apply_file(c, write_file("r.toml", "[fall_lines]\ncliff_length_px = 0\n")); });
+  EXPECT_NE(e.find("r.toml:2"), std::string::npos) << e;
+  EXPECT_NE(e.find("from 1 to 1000"), std::string::npos) << e;
+  e = error_of([&] { apply_file(c, write_file("s.toml", "[camera\ntilt_deg = 3\n")); });
+  EXPECT_NE(e.find("s.toml:1"), std::string::npos) << e;
+  EXPECT_NE(e.find("syntax"), std::string::npos) << e;
+  e = error_of([&] { apply_set(c, "render.width=-5"); });
+  EXPECT_NE(e.find("render.width"), std::string::npos) << e;
+  e = error_of([&] { apply_set(c, "nosuch.key=1"); });
+  EXPECT_NE(e.find("nosuch.key"), std::string::npos) << e;
+  e = error_of([&] { apply_file(c, write_file("b.toml", "[trees]\nevergreen_brushes = [\"missing.png\"]\n")); });
+  EXPECT_NE(e.find("missing.png"), std::string::npos) << e;
+}
+
+TEST(Config, StyleStartsFromAnother) {
+  Config c;
+  const std::string p = write_file("mine.toml", "base = \"niehues\"\n[sky]\nzenith = \"#102030\"\n");
+  apply_file(c, p);
+  EXPECT_EQ(to_hex(c.base.sky.zenith), "#102030");
+  // From niehues: its evergreen brushes, and from berann through niehues: snow brushes.
+  EXPECT_NE(c.brushes[size_t(Class::evergreen)][0].find("niehues"), std::string::npos);
+  EXPECT_FALSE(c.brushes[size_t(Class::snow)].empty());
+  EXPECT_EQ(c.base.silhouette.mode, SilhouetteMode::line);
+}
+
+TEST(Config, SceneDocIsUpToDate) {
+  std::ifstream f(std::string(PANOMAP_SOURCE_DIR) + "/docs/scene.md");
+  std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, scene_markdown()) << "regenerate with: panomap keys --markdown > docs/scene.md";
+}
+
+}  // namespace panomap
