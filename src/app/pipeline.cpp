@@ -275,11 +275,12 @@ Report render_painting(const RenderRequest& rq) {
   ToneResult tr = tone(g);
   const Image<float> depth01 = normalised_distance(g);
   Image<Rgba8> base = base_colour(g, classes, tr.tone, depth01, c.base);
-  const Image<float> sil = silhouettes(g, c.base.silhouette, scaledf(c.base.silhouette.width_px, px));
-  if (c.base.silhouette.mode == SilhouetteMode::halo)
-    tint(base, sil, c.base.sky.horizon, float(c.base.silhouette.strength));
-  else if (c.base.silhouette.mode == SilhouetteMode::line)
-    tint(base, sil, c.base.silhouette.line_color, float(c.base.silhouette.strength));
+  if (c.base.silhouette.mode != SilhouetteMode::none) {
+    const Image<float> sil = silhouettes(g, c.base.silhouette, scaledf(c.base.silhouette.width_px, px));
+    tint(base, sil,
+         c.base.silhouette.mode == SilhouetteMode::halo ? c.base.sky.horizon : c.base.silhouette.line_color,
+         float(c.base.silhouette.strength));
+  }
   Image<Rgba8> sky_layer = sky(s.camera, c.base.sky, horizon_row(g));
   tm.stage("base");
 
@@ -302,7 +303,7 @@ Report render_painting(const RenderRequest& rq) {
     if (!c.brushes[size_t(k)].empty())
       brushes[size_t(k)] = load_brushes(c.brushes[size_t(k)], std::string(kClassNames[size_t(k)]) + " brushes");
   const std::vector<TreeSeed> seeds = tree_seeds(lines, g, classes, tr.tone, depth01, to);
-  const Image<Rgba8> trees = paint_trees(seeds, depth01, brushes, c.stroke_colors, to, W, H);
+  Image<Rgba8> trees = paint_trees(seeds, depth01, brushes, c.stroke_colors, to, W, H);
   std::vector<uint32_t> tree_px;
   tree_px.reserve(seeds.size());
   for (const auto& t : seeds) tree_px.push_back(uint32_t(g.flags.index(int(t.x), int(t.y))));
@@ -334,9 +335,8 @@ Report render_painting(const RenderRequest& rq) {
   StrokeLayer water = water_strokes(g, classes, sky_layer, wo);
   tm.stage("water");
 
-  Image<Rgba8> tree_layer = trees;
   std::vector<Image<Rgba8>*> layer_ptrs = {&sky_layer, &base, &water.layer, &rock.layer,
-                                           &snow.layer, &tree_layer};
+                                           &snow.layer, &trees};
   const std::string target = !rq.color_target.empty() ? rq.color_target : c.transfer_target;
   if (!target.empty()) {
     // Reinhard transfer (§5): statistics of the composite against the target; the same

@@ -43,15 +43,18 @@ Image<Class> smooth_class_boundaries(const GBuffer& g, int radius) {
       if (y - last <= radius + 1) near(x, y) = 1;
     }
   });
+  // Large boxes are sampled on a sparser lattice (every step-th pixel): the vote is the same
+  // up to sampling noise and the cost stays ~50 taps per pixel at poster size.
+  const int step = std::max(1, radius / 3);
   tbb::parallel_for(0, H, [&](int y) {
     for (int x = 0; x < W; ++x) {
       const size_t i = g.classes.index(x, y);
       if (!near(x, y) || !g.is_terrain(i)) continue;
       std::array<int, kClassCount> count{};
-      for (int dy = -radius; dy <= radius; ++dy) {
+      for (int dy = -radius; dy <= radius; dy += step) {
         int yy = y + dy;
         if (yy < 0 || yy >= H) continue;
-        for (int dx = -radius; dx <= radius; ++dx) {
+        for (int dx = -radius; dx <= radius; dx += step) {
           int xx = x + dx;
           if (xx < 0 || xx >= W) continue;
           size_t j = g.classes.index(xx, yy);

@@ -11,51 +11,63 @@ namespace panomap {
 
 FallField fall_field(const GBuffer& g, const Image<Class>& classes, int radius) {
   FallField f;
-  f.width = g.width;
-  f.height = g.height;
+  const int W = g.width, H = g.height;
+  f.width = W;
+  f.height = H;
   f.classes = &classes;
   f.gbuffer = &g;
-  f.dir = g.gradient;
-  if (radius <= 0) return f;
-  const int W = g.width, H = g.height;
+  f.label = Image<uint8_t>(W, H, 0);
+  tbb::parallel_for(0, H, [&](int y) {
+    for (int x = 0; x < W; ++x) {
+      const size_t i = f.label.index(x, y);
+      if (!g.is_terrain(i)) continue;
+      uint8_t lab = uint8_t(classes[i]);
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int xx = x + dx, yy = y + dy;
+          if ((dx | dy) == 0 || !f.label.contains(xx, yy)) continue;
+          const size_t j = f.label.index(xx, yy);
+          if (g.is_terrain(j) && !g.continuous(i, j)) lab |= FallField::kEdge;
+        }
+      f.label[i] = lab;
+    }
+  });
   // Box smoothing of the unit vectors, separable, masked by class and depth continuity
   // with the centre pixel, then renormalised; two passes approximate a Gaussian.
-  Image<Vec2> tmp(W, H);
-  for (int pass = 0; pass < 2; ++pass) {
+  Image<Vec2> cur = g.gradient, tmp(W, H);
+  auto same_surface = [&](size_t i, size_t j, int d) {
+    const uint8_t a = f.label[i], b = f.label[j];
+    if (b == 0 || (a & 0x7f) != (b & 0x7f)) return false;
+    return !((a | b) & FallField::kEdge) || g.continuous(i, j, float(std::abs(d)));
+  };
+  for (int pass = 0; pass < (radius > 0 ? 2 : 0); ++pass) {
     tbb::parallel_for(0, H, [&](int y) {
       for (int x = 0; x < W; ++x) {
-        size_t i = tmp.index(x, y);
-        if (!g.is_terrain(i)) continue;
+        const size_t i = tmp.index(x, y);
+        if (!f.label[i]) continue;
         Vec2 sum{0, 0};
-        for (int d = -radius; d <= radius; ++d) {
-          int xx = x + d;
-          if (xx < 0 || xx >= W) continue;
-          size_t j = tmp.index(xx, y);
-          if (classes[j] != classes[i] || !g.is_terrain(j) || !g.continuous(i, j, float(std::abs(d))))
-            continue;
-          sum = sum + f.dir[j];
-        }
+        for (int d = std::max(-radius, -x); d <= std::min(radius, W - 1 - x); ++d)
+          if (same_surface(i, i + size_t(ptrdiff_t(d)), d)) sum = sum + cur[i + size_t(ptrdiff_t(d))];
         tmp[i] = sum;
       }
     });
     tbb::parallel_for(0, H, [&](int y) {
       for (int x = 0; x < W; ++x) {
-        size_t i = tmp.index(x, y);
-        if (!g.is_terrain(i)) continue;
+        const size_t i = tmp.index(x, y);
+        if (!f.label[i]) continue;
         Vec2 sum{0, 0};
-        for (int d = -radius; d <= radius; ++d) {
-          int yy = y + d;
-          if (yy < 0 || yy >= H) continue;
-          size_t j = tmp.index(x, yy);
-          if (classes[j] != classes[i] || !g.is_terrain(j) || !g.continuous(i, j, float(std::abs(d))))
-            continue;
-          sum = sum + tmp[j];
+        for (int d = std::max(-radius, -y); d <= std::min(radius, H - 1 - y); ++d) {
+          const size_t j = tmp.index(x, y + d);
+          if (same_surface(i, j, d)) sum = sum + tmp[j];
         }
-        float l = length(sum);
-        f.dir[i] = l > 1e-6f ? sum * (1.0f / l) : Vec2{0, 0};
+        const float l = length(sum);
+        cur[i] = l > 1e-6f ? sum * (1.0f / l) : Vec2{0, 0};
       }
     });
   }
+  f.dir = Image<std::array<int16_t, 2>>(W, H);
+  for (size_t i = 0; i < cur.size(); ++i)
+    f.dir[i] = {int16_t(std::lround(cur[i].x * 32767)), int16_t(std::lround(cur[i].y * 32767))};
   return f;
 }
 
@@ -63,26 +75,28 @@ namespace {
 
 // Class- and depth-masked bilinear sample of the field (notes A1): only neighbours of the
 // path's class on the surface of the current pixel contribute.
-bool sample(const FallField& f, Class cls, size_t home, Vec2 q, Vec2& out) {
+bool sample(const FallField& f, uint8_t cls, size_t home, Vec2 q, Vec2& out) {
   const float fx = q.x - 0.5f, fy = q.y - 0.5f;
   const int x0 = int(std::floor(fx)), y0 = int(std::floor(fy));
   const float ax = fx - float(x0), ay = fy - float(y0);
+  const uint8_t home_edge = f.label[home] & FallField::kEdge;
   Vec2 sum{0, 0};
   float wsum = 0;
-  const GBuffer& g = *f.gbuffer;
   for (int k = 0; k < 4; ++k) {
-    int x = x0 + (k & 1), y = y0 + (k >> 1);
+    const int x = x0 + (k & 1), y = y0 + (k >> 1);
     if (x < 0 || y < 0 || x >= f.width || y >= f.height) continue;
-    size_t j = size_t(y) * size_t(f.width) + size_t(x);
-    if ((*f.classes)[j] != cls || !g.is_terrain(j) || !g.continuous(home, j, 2)) continue;
-    Vec2 d = f.dir[j];
+    const size_t j = size_t(y) * size_t(f.width) + size_t(x);
+    const uint8_t lab = f.label[j];
+    if ((lab & 0x7f) != cls) continue;
+    if (((lab & FallField::kEdge) | home_edge) && !f.gbuffer->continuous(home, j, 2)) continue;
+    const Vec2 d = f.direction(j);
     if (d.x == 0 && d.y == 0) continue;
-    float w = ((k & 1) ? ax : 1 - ax) * ((k >> 1) ? ay : 1 - ay);
+    const float w = ((k & 1) ? ax : 1 - ax) * ((k >> 1) ? ay : 1 - ay);
     sum = sum + d * w;
     wsum += w;
   }
   if (wsum <= 1e-6f) return false;
-  float l = length(sum);
+  const float l = length(sum);
   if (l < 1e-6f) return false;
   out = sum * (1.0f / l);
   return true;
@@ -90,8 +104,9 @@ bool sample(const FallField& f, Class cls, size_t home, Vec2 q, Vec2& out) {
 
 }  // namespace
 
-bool advance(const FallField& f, Class cls, Vec2& pos, int& px, int& py) {
+bool advance(const FallField& f, Class cls_, Vec2& pos, int& px, int& py) {
   const size_t home = size_t(py) * size_t(f.width) + size_t(px);
+  const uint8_t cls = uint8_t(cls_);
   // RK4 on the unit field with an L-infinity step: the dominant axis advances exactly one
   // pixel per step (notes A2), so parallel neighbours stay one pixel apart instead of
   // drifting into each other, which keeps pruned paths long at generic angles; and every
@@ -110,7 +125,9 @@ bool advance(const FallField& f, Class cls, Vec2& pos, int& px, int& py) {
   if (nx < 0 || ny < 0 || nx >= f.width || ny >= f.height) return false;
   if (nx == px && ny == py) return false;
   const size_t j = size_t(ny) * size_t(f.width) + size_t(nx);
-  if ((*f.classes)[j] != cls || !f.gbuffer->is_terrain(j) || !f.gbuffer->continuous(home, j, 1.5f))
+  const uint8_t lab = f.label[j];
+  if ((lab & 0x7f) != cls) return false;
+  if (((lab | f.label[home]) & FallField::kEdge) && !f.gbuffer->continuous(home, j, 1.5f))
     return false;
   px = nx;
   py = ny;

@@ -15,9 +15,16 @@ namespace panomap {
 // over about one DEM cell (notes §5.1), with the class and depth masks used for sampling.
 struct FallField {
   int width = 0, height = 0;
-  Image<Vec2> dir;            // unit, (0,0) where undefined
+  Image<std::array<int16_t, 2>> dir;  // unit direction x 32767, (0,0) where undefined
+  // Class code per pixel (0 for sky), with kEdge set where an 8-neighbour lies across a
+  // depth discontinuity: only there does sampling need the distance test (the hot path).
+  Image<uint8_t> label;
+  static constexpr uint8_t kEdge = 0x80;
   const Image<Class>* classes = nullptr;
   const GBuffer* gbuffer = nullptr;
+  Vec2 direction(size_t i) const {
+    return {float(dir[i][0]) * (1.0f / 32767), float(dir[i][1]) * (1.0f / 32767)};
+  }
 };
 FallField fall_field(const GBuffer& g, const Image<Class>& classes, int smoothing_radius);
 

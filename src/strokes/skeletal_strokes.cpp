@@ -44,7 +44,7 @@ StrokeLayer skeletal_strokes(Class cls, const FallLines& lines, const FallField&
   const GBuffer& g = *field.gbuffer;
   StrokeLayer out;
   out.layer = Image<Rgba8>(W, H);
-  out.occupancy = Image<uint32_t>(W, H, 0);
+  Image<uint32_t> occupancy(W, H, 0);  // stroke id owning each footprint pixel, 0 = free
   Scratch scratch{Image<uint8_t>(W, H, 0), {}};
   std::vector<uint8_t> drawn;
   for (size_t k = 0; k < lines.count(); ++k) {
@@ -70,14 +70,14 @@ StrokeLayer skeletal_strokes(Class cls, const FallLines& lines, const FallField&
       bool free = true;
       for (int y = cy - fri; y <= cy + fri && free; ++y)
         for (int x = cx - fri; x <= cx + fri; ++x)
-          if (out.occupancy.contains(x, y) && in_disc(x, y)) {
-            uint32_t v = out.occupancy(x, y);
+          if (occupancy.contains(x, y) && in_disc(x, y)) {
+            uint32_t v = occupancy(x, y);
             if (v != 0 && v != id) { free = false; break; }
           }
       if (!free) continue;
       for (int y = cy - fri; y <= cy + fri; ++y)
         for (int x = cx - fri; x <= cx + fri; ++x)
-          if (out.occupancy.contains(x, y) && in_disc(x, y)) out.occupancy(x, y) = id;
+          if (occupancy.contains(x, y) && in_disc(x, y)) occupancy(x, y) = id;
       drawn[i] = 1;
       out.footprints.push_back({pos[i].x, pos[i].y, fw <= 1 ? 0.0f : fr, id});
     }

@@ -27,7 +27,6 @@ struct Footprint {
 struct StrokeLayer {
   Image<Rgba8> layer;
   std::vector<Footprint> footprints;
-  Image<uint32_t> occupancy;  // stroke id (path id) owning each footprint pixel, 0 = free
   int64_t count = 0;          // strokes with at least one visible run
   double coverage = 0;        // share of the class's pixels under a stroke
 };

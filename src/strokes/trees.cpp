@@ -99,17 +99,25 @@ Image<Rgba8> paint_trees(const std::vector<TreeSeed>& seeds, const Image<float>&
 
 double density_cv(const std::vector<uint32_t>& trees, const GBuffer& g,
                   const Image<Class>& classes, double focal_px) {
-  std::vector<float> f;
+  // Deciles of facing over forest pixels from a fine histogram (a sort of 12 M floats costs
+  // a second at poster size).
+  constexpr int kBins = 4096;
+  std::vector<int64_t> hist(kBins, 0);
+  auto bin = [](float f) { return std::min(kBins - 1, int(std::max(0.0f, f) * kBins)); };
+  int64_t n_forest = 0;
   for (size_t i = 0; i < g.flags.size(); ++i)
-    if (g.is_terrain(i) && is_forest(classes[i]) && g.facing[i] > 0) f.push_back(g.facing[i]);
-  if (f.size() < 10 || trees.empty()) return 0;
-  std::vector<float> sorted = f;
-  std::sort(sorted.begin(), sorted.end());
-  std::array<float, 9> edge{};
-  for (int d = 1; d < 10; ++d) edge[size_t(d - 1)] = sorted[sorted.size() * size_t(d) / 10];
-  auto decile = [&](float v) {
-    return int(std::upper_bound(edge.begin(), edge.end(), v) - edge.begin());
-  };
+    if (g.is_terrain(i) && is_forest(classes[i]) && g.facing[i] > 0) {
+      hist[size_t(bin(g.facing[i]))]++;
+      ++n_forest;
+    }
+  if (n_forest < 10 || trees.empty()) return 0;
+  std::vector<int> decile_of_bin(kBins, 0);
+  int64_t acc = 0;
+  for (int b = 0; b < kBins; ++b) {
+    decile_of_bin[size_t(b)] = std::min(9, int(acc * 10 / n_forest));
+    acc += hist[size_t(b)];
+  }
+  auto decile = [&](float v) { return decile_of_bin[size_t(bin(v))]; };
   std::array<double, 10> area{}, count{};
   const double inv_f2 = 1.0 / (focal_px * focal_px);
   for (size_t i = 0; i < g.flags.size(); ++i)
