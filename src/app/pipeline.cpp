@@ -317,6 +317,7 @@ Report render_painting(const RenderRequest& rq) {
     for (auto& w : o.widths_px) w = scaledf(w, px);
     o.overlap_px *= px;
     o.min_run_px = scaledf(o.min_run_px, px);
+    o.extend_to_px = scaled(c.cliff_length_px, px);
     return o;
   };
   StrokeLayer rock = skeletal_strokes(Class::rock, lines, field, tr.tone, depth01,

@@ -51,43 +51,51 @@ StrokeLayer skeletal_strokes(Class cls, const FallLines& lines, const FallField&
     auto path = lines.path(k);
     if ((*field.classes)[path[0]] != cls || brushes.empty() || o.widths_px.empty()) continue;
     const uint32_t id = uint32_t(k + 1);
-    const std::vector<Vec2> pos = path_positions(field, path);
+    std::vector<Vec2> pos = path_positions(field, path);
+    if (int(pos.size()) < o.extend_to_px) {
+      Vec2 p = pos.back();
+      int px = int(std::floor(p.x)), py = int(std::floor(p.y));
+      while (int(pos.size()) < o.extend_to_px && advance(field, cls, p, px, py)) pos.push_back(p);
+    }
     const double w = std::max(
         1.0, o.widths_px[std::min(o.widths_px.size() - 1,
                                   size_t(hash_float(o.seed, id, 1) * float(o.widths_px.size())))]);
     const double fw = std::max(1.0, w - o.overlap_px);
     const float fr = float(fw / 2);
     const int fri = int(std::ceil(fr));
-    // Occupancy: test and mark the footprint at each point.
+    // Occupancy: test the footprint at each point against earlier strokes (a stroke never
+    // blocks itself), drop visible runs shorter than min_run (specks), then mark what is
+    // kept, so the footprints of dropped specks stay free for later strokes.
     drawn.assign(pos.size(), 0);
-    for (size_t i = 0; i < pos.size(); ++i) {
+    auto for_disc = [&](size_t i, auto&& fn) {
       const int cx = int(std::floor(pos[i].x)), cy = int(std::floor(pos[i].y));
-      auto in_disc = [&](int x, int y) {
-        if (fw <= 1) return x == cx && y == cy;
-        float dx = float(x) + 0.5f - pos[i].x, dy = float(y) + 0.5f - pos[i].y;
-        return dx * dx + dy * dy <= fr * fr;
-      };
-      bool free = true;
-      for (int y = cy - fri; y <= cy + fri && free; ++y)
-        for (int x = cx - fri; x <= cx + fri; ++x)
-          if (occupancy.contains(x, y) && in_disc(x, y)) {
-            uint32_t v = occupancy(x, y);
-            if (v != 0 && v != id) { free = false; break; }
-          }
-      if (!free) continue;
       for (int y = cy - fri; y <= cy + fri; ++y)
-        for (int x = cx - fri; x <= cx + fri; ++x)
-          if (occupancy.contains(x, y) && in_disc(x, y)) occupancy(x, y) = id;
-      drawn[i] = 1;
-      out.footprints.push_back({pos[i].x, pos[i].y, fw <= 1 ? 0.0f : fr, id});
-    }
-    // Drop visible runs shorter than min_run (specks); their footprints stay claimed.
+        for (int x = cx - fri; x <= cx + fri; ++x) {
+          if (!occupancy.contains(x, y)) continue;
+          bool in;
+          if (fw <= 1) {
+            in = x == cx && y == cy;
+          } else {
+            const float dx = float(x) + 0.5f - pos[i].x, dy = float(y) + 0.5f - pos[i].y;
+            in = dx * dx + dy * dy <= fr * fr;
+          }
+          if (in && !fn(x, y)) return false;
+        }
+      return true;
+    };
+    for (size_t i = 0; i < pos.size(); ++i)
+      drawn[i] = for_disc(i, [&](int x, int y) { return occupancy(x, y) == 0; });
     for (size_t i = 0; i < pos.size();) {
       if (!drawn[i]) { ++i; continue; }
       size_t j = i;
       while (j < pos.size() && drawn[j]) ++j;
       if (double(j - i) < o.min_run_px) std::fill(drawn.begin() + long(i), drawn.begin() + long(j), 0);
       i = j;
+    }
+    for (size_t i = 0; i < pos.size(); ++i) {
+      if (!drawn[i]) continue;
+      for_disc(i, [&](int x, int y) { occupancy(x, y) = id; return true; });
+      out.footprints.push_back({pos[i].x, pos[i].y, fw <= 1 ? 0.0f : fr, id});
     }
     if (std::find(drawn.begin(), drawn.end(), 1) == drawn.end()) continue;
     ++out.count;

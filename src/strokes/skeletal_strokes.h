@@ -15,6 +15,10 @@ struct StrokeOptions {
   double min_run_px = 4;     // visible runs shorter than this are dropped (specks)
   double darken_max = 0.5;   // random blend towards the next darker colour, 0..this
   double opacity = 0.9;
+  // A pruned path ends where it meets one claimed earlier; its stroke may go on down the
+  // same fall line to this length (0 = the pruned length), still subject to occupancy, so
+  // strokes read as long brushwork instead of stopping at every merge.
+  int extend_to_px = 0;
   uint64_t seed = 1;
 };
 
