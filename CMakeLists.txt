@@ -69,6 +69,7 @@ if(PANOMAP_BENCH)
     get_filename_component(name ${b} NAME_WE)
     add_executable(bench_${name} ${b})
     target_link_libraries(bench_${name} PRIVATE panomap_lib benchmark::benchmark)
+    target_include_directories(bench_${name} PRIVATE bench)
     target_compile_definitions(bench_${name} PRIVATE
       PANOMAP_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
   endforeach()

@@ -4,6 +4,7 @@
 #include <sys/resource.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
+#include <tbb/parallel_invoke.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -320,12 +321,17 @@ Report render_painting(const RenderRequest& rq) {
     o.extend_to_px = scaled(c.cliff_length_px, px);
     return o;
   };
-  StrokeLayer rock = skeletal_strokes(Class::rock, lines, field, tr.tone, depth01,
-                                      brushes[size_t(Class::rock)],
-                                      c.stroke_colors[size_t(Class::rock)], stroke_opts(c.rock));
-  StrokeLayer snow = skeletal_strokes(Class::snow, lines, field, tr.tone, depth01,
-                                      brushes[size_t(Class::snow)],
-                                      c.stroke_colors[size_t(Class::snow)], stroke_opts(c.snow));
+  // Rock and snow have their own layers and occupancy: they run side by side.
+  StrokeLayer rock, snow;
+  tbb::parallel_invoke(
+      [&] {
+        rock = skeletal_strokes(Class::rock, lines, field, tr.tone, depth01, brushes[size_t(Class::rock)],
+                                c.stroke_colors[size_t(Class::rock)], stroke_opts(c.rock));
+      },
+      [&] {
+        snow = skeletal_strokes(Class::snow, lines, field, tr.tone, depth01, brushes[size_t(Class::snow)],
+                                c.stroke_colors[size_t(Class::snow)], stroke_opts(c.snow));
+      });
   tm.stage("strokes");
   WaterOptions wo = c.water;
   wo.seed = c.seed;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 #include "core/check.h"
 
@@ -140,84 +141,144 @@ FallLines fall_lines(const FallField& f, const FallLineOptions& o) {
   FallLines out;
   out.width = W;
   out.height = H;
+  constexpr uint32_t kNone = 0xffffffffu;
   Image<uint8_t> claimed(W, H, 0);
 
-  struct ClassPaths {
-    std::vector<uint32_t> pixels;
-    std::vector<uint32_t> start, len;
-  };
   std::vector<Class> classes;
   for (int c = 1; c < kClassCount; ++c)
     if (o.max_length[size_t(c)] > 0) classes.push_back(Class(c));
-  std::vector<ClassPaths> per(classes.size());
+  const int band_rows = std::max(16, o.band_rows);
+  const int bands = std::max(1, (H + band_rows - 1) / band_rows);
 
-  // Classes are independent (their pixels are disjoint), so they run in parallel.
-  tbb::parallel_for(size_t(0), classes.size(), [&](size_t ci) {
-    const Class cls = classes[ci];
-    const int cap = o.max_length[size_t(cls)];
-    std::vector<uint32_t> members;
-    float lo = 1e30f, hi = -1e30f;
-    for (size_t i = 0; i < g.flags.size(); ++i)
-      if (g.is_terrain(i) && (*f.classes)[i] == cls) {
-        members.push_back(uint32_t(i));
-        lo = std::min(lo, g.elevation[i]);
-        hi = std::max(hi, g.elevation[i]);
+  // Elevation range per class, for its buckets.
+  std::vector<float> lo(classes.size(), 1e30f), hi(classes.size(), -1e30f);
+  for (size_t i = 0; i < g.flags.size(); ++i) {
+    const uint8_t lab = f.label[i] & 0x7f;
+    for (size_t ci = 0; ci < classes.size(); ++ci)
+      if (lab == uint8_t(classes[ci])) {
+        lo[ci] = std::min(lo[ci], g.elevation[i]);
+        hi[ci] = std::max(hi[ci], g.elevation[i]);
       }
-    if (members.empty()) return;
-    // Stable counting sort into elevation buckets, highest first.
-    const int nb = std::max(1, o.elevation_buckets);
-    const float sc = hi > lo ? float(nb) / (hi - lo) : 0.0f;
-    auto bucket = [&](uint32_t i) { return nb - 1 - std::min(nb - 1, int((g.elevation[i] - lo) * sc)); };
-    std::vector<uint32_t> count(size_t(nb) + 1, 0);
-    for (uint32_t i : members) count[size_t(bucket(i)) + 1]++;
-    for (int b = 0; b < nb; ++b) count[size_t(b) + 1] += count[size_t(b)];
-    std::vector<uint32_t> order(members.size());
-    for (uint32_t i : members) order[count[size_t(bucket(i))]++] = i;
-    members.clear();
-    members.shrink_to_fit();
+  }
 
-    ClassPaths& cp = per[ci];
+  struct Task {  // one class in one band
+    std::vector<uint32_t> pixels, start, len, exit;
+  };
+  std::vector<Task> tasks(classes.size() * size_t(bands));
+  tbb::parallel_for(size_t(0), tasks.size(), [&](size_t ti) {
+    const size_t ci = ti / size_t(bands);
+    const int band = int(ti % size_t(bands));
+    const Class cls = classes[ci];
+    const uint8_t code = uint8_t(cls);
+    const int cap = o.max_length[size_t(cls)];
+    const int y0 = band * band_rows, y1 = std::min(H, y0 + band_rows);
+    const int nb = std::max(1, o.elevation_buckets);
+    const float sc = hi[ci] > lo[ci] ? float(nb) / (hi[ci] - lo[ci]) : 0.0f;
+    auto bucket = [&](uint32_t i) {
+      return nb - 1 - std::min(nb - 1, int((g.elevation[i] - lo[ci]) * sc));
+    };
+    // Stable counting sort of the band's pixels into elevation buckets, highest first.
+    std::vector<uint32_t> count(size_t(nb) + 1, 0);
+    const size_t first = size_t(y0) * size_t(W), last = size_t(y1) * size_t(W);
+    for (size_t i = first; i < last; ++i)
+      if ((f.label[i] & 0x7f) == code) count[size_t(bucket(uint32_t(i))) + 1]++;
+    for (int b = 0; b < nb; ++b) count[size_t(b) + 1] += count[size_t(b)];
+    std::vector<uint32_t> order(count[size_t(nb)]);
+    for (size_t i = first; i < last; ++i)
+      if ((f.label[i] & 0x7f) == code) order[count[size_t(bucket(uint32_t(i)))]++] = uint32_t(i);
+
+    Task& t = tasks[ti];
     for (uint32_t p : order) {
       if (claimed[p]) continue;
       claimed[p] = 1;
-      cp.start.push_back(uint32_t(cp.pixels.size()));
-      cp.pixels.push_back(p);
-      uint32_t n = 1;
+      t.start.push_back(uint32_t(t.pixels.size()));
+      t.pixels.push_back(p);
+      uint32_t n = 1, exit = kNone;
       int px = int(p % uint32_t(W)), py = int(p / uint32_t(W));
       Vec2 pos{float(px) + 0.5f, float(py) + 0.5f};
       while (int(n) < cap && advance(f, cls, pos, px, py)) {
-        uint32_t q = uint32_t(py) * uint32_t(W) + uint32_t(px);
+        const uint32_t q = uint32_t(py) * uint32_t(W) + uint32_t(px);
+        if (py < y0 || py >= y1) {  // leaves the band: join across the seam later
+          exit = q;
+          break;
+        }
         if (claimed[q]) break;
         claimed[q] = 1;
-        cp.pixels.push_back(q);
+        t.pixels.push_back(q);
         ++n;
       }
-      cp.len.push_back(n);
+      t.len.push_back(n);
+      t.exit.push_back(exit);
     }
   });
 
-  // Counting sort of all paths by length, longest first; ties keep class, then origin order.
-  size_t max_len = 0, total = 0, paths = 0;
-  for (const auto& cp : per) {
-    for (uint32_t l : cp.len) max_len = std::max(max_len, size_t(l));
-    total += cp.pixels.size();
-    paths += cp.len.size();
+  // Seam joining, in a fixed order (class, band, path). A path is a chain of task paths.
+  struct Ref { uint32_t task, path; };
+  struct Chain {
+    std::vector<Ref> parts;
+    uint32_t len = 0, exit = kNone;
+    bool consumed = false;
+  };
+  std::vector<size_t> base(tasks.size() + 1, 0);
+  for (size_t ti = 0; ti < tasks.size(); ++ti) base[ti + 1] = base[ti] + tasks[ti].len.size();
+  std::vector<Chain> chains(base.back());
+  std::unordered_map<uint32_t, uint32_t> seam_origin;  // origin pixel -> chain, near seams
+  for (size_t ti = 0; ti < tasks.size(); ++ti) {
+    const Task& t = tasks[ti];
+    const int band = int(ti % size_t(bands));
+    const int y0 = band * band_rows, y1 = std::min(H, y0 + band_rows);
+    for (size_t k = 0; k < t.len.size(); ++k) {
+      Chain& c = chains[base[ti] + k];
+      c.parts.push_back({uint32_t(ti), uint32_t(k)});
+      c.len = t.len[k];
+      c.exit = t.exit[k];
+      const uint32_t origin = t.pixels[t.start[k]];
+      const int oy = int(origin / uint32_t(W));
+      if (oy == y0 || oy == y1 - 1) seam_origin.emplace(origin, uint32_t(base[ti] + k));
+    }
   }
-  std::vector<uint32_t> by_len(max_len + 2, 0);
-  for (const auto& cp : per)
-    for (uint32_t l : cp.len) by_len[max_len - l + 1]++;
-  for (size_t k = 0; k + 1 < by_len.size(); ++k) by_len[k + 1] += by_len[k];
-  std::vector<uint32_t> first(by_len.begin(), by_len.end());  // path slot by length rank
-  std::vector<std::pair<uint32_t, uint32_t>> slot(paths);     // (class index, path index)
-  for (size_t ci = 0; ci < per.size(); ++ci)
-    for (size_t k = 0; k < per[ci].len.size(); ++k)
-      slot[first[max_len - per[ci].len[k]]++] = {uint32_t(ci), uint32_t(k)};
+  for (size_t ci = 0; ci < classes.size(); ++ci) {
+    const uint32_t cap = uint32_t(o.max_length[size_t(classes[ci])]);
+    for (size_t ti = ci * size_t(bands); ti < (ci + 1) * size_t(bands); ++ti)
+      for (size_t k = 0; k < tasks[ti].len.size(); ++k) {
+        Chain& c = chains[base[ti] + k];
+        while (!c.consumed && c.exit != kNone) {
+          auto it = seam_origin.find(c.exit);
+          if (it == seam_origin.end()) break;
+          Chain& d = chains[it->second];
+          if (&d == &c || d.consumed || c.len + d.len > cap) break;
+          c.parts.insert(c.parts.end(), d.parts.begin(), d.parts.end());
+          c.len += d.len;
+          c.exit = d.exit;
+          d.consumed = true;
+          d.parts.clear();
+        }
+      }
+  }
+
+  // Counting sort by length, longest first; ties keep (class, band, path) order.
+  size_t max_len = 0, total = 0, paths = 0;
+  for (const Chain& c : chains)
+    if (!c.consumed) {
+      max_len = std::max(max_len, size_t(c.len));
+      total += c.len;
+      ++paths;
+    }
+  std::vector<uint32_t> slot_start(max_len + 2, 0);
+  for (const Chain& c : chains)
+    if (!c.consumed) slot_start[max_len - c.len + 1]++;
+  for (size_t k = 0; k + 1 < slot_start.size(); ++k) slot_start[k + 1] += slot_start[k];
+  std::vector<uint32_t> sorted(paths);
+  for (uint32_t i = 0; i < chains.size(); ++i)
+    if (!chains[i].consumed) sorted[slot_start[max_len - chains[i].len]++] = i;
   out.pixels.reserve(total);
   out.offset.reserve(paths + 1);
-  for (auto [ci, k] : slot) {
-    const ClassPaths& cp = per[ci];
-    out.pixels.insert(out.pixels.end(), cp.pixels.begin() + cp.start[k],
-                      cp.pixels.begin() + cp.start[k] + cp.len[k]);
+  for (uint32_t i : sorted) {
+    for (const Ref& r : chains[i].parts) {
+      const Task& t = tasks[r.task];
+      out.pixels.insert(out.pixels.end(), t.pixels.begin() + t.start[r.path],
+                        t.pixels.begin() + t.start[r.path] + t.len[r.path]);
+    }
     out.offset.push_back(uint32_t(out.pixels.size()));
   }
   return out;

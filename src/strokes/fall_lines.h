@@ -31,6 +31,9 @@ FallField fall_field(const GBuffer& g, const Image<Class>& classes, int smoothin
 struct FallLineOptions {
   std::array<int, kClassCount> max_length{};  // path length cap per class, pixels; 0 = none
   int elevation_buckets = 1024;
+  // Rows per band: bands are traced in parallel (paths stop at a band's edge) and then
+  // joined across the seams. A fixed number, so the result does not depend on threads.
+  int band_rows = 384;
 };
 
 // Paths as one flat pixel list: path k covers pixels[offset[k] .. offset[k+1]), from its
@@ -54,6 +57,9 @@ struct FallLines {
 // not the paper's "most elements so far". It covers every pixel exactly once by
 // construction, needs no uphill rule and is cache-friendly; the paper's rule needs stored raw
 // paths (gigabytes) or an elevation-ordered sweep that is 3x slower (notes §4.3).
+// For parallelism each class is traced in horizontal bands; a path that leaves its band is
+// joined to the path that starts where it would have stepped, when that pixel starts one and
+// the joined length fits the cap (so seams cut few paths, and coverage stays exact).
 FallLines fall_lines(const FallField& field, const FallLineOptions& options);
 
 // One RK4 step on the masked field from `pos`, scaled so the dominant axis moves one pixel;

@@ -72,7 +72,9 @@ TEST(FallLines, DisjointCoveringSortedConnected) {
   GBuffer g = wavy_gbuffer(230, 170);
   for (int x = 0; x < 230; ++x) g.flags(x, 0) = kSky;  // some sky, not covered
   FallField f = fall_field(g, g.classes, 2);
-  FallLines lines = fall_lines(f, caps(50));
+  FallLineOptions o = caps(50);
+  o.band_rows = 40;  // five bands, four seams to join across
+  FallLines lines = fall_lines(f, o);
   Image<int> cover(230, 170, 0);
   for (size_t k = 0; k < lines.count(); ++k) {
     auto p = lines.path(k);
@@ -135,16 +137,33 @@ TEST(FallLines, MatchesAPlainReferenceOn200x200) {
 TEST(FallLines, SameForOneAndTwoThreads) {
   GBuffer g = wavy_gbuffer(180, 140);
   FallField f = fall_field(g, g.classes, 2);
-  std::vector<uint32_t> a, b;
+  FallLineOptions o = caps(50);
+  o.band_rows = 32;
+  FallLines a, b;
   {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-    a = fall_lines(f, caps(50)).pixels;
+    a = fall_lines(f, o);
   }
   {
     tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
-    b = fall_lines(f, caps(50)).pixels;
+    b = fall_lines(f, o);
   }
-  EXPECT_EQ(a, b);
+  EXPECT_EQ(a.pixels, b.pixels);
+  EXPECT_EQ(a.offset, b.offset);
+}
+
+TEST(FallLines, SeamsCutFewPaths) {
+  // A constant downward field: joined across the seams, the banded paths are the same paths
+  // (seams only cost where a join would break the length cap).
+  GBuffer g = blank_gbuffer(120, 300);
+  for (int y = 0; y < 300; ++y)
+    for (int x = 0; x < 120; ++x) g.elevation(x, y) = -float(y);
+  FallField f = fall_field(g, g.classes, 0);
+  FallLineOptions one = caps(200), many = caps(200);
+  many.band_rows = 50;
+  FallLines a = fall_lines(f, one), b = fall_lines(f, many);
+  EXPECT_EQ(b.count(), a.count());
+  EXPECT_EQ(b.pixels, a.pixels);
 }
 
 }  // namespace panomap

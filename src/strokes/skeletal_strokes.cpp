@@ -52,11 +52,6 @@ StrokeLayer skeletal_strokes(Class cls, const FallLines& lines, const FallField&
     if ((*field.classes)[path[0]] != cls || brushes.empty() || o.widths_px.empty()) continue;
     const uint32_t id = uint32_t(k + 1);
     std::vector<Vec2> pos = path_positions(field, path);
-    if (int(pos.size()) < o.extend_to_px) {
-      Vec2 p = pos.back();
-      int px = int(std::floor(p.x)), py = int(std::floor(p.y));
-      while (int(pos.size()) < o.extend_to_px && advance(field, cls, p, px, py)) pos.push_back(p);
-    }
     const double w = std::max(
         1.0, o.widths_px[std::min(o.widths_px.size() - 1,
                                   size_t(hash_float(o.seed, id, 1) * float(o.widths_px.size())))]);
@@ -85,6 +80,21 @@ StrokeLayer skeletal_strokes(Class cls, const FallLines& lines, const FallField&
     };
     for (size_t i = 0; i < pos.size(); ++i)
       drawn[i] = for_disc(i, [&](int x, int y) { return occupancy(x, y) == 0; });
+    // The extension down the fall line goes on only while its footprints are free (it is
+    // brushwork beyond the pruned path, never a reason to test the whole cap length).
+    if (int(pos.size()) < o.extend_to_px && !pos.empty() && drawn.back()) {
+      Vec2 p = pos.back();
+      int px = int(std::floor(p.x)), py = int(std::floor(p.y));
+      while (int(pos.size()) < o.extend_to_px && advance(field, cls, p, px, py)) {
+        pos.push_back(p);
+        const bool free = for_disc(pos.size() - 1, [&](int x, int y) { return occupancy(x, y) == 0; });
+        if (!free) {
+          pos.pop_back();
+          break;
+        }
+        drawn.push_back(1);
+      }
+    }
     for (size_t i = 0; i < pos.size();) {
       if (!drawn[i]) { ++i; continue; }
       size_t j = i;

@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <fmt/format.h>
 
 #include "core/check.h"
@@ -35,29 +34,60 @@ std::string crs_display_name(const OGRSpatialReference* srs) {
   return out;
 }
 
-// Cells of nodata connected to the raster edge (ragged quadrangle edges) are `outside`;
-// other nodata cells are interior voids to be filled.
+// Nodata outside the convex hull of the valid cells is the raster's frame (ragged quadrangle
+// edges, the margins of a warp): it is left out of the picture. Nodata inside the hull is a
+// void, even where it touches the edge (SRTM voids on high peaks do), and is filled.
 Image<CellState> classify_nodata(const Image<uint8_t>& valid) {
-  int w = valid.width(), h = valid.height();
-  Image<CellState> state(w, h, CellState::valid);
-  std::deque<std::pair<int, int>> queue;
-  auto seed = [&](int x, int y) {
-    if (!valid(x, y) && state(x, y) != CellState::outside) {
-      state(x, y) = CellState::outside;
-      queue.emplace_back(x, y);
+  const int w = valid.width(), h = valid.height();
+  // Boundary points: the leftmost and rightmost valid cell of each row.
+  std::vector<std::pair<double, double>> pts;
+  for (int y = 0; y < h; ++y) {
+    int l = -1, r = -1;
+    for (int x = 0; x < w; ++x)
+      if (valid(x, y)) { if (l < 0) l = x; r = x; }
+    if (l >= 0) {
+      pts.emplace_back(l - 0.5, y);
+      pts.emplace_back(r + 0.5, y);
     }
-  };
-  for (int x = 0; x < w; ++x) { seed(x, 0); seed(x, h - 1); }
-  for (int y = 0; y < h; ++y) { seed(0, y); seed(w - 1, y); }
-  while (!queue.empty()) {
-    auto [x, y] = queue.front();
-    queue.pop_front();
-    const int nx[4] = {x - 1, x + 1, x, x}, ny[4] = {y, y, y - 1, y + 1};
-    for (int k = 0; k < 4; ++k)
-      if (valid.contains(nx[k], ny[k])) seed(nx[k], ny[k]);
   }
-  for (size_t i = 0; i < valid.size(); ++i)
-    if (!valid[i] && state[i] != CellState::outside) state[i] = CellState::filled;
+  // Andrew's monotone chain.
+  std::sort(pts.begin(), pts.end());
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  auto cross = [](auto o, auto a, auto b) {
+    return (a.first - o.first) * (b.second - o.second) - (a.second - o.second) * (b.first - o.first);
+  };
+  std::vector<std::pair<double, double>> hull(2 * pts.size());
+  size_t k = 0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
+    hull[k++] = pts[i];
+  }
+  for (size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(hull[k - 2], hull[k - 1], pts[i - 1]) <= 0) --k;
+    hull[k++] = pts[i - 1];
+  }
+  hull.resize(k > 0 ? k - 1 : 0);
+  Image<CellState> state(w, h, CellState::valid);
+  for (int y = 0; y < h; ++y) {
+    // The hull's extent along this row.
+    double lo = 1e300, hi = -1e300;
+    for (size_t i = 0; i < hull.size(); ++i) {
+      auto a = hull[i], b = hull[(i + 1) % hull.size()];
+      if ((a.second - y) * (b.second - y) > 0) continue;
+      if (a.second == b.second) {
+        lo = std::min({lo, a.first, b.first});
+        hi = std::max({hi, a.first, b.first});
+      } else {
+        double x = a.first + (y - a.second) / (b.second - a.second) * (b.first - a.first);
+        lo = std::min(lo, x);
+        hi = std::max(hi, x);
+      }
+    }
+    for (int x = 0; x < w; ++x) {
+      if (valid(x, y)) continue;
+      state(x, y) = (x >= lo - 0.01 && x <= hi + 0.01) ? CellState::filled : CellState::outside;
+    }
+  }
   return state;
 }
 

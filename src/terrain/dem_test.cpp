@@ -44,8 +44,10 @@ TEST(LoadDem, EdgeNodataIsLeftOutAndVoidsAreFilled) {
   s.nodata = -9999;
   for (int y = 0; y < 20; ++y)
     for (int x = 0; x < 20; ++x) {
-      bool edge = x + y < 4;                          // ragged corner
-      bool hole = x >= 9 && x <= 11 && y >= 9 && y <= 11;  // interior void
+      bool edge = x + y < 4;                                   // ragged corner
+      bool hole = x >= 9 && x <= 11 && y >= 9 && y <= 11;        // interior void
+      bool rim = x >= 8 && x <= 11 && y == 19;                   // a void on the edge
+      if (rim) { s.values.push_back(-9999.0f); continue; }
       s.values.push_back(edge || hole ? -9999.0f : float(500 + x * 5));
     }
   Terrain t = load_dem(write_tiff("voids.tif", s), DemOptions{});
@@ -53,6 +55,7 @@ TEST(LoadDem, EdgeNodataIsLeftOutAndVoidsAreFilled) {
   EXPECT_EQ(t.state(10, 10), CellState::filled);
   EXPECT_NEAR(t.height(10, 10), 550, 10);  // smooth fill, not a pit
   EXPECT_EQ(t.state(15, 15), CellState::valid);
+  EXPECT_EQ(t.state(9, 19), CellState::filled) << "a void touching the edge is still a void";
 }
 
 TEST(LoadDem, RefusesWhatIsNotAHeight) {

@@ -1,0 +1,33 @@
+// Shared set-up for the benchmarks: the Rainier DEM, optionally resampled, and the stages up
+// to a G-buffer at poster size.
+#pragma once
+#include <gdal_priv.h>
+#include <gdal_utils.h>
+
+#include <filesystem>
+#include <string>
+
+#include "terrain/gdal_util.h"
+
+namespace panomap::bench {
+
+inline std::string rainier() { return std::string(PANOMAP_SHARED_DATA) + "/mt_rainier_srtm3.tif"; }
+
+// The Rainier tile resampled to w x h cells (the paper's 1889 x 1880 Yellowstone DEM size).
+inline std::string rainier_resampled(int w, int h) {
+  gdal_init();
+  const std::string out = (std::filesystem::temp_directory_path() /
+                           ("rainier_" + std::to_string(w) + "x" + std::to_string(h) + ".tif")).string();
+  if (std::filesystem::exists(out)) return out;
+  GDALDatasetH src = GDALOpen(rainier().c_str(), GA_ReadOnly);
+  std::string ws = std::to_string(w), hs = std::to_string(h);
+  const char* argv[] = {"-outsize", ws.c_str(), hs.c_str(), "-r", "cubic", nullptr};
+  GDALTranslateOptions* o = GDALTranslateOptionsNew(const_cast<char**>(argv), nullptr);
+  GDALDatasetH dst = GDALTranslate(out.c_str(), src, o, nullptr);
+  GDALTranslateOptionsFree(o);
+  GDALClose(dst);
+  GDALClose(src);
+  return out;
+}
+
+}  // namespace panomap::bench

@@ -1,0 +1,87 @@
+// Per-stage benchmarks on the Rainier DEM (1201 x 1201) at 5284 x 3587:
+// BVH + G-buffer (target <= 5 s), base shading (<= 0.5 s), fall lines (<= 3 s), and kernels.
+#include <benchmark/benchmark.h>
+#include <spdlog/spdlog.h>
+
+#include <memory>
+
+#include "app/config.h"
+#include "bench_util.h"
+#include "compose/composite.h"
+#include "render/gbuffer.h"
+#include "shade/base_colour.h"
+#include "shade/tone.h"
+#include "strokes/fall_lines.h"
+
+namespace {
+using namespace panomap;
+
+struct Poster {
+  Terrain terrain;
+  Surface surface;
+  Camera camera;
+  Light light;
+  GBuffer g;
+  Config config = default_config();
+  Poster() {
+    spdlog::set_level(spdlog::level::warn);
+    terrain = load_dem(bench::rainier(), DemOptions{});
+    classify(terrain, config.classify);
+    surface = build_surface(terrain, config.surface);
+    camera = make_camera(surface, 5284, 3587, config.camera);
+    TerrainScene scene(surface);
+    light = choose_light(scene, camera, config.light).light;
+    g = render(scene, camera, light, config.render);
+  }
+};
+Poster& poster() {
+  static Poster p;
+  return p;
+}
+
+void BM_SceneAndGBuffer(benchmark::State& state) {
+  Poster& p = poster();
+  for (auto _ : state) {
+    TerrainScene scene(p.surface);
+    GBuffer g = render(scene, p.camera, p.light, p.config.render);
+    benchmark::DoNotOptimize(g.luminance.data());
+  }
+}
+BENCHMARK(BM_SceneAndGBuffer)->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true)->UseRealTime();
+
+void BM_BaseShading(benchmark::State& state) {
+  Poster& p = poster();
+  for (auto _ : state) {
+    ToneResult t = tone(p.g);
+    Image<float> d = normalised_distance(p.g);
+    Image<Rgba8> b = base_colour(p.g, p.g.classes, t.tone, d, p.config.base);
+    benchmark::DoNotOptimize(b.data());
+  }
+}
+BENCHMARK(BM_BaseShading)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true)->UseRealTime();
+
+void BM_FallLines(benchmark::State& state) {
+  Poster& p = poster();
+  FallLineOptions o;
+  for (Class c : {Class::rock, Class::snow}) o.max_length[size_t(c)] = 70;
+  for (Class c : {Class::evergreen, Class::deciduous}) o.max_length[size_t(c)] = 50;
+  for (auto _ : state) {
+    FallField f = fall_field(p.g, p.g.classes, 5);
+    FallLines l = fall_lines(f, o);
+    benchmark::DoNotOptimize(l.pixels.data());
+  }
+}
+BENCHMARK(BM_FallLines)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true)->UseRealTime();
+
+void BM_Composite(benchmark::State& state) {
+  Image<Rgba8> a(5284, 3587, Rgba8{10, 20, 30, 255}), b(5284, 3587, Rgba8{200, 100, 0, 128});
+  for (auto _ : state) {
+    Image<Rgba8> c = composite({&a, &b, &b, &b});
+    benchmark::DoNotOptimize(c.data());
+  }
+}
+BENCHMARK(BM_Composite)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
