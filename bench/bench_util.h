@@ -21,10 +21,11 @@ inline std::string rainier_resampled(int w, int h) {
   if (std::filesystem::exists(out)) return out;
   GDALDatasetH src = GDALOpen(rainier().c_str(), GA_ReadOnly);
   std::string ws = std::to_string(w), hs = std::to_string(h);
-  const char* argv[] = {"-outsize", ws.c_str(), hs.c_str(), "-r", "cubic", nullptr};
-  GDALTranslateOptions* o = GDALTranslateOptionsNew(const_cast<char**>(argv), nullptr);
-  GDALDatasetH dst = GDALTranslate(out.c_str(), src, o, nullptr);
-  GDALTranslateOptionsFree(o);
+  // gdalwarp honours the SRTM nodata (a cubic gdal_translate would smear -32768 into voids).
+  const char* argv[] = {"-ts", ws.c_str(), hs.c_str(), "-r", "cubic", "-of", "GTiff", nullptr};
+  GDALWarpAppOptions* o = GDALWarpAppOptionsNew(const_cast<char**>(argv), nullptr);
+  GDALDatasetH dst = GDALWarp(out.c_str(), nullptr, 1, &src, o, nullptr);
+  GDALWarpAppOptionsFree(o);
   GDALClose(dst);
   GDALClose(src);
   return out;

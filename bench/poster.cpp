@@ -31,7 +31,7 @@ void BM_Preview(benchmark::State& state) {
   rq.dem = panomap::bench::rainier_resampled(1889, 1880);
   rq.config.width = 1280;
   rq.config.height = 720;
-  rq.dem_options.dem_max = 1280;
+  rq.dem_options.dem_max = 1000;  // as --preview does
   rq.output = (std::filesystem::temp_directory_path() / "panomap_preview.png").string();
   rq.quiet = true;
   for (auto _ : state) panomap::render_painting(rq);

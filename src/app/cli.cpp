@@ -71,7 +71,7 @@ RenderRequest make_request(const Flags& f, bool for_render) {
   if (f.preview) {
     c.width = 1280;
     c.height = 720;
-    rq.dem_options.dem_max = 1280;
+    rq.dem_options.dem_max = 1000;  // about the picture's own resolution
   }
   if (!f.size.empty()) parse_size(f.size, c);
   if (f.seed >= 0) c.seed = uint64_t(f.seed);

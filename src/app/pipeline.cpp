@@ -284,6 +284,45 @@ Report render_painting(const RenderRequest& rq) {
   }
   Image<Rgba8> sky_layer = sky(s.camera, c.base.sky, horizon_row(g));
   tm.stage("base");
+  const fs::path layer_dir(rq.layers_dir);
+  auto p = [&](const char* n) { return (layer_dir / n).string(); };
+  if (!rq.layers_dir.empty()) {
+    // The G-buffer channels go out now, so the big ones can be freed before the strokes.
+    write_gray8(p("luminance.png"), luminance8(g.luminance));
+    write_float(p("luminance.tif"), g.luminance);
+    Image<Rgba8> nrm(W, H), grad(W, H);
+    Image<uint8_t> shade_img(W, H), tone_img(W, H), cls8(W, H);
+    for (size_t i = 0; i < g.flags.size(); ++i) {
+      const Vec3 n = g.normal[i];
+      nrm[i] = g.is_terrain(i) ? to_rgba8(Rgb{n.x * 0.5f + 0.5f, n.y * 0.5f + 0.5f, n.z * 0.5f + 0.5f}, 1)
+                               : Rgba8{0, 0, 0, 255};
+      const Vec2 d = g.gradient[i];
+      grad[i] = to_rgba8(Rgb{d.x * 0.5f + 0.5f, d.y * 0.5f + 0.5f, g.is_terrain(i) ? 0.5f : 0.0f}, 1);
+      shade_img[i] = g.is_terrain(i) ? (g.in_shade(i) ? 80 : 255) : 0;
+      tone_img[i] = tr.tone[i] == kNoTone ? 0 : uint8_t(230 - 90 * tr.tone[i]);
+      cls8[i] = uint8_t(classes[i]);
+    }
+    write_rgba(p("normal.png"), nrm, false);
+    write_rgba(p("gradient.png"), grad, false);
+    write_float2(p("gradient.tif"), g.gradient);
+    Image<float> depth = g.distance;
+    float dmax = 0;
+    for (size_t i = 0; i < depth.size(); ++i)
+      if (g.is_terrain(i)) dmax = std::max(dmax, depth[i]);
+    Image<uint8_t> depth8(W, H);
+    for (size_t i = 0; i < depth.size(); ++i) {
+      if (!g.is_terrain(i)) depth[i] = 0;
+      depth8[i] = g.is_terrain(i) ? to_u8(1.0f - depth01[i]) : 0;
+    }
+    write_gray8(p("depth.png"), depth8);
+    write_float(p("depth.tif"), depth);
+    write_rgba(p("class.png"), class_colors(classes), false);
+    write_gray8(p("class.tif"), cls8);
+    write_gray8(p("shade.png"), shade_img);
+    write_gray8(p("tone.png"), tone_img);
+    write_float(p("facing.tif"), g.facing);
+  }
+  g.normal = {};  // 12 B/px nobody needs from here on (peak memory, issue "Poster size")
 
   FallLineOptions fo;
   for (Class k : {Class::evergreen, Class::deciduous})
@@ -291,7 +330,9 @@ Report render_painting(const RenderRequest& rq) {
   for (Class k : {Class::rock, Class::snow}) fo.max_length[size_t(k)] = scaled(c.cliff_length_px, px);
   const FallField field =
       fall_field(g, classes, c.field_smoothing_px >= 0 ? c.field_smoothing_px : auto_radius);
+  g.gradient = {};  // the field holds its own smoothed copy
   const FallLines lines = fall_lines(field, fo);
+  g.elevation = {};
   tm.stage("fall_lines");
 
   TreeOptions to = c.trees;
@@ -360,8 +401,6 @@ Report render_painting(const RenderRequest& rq) {
 
   if (!rq.output.empty()) write_rgba(rq.output, final_img, false);
   if (!rq.layers_dir.empty()) {
-    const fs::path d(rq.layers_dir);
-    auto p = [&](const char* n) { return (d / n).string(); };
     write_rgba(p("sky.png"), *layer_ptrs[0], true);
     write_rgba(p("base.png"), *layer_ptrs[1], true);
     write_rgba(p("water.png"), *layer_ptrs[2], true);
@@ -369,39 +408,6 @@ Report render_painting(const RenderRequest& rq) {
     write_rgba(p("snow.png"), *layer_ptrs[4], true);
     write_rgba(p("trees.png"), *layer_ptrs[5], true);
     write_rgba(p("final.png"), final_img, false);
-    write_gray8(p("luminance.png"), luminance8(g.luminance));
-    write_float(p("luminance.tif"), g.luminance);
-    Image<Rgba8> nrm(W, H), grad(W, H);
-    Image<uint8_t> shade_img(W, H), tone_img(W, H), cls8(W, H);
-    for (size_t i = 0; i < g.flags.size(); ++i) {
-      const Vec3 n = g.normal[i];
-      nrm[i] = g.is_terrain(i) ? to_rgba8(Rgb{n.x * 0.5f + 0.5f, n.y * 0.5f + 0.5f, n.z * 0.5f + 0.5f}, 1)
-                               : Rgba8{0, 0, 0, 255};
-      const Vec2 d = g.gradient[i];
-      grad[i] = to_rgba8(Rgb{d.x * 0.5f + 0.5f, d.y * 0.5f + 0.5f, g.is_terrain(i) ? 0.5f : 0.0f}, 1);
-      shade_img[i] = g.is_terrain(i) ? (g.in_shade(i) ? 80 : 255) : 0;
-      tone_img[i] = tr.tone[i] == kNoTone ? 0 : uint8_t(230 - 90 * tr.tone[i]);
-      cls8[i] = uint8_t(classes[i]);
-    }
-    write_rgba(p("normal.png"), nrm, false);
-    write_rgba(p("gradient.png"), grad, false);
-    write_float2(p("gradient.tif"), g.gradient);
-    Image<float> depth = g.distance;
-    float dmax = 0;
-    for (size_t i = 0; i < depth.size(); ++i)
-      if (g.is_terrain(i)) dmax = std::max(dmax, depth[i]);
-    Image<uint8_t> depth8(W, H);
-    for (size_t i = 0; i < depth.size(); ++i) {
-      if (!g.is_terrain(i)) depth[i] = 0;
-      depth8[i] = g.is_terrain(i) ? to_u8(1.0f - depth01[i]) : 0;
-    }
-    write_gray8(p("depth.png"), depth8);
-    write_float(p("depth.tif"), depth);
-    write_rgba(p("class.png"), class_colors(classes), false);
-    write_gray8(p("class.tif"), cls8);
-    write_gray8(p("shade.png"), shade_img);
-    write_gray8(p("tone.png"), tone_img);
-    write_float(p("facing.tif"), g.facing);
     // Fall lines drawn in colour over the base (the paper's Fig. 6 / 14).
     Image<Rgba8> fl = composite({&sky_layer, &base});
     for (size_t k = 0; k < lines.count(); ++k) {

@@ -221,9 +221,20 @@ Terrain load_dem(const std::string& path, const DemOptions& options) {
       linear = srs->GetLinearUnits();
       res_m = std::sqrt(std::hypot(gt[1], gt[4]) * std::hypot(gt[2], gt[5])) * linear;
     }
-    int longer = std::max(t.source_width, t.source_height);
-    if (options.dem_max > 0 && longer > options.dem_max) {
-      res_m *= double(longer) / options.dem_max;
+    // --dem-max bounds the longer side of the *prepared* grid: the source's extent in metres
+    // over N cells (a lat/lon tile changes its aspect when it becomes metric).
+    double ext_x = 0, ext_y = 0;
+    if (geographic) {
+      ext_x = t.source_width * std::hypot(gt[1], gt[4]) * kPi / 180 * kEarthRadius *
+              std::cos(deg2rad(t.georef.center_lat));
+      ext_y = t.source_height * std::hypot(gt[2], gt[5]) * kPi / 180 * kEarthRadius;
+    } else {
+      ext_x = t.source_width * std::hypot(gt[1], gt[4]) * linear;
+      ext_y = t.source_height * std::hypot(gt[2], gt[5]) * linear;
+    }
+    const double max_res = options.dem_max > 0 ? std::max(ext_x, ext_y) / options.dem_max : 0;
+    if (options.dem_max > 0 && max_res > res_m * 1.0001) {
+      res_m = max_res;
       warp = true;
       args.insert(args.end(), {"-r", "average"});
     } else {
