@@ -30,7 +30,7 @@ std::string show(const toml::node& n) {
   std::ostringstream os;
   if (auto s = n.as_string()) os << '"' << s->get() << '"';
   else if (auto a = n.as_array()) os << *a;
-  else if (auto t = n.as_table()) os << "a table";
+  else if (n.is_table()) os << "a table";
   else if (auto i = n.as_integer()) os << i->get();
   else if (auto f = n.as_floating_point()) os << f->get();
   else if (auto b = n.as_boolean()) os << (b->get() ? "true" : "false");
@@ -389,9 +389,10 @@ void apply_codes(Config& c, const toml::table& t, const Origin& o) {
     Origin at = o;
     at.line = int(v.source().begin.line);
     const std::string key = "landcover.codes." + std::string(k.str());
+    const std::string text(k.str());
     char* end = nullptr;
-    long code = std::strtol(std::string(k.str()).c_str(), &end, 10);
-    if (!end || *end != '\0' || k.str().empty())
+    const long code = std::strtol(text.c_str(), &end, 10);
+    if (!end || *end != '\0' || text.empty())
       throw InputError(fmt::format("{}: key '{}': expected a whole-number land-cover code", at.where(), key));
     auto s = v.as_string();
     std::optional<Class> cls = s ? class_from_name(s->get()) : std::nullopt;

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -33,21 +34,48 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Progress: on a terminal, one bar over the stages with an ETA from each stage's typical share
+// of a poster render; otherwise a plain log line per stage; nothing with --quiet.
 class Timings {
  public:
-  explicit Timings(bool quiet) : quiet_(quiet), start_(Clock::now()), last_(start_) {}
+  explicit Timings(bool quiet) : quiet_(quiet), tty_(isatty(2) != 0), start_(Clock::now()), last_(start_) {}
+  ~Timings() {
+    if (tty_ && !quiet_ && drawn_) std::fputs("\n", stderr);
+  }
   void stage(const std::string& name) {
     auto now = Clock::now();
     double s = std::chrono::duration<double>(now - last_).count();
     stages_.push_back({name, s});
     last_ = now;
-    if (!quiet_) spdlog::info("{:<14} {:7.2f} s", name, s);
+    if (quiet_) return;
+    if (!tty_) {
+      spdlog::info("{:<14} {:7.2f} s", name, s);
+      return;
+    }
+    done_ += weight(name);
+    const double elapsed = total();
+    const double eta = done_ > 0 ? elapsed / done_ * std::max(0.0, 1 - done_) : 0;
+    const int width = 30, fill = int(std::lround(std::min(1.0, done_) * width));
+    std::fprintf(stderr, "\r[%s%s] %-12s %6.1f s  ETA %5.1f s ", std::string(size_t(fill), '#').c_str(),
+                 std::string(size_t(width - fill), '.').c_str(), name.c_str(), elapsed, eta);
+    std::fflush(stderr);
+    drawn_ = true;
   }
   double total() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
   const std::vector<std::pair<std::string, double>>& stages() const { return stages_; }
 
  private:
-  bool quiet_;
+  static double weight(const std::string& n) {
+    static const std::map<std::string, double> w = {
+        {"dem", .06},   {"classes", .01},    {"surface", .03}, {"bvh", .02},      {"light", .01},
+        {"gbuffer", .23}, {"smoothing", .03}, {"base", .04},   {"fall_lines", .2}, {"trees", .09},
+        {"strokes", .16}, {"water", .01},     {"compose", .03}, {"write", .08}};
+    auto it = w.find(n);
+    return it == w.end() ? 0.0 : it->second;
+  }
+  bool quiet_, tty_;
+  bool drawn_ = false;
+  double done_ = 0;
   Clock::time_point start_, last_;
   std::vector<std::pair<std::string, double>> stages_;
 };
@@ -470,7 +498,7 @@ Report render_painting(const RenderRequest& rq) {
   j.value("seed", int64_t(c.seed));
   j.end();
   if (!rq.stats_path.empty()) write_text(rq.stats_path, j.str() + "\n");
-  if (!rq.quiet) spdlog::info("total          {:7.2f} s, peak {:.0f} MB", tm.total(), peak_rss_mb());
+  if (!rq.quiet && !isatty(2)) spdlog::info("total          {:7.2f} s, peak {:.0f} MB", tm.total(), peak_rss_mb());
   return {j.str(), {}};
 }
 

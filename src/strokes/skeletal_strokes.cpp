@@ -119,7 +119,7 @@ StrokeLayer skeletal_strokes(Class cls, const FallLines& lines, const FallField&
     const uint32_t origin = path[0];
     const float d01 = depth01[origin];
     const bool shade = g.in_shade(origin);
-    const int tn = tone[origin] == kNoTone ? kMedium : tone[origin];
+    const int tn = tone[origin] == kNoTone ? int(kMedium) : int(tone[origin]);
     const Rgb col = mix(colors.at(shade, tn, d01), colors.next_darker(shade, tn, d01),
                         float(o.darken_max) * hash_float(o.seed, id, 3));
     const float hw = float(w / 2);

@@ -34,7 +34,7 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
       t.facing = g.facing[p];
       t.scale = s;
       t.cls = classes[p];
-      t.tone = tone[p] == kNoTone ? kMedium : tone[p];
+      t.tone = tone[p] == kNoTone ? uint8_t(kMedium) : tone[p];
       t.shade = g.in_shade(p);
       t.index = uint32_t(seeds.size());
       seeds.push_back(t);

@@ -4,7 +4,7 @@
 #include <cpl_error.h>
 #include <gdal_utils.h>
 
-#include <filesystem>
+#include <cpl_vsi.h>
 #include <mutex>
 
 #include "core/check.h"
@@ -31,12 +31,12 @@ std::string last_gdal_error() {
 
 DatasetPtr open_raster(const std::string& path, const char* what) {
   gdal_init();
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec))
-    throw InputError(path + ": " + what + " file not found");
-  if (std::filesystem::is_directory(path, ec))
+  // VSIStat, not std::filesystem, so GDAL's virtual paths (/vsimem/, /vsizip/) work too.
+  VSIStatBufL st;
+  if (VSIStatL(path.c_str(), &st) != 0) throw InputError(path + ": " + what + " file not found");
+  if (VSI_ISDIR(st.st_mode))
     throw InputError(path + ": " + what + " is a folder; expected a raster file");
-  if (std::filesystem::file_size(path, ec) == 0)
+  if (st.st_size == 0)
     throw InputError(path + ": " + what + " file is empty; expected a raster (GeoTIFF, .dem, .hgt, .asc, ...)");
   CPLErrorReset();
   GDALDataset* ds = GDALDataset::FromHandle(
