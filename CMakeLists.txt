@@ -52,7 +52,7 @@ add_executable(panomap src/app/main.cpp)
 target_link_libraries(panomap PRIVATE panomap_lib panomap_warnings)
 
 enable_testing()
-file(GLOB PANOMAP_TESTS CONFIGURE_DEPENDS src/*/*_test.cpp tests/*_test.cpp)
+file(GLOB PANOMAP_TESTS CONFIGURE_DEPENDS src/*/*_test.cpp tests/*_test.cpp tests/*/*_test.cpp)
 add_executable(panomap_tests ${PANOMAP_TESTS})
 target_link_libraries(panomap_tests PRIVATE panomap_lib panomap_warnings GTest::gtest_main)
 target_include_directories(panomap_tests PRIVATE tests)
@@ -76,6 +76,8 @@ if(PANOMAP_BENCH)
 endif()
 
 if(PANOMAP_FUZZ)
+  # Instrument the library too, so the fuzzers see coverage inside it.
+  target_compile_options(panomap_lib PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
   foreach(f fuzz_config fuzz_dem)
     add_executable(${f} tests/fuzz/${f}.cpp)
     target_compile_options(${f} PRIVATE -fsanitize=fuzzer,address,undefined)

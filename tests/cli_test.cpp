@@ -10,182 +10,11 @@
 
 #include "compose/composite.h"
 #include "compose/image_io.h"
-#include "gdal_fixtures.h"
-#include "synthetic.h"
+#include "cli_util.h"
 
 namespace panomap {
 namespace fs = std::filesystem;
 using namespace test;
-
-namespace {
-
-struct CliRun {
-  int code = -1;
-  std::vector<std::string> err;
-  std::string out;
-};
-
-std::string slurp(const std::string& p) {
-  std::ifstream f(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
-}
-
-CliRun run(const std::string& args) {
-  const std::string dir = temp_dir();
-  const std::string o = dir + "/stdout.txt", e = dir + "/stderr.txt";
-  const std::string cmd = std::string(PANOMAP_BINARY) + " " + args + " >" + o + " 2>" + e + " </dev/null";
-  int status = std::system(cmd.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(o);
-  std::istringstream es(slurp(e));
-  for (std::string line; std::getline(es, line);) r.err.push_back(line);
-  return r;
-}
-
-std::string fresh_dir(const std::string& name) {
-  fs::path d = fs::path(temp_dir()) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d.string();
-}
-
-std::string write_text_file(const std::string& name, const std::string& text) {
-  std::string p = temp_dir() + "/" + name;
-  std::ofstream(p, std::ios::binary) << text;
-  return p;
-}
-
-std::string truncated_copy(const std::string& src, const std::string& name, double keep) {
-  std::string data = slurp(src);
-  return write_text_file(name, data.substr(0, size_t(double(data.size()) * keep)));
-}
-
-std::string corrupt_copy(const std::string& src, const std::string& name) {
-  std::string data = slurp(src);
-  for (size_t i = 600; i < data.size(); i += 7) data[i] = char(i * 31);
-  return write_text_file(name, data);
-}
-
-std::string huge_header() {
-  gdal_init();
-  std::string p = temp_dir() + "/huge.tif";
-  char** opts = nullptr;
-  opts = CSLSetNameValue(opts, "SPARSE_OK", "TRUE");
-  opts = CSLSetNameValue(opts, "TILED", "YES");
-  opts = CSLSetNameValue(opts, "BIGTIFF", "YES");
-  GDALDataset* ds = GetGDALDriverManager()->GetDriverByName("GTiff")->Create(
-      p.c_str(), 150000, 150000, 1, GDT_Int16, opts);
-  CSLDestroy(opts);
-  double gt[6] = {500000, 30, 0, 5200000, 0, -30};
-  ds->SetGeoTransform(gt);
-  OGRSpatialReference srs;
-  srs.importFromEPSG(32610);
-  ds->SetSpatialRef(&srs);
-  GDALClose(ds);
-  return p;
-}
-
-const std::string kZion = shared_data("zion_srtm.tif");
-const std::string kSmall = " --size 160x110 --quiet";
-
-struct BadCase {
-  std::string name;
-  std::string args;     // after "render", before -o
-  std::string mention;  // the file, key or value the message must name
-};
-
-}  // namespace
-
-TEST(BadInput, OneLineExitTwoNoOutputFile) {
-  TiffSpec plain;
-  plain.georef = false;
-  TiffSpec one;
-  one.width = one.height = 1;
-  one.values = {10};
-  TiffSpec thin;
-  thin.width = 2;
-  thin.height = 40;
-  TiffSpec nodata;
-  nodata.nodata = -1;
-  nodata.values.assign(64, -1.0f);
-  auto with = [](float v) {
-    TiffSpec s;
-    s.values.assign(64, 500.0f);
-    s.values[20] = v;
-    return s;
-  };
-  TiffSpec far;
-  far.epsg = 32645;
-  far.values.assign(64, 42.0f);
-  const std::string syntax = write_text_file("syntax.toml", "[camera\n");
-  const std::string unknown = write_text_file("unknown.toml", "[camera]\nzoom = 3\n");
-  const std::string wrong = write_text_file("wrong.toml", "[render]\nao_samples = \"lots\"\n");
-  const std::string range = write_text_file("range.toml", "[render]\nwidth = -640\n");
-  const std::string zero = write_text_file("zero.toml", "[fall_lines]\ntree_length_px = 0\n");
-  const std::string brush = write_text_file("brush.toml", "[rock]\nbrushes = [\"no_such_brush.png\"]\n");
-  const std::string skyimg = write_text_file("sky.toml", "[sky]\nimage = \"no_such_sky.png\"\n");
-  const std::string text_tif = write_text_file("text.tif", "this is not a raster\n");
-  const std::string empty = write_text_file("empty.tif", "");
-  const std::string folder = fresh_dir("a_folder.png");
-
-  const std::vector<BadCase> cases = {
-      {"truncated GeoTIFF", truncated_copy(kZion, "trunc.tif", 0.4), "trunc.tif"},
-      {"truncated header", truncated_copy(kZion, "trunc_head.tif", 0.001), "trunc_head.tif"},
-      {"corrupt GeoTIFF", corrupt_copy(kZion, "corrupt.tif"), "corrupt.tif"},
-      {"text file named .tif", text_tif, "text.tif"},
-      {"empty file", empty, "empty.tif"},
-      {"missing DEM", temp_dir() + "/nope.tif", "nope.tif"},
-      {"no georeference", write_tiff("plain.tif", plain), "--pixel-size"},
-      {"150000x150000 header", huge_header(), "--dem-max"},
-      {"1x1 raster", write_tiff("one.tif", one), "one.tif"},
-      {"2xN raster", write_tiff("thin.tif", thin), "thin.tif"},
-      {"all nodata", write_tiff("allnd.tif", nodata), "nodata"},
-      {"NaN heights", write_tiff("nan.tif", with(std::nanf(""))), "nan.tif"},
-      {"+inf heights", write_tiff("pinf.tif", with(INFINITY)), "inf"},
-      {"-inf heights", write_tiff("ninf.tif", with(-INFINITY)), "inf"},
-      {"heights of 1e30", write_tiff("e30.tif", with(1e30f)), "1e+30"},
-      {"land cover with no overlap", kZion + " --landcover " + write_tiff("far.tif", far), "far.tif"},
-      {"TOML syntax error", kZion + " --scene " + syntax, "syntax.toml:1"},
-      {"unknown key", kZion + " --scene " + unknown, "camera.zoom"},
-      {"wrong type", kZion + " --scene " + wrong, "render.ao_samples"},
-      {"negative size", kZion + " --scene " + range, "render.width"},
-      {"zero path length", kZion + " --scene " + zero, "fall_lines.tree_length_px"},
-      {"missing brush", kZion + " --scene " + brush, "no_such_brush.png"},
-      {"missing sky image", kZion + " --scene " + skyimg, "no_such_sky.png"},
-      {"bad --size", kZion + " --size 12by5", "--size"},
-      {"unknown style", kZion + " --style picasso", "picasso"},
-      {"bad --set", kZion + " --set camera.tilt_deg", "camera.tilt_deg"},
-      {"unknown --set key", kZion + " --set camera.zoom=2", "camera.zoom"},
-      {"out-of-range --set", kZion + " --set camera.tilt_deg=120", "camera.tilt_deg"},
-      {"unknown flag", kZion + " --frobnicate", "frobnicate"},
-      {"negative threads", kZion + " --threads -2", "--threads"},
-      {"bad crop", kZion + " --crop 1,2,3", "--crop"},
-  };
-  const std::string out_dir = fresh_dir("bad_out");
-  for (const BadCase& c : cases) {
-    SCOPED_TRACE(c.name);
-    const std::string out = out_dir + "/painting.png";
-    std::string args = c.args.find(' ') == std::string::npos ? c.args : c.args;
-    CliRun r = run("render " + args + kSmall + " -o " + out);
-    EXPECT_EQ(r.code, 2);
-    ASSERT_EQ(r.err.size(), 1u) << (r.err.empty() ? "" : r.err[0] + " / " + r.err.back());
-    EXPECT_NE(r.err[0].find(c.mention), std::string::npos) << r.err[0];
-    EXPECT_TRUE(fs::is_empty(out_dir)) << "left a file behind";
-  }
-  // Output paths.
-  for (auto [name, out, mention] :
-       {std::tuple{"missing output folder", temp_dir() + "/no/such/dir/p.png", std::string("does not exist")},
-        std::tuple{"output is a folder", folder, std::string("folder")},
-        std::tuple{"unsupported format", out_dir + "/p.jpg", std::string(".jpg")}}) {
-    SCOPED_TRACE(name);
-    CliRun r = run("render " + kZion + kSmall + " -o " + out);
-    EXPECT_EQ(r.code, 2);
-    ASSERT_EQ(r.err.size(), 1u);
-    EXPECT_NE(r.err[0].find(mention), std::string::npos) << r.err[0];
-  }
-  EXPECT_TRUE(fs::is_empty(out_dir));
-}
 
 TEST(Cli, HelpAndVersionExitZero) {
   EXPECT_EQ(run("--version").code, 0);
@@ -312,6 +141,46 @@ TEST(Cli, InfoDescribesTheDem) {
   EXPECT_NE(r.out.find("elevation"), std::string::npos);
   EXPECT_NE(r.out.find("light"), std::string::npos);
   EXPECT_NE(r.out.find("2.24 %"), std::string::npos) << r.out;
+}
+
+TEST(Cli, TransferSubcommandAndColorTarget) {
+  const std::string dir = fresh_dir("transfer");
+  ASSERT_EQ(run("render " + kZion + " --size 200x140 --quiet -o " + dir + "/src.png").code, 0);
+  Image<Rgba8> warm(64, 64);
+  for (size_t i = 0; i < warm.size(); ++i) warm[i] = {uint8_t(180 + i % 60), uint8_t(90 + i % 40), 40, 255};
+  write_rgba(dir + "/target.png", warm, false);
+  CliRun t = run("transfer " + dir + "/src.png " + dir + "/target.png -o " + dir + "/out.png");
+  ASSERT_EQ(t.code, 0) << (t.err.empty() ? "" : t.err[0]);
+  Image<Rgba8> src = read_rgba(dir + "/src.png"), out = read_rgba(dir + "/out.png");
+  double rs = 0, ro = 0, bs = 0, bo = 0;
+  for (size_t i = 0; i < src.size(); ++i) { rs += src[i].r; ro += out[i].r; bs += src[i].b; bo += out[i].b; }
+  EXPECT_GT(ro, rs);  // redder
+  EXPECT_LT(bo, bs);  // less blue
+  CliRun r = run("render " + kZion + " --size 200x140 --quiet --color-target " + dir + "/target.png -o " +
+                 dir + "/ct.png");
+  ASSERT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
+  Image<Rgba8> ct = read_rgba(dir + "/ct.png");
+  double rc = 0;
+  for (size_t i = 0; i < ct.size(); ++i) rc += ct[i].r;
+  EXPECT_GT(rc, rs);
+}
+
+TEST(Cli, CropPreviewAndMemoryGuard) {
+  const std::string dir = fresh_dir("crop");
+  // A window of the Rainier tile around the mountain, in lon/lat.
+  CliRun r = run("render " + shared_data("mt_rainier_srtm3.tif") +
+                 " --crop -121.9,46.7,-121.6,46.95 --size 240x160 --quiet --stats " + dir + "/s.json -o " + dir + "/c.png");
+  ASSERT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
+  EXPECT_NE(slurp(dir + "/s.json").find("\"grid_width\":"), std::string::npos);
+  CliRun p = run("render " + kZion + " --preview --quiet -o " + dir + "/p.png");
+  ASSERT_EQ(p.code, 0);
+  EXPECT_EQ(read_rgba(dir + "/p.png").width(), 1280);
+  CliRun m = run("render " + kZion + " --size 8000x6000 --max-memory 0.5 --quiet -o " + dir + "/m.png");
+  EXPECT_EQ(m.code, 2);
+  ASSERT_EQ(m.err.size(), 1u);
+  EXPECT_NE(m.err[0].find("GB"), std::string::npos) << m.err[0];
+  EXPECT_NE(m.err[0].find("--size"), std::string::npos) << m.err[0];
+  EXPECT_FALSE(fs::exists(dir + "/m.png"));
 }
 
 }  // namespace panomap

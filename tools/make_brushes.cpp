@@ -99,11 +99,13 @@ int main(int argc, char** argv) {
   for (int k = 0; k < 3; ++k) {
     write(dir + "/berann/cliff_" + std::to_string(k + 1) + ".png", 128, 16,
           [=](double u, double v) {
-            double taper = std::pow(std::sin(kPi * u), 0.5 + 0.3 * k) * (1 - 0.3 * u);
+            // Full width over most of the length, tapering at the ends (more on brush 3).
+            double taper = std::pow(std::sin(kPi * u), 0.2 + 0.1 * k) * (1 - 0.1 * k * u);
             double across = taper * 0.5 - std::abs(v - 0.5);
-            double streak = 0.75 + 0.25 * std::sin(v * 23 + k * 1.7) * std::sin(u * 9 + k);
-            double grain = 0.85 + 0.15 * h01(int(u * 128), int(v * 16) + 31 * k);
-            return smooth(0.08, across) * streak * grain;
+            // Streaks and grain vary the paint, but the body stays mostly opaque.
+            double streak = 0.86 + 0.14 * std::sin(v * 23 + k * 1.7) * std::sin(u * 9 + k);
+            double grain = 0.9 + 0.1 * h01(int(u * 128), int(v * 16) + 31 * k);
+            return smooth(0.05, across) * streak * grain;
           },
           [](double, double v) { return 1.05 - 0.2 * v; });
   }
@@ -112,7 +114,7 @@ int main(int argc, char** argv) {
     write(dir + "/niehues/cliff_" + std::to_string(k + 1) + ".png", 128, 16,
           [=](double u, double v) {
             double taper = std::min(1.0, std::min(u, 1 - u) * (6 + 4 * k));
-            return smooth(0.1, taper * 0.42 - std::abs(v - 0.5));
+            return smooth(0.06, taper * 0.48 - std::abs(v - 0.5));
           },
           [](double, double) { return 1.0; });
   }
@@ -120,9 +122,9 @@ int main(int argc, char** argv) {
   for (int k = 0; k < 2; ++k) {
     write(dir + "/snow_" + std::to_string(k + 1) + ".png", 128, 16,
           [=](double u, double v) {
-            double taper = std::pow(std::sin(kPi * u), 0.6);
+            double taper = std::pow(std::sin(kPi * u), 0.3);
             double across = taper * 0.5 - std::abs(v - 0.5);
-            return smooth(0.25, across) * (0.8 + 0.2 * std::sin(u * 13 + k * 2.1));
+            return smooth(0.15, across) * (0.85 + 0.15 * std::sin(u * 13 + k * 2.1));
           },
           [](double, double) { return 1.0; });
   }

@@ -180,6 +180,13 @@ Terrain load_dem(const std::string& path, const DemOptions& options) {
       out_gt = {0, t.dx, 0, 0, 0, -t.dy};
     }
   } else {
+    // A degenerate geotransform (zero, infinite or NaN cell sizes) cannot place a cell.
+    const double sx = std::hypot(gt[1], gt[4]), sy = std::hypot(gt[2], gt[5]);
+    const bool finite = std::all_of(gt, gt + 6, [](double v) { return std::isfinite(v); });
+    if (!finite || !(sx > 0) || !(sy > 0) || std::abs(gt[1] * gt[5] - gt[2] * gt[4]) <= 0)
+      throw InputError(fmt::format("{}: the geotransform ({:g}, {:g}, {:g}, {:g}, {:g}, {:g}) is "
+                                   "degenerate; expected finite, non-zero cell sizes",
+                                   path, gt[0], gt[1], gt[2], gt[3], gt[4], gt[5]));
     const bool geographic = srs->IsGeographic();
     const bool rotated = gt[2] != 0 || gt[4] != 0;
     // Centre of the raster in lon/lat, for the local projection and the classifier.
@@ -253,6 +260,9 @@ Terrain load_dem(const std::string& path, const DemOptions& options) {
       }
       warp = true;
     }
+    if (!std::isfinite(res_m) || !(res_m > 0))
+      throw InputError(fmt::format("{}: the cell size works out to {:g} m; expected a positive "
+                                   "size (check the CRS units and geotransform)", path, res_m));
     if (warp) {
       char* wkt = nullptr;
       target.exportToWkt(&wkt);

@@ -59,7 +59,8 @@ DatasetPtr warp_to_memory(GDALDataset* src, const std::vector<std::string>& args
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   GDALWarpAppOptions* opts = GDALWarpAppOptionsNew(argv.data(), nullptr);
-  PANOMAP_CHECK_MSG(opts != nullptr, "bad gdalwarp options");
+  if (!opts)  // the options come from the raster's own georeference
+    throw InputError(path + ": could not set up the warp (" + last_gdal_error() + ")");
   GDALDatasetH src_h = GDALDataset::ToHandle(src);
   int usage_error = 0;
   CPLErrorReset();

@@ -1,0 +1,100 @@
+// tests/bad_input (issue "Robustness"): each bad input gets exactly one line on stderr naming
+// the file, key or value, exit status 2, and leaves no output file, not even a partial one.
+#include <gtest/gtest.h>
+
+#include "cli_util.h"
+
+namespace panomap {
+using namespace test;
+
+TEST(BadInput, OneLineExitTwoNoOutputFile) {
+  TiffSpec plain;
+  plain.georef = false;
+  TiffSpec one;
+  one.width = one.height = 1;
+  one.values = {10};
+  TiffSpec thin;
+  thin.width = 2;
+  thin.height = 40;
+  TiffSpec nodata;
+  nodata.nodata = -1;
+  nodata.values.assign(64, -1.0f);
+  auto with = [](float v) {
+    TiffSpec s;
+    s.values.assign(64, 500.0f);
+    s.values[20] = v;
+    return s;
+  };
+  TiffSpec far;
+  far.epsg = 32645;
+  far.values.assign(64, 42.0f);
+  const std::string syntax = write_text_file("syntax.toml", "[camera\n");
+  const std::string unknown = write_text_file("unknown.toml", "[camera]\nzoom = 3\n");
+  const std::string wrong = write_text_file("wrong.toml", "[render]\nao_samples = \"lots\"\n");
+  const std::string range = write_text_file("range.toml", "[render]\nwidth = -640\n");
+  const std::string zero = write_text_file("zero.toml", "[fall_lines]\ntree_length_px = 0\n");
+  const std::string brush = write_text_file("brush.toml", "[rock]\nbrushes = [\"no_such_brush.png\"]\n");
+  const std::string skyimg = write_text_file("sky.toml", "[sky]\nimage = \"no_such_sky.png\"\n");
+  const std::string text_tif = write_text_file("text.tif", "this is not a raster\n");
+  const std::string empty = write_text_file("empty.tif", "");
+  const std::string folder = fresh_dir("a_folder.png");
+
+  const std::vector<BadCase> cases = {
+      {"truncated GeoTIFF", truncated_copy(kZion, "trunc.tif", 0.4), "trunc.tif"},
+      {"truncated header", truncated_copy(kZion, "trunc_head.tif", 0.001), "trunc_head.tif"},
+      {"corrupt GeoTIFF", corrupt_copy(kZion, "corrupt.tif"), "corrupt.tif"},
+      {"text file named .tif", text_tif, "text.tif"},
+      {"empty file", empty, "empty.tif"},
+      {"missing DEM", temp_dir() + "/nope.tif", "nope.tif"},
+      {"no georeference", write_tiff("plain.tif", plain), "--pixel-size"},
+      {"150000x150000 header", huge_header(), "--dem-max"},
+      {"1x1 raster", write_tiff("one.tif", one), "one.tif"},
+      {"2xN raster", write_tiff("thin.tif", thin), "thin.tif"},
+      {"all nodata", write_tiff("allnd.tif", nodata), "nodata"},
+      {"NaN heights", write_tiff("nan.tif", with(std::nanf(""))), "nan.tif"},
+      {"+inf heights", write_tiff("pinf.tif", with(INFINITY)), "inf"},
+      {"-inf heights", write_tiff("ninf.tif", with(-INFINITY)), "inf"},
+      {"heights of 1e30", write_tiff("e30.tif", with(1e30f)), "1e+30"},
+      {"land cover with no overlap", kZion + " --landcover " + write_tiff("far.tif", far), "far.tif"},
+      {"TOML syntax error", kZion + " --scene " + syntax, "syntax.toml:1"},
+      {"unknown key", kZion + " --scene " + unknown, "camera.zoom"},
+      {"wrong type", kZion + " --scene " + wrong, "render.ao_samples"},
+      {"negative size", kZion + " --scene " + range, "render.width"},
+      {"zero path length", kZion + " --scene " + zero, "fall_lines.tree_length_px"},
+      {"missing brush", kZion + " --scene " + brush, "no_such_brush.png"},
+      {"missing sky image", kZion + " --scene " + skyimg, "no_such_sky.png"},
+      {"bad --size", kZion + " --size 12by5", "--size"},
+      {"unknown style", kZion + " --style picasso", "picasso"},
+      {"bad --set", kZion + " --set camera.tilt_deg", "camera.tilt_deg"},
+      {"unknown --set key", kZion + " --set camera.zoom=2", "camera.zoom"},
+      {"out-of-range --set", kZion + " --set camera.tilt_deg=120", "camera.tilt_deg"},
+      {"unknown flag", kZion + " --frobnicate", "frobnicate"},
+      {"negative threads", kZion + " --threads -2", "--threads"},
+      {"bad crop", kZion + " --crop 1,2,3", "--crop"},
+  };
+  const std::string out_dir = fresh_dir("bad_out");
+  for (const BadCase& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string out = out_dir + "/painting.png";
+    std::string args = c.args.find(' ') == std::string::npos ? c.args : c.args;
+    CliRun r = run("render " + args + kSmall + " -o " + out);
+    EXPECT_EQ(r.code, 2);
+    ASSERT_EQ(r.err.size(), 1u) << (r.err.empty() ? "" : r.err[0] + " / " + r.err.back());
+    EXPECT_NE(r.err[0].find(c.mention), std::string::npos) << r.err[0];
+    EXPECT_TRUE(fs::is_empty(out_dir)) << "left a file behind";
+  }
+  // Output paths.
+  for (auto [name, out, mention] :
+       {std::tuple{"missing output folder", temp_dir() + "/no/such/dir/p.png", std::string("does not exist")},
+        std::tuple{"output is a folder", folder, std::string("folder")},
+        std::tuple{"unsupported format", out_dir + "/p.jpg", std::string(".jpg")}}) {
+    SCOPED_TRACE(name);
+    CliRun r = run("render " + kZion + kSmall + " -o " + out);
+    EXPECT_EQ(r.code, 2);
+    ASSERT_EQ(r.err.size(), 1u);
+    EXPECT_NE(r.err[0].find(mention), std::string::npos) << r.err[0];
+  }
+  EXPECT_TRUE(fs::is_empty(out_dir));
+}
+
+}  // namespace panomap
