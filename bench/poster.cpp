@@ -10,14 +10,21 @@
 
 namespace {
 
-void BM_Poster(benchmark::State& state) {
+// The Rainier DEM at the paper's Yellowstone size, painted at width x height.
+panomap::RenderRequest request(int width, int height, int dem_max) {
   spdlog::set_level(spdlog::level::warn);
   panomap::RenderRequest rq;
   rq.dem = panomap::bench::rainier_resampled(1889, 1880);
-  rq.config.width = 5284;
-  rq.config.height = 3587;
-  rq.output = (std::filesystem::temp_directory_path() / "panomap_poster.png").string();
+  rq.config.width = width;
+  rq.config.height = height;
+  rq.dem_options.dem_max = dem_max;
+  rq.output = (std::filesystem::temp_directory_path() / "panomap_bench.png").string();
   rq.quiet = true;
+  return rq;
+}
+
+void BM_Poster(benchmark::State& state) {
+  const panomap::RenderRequest rq = request(5284, 3587, 0);
   for (auto _ : state) panomap::render_painting(rq);
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -26,14 +33,7 @@ void BM_Poster(benchmark::State& state) {
 BENCHMARK(BM_Poster)->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true)->UseRealTime();
 
 void BM_Preview(benchmark::State& state) {
-  spdlog::set_level(spdlog::level::warn);
-  panomap::RenderRequest rq;
-  rq.dem = panomap::bench::rainier_resampled(1889, 1880);
-  rq.config.width = 1280;
-  rq.config.height = 720;
-  rq.dem_options.dem_max = 1000;  // as --preview does
-  rq.output = (std::filesystem::temp_directory_path() / "panomap_preview.png").string();
-  rq.quiet = true;
+  const panomap::RenderRequest rq = request(1280, 720, 1000);  // as --preview does
   for (auto _ : state) panomap::render_painting(rq);
 }
 BENCHMARK(BM_Preview)->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true)->UseRealTime();

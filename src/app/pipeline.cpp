@@ -149,7 +149,21 @@ Stage1 prepare(const RenderRequest& rq, Timings& tm) {
   return s;
 }
 
-void write_input_json(Json& j, const Stage1& s) {
+// Share of the valid (not left-out) DEM cells in each class.
+std::array<double, kClassCount> class_shares(const Terrain& t) {
+  std::array<double, kClassCount> n{};
+  double total = 0;
+  for (size_t i = 0; i < t.classes.size(); ++i)
+    if (t.state[i] != CellState::outside) {
+      n[size_t(t.classes[i])] += 1;
+      total += 1;
+    }
+  for (double& v : n) v = total > 0 ? v / total : 0;
+  return n;
+}
+
+// input, classes, class_codes, camera and light: what info and render both report.
+void write_view_json(Json& j, const Stage1& s, double shade_fraction) {
   const Terrain& t = s.terrain;
   j.begin_object("input")
       .value("width", t.source_width)
@@ -162,16 +176,9 @@ void write_input_json(Json& j, const Stage1& s) {
       .value("elevation_max_m", t.max_height)
       .value("nodata_fraction", t.nodata_fraction)
       .end();
-  std::array<int64_t, kClassCount> n{};
-  int64_t total = 0;
-  for (size_t i = 0; i < t.classes.size(); ++i)
-    if (t.state[i] != CellState::outside) {
-      n[size_t(t.classes[i])]++;
-      ++total;
-    }
+  const auto shares = class_shares(t);
   j.begin_object("classes");
-  for (int k = 1; k < kClassCount; ++k)
-    j.value(std::string(kClassNames[size_t(k)]), total ? double(n[size_t(k)]) / double(total) : 0.0);
+  for (int k = 1; k < kClassCount; ++k) j.value(std::string(kClassNames[size_t(k)]), shares[size_t(k)]);
   j.end();
   j.begin_object("class_codes");
   for (int k = 0; k < kClassCount; ++k) j.value(std::string(kClassNames[size_t(k)]), k);
@@ -184,6 +191,11 @@ void write_input_json(Json& j, const Stage1& s) {
       .value("distance_m", c.distance_m)
       .begin_array("eye").value("", c.eye.x).value("", c.eye.y).value("", c.eye.z).end()
       .begin_array("target").value("", c.target.x).value("", c.target.y).value("", c.target.z).end()
+      .end();
+  j.begin_object("light")
+      .value("azimuth_deg", s.light.azimuth_deg)
+      .value("altitude_deg", s.light.altitude_deg)
+      .value("shade_fraction", shade_fraction)
       .end();
 }
 
@@ -221,12 +233,7 @@ Report terrain_info(const RenderRequest& rq) {
   Stage1 s = prepare(rq, tm);
   Json j;
   j.begin_object();
-  write_input_json(j, s);
-  j.begin_object("light")
-      .value("azimuth_deg", s.light.azimuth_deg)
-      .value("altitude_deg", s.light.altitude_deg)
-      .value("shade_fraction", s.probe_shade)
-      .end();
+  write_view_json(j, s, s.probe_shade);
   j.end();
   const Terrain& t = s.terrain;
   std::string txt;
@@ -237,13 +244,10 @@ Report terrain_info(const RenderRequest& rq) {
                      t.georef.has_crs ? t.georef.crs_name : "no CRS");
   txt += fmt::format("elevation       {:.1f} .. {:.1f} m\n", t.min_height, t.max_height);
   txt += fmt::format("nodata          {:.2f} %\n", 100 * t.nodata_fraction);
-  std::array<int64_t, kClassCount> n{};
-  int64_t total = 0;
-  for (size_t i = 0; i < t.classes.size(); ++i)
-    if (t.state[i] != CellState::outside) { n[size_t(t.classes[i])]++; ++total; }
+  const auto shares = class_shares(t);
   txt += "classes        ";
   for (int k = 1; k < kClassCount; ++k)
-    txt += fmt::format(" {} {:.1f} %", kClassNames[size_t(k)], total ? 100.0 * n[size_t(k)] / total : 0.0);
+    txt += fmt::format(" {} {:.1f} %", kClassNames[size_t(k)], 100.0 * shares[size_t(k)]);
   txt += "\n";
   const Camera& c = s.camera;
   txt += fmt::format("camera          heading {:.1f} deg, tilt {:.1f} deg, fov {:.2f} deg, distance {:.0f} m\n",
@@ -455,12 +459,7 @@ Report render_painting(const RenderRequest& rq) {
 
   Json j;
   j.begin_object();
-  write_input_json(j, s);
-  j.begin_object("light")
-      .value("azimuth_deg", s.light.azimuth_deg)
-      .value("altitude_deg", s.light.altitude_deg)
-      .value("shade_fraction", shade)
-      .end();
+  write_view_json(j, s, shade);
   j.begin_object("image").value("width", W).value("height", H).end();
   j.begin_object("tones");
   for (int k = 1; k < kClassCount; ++k) {
