@@ -11,6 +11,7 @@
 #include <toml++/toml.h>
 
 #include "core/check.h"
+#include "core/fs.h"
 
 namespace panomap {
 namespace fs = std::filesystem;
@@ -167,7 +168,7 @@ class Registry {
              if (!s || s->get().empty()) bad(o, key, expected, n);
              fs::path p(s->get());
              if (p.is_relative()) p = o.dir / p;
-             if (!fs::is_regular_file(p))
+             if (!is_file(p))
                throw InputError(fmt::format("{}: key '{}': brush image {} not found", o.where(),
                                             key, p.string()));
              out.push_back(p.lexically_normal().string());
@@ -189,7 +190,7 @@ class Registry {
            if (s->get().empty()) { ref.clear(); return; }
            fs::path p(s->get());
            if (p.is_relative()) p = o.dir / p;
-           if (!fs::is_regular_file(p))
+           if (!is_file(p))
              throw InputError(fmt::format("{}: key '{}': image {} not found", o.where(), key, p.string()));
            ref = p.string();
          },
@@ -460,18 +461,18 @@ std::string data_dir() {
   std::error_code ec;
   fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   for (fs::path p = exe.parent_path(); !p.empty() && p != p.root_path(); p = p.parent_path())
-    if (fs::is_directory(p / "styles") && fs::is_directory(p / "brushes")) return p.string();
+    if (is_dir(p / "styles") && is_dir(p / "brushes")) return p.string();
   return PANOMAP_SOURCE_DIR;
 }
 
 std::string resolve_style(const std::string& name) {
   fs::path p(name);
   if (p.extension() == ".toml") {
-    if (!fs::is_regular_file(p)) throw InputError(name + ": style file not found");
+    if (!is_file(p)) throw InputError(name + ": style file not found");
     return p.string();
   }
   fs::path builtin = fs::path(data_dir()) / "styles" / (name + ".toml");
-  if (!fs::is_regular_file(builtin))
+  if (!is_file(builtin))
     throw InputError(fmt::format("--style {}: no such style; expected berann, niehues or a .toml file", name));
   return builtin.string();
 }

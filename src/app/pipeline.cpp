@@ -15,6 +15,7 @@
 #include <memory>
 
 #include "app/json.h"
+#include "core/fs.h"
 #include "compose/color_transfer.h"
 #include "compose/composite.h"
 #include "compose/image_io.h"
@@ -265,7 +266,7 @@ Report render_painting(const RenderRequest& rq) {
   const Config& c = rq.config;
   const int W = c.width, H = c.height;
   if (!rq.output.empty()) check_output_path(rq.output);
-  if (!rq.layers_dir.empty() && !fs::is_directory(rq.layers_dir))
+  if (!rq.layers_dir.empty() && !is_dir(rq.layers_dir))
     throw InputError("--layers " + rq.layers_dir + ": folder does not exist");
   if (!rq.stats_path.empty()) check_output_path(rq.stats_path);
   {

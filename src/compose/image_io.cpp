@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/check.h"
+#include "core/fs.h"
 
 namespace panomap {
 namespace fs = std::filesystem;
@@ -135,7 +136,7 @@ void write_text(const std::string& path, const std::string& text) {
 }
 
 Image<Rgba8> read_rgba(const std::string& path) {
-  if (!fs::is_regular_file(path)) throw InputError(path + ": image not found");
+  if (!is_file(path)) throw InputError(path + ": image not found");
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);  // keep straight alpha as stored
   auto in = OIIO::ImageInput::open(path, &config);

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "core/check.h"
+#include "core/fs.h"
 
 namespace panomap {
 
@@ -23,7 +24,7 @@ float Brush::sample(const Image<float>& im, float u, float v) {
 }
 
 Brush load_brush(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path))
+  if (!is_file(path))
     throw InputError(path + ": brush image not found");
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);  // tone must not be premultiplied by alpha
