@@ -33,36 +33,70 @@ FallField fall_field(const GBuffer& g, const Image<Class>& classes, int radius) 
       f.label[i] = lab;
     }
   });
-  // Box smoothing of the unit vectors, separable, masked by class and depth continuity
-  // with the centre pixel, then renormalised; two passes approximate a Gaussian.
-  Image<Vec2> cur = g.gradient, tmp(W, H);
-  auto same_surface = [&](size_t i, size_t j, int d) {
-    const uint8_t a = f.label[i], b = f.label[j];
-    if (b == 0 || (a & 0x7f) != (b & 0x7f)) return false;
-    return !((a | b) & FallField::kEdge) || g.continuous(i, j, float(std::abs(d)));
+  // Box smoothing of the unit vectors, separable, masked by class and depth continuity, then
+  // renormalised; two passes approximate a Gaussian. Each line is cut into runs of one
+  // class away from silhouettes, where a prefix sum gives each box in O(1); pixels next to a
+  // depth jump sum their box explicitly with the distance test.
+  Image<Vec2> cur = g.gradient;
+  const float jump = g.jump_per_px;
+  auto box_line = [&](const Vec2* in, const uint8_t* lab, const float* dist, Vec2* out, int n,
+                      std::vector<Vec2>& prefix) {
+    prefix.resize(size_t(n) + 1);
+    prefix[0] = {0, 0};
+    for (int k = 0; k < n; ++k) prefix[size_t(k) + 1] = prefix[size_t(k)] + in[k];
+    int a = 0;
+    while (a < n) {
+      const uint8_t l = lab[a];
+      if (l == 0) { out[a] = {0, 0}; ++a; continue; }
+      if (l & FallField::kEdge) {
+        Vec2 sum{0, 0};
+        for (int d = -radius; d <= radius; ++d) {
+          const int j = a + d;
+          if (j < 0 || j >= n || (lab[j] & 0x7f) != (l & 0x7f)) continue;
+          const float ta = dist[a], tb = dist[j];
+          if (std::abs(ta - tb) <= jump * std::min(ta, tb) * float(std::abs(d))) sum = sum + in[j];
+        }
+        out[a] = sum;
+        ++a;
+        continue;
+      }
+      int b = a + 1;
+      while (b < n && lab[b] == l) ++b;
+      for (int k = a; k < b; ++k) {
+        const int lo = std::max(a, k - radius), hi = std::min(b - 1, k + radius);
+        out[k] = prefix[size_t(hi) + 1] - prefix[size_t(lo)];
+      }
+      a = b;
+    }
   };
   for (int pass = 0; pass < (radius > 0 ? 2 : 0); ++pass) {
+    Image<Vec2> tmp(W, H);
     tbb::parallel_for(0, H, [&](int y) {
-      for (int x = 0; x < W; ++x) {
-        const size_t i = tmp.index(x, y);
-        if (!f.label[i]) continue;
-        Vec2 sum{0, 0};
-        for (int d = std::max(-radius, -x); d <= std::min(radius, W - 1 - x); ++d)
-          if (same_surface(i, i + size_t(ptrdiff_t(d)), d)) sum = sum + cur[i + size_t(ptrdiff_t(d))];
-        tmp[i] = sum;
-      }
+      std::vector<Vec2> prefix;
+      const size_t o = tmp.index(0, y);
+      box_line(&cur[o], &f.label[o], &g.distance[o], &tmp[o], W, prefix);
     });
-    tbb::parallel_for(0, H, [&](int y) {
-      for (int x = 0; x < W; ++x) {
-        const size_t i = tmp.index(x, y);
-        if (!f.label[i]) continue;
-        Vec2 sum{0, 0};
-        for (int d = std::max(-radius, -y); d <= std::min(radius, H - 1 - y); ++d) {
-          const size_t j = tmp.index(x, y + d);
-          if (same_surface(i, j, d)) sum = sum + tmp[j];
+    // Columns, in blocks gathered into contiguous lines (cache-friendly).
+    constexpr int kBlock = 16;
+    tbb::parallel_for(0, (W + kBlock - 1) / kBlock, [&](int bx) {
+      const int x0 = bx * kBlock, nx = std::min(kBlock, W - x0);
+      const size_t n = static_cast<size_t>(H);
+      std::vector<Vec2> in(n), out(n), prefix;
+      std::vector<uint8_t> lab(n);
+      std::vector<float> dist(n);
+      for (int c = 0; c < nx; ++c) {
+        for (int y = 0; y < H; ++y) {
+          const size_t i = tmp.index(x0 + c, y);
+          in[size_t(y)] = tmp[i];
+          lab[size_t(y)] = f.label[i];
+          dist[size_t(y)] = g.distance[i];
         }
-        const float l = length(sum);
-        cur[i] = l > 1e-6f ? sum * (1.0f / l) : Vec2{0, 0};
+        box_line(in.data(), lab.data(), dist.data(), out.data(), H, prefix);
+        for (int y = 0; y < H; ++y) {
+          const Vec2 v = out[size_t(y)];
+          const float l = length(v);
+          cur(x0 + c, y) = l > 1e-6f ? v * (1.0f / l) : Vec2{0, 0};
+        }
       }
     });
   }

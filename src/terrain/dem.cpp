@@ -217,6 +217,7 @@ Terrain load_dem(const std::string& path, const DemOptions& options) {
       // distortion for an area of a few degrees.
       target.Clear();
       target.CopyGeogCSFrom(srs);
+      target.SetProjCS("local transverse Mercator (panomap)");
       target.SetTM(t.georef.center_lat, t.georef.center_lon, 1.0, 0, 0);
       target.SetLinearUnits(SRS_UL_METER, 1.0);
       double ddx = std::hypot(gt[1], gt[4]) * kPi / 180 * kEarthRadius *
@@ -381,8 +382,11 @@ Terrain load_dem(const std::string& path, const DemOptions& options) {
                   CE_None);
     PANOMAP_CHECK(mb->RasterIO(GF_Write, 0, 0, cw, ch, maskf.data(), cw, ch, GDT_Float32, 0,
                                0) == CE_None);
+    // Work rasters in memory: by default GDAL puts them as files in the current folder.
+    char** fill_opts = CSLSetNameValue(nullptr, "TEMP_FILE_DRIVER", "MEM");
     CPLErr err = GDALFillNodata(GDALRasterBand::ToHandle(hb), GDALRasterBand::ToHandle(mb),
-                                double(std::max(cw, ch)), 0, 2, nullptr, nullptr, nullptr);
+                                double(std::max(cw, ch)), 0, 2, fill_opts, nullptr, nullptr);
+    CSLDestroy(fill_opts);
     PANOMAP_CHECK_MSG(err == CE_None, last_gdal_error());
     PANOMAP_CHECK(hb->RasterIO(GF_Read, 0, 0, cw, ch, zc.data(), cw, ch, GDT_Float32, 0, 0) ==
                   CE_None);
