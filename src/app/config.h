@@ -27,6 +27,7 @@ struct Config {
   ClassifyOptions classify;
   LandcoverTable landcover = nlcd_table();
   CameraOptions camera;
+  std::optional<double> heading_deg;  // camera.heading_deg; unset = automatic
   LightOptions light;
   RenderOptions render;
   int smoothing_radius_px = -1;  // class boundary smoothing; -1 = auto (one DEM cell)

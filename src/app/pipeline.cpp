@@ -112,6 +112,27 @@ struct Stage1 {
   double probe_shade = 0;
 };
 
+// The automatic viewpoint: of the four compass headings, the one whose framed view shows the
+// terrain largest (pixels per metre at its centre), so a long DEM is seen along its short
+// axis. North wins near-ties (within 5 %), then east, west, south: maps are read north-up.
+double choose_heading(const Terrain& t, const Config& c) {
+  const int step = std::max(1, std::max(t.height.width(), t.height.height()) / 128);
+  double best = 0, best_scale = -1;
+  for (double h : {0.0, 90.0, 270.0, 180.0}) {
+    SurfaceOptions so = c.surface;
+    so.heading_deg = h;
+    CameraOptions co = c.camera;
+    co.heading_deg = h;
+    const Camera cam = make_camera(framing_points(t, so, step), c.width, c.height, co);
+    const double scale = cam.focal_px / cam.distance_m;
+    if (scale > best_scale * 1.05) {
+      best_scale = scale;
+      best = h;
+    }
+  }
+  return best;
+}
+
 Stage1 prepare(const RenderRequest& rq, Timings& tm) {
   const Config& c = rq.config;
   Stage1 s;
@@ -137,10 +158,12 @@ Stage1 prepare(const RenderRequest& rq, Timings& tm) {
   classify(s.terrain, c.classify);
   tm.stage("classes");
   SurfaceOptions so = c.surface;
-  so.heading_deg = c.camera.heading_deg;
+  CameraOptions co = c.camera;
+  co.heading_deg = c.heading_deg ? *c.heading_deg : choose_heading(s.terrain, c);
+  so.heading_deg = co.heading_deg;
   s.surface = build_surface(s.terrain, so);
   tm.stage("surface");
-  s.camera = make_camera(s.surface, c.width, c.height, c.camera);
+  s.camera = make_camera(s.surface, c.width, c.height, co);
   s.scene = std::make_unique<TerrainScene>(s.surface);
   tm.stage("bvh");
   LightChoice lc = choose_light(*s.scene, s.camera, c.light);

@@ -8,6 +8,19 @@
 namespace panomap {
 
 Camera make_camera(const Surface& s, int width, int height, const CameraOptions& o) {
+  std::vector<Vec3> pts;
+  const int step = std::max(1, std::max(s.width, s.height) / 256);
+  auto add = [&](int i, int j) {
+    if (s.state(i, j) != CellState::outside) pts.push_back(s.position[s.index(i, j)]);
+  };
+  for (int j = 0; j < s.height; j += step)
+    for (int i = 0; i < s.width; i += step) add(i, j);
+  for (int j = 0; j < s.height; ++j) { add(0, j); add(s.width - 1, j); }
+  for (int i = 0; i < s.width; ++i) { add(i, 0); add(i, s.height - 1); }
+  return make_camera(pts, width, height, o);
+}
+
+Camera make_camera(const std::vector<Vec3>& points, int width, int height, const CameraOptions& o) {
   Camera c;
   c.width = width;
   c.height = height;
@@ -21,17 +34,8 @@ Camera make_camera(const Surface& s, int width, int height, const CameraOptions&
 
   // Terrain box (vertices that are in the picture).
   Vec3d lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-  const int step = std::max(1, std::max(s.width, s.height) / 256);
   auto for_vertices = [&](auto&& fn) {
-    for (int j = 0; j < s.height; j += step)
-      for (int i = 0; i < s.width; i += step)
-        if (s.state(i, j) != CellState::outside) fn(to_d(s.position[s.index(i, j)]));
-    for (int j = 0; j < s.height; ++j)  // always include the edges
-      for (int i : {0, s.width - 1})
-        if (s.state(i, j) != CellState::outside) fn(to_d(s.position[s.index(i, j)]));
-    for (int i = 0; i < s.width; ++i)
-      for (int j : {0, s.height - 1})
-        if (s.state(i, j) != CellState::outside) fn(to_d(s.position[s.index(i, j)]));
+    for (const Vec3& p : points) fn(to_d(p));
   };
   for_vertices([&](Vec3d p) {
     lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
@@ -80,8 +84,9 @@ Camera make_camera(const Surface& s, int width, int height, const CameraOptions&
   if (o.fov_deg) {
     c.focal_px = width / 2.0 / std::tan(deg2rad(*o.fov_deg) / 2);
   } else {
-    // Fit the width; the terrain then fills the picture below the sky band.
-    c.focal_px = width / (xmax - xmin);
+    // Fit the width (of the far band, by `fill`) and the whole height below the sky band:
+    // the picture never cuts the foreground off.
+    c.focal_px = std::min(width / (xmax - xmin), height * (1 - o.sky_band) / (ymax - ymin));
   }
   c.fov_deg = rad2deg(2 * std::atan(width / 2.0 / c.focal_px));
   c.cx = width / 2.0 - c.focal_px * (xmin + xmax) / 2;
@@ -89,8 +94,9 @@ Camera make_camera(const Surface& s, int width, int height, const CameraOptions&
   // picture, lower it to the bottom edge (more sky rather than a blank foreground).
   const double top = o.sky_band * height;
   c.cy = top + c.focal_px * ymax;
+  // The near edge is ragged (its relief): let the lowest points run 3 % past the bottom.
   const double bottom = c.cy - c.focal_px * ymin;
-  if (bottom < height) c.cy += height - bottom;
+  if (bottom < 1.03 * height) c.cy += 1.03 * height - bottom;
   return c;
 }
 

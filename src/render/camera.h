@@ -51,7 +51,9 @@ struct Camera {
   }
 };
 
-// Builds the camera for an output size; framing comes from the surface's vertices.
+// Builds the camera for an output size; framing comes from the surface's vertices (or from
+// framing_points(), which gives the same view without building the surface).
 Camera make_camera(const Surface& surface, int width, int height, const CameraOptions& options);
+Camera make_camera(const std::vector<Vec3>& points, int width, int height, const CameraOptions& options);
 
 }  // namespace panomap

@@ -86,6 +86,66 @@ std::vector<Vec3> vertex_normals(const std::vector<Vec3>& p, int w, int h) {
   return n;
 }
 
+namespace {
+
+// The bend of the base along the view axis, shared by the surface and the framing points.
+struct Bend {
+  Vec2 f, l;  // view axis and its right
+  double cx, cy, dx, dy, umin;
+  BaseBend bend;
+  Bend(const Terrain& t, const SurfaceOptions& o) {
+    const int w = t.height.width(), h = t.height.height();
+    const double hd = deg2rad(o.heading_deg);
+    f = {float(std::sin(hd)), float(std::cos(hd))};
+    l = {f.y, -f.x};
+    cx = (w - 1) / 2.0;
+    cy = (h - 1) / 2.0;
+    dx = t.dx;
+    dy = t.dy;
+    double umax = -1e300;
+    umin = 1e300;
+    for (int j : {0, h - 1})
+      for (int i : {0, w - 1}) {
+        double u = dot(plan(i, j), f);
+        umin = std::min(umin, u);
+        umax = std::max(umax, u);
+      }
+    bend = BaseBend::from_angle(o.curvature_deg, umax - umin);
+  }
+  Vec2 plan(int i, int j) const { return {float((i - cx) * dx), float((cy - j) * dy)}; }
+  // Position of grid vertex (i, j) at exaggerated elevation e; also the bend angle and
+  // curvature there.
+  Vec3 position(int i, int j, double e, double& th, double& kap) const {
+    const Vec2 q = plan(i, j);
+    const double u = dot(q, f), v = dot(q, l);
+    const double X = bend.x_of_arc(u - umin);
+    th = bend.angle(X);
+    kap = bend.curvature(X);
+    // Base point (along, up) = (X, aX^2); base normal N = (-sin, cos).
+    const double along = umin + X - e * std::sin(th);
+    const double up = bend.a * X * X + e * std::cos(th);
+    return {float(f.x * along + l.x * v), float(f.y * along + l.y * v), float(up)};
+  }
+};
+
+}  // namespace
+
+std::vector<Vec3> framing_points(const Terrain& t, const SurfaceOptions& o, int step) {
+  const Bend b(t, o);
+  const Exaggeration ex{t.min_height, t.max_height, o.exaggeration_low, o.exaggeration_high};
+  const int w = t.height.width(), h = t.height.height();
+  std::vector<Vec3> pts;
+  double th, kap;
+  auto add = [&](int i, int j) {
+    if (t.state(i, j) != CellState::outside) pts.push_back(b.position(i, j, ex(t.height(i, j)), th, kap));
+  };
+  for (int j = 0; j < h; j += step)
+    for (int i = 0; i < w; i += step) add(i, j);
+  for (int j = 0; j < h; ++j) { add(0, j); add(w - 1, j); }
+  for (int i = 0; i < w; ++i) { add(i, 0); add(i, h - 1); }
+  return pts;
+}
+
 Surface build_surface(const Terrain& t, const SurfaceOptions& o) {
   Surface s;
   const int w = t.height.width(), h = t.height.height();
@@ -102,36 +162,21 @@ Surface build_surface(const Terrain& t, const SurfaceOptions& o) {
   for (size_t k = 0; k < s.elevation.size(); ++k) s.elevation[k] = float(ex(t.height[k]));
   const std::vector<Vec3> g_flat = flat_gradients(s.elevation, w, h, t.dx, t.dy);
 
-  const double hd = deg2rad(o.heading_deg);
-  const Vec2 f{float(std::sin(hd)), float(std::cos(hd))};  // horizontal view axis
-  const Vec2 l{f.y, -f.x};                                 // to the viewer's right
+  const Bend b(t, o);
+  const Vec2 f = b.f, l = b.l;
   s.forward = f;
-  const double cx = (w - 1) / 2.0, cy = (h - 1) / 2.0;
-  auto plan = [&](int i, int j) { return Vec2{float((i - cx) * t.dx), float((cy - j) * t.dy)}; };
-  double umin = 1e300, umax = -1e300;
-  for (int j : {0, h - 1})
-    for (int i : {0, w - 1}) {
-      double u = dot(plan(i, j), f);
-      umin = std::min(umin, u);
-      umax = std::max(umax, u);
-    }
-  s.near_u = umin;
-  s.bend = BaseBend::from_angle(o.curvature_deg, umax - umin);
+  s.near_u = b.umin;
+  s.bend = b.bend;
 
   s.position.resize(s.elevation.size());
   s.gradient.resize(s.elevation.size());
   tbb::parallel_for(0, h, [&](int j) {
     for (int i = 0; i < w; ++i) {
       const size_t k = s.index(i, j);
-      const Vec2 q = plan(i, j);
-      const double u = dot(q, f), v = dot(q, l), e = s.elevation[k];
-      const double X = s.bend.x_of_arc(u - umin);
-      const double th = s.bend.angle(X), kap = s.bend.curvature(X);
+      const double e = s.elevation[k];
+      double th, kap;
+      s.position[k] = b.position(i, j, e, th, kap);
       const double ct = std::cos(th), st = std::sin(th);
-      // Base point (along, up) = (X, aX^2); base normal N = (-sin, cos); tangent T = (cos, sin).
-      const double along = umin + X - e * st;
-      const double up = s.bend.a * X * X + e * ct;
-      s.position[k] = {float(f.x * along + l.x * v), float(f.y * along + l.y * v), float(up)};
       // Exact Jacobian of (s, v, h') -> P: R(theta) * diag(1 - h'kappa, 1, 1) (notes §1.3).
       const Vec3 g = g_flat[k];
       const double gu = g.x * f.x + g.y * f.y, gv = g.x * l.x + g.y * l.y, gz = g.z;

@@ -58,6 +58,10 @@ struct Surface {
 
 Surface build_surface(const Terrain& terrain, const SurfaceOptions& options);
 
+// Curved, exaggerated positions of every step-th vertex that is in the picture: enough to
+// frame a view without building the whole surface (used to choose the heading).
+std::vector<Vec3> framing_points(const Terrain& terrain, const SurfaceOptions& options, int step);
+
 // The paper's first-order derivatives: central differences in metres per metre on the
 // exaggerated heights, g = (h'x, h'y, h'x^2 + h'y^2), the uphill tangent (notes §1.1).
 std::vector<Vec3> flat_gradients(const std::vector<float>& elevation, int width, int height,

@@ -72,7 +72,7 @@ struct ClassifyOptions {
   double snowline_fraction = 0.5;    // auto snowline = min + fraction * relief
   double snow_aspect_shift_m = 250;  // snowline lowered this much on shaded (poleward) slopes
   double snow_max_slope_deg = 42;    // steeper than this: no snow holds, it is rock
-  double treeline_below_snow_m = 700;
+  double treeline_below_snow_m = 550;
   double rock_slope_deg = 38;
   double grass_slope_deg = 5;
   double deciduous_fraction = 0.35;  // lowest share of the forest belt is deciduous
