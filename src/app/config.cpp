@@ -289,6 +289,8 @@ void Registry::build() {
        "share of the picture height kept for sky above the terrain");
   real("camera.fill", c.camera.fill, 0, 1, "", "4.1",
        "0: the whole terrain fits the width; 1: its far band fills the width (sides cropped)");
+  real("camera.crop_foreground", c.camera.crop_foreground, 0, 0.9, "", "4.1",
+       "share of the terrain's picture height that may run off the bottom to fill the width");
   // light (principle 7)
   real_auto("light.azimuth_deg", c.light.azimuth_deg, -360, 360, "deg", "3.1",
             "compass direction the light comes from; auto = front-left, diagonal to the ridges");

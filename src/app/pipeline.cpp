@@ -112,22 +112,35 @@ struct Stage1 {
   double probe_shade = 0;
 };
 
-// The automatic viewpoint: of the four compass headings, the one whose framed view shows the
-// terrain largest (pixels per metre at its centre), so a long DEM is seen along its short
-// axis. North wins near-ties (within 5 %), then east, west, south: maps are read north-up.
+// The automatic viewpoint: of the four compass headings, the one that shows the terrain
+// largest (pixels per metre at its centre) with its high ground in the background, as
+// panorama painters compose (mountains rising against the sky, the foreground open):
+// score = scale * exp(0.6 * corr(distance along the view, elevation)). Near-ties (5 %) go to
+// north, then east, west, south: maps are read north-up.
 double choose_heading(const Terrain& t, const Config& c) {
-  const int step = std::max(1, std::max(t.height.width(), t.height.height()) / 128);
-  double best = 0, best_scale = -1;
-  for (double h : {0.0, 90.0, 270.0, 180.0}) {
+  const int w = t.height.width(), h = t.height.height();
+  const int step = std::max(1, std::max(w, h) / 128);
+  double best = 0, best_score = -1;
+  for (double hd : {0.0, 90.0, 270.0, 180.0}) {
     SurfaceOptions so = c.surface;
-    so.heading_deg = h;
+    so.heading_deg = hd;
     CameraOptions co = c.camera;
-    co.heading_deg = h;
+    co.heading_deg = hd;
     const Camera cam = make_camera(framing_points(t, so, step), c.width, c.height, co);
-    const double scale = cam.focal_px / cam.distance_m;
-    if (scale > best_scale * 1.05) {
-      best_scale = scale;
-      best = h;
+    const double fx = std::sin(deg2rad(hd)), fy = std::cos(deg2rad(hd));
+    double n = 0, su = 0, sh = 0, suu = 0, shh = 0, suh = 0;
+    for (int j = 0; j < h; j += step)
+      for (int i = 0; i < w; i += step) {
+        if (t.state(i, j) == CellState::outside) continue;
+        const double u = fx * i * t.dx - fy * j * t.dy, z = t.height(i, j);
+        n += 1; su += u; sh += z; suu += u * u; shh += z * z; suh += u * z;
+      }
+    const double vu = suu / n - (su / n) * (su / n), vh = shh / n - (sh / n) * (sh / n);
+    const double corr = vu > 0 && vh > 0 ? (suh / n - su / n * sh / n) / std::sqrt(vu * vh) : 0;
+    const double score = cam.focal_px / cam.distance_m * std::exp(0.6 * corr);
+    if (score > best_score * 1.05) {
+      best_score = score;
+      best = hd;
     }
   }
   return best;

@@ -84,9 +84,10 @@ Camera make_camera(const std::vector<Vec3>& points, int width, int height, const
   if (o.fov_deg) {
     c.focal_px = width / 2.0 / std::tan(deg2rad(*o.fov_deg) / 2);
   } else {
-    // Fit the width (of the far band, by `fill`) and the whole height below the sky band:
-    // the picture never cuts the foreground off.
-    c.focal_px = std::min(width / (xmax - xmin), height * (1 - o.sky_band) / (ymax - ymin));
+    // Fit the width (of the far band, by `fill`) and the height below the sky band.
+    // A share of the foreground (crop_foreground) may run off the bottom to fill the width.
+    c.focal_px = std::min(width / (xmax - xmin), height * (1 - o.sky_band) / (ymax - ymin) /
+                                                     (1 - std::clamp(o.crop_foreground, 0.0, 0.9)));
   }
   c.fov_deg = rad2deg(2 * std::atan(width / 2.0 / c.focal_px));
   c.cx = width / 2.0 - c.focal_px * (xmin + xmax) / 2;

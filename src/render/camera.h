@@ -17,6 +17,8 @@ struct CameraOptions {
   double sky_band = 0.12;                 // share of the picture height kept for sky
   double fill = 1.0;                      // 0: the whole terrain fits the width; 1: the far
                                           // band fills it (near corners cropped)
+  double crop_foreground = 0.2;           // share of the terrain's picture height that may
+                                          // run off the bottom so the terrain fills the width
 };
 
 struct Camera {
