@@ -253,7 +253,8 @@ void Registry::build() {
        "bend of the base plane at the far edge (y = a x^2, arc length kept); 0 = flat");
   // classifier
   real_auto("classify.snowline_m", c.classify.snowline_m, -500, 9000, "m", "-",
-            "snowline of the automatic classifier; auto = min + fraction x relief");
+            "snowline of the automatic classifier; auto = the higher of min + fraction x relief "
+            "and 0.8 x the climatic snowline at the DEM's latitude");
   real("classify.snowline_fraction", c.classify.snowline_fraction, 0, 1, "", "-",
        "auto snowline as a share of the relief above the lowest point");
   real("classify.snow_aspect_shift_m", c.classify.snow_aspect_shift_m, 0, 2000, "m", "-",

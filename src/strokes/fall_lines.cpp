@@ -1,6 +1,8 @@
 #include "strokes/fall_lines.h"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <cmath>
@@ -184,15 +186,31 @@ FallLines fall_lines(const FallField& f, const FallLineOptions& o) {
   const int band_rows = std::max(16, o.band_rows);
   const int bands = std::max(1, (H + band_rows - 1) / band_rows);
 
-  // Elevation range per class, for its buckets.
-  std::vector<float> lo(classes.size(), 1e30f), hi(classes.size(), -1e30f);
-  for (size_t i = 0; i < g.flags.size(); ++i) {
-    const uint8_t lab = f.label[i] & 0x7f;
-    for (size_t ci = 0; ci < classes.size(); ++ci)
-      if (lab == uint8_t(classes[ci])) {
-        lo[ci] = std::min(lo[ci], g.elevation[i]);
-        hi[ci] = std::max(hi[ci], g.elevation[i]);
-      }
+  // Elevation range per class, for its buckets (one parallel pass; min/max are exact, so
+  // the reduction order does not matter).
+  using Range = std::array<std::pair<float, float>, kClassCount>;
+  Range empty;
+  empty.fill({1e30f, -1e30f});
+  const Range range = tbb::parallel_reduce(
+      tbb::blocked_range<int>(0, H), empty,
+      [&](const tbb::blocked_range<int>& r, Range acc) {
+        for (int y = r.begin(); y < r.end(); ++y)
+          for (size_t i = size_t(y) * size_t(W), e = i + size_t(W); i < e; ++i) {
+            auto& [l, h] = acc[f.label[i] & 0x7f];
+            l = std::min(l, g.elevation[i]);
+            h = std::max(h, g.elevation[i]);
+          }
+        return acc;
+      },
+      [](Range a, const Range& b) {
+        for (size_t k = 0; k < a.size(); ++k)
+          a[k] = {std::min(a[k].first, b[k].first), std::max(a[k].second, b[k].second)};
+        return a;
+      });
+  std::vector<float> lo(classes.size()), hi(classes.size());
+  for (size_t ci = 0; ci < classes.size(); ++ci) {
+    lo[ci] = range[size_t(classes[ci])].first;
+    hi[ci] = range[size_t(classes[ci])].second;
   }
 
   struct Task {  // one class in one band
