@@ -3,6 +3,8 @@
 #include <tbb/parallel_for.h>
 
 #include <array>
+#include <cmath>
+#include <vector>
 
 namespace panomap {
 
@@ -43,18 +45,22 @@ Image<Class> smooth_class_boundaries(const GBuffer& g, int radius) {
       if (y - last <= radius + 1) near(x, y) = 1;
     }
   });
-  // Large boxes are sampled on a sparser lattice (every step-th pixel): the vote is the same
-  // up to sampling noise and the cost stays ~50 taps per pixel at poster size.
-  const int step = std::max(1, radius / 3);
+  // Large boxes are sampled on a lattice of at most 7 x 7 taps spread over the box: the vote
+  // is the same up to sampling noise, and the cost per pixel stays constant as the radius
+  // (one DEM cell in pixels) grows with the output size.
+  const int n = std::min(2 * radius + 1, 7);
+  std::vector<int> offs;
+  for (int k = 0; k < n; ++k)
+    offs.push_back(n == 1 ? 0 : int(std::lround(-radius + double(k) * 2 * radius / (n - 1))));
   tbb::parallel_for(0, H, [&](int y) {
     for (int x = 0; x < W; ++x) {
       const size_t i = g.classes.index(x, y);
       if (!near(x, y) || !g.is_terrain(i)) continue;
       std::array<int, kClassCount> count{};
-      for (int dy = -radius; dy <= radius; dy += step) {
+      for (int dy : offs) {
         int yy = y + dy;
         if (yy < 0 || yy >= H) continue;
-        for (int dx = -radius; dx <= radius; dx += step) {
+        for (int dx : offs) {
           int xx = x + dx;
           if (xx < 0 || xx >= W) continue;
           size_t j = g.classes.index(xx, yy);

@@ -183,7 +183,9 @@ FallLines fall_lines(const FallField& f, const FallLineOptions& o) {
   std::vector<Class> classes;
   for (int c = 1; c < kClassCount; ++c)
     if (o.max_length[size_t(c)] > 0) classes.push_back(Class(c));
-  const int band_rows = std::max(16, o.band_rows);
+  // Bands of about band_rows x 2642 pixels: the elevation order jumps around inside a band,
+  // so keeping its pixel count fixed keeps the tracing cache-friendly at any width.
+  const int band_rows = std::max(16, int(int64_t(o.band_rows) * 2642 / std::max(W, 2642)));
   const int bands = std::max(1, (H + band_rows - 1) / band_rows);
 
   // Elevation range per class, for its buckets (one parallel pass; min/max are exact, so
