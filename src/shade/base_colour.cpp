@@ -80,23 +80,23 @@ Image<float> silhouettes(const GBuffer& g, const SilhouetteOptions& o, double wi
     }
   });
   if (o.mode == SilhouetteMode::halo) {
-    // Spread the edge upward/outward with a linear falloff, onto far pixels only.
+    // Spread each crest upward over r pixels of the far surface with a linear falloff: one
+    // bottom-to-top scan per column, remembering the nearest crest below (O(1) per pixel,
+    // whatever the width).
     Image<float> spread = s;
-    tbb::parallel_for(0, H, [&](int y) {
-      for (int x = 0; x < W; ++x) {
+    tbb::parallel_for(0, W, [&](int x) {
+      int edge_y = -1;
+      for (int y = H - 1; y >= 0; --y) {
         const size_t i = s.index(x, y);
-        if (!g.is_terrain(i)) continue;
-        float best = 0;
-        for (int d = 1; d <= r; ++d) {
-          int yy = y + d;  // the crest lies below the far slope it occludes
-          if (yy >= H) break;
-          size_t j = s.index(x, yy);
-          if (s[j] > 0 && g.continuous(i, j, float(d)) && g.is_terrain(j)) {
-            best = std::max(best, 1.0f - float(d) / float(r + 1));
-            break;
-          }
+        if (s[i] > 0) {
+          edge_y = y;
+          continue;
         }
-        spread[i] = std::max(spread[i], best);
+        if (edge_y < 0 || !g.is_terrain(i)) continue;
+        const int d = edge_y - y;
+        if (d > r) continue;
+        if (g.continuous(i, s.index(x, edge_y), float(d)))
+          spread[i] = std::max(spread[i], 1.0f - float(d) / float(r + 1));
       }
     });
     return spread;

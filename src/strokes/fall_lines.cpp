@@ -83,21 +83,30 @@ FallField fall_field(const GBuffer& g, const Image<Class>& classes, int radius) 
     tbb::parallel_for(0, (W + kBlock - 1) / kBlock, [&](int bx) {
       const int x0 = bx * kBlock, nx = std::min(kBlock, W - x0);
       const size_t n = static_cast<size_t>(H);
-      std::vector<Vec2> in(n), out(n), prefix;
-      std::vector<uint8_t> lab(n);
-      std::vector<float> dist(n);
-      for (int c = 0; c < nx; ++c) {
-        for (int y = 0; y < H; ++y) {
-          const size_t i = tmp.index(x0 + c, y);
-          in[size_t(y)] = tmp[i];
-          lab[size_t(y)] = f.label[i];
-          dist[size_t(y)] = g.distance[i];
+      // Gather the block row by row (contiguous reads), then run each column as a line.
+      std::vector<Vec2> in(n * kBlock), out(n), prefix;
+      std::vector<uint8_t> lab(n * kBlock);
+      std::vector<float> dist(n * kBlock);
+      for (int y = 0; y < H; ++y) {
+        const size_t row = tmp.index(x0, y);
+        for (int c = 0; c < nx; ++c) {
+          const size_t k = size_t(c) * n + size_t(y);
+          in[k] = tmp[row + size_t(c)];
+          lab[k] = f.label[row + size_t(c)];
+          dist[k] = g.distance[row + size_t(c)];
         }
-        box_line(in.data(), lab.data(), dist.data(), out.data(), H, prefix);
-        for (int y = 0; y < H; ++y) {
-          const Vec2 v = out[size_t(y)];
+      }
+      for (int c = 0; c < nx; ++c) {
+        const size_t o = size_t(c) * n;
+        box_line(&in[o], &lab[o], &dist[o], out.data(), H, prefix);
+        for (int y = 0; y < H; ++y) in[o + size_t(y)] = out[size_t(y)];
+      }
+      for (int y = 0; y < H; ++y) {
+        const size_t row = tmp.index(x0, y);
+        for (int c = 0; c < nx; ++c) {
+          const Vec2 v = in[size_t(c) * n + size_t(y)];
           const float l = length(v);
-          cur(x0 + c, y) = l > 1e-6f ? v * (1.0f / l) : Vec2{0, 0};
+          cur[row + size_t(c)] = l > 1e-6f ? v * (1.0f / l) : Vec2{0, 0};
         }
       }
     });
