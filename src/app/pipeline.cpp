@@ -154,6 +154,9 @@ Stage1 prepare(const RenderRequest& rq, Timings& tm) {
   if (!rq.landcover.empty()) {
     LandcoverResult lc = load_landcover(rq.landcover, s.terrain, c.landcover);
     s.terrain.classes = std::move(lc.classes);
+    // Slivers the land cover misses (up to 1 % of the grid) take their neighbours' classes.
+    extend_landcover(s.terrain.classes, s.terrain.state,
+                     std::max(2, std::max(s.terrain.height.width(), s.terrain.height.height()) / 100));
     s.unknown_codes = lc.unknown;
     s.landcover_coverage = lc.coverage;
     if (!lc.unknown.empty()) {

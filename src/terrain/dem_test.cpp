@@ -129,6 +129,19 @@ TEST(Landcover, ZionSharesMatchTheNlcdFile) {
     EXPECT_NEAR(got[size_t(k)] / covered, expect[size_t(k)] / total, 0.02) << kClassNames[size_t(k)];
 }
 
+TEST(Landcover, SliversTakeTheirNeighboursClasses) {
+  Image<Class> c(30, 10, Class::none);
+  Image<CellState> st(30, 10, CellState::valid);
+  for (int y = 0; y < 10; ++y)
+    for (int x = 0; x < 26; ++x) c(x, y) = x < 13 ? Class::grass : Class::evergreen;
+  st(29, 0) = CellState::outside;
+  extend_landcover(c, st, 2);
+  EXPECT_EQ(c(26, 5), Class::evergreen);
+  EXPECT_EQ(c(27, 5), Class::evergreen);
+  EXPECT_EQ(c(28, 5), Class::none);  // farther than 2 cells: left to the classifier
+  EXPECT_EQ(c(29, 0), Class::none);
+}
+
 TEST(Landcover, NoOverlapIsAnError) {
   Terrain t = load_dem(shared_data("zion_srtm.tif"), DemOptions{});
   TiffSpec far;  // UTM 45N, the other side of the globe

@@ -93,4 +93,28 @@ LandcoverResult load_landcover(const std::string& path, const Terrain& terrain,
   return r;
 }
 
+void extend_landcover(Image<Class>& classes, const Image<CellState>& state, int max_cells) {
+  const int w = classes.width(), h = classes.height();
+  std::vector<uint32_t> frontier, next;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (classes(x, y) != Class::none) frontier.push_back(uint32_t(classes.index(x, y)));
+  for (int ring = 0; ring < max_cells && !frontier.empty(); ++ring) {
+    next.clear();
+    // Claims within a ring go in frontier order, so the result is deterministic.
+    for (uint32_t i : frontier) {
+      const int x = int(i % uint32_t(w)), y = int(i / uint32_t(w));
+      const int nx[4] = {x - 1, x + 1, x, x}, ny[4] = {y, y, y - 1, y + 1};
+      for (int k = 0; k < 4; ++k) {
+        if (!classes.contains(nx[k], ny[k])) continue;
+        const size_t j = classes.index(nx[k], ny[k]);
+        if (classes[j] != Class::none || state[j] == CellState::outside) continue;
+        classes[j] = classes[i];
+        next.push_back(uint32_t(j));
+      }
+    }
+    frontier.swap(next);
+  }
+}
+
 }  // namespace panomap

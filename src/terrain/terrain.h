@@ -67,6 +67,11 @@ struct LandcoverResult {
 LandcoverResult load_landcover(const std::string& path, const Terrain& terrain,
                                const LandcoverTable& table);
 
+// Grows the land cover's classes over uncovered cells up to `max_cells` away (nearest covered
+// cell, 4-connected rings): a sliver the land cover misses along the DEM's edge (grids and
+// CRSs never line up exactly) takes its neighbours' classes; larger gaps stay for classify().
+void extend_landcover(Image<Class>& classes, const Image<CellState>& state, int max_cells);
+
 struct ClassifyOptions {
   std::optional<double> snowline_m;  // auto: max(min + fraction*relief, 0.8*climatic)
   double snowline_fraction = 0.5;    // auto snowline = min + fraction * relief
