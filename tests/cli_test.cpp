@@ -94,7 +94,8 @@ TEST(Cli, LayerFilesCompositeToFinal) {
                       std::abs(mine[i].b - fin[i].b)});
   EXPECT_LE(worst, 1);
   for (const char* n : {"luminance.png", "normal.png", "gradient.tif", "depth.tif", "class.tif", "shade.png",
-                        "tone.png", "fall_lines.png", "fall_lines_id.tif", "facing.tif", "tree_seeds.csv"})
+                        "tone.png", "fall_lines.png", "fall_lines_id.tif", "facing.tif", "tree_seeds.csv",
+                        "gbuffer.exr"})
     EXPECT_TRUE(fs::exists(dir + "/" + n)) << n;
   EXPECT_EQ(slurp(dir + "/tree_seeds.csv").rfind("x,y,distance,facing,class,size\n", 0), 0u);
 }

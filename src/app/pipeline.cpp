@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 
 #include "app/json.h"
@@ -393,6 +394,20 @@ Report render_painting(const RenderRequest& rq) {
     write_gray8(p("shade.png"), shade_img);
     write_gray8(p("tone.png"), tone_img);
     write_float(p("facing.tif"), g.facing);
+    // The whole G-buffer as one multichannel EXR, for inspection in a compositor.
+    const float inf = std::numeric_limits<float>::infinity();
+    write_channels(p("gbuffer.exr"), W, H,
+                   {{"Y", [&](size_t i) { return g.luminance[i]; }},
+                    {"N.X", [&](size_t i) { return g.normal[i].x; }},
+                    {"N.Y", [&](size_t i) { return g.normal[i].y; }},
+                    {"N.Z", [&](size_t i) { return g.normal[i].z; }},
+                    {"gradient.X", [&](size_t i) { return g.gradient[i].x; }},
+                    {"gradient.Y", [&](size_t i) { return g.gradient[i].y; }},
+                    {"Z", [&](size_t i) { return g.is_terrain(i) ? g.distance[i] : inf; }},
+                    {"elevation", [&](size_t i) { return g.elevation[i]; }},
+                    {"facing", [&](size_t i) { return g.facing[i]; }},
+                    {"class", [&](size_t i) { return float(classes[i]); }},
+                    {"shade", [&](size_t i) { return g.in_shade(i) ? 1.0f : 0.0f; }}});
   }
   g.normal = {};  // 12 B/px nobody needs from here on (peak memory, issue "Poster size")
 

@@ -70,7 +70,8 @@ void check_output_path(const std::string& path) {
   if (fs::is_directory(p, ec))
     throw InputError(path + ": the output path is a folder; expected a file name such as map.png");
   const std::string ext = lower_ext(path);
-  if (ext != ".png" && ext != ".tif" && ext != ".tiff" && ext != ".json" && ext != ".csv")
+  if (ext != ".png" && ext != ".tif" && ext != ".tiff" && ext != ".json" && ext != ".csv" &&
+      ext != ".exr")
     throw InputError(path + ": unsupported output format '" + ext + "'; use .png or .tif");
   fs::path dir = p.parent_path();
   if (!dir.empty() && !fs::is_directory(dir, ec))
@@ -132,6 +133,29 @@ void write_text(const std::string& path, const std::string& text) {
     f << text;
     f.close();
     if (!f) throw InputError(path + ": could not write the file");
+  });
+}
+
+void write_channels(const std::string& path, int w, int h, const std::vector<NamedChannel>& ch) {
+  atomic_write(path, [&](const std::string& tmp) {
+    auto out = OIIO::ImageOutput::create(path);
+    if (!out) throw InputError(path + ": this build of OpenImageIO cannot write " + lower_ext(path));
+    OIIO::ImageSpec spec(w, h, int(ch.size()), OIIO::TypeDesc::FLOAT);
+    spec.channelnames.clear();
+    for (const auto& c : ch) spec.channelnames.push_back(c.name);
+    spec.attribute("compression", "zip");
+    if (!out->open(tmp, spec))
+      throw InputError(path + ": could not write the image (" + out->geterror() + ")");
+    std::vector<float> row(size_t(w) * ch.size());
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const size_t i = size_t(y) * size_t(w) + size_t(x);
+        for (size_t c = 0; c < ch.size(); ++c) row[size_t(x) * ch.size() + c] = ch[c].value(i);
+      }
+      if (!out->write_scanline(y, 0, OIIO::TypeDesc::FLOAT, row.data()))
+        throw InputError(path + ": could not write the image (" + out->geterror() + ")");
+    }
+    if (!out->close()) throw InputError(path + ": could not write the image (" + out->geterror() + ")");
   });
 }
 

@@ -1,7 +1,9 @@
 // Image files through OpenImageIO. Every file is written to a temporary name in the target
 // folder and renamed, so a failed run never leaves a half-written file.
 #pragma once
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "core/color.h"
 #include "core/image.h"
@@ -22,5 +24,14 @@ void write_uint32(const std::string& path, const Image<uint32_t>& img);    // 32
 void write_text(const std::string& path, const std::string& text);
 
 Image<Rgba8> read_rgba(const std::string& path);
+
+// One multichannel float image with named channels, written a row at a time (no 19 Mpx x
+// channels buffer): for an EXR G-buffer dump that opens in any compositor.
+struct NamedChannel {
+  std::string name;
+  std::function<float(size_t)> value;  // pixel index -> value
+};
+void write_channels(const std::string& path, int width, int height,
+                    const std::vector<NamedChannel>& channels);
 
 }  // namespace panomap

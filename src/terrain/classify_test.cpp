@@ -1,5 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <ogr_spatialref.h>
+
+#include <memory>
+
 #include "synthetic.h"
 #include "terrain/terrain.h"
 
@@ -60,6 +64,49 @@ TEST(Classify, KeepsLandcoverClasses) {
   t.classes(3, 3) = Class::rock;
   classify(t, ClassifyOptions{});
   EXPECT_EQ(t.classes(3, 3), Class::rock);
+}
+
+}  // namespace panomap
+
+namespace panomap {
+
+// On the real Rainier tile: snow and glaciers on Rainier and Adams, forest on the lower
+// slopes, rock between (issue "Foundation").
+TEST(Classify, PlausibleOnRainier) {
+  Terrain t = load_dem(test::shared_data("mt_rainier_srtm3.tif"), DemOptions{});
+  classify(t, ClassifyOptions{});
+  OGRSpatialReference grid, wgs;
+  grid.importFromWkt(t.georef.crs_wkt.c_str());
+  wgs.SetWellKnownGeogCS("WGS84");
+  wgs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  grid.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  std::unique_ptr<OGRCoordinateTransformation> ct(OGRCreateCoordinateTransformation(&wgs, &grid));
+  ASSERT_TRUE(ct);
+  const auto& gt = t.georef.geotransform;
+  // Class shares within a few cells of a lon/lat point.
+  auto shares = [&](double lon, double lat, int r) {
+    double x = lon, y = lat;
+    EXPECT_TRUE(ct->Transform(1, &x, &y));
+    const int i = int((x - gt[0]) / gt[1]), j = int((y - gt[3]) / gt[5]);
+    std::array<double, kClassCount> n{};
+    double total = 0;
+    for (int dj = -r; dj <= r; ++dj)
+      for (int di = -r; di <= r; ++di)
+        if (t.classes.contains(i + di, j + dj)) { n[size_t(t.classes(i + di, j + dj))]++; total++; }
+    for (double& v : n) v /= total;
+    return n;
+  };
+  EXPECT_GT(shares(-121.7603, 46.8529, 4)[size_t(Class::snow)], 0.5) << "Rainier summit";
+  EXPECT_GT(shares(-121.4909, 46.2024, 3)[size_t(Class::snow)], 0.4) << "Adams summit";
+  // Rainier's flanks: a ring with rock between the snow and the forest below.
+  auto flank = shares(-121.7603, 46.8529, 90);  // 7 km around the summit
+  EXPECT_GT(flank[size_t(Class::rock)], 0.1);
+  EXPECT_GT(flank[size_t(Class::evergreen)] + flank[size_t(Class::deciduous)], 0.1);
+  // Forest dominates the whole tile's lower slopes.
+  std::array<double, kClassCount> all{};
+  for (size_t k = 0; k < t.classes.size(); ++k) all[size_t(t.classes[k])]++;
+  EXPECT_GT((all[size_t(Class::evergreen)] + all[size_t(Class::deciduous)]) / double(t.classes.size()), 0.4);
+  EXPECT_LT(all[size_t(Class::snow)] / double(t.classes.size()), 0.05);
 }
 
 }  // namespace panomap
