@@ -2,6 +2,7 @@
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -80,26 +81,29 @@ Image<float> silhouettes(const GBuffer& g, const SilhouetteOptions& o, double wi
     }
   });
   if (o.mode == SilhouetteMode::halo) {
-    // Spread each crest upward over r pixels of the far surface with a linear falloff: one
-    // bottom-to-top scan per column, remembering the nearest crest below (O(1) per pixel,
-    // whatever the width).
-    Image<float> spread = s;
-    tbb::parallel_for(0, W, [&](int x) {
-      int edge_y = -1;
-      for (int y = H - 1; y >= 0; --y) {
-        const size_t i = s.index(x, y);
-        if (s[i] > 0) {
-          edge_y = y;
-          continue;
+    // Spread each crest upward over r pixels of the far surface with a linear falloff: rows
+    // from the bottom up, remembering per column the nearest crest below (O(1) per pixel and
+    // row-major, so it streams through memory at any size). In place: crests hold exactly 1,
+    // halo values stay below 1 (and a fresh 76 MB copy costs a quarter second in page faults).
+    // Columns are independent: strips of 256 run in parallel, each row-major inside.
+    tbb::parallel_for(tbb::blocked_range<int>(0, W, 256), [&](const tbb::blocked_range<int>& cols) {
+      std::vector<int> edge_y(size_t(cols.size()), -1);
+      for (int y = H - 1; y >= 0; --y)
+        for (int x = cols.begin(); x < cols.end(); ++x) {
+          const size_t i = s.index(x, y);
+          int& e = edge_y[size_t(x - cols.begin())];
+          if (s[i] >= 1.0f) {
+            e = y;
+            continue;
+          }
+          if (e < 0 || !g.is_terrain(i)) continue;
+          const int d = e - y;
+          if (d > r) continue;
+          if (g.continuous(i, s.index(x, e), float(d)))
+            s[i] = std::max(s[i], 1.0f - float(d) / float(r + 1));
         }
-        if (edge_y < 0 || !g.is_terrain(i)) continue;
-        const int d = edge_y - y;
-        if (d > r) continue;
-        if (g.continuous(i, s.index(x, edge_y), float(d)))
-          spread[i] = std::max(spread[i], 1.0f - float(d) / float(r + 1));
-      }
     });
-    return spread;
+    return s;
   }
   return s;
 }

@@ -71,8 +71,8 @@ FallField fall_field(const GBuffer& g, const Image<Class>& classes, int radius) 
       a = b;
     }
   };
+  Image<Vec2> tmp(radius > 0 ? W : 0, radius > 0 ? H : 0);
   for (int pass = 0; pass < (radius > 0 ? 2 : 0); ++pass) {
-    Image<Vec2> tmp(W, H);
     tbb::parallel_for(0, H, [&](int y) {
       std::vector<Vec2> prefix;
       const size_t o = tmp.index(0, y);
