@@ -10,73 +10,91 @@ namespace panomap {
 namespace {
 
 constexpr int kBins = 4096;
+constexpr int kSets = kClassCount * 2;  // (class, light/shade)
 
-void equalise_set(const GBuffer& g, const std::vector<uint32_t>& members, Image<uint8_t>& out,
-                  ToneSetStats& stats) {
-  const size_t n = members.size();
-  stats.count = int64_t(n);
-  if (n == 0) return;
-  float lo = 1e30f, hi = -1e30f;
-  for (uint32_t i : members) {
-    lo = std::min(lo, g.luminance[i]);
-    hi = std::max(hi, g.luminance[i]);
+int set_of(const GBuffer& g, size_t i) { return int(g.classes[i]) * 2 + (g.in_shade(i) ? 1 : 0); }
+
+}  // namespace
+
+// Streaming over the image (no per-set index lists): range, histogram, cuts; then every pixel
+// outside a boundary bin gets its tone from its bin, and only the members of the (at most two
+// per set) boundary bins are sorted by (luminance, distance, index).
+ToneResult tone(const GBuffer& g) {
+  ToneResult r;
+  r.tone = Image<uint8_t>(g.width, g.height, kNoTone);
+  const size_t N = g.flags.size();
+  std::array<float, kSets> lo, hi;
+  lo.fill(1e30f);
+  hi.fill(-1e30f);
+  for (size_t i = 0; i < N; ++i) {
+    if (!g.is_terrain(i)) continue;
+    const int s = set_of(g, i);
+    lo[size_t(s)] = std::min(lo[size_t(s)], g.luminance[i]);
+    hi[size_t(s)] = std::max(hi[size_t(s)], g.luminance[i]);
   }
-  const float scale = hi > lo ? float(kBins) / (hi - lo) : 0.0f;
-  auto bin_of = [&](uint32_t i) {
-    return std::min(kBins - 1, int((g.luminance[i] - lo) * scale));
+  std::array<float, kSets> scale;
+  for (int s = 0; s < kSets; ++s)
+    scale[size_t(s)] = hi[size_t(s)] > lo[size_t(s)] ? float(kBins) / (hi[size_t(s)] - lo[size_t(s)]) : 0.0f;
+  auto bin_of = [&](int s, size_t i) {
+    return std::min(kBins - 1, int((g.luminance[i] - lo[size_t(s)]) * scale[size_t(s)]));
   };
-  std::vector<int64_t> hist(kBins, 0);
-  for (uint32_t i : members) hist[size_t(bin_of(i))]++;
-  // Ranks run from the brightest: rank < n/3 is light, < 2n/3 medium, else dark.
-  const int64_t cut[2] = {int64_t(std::llround(double(n) / 3)),
-                          int64_t(std::llround(2.0 * double(n) / 3))};
-  // start[b] = number of members in bins brighter than b.
-  std::vector<int64_t> start(kBins, 0);
-  int64_t acc = 0;
-  for (int b = kBins - 1; b >= 0; --b) {
-    start[size_t(b)] = acc;
-    acc += hist[size_t(b)];
+  std::vector<int64_t> hist(size_t(kSets) * kBins, 0);
+  for (size_t i = 0; i < N; ++i)
+    if (g.is_terrain(i)) {
+      const int s = set_of(g, i);
+      hist[size_t(s) * kBins + size_t(bin_of(s, i))]++;
+    }
+  // Per set: members brighter than each bin (ranks run from the brightest: rank < n/3 is
+  // light, < 2n/3 medium, else dark), and which bins a cut falls strictly inside.
+  std::vector<int64_t> start(hist.size(), 0);
+  std::vector<uint8_t> split(hist.size(), 0);
+  std::array<std::array<int64_t, 2>, kSets> cut{};
+  for (int s = 0; s < kSets; ++s) {
+    int64_t acc = 0;
+    for (int b = kBins - 1; b >= 0; --b) {
+      start[size_t(s) * kBins + size_t(b)] = acc;
+      acc += hist[size_t(s) * kBins + size_t(b)];
+    }
+    r.stats.sets[size_t(s / 2)][size_t(s % 2)].count = acc;
+    cut[size_t(s)] = {int64_t(std::llround(double(acc) / 3)), int64_t(std::llround(2.0 * double(acc) / 3))};
+    for (int b = 0; b < kBins; ++b) {
+      const size_t k = size_t(s) * kBins + size_t(b);
+      for (int64_t c : cut[size_t(s)])
+        if (start[k] < c && c < start[k] + hist[k]) split[k] = 1;
+    }
   }
-  auto tone_of_rank = [&](int64_t r) -> uint8_t { return r < cut[0] ? kLight : r < cut[1] ? kMedium : kDark; };
-  // A bin is split when a cut falls strictly inside it.
-  std::vector<char> split(kBins, 0);
-  for (int64_t c : cut)
-    for (int b = 0; b < kBins; ++b)
-      if (start[size_t(b)] < c && c < start[size_t(b)] + hist[size_t(b)]) split[size_t(b)] = 1;
-  std::vector<std::vector<uint32_t>> boundary(kBins);
-  for (uint32_t i : members) {
-    int b = bin_of(i);
-    if (split[size_t(b)]) boundary[size_t(b)].push_back(i);
-    else out[i] = tone_of_rank(start[size_t(b)]);
+  auto tone_of_rank = [&](int s, int64_t rank) -> uint8_t {
+    return rank < cut[size_t(s)][0] ? kLight : rank < cut[size_t(s)][1] ? kMedium : kDark;
+  };
+  std::vector<std::vector<uint32_t>> boundary(hist.size());
+  for (size_t i = 0; i < N; ++i) {
+    if (!g.is_terrain(i)) continue;
+    const int s = set_of(g, i);
+    const size_t k = size_t(s) * kBins + size_t(bin_of(s, i));
+    if (split[k]) boundary[k].push_back(uint32_t(i));
+    else r.tone[i] = tone_of_rank(s, start[k]);
   }
-  for (int b = 0; b < kBins; ++b) {
-    auto& m = boundary[size_t(b)];
-    if (m.empty()) continue;
+  // Equal luminances are split by the spatially smooth ray distance (nearer first), then by
+  // index, so a flat DEM gets clean contours (notes A8).
+  tbb::parallel_for(size_t(0), boundary.size(), [&](size_t k) {
+    auto& m = boundary[k];
+    if (m.empty()) return;
     std::sort(m.begin(), m.end(), [&](uint32_t a, uint32_t c) {
       if (g.luminance[a] != g.luminance[c]) return g.luminance[a] > g.luminance[c];
       if (g.distance[a] != g.distance[c]) return g.distance[a] < g.distance[c];
       return a < c;
     });
-    for (size_t k = 0; k < m.size(); ++k) out[m[k]] = tone_of_rank(start[size_t(b)] + int64_t(k));
-  }
-  int64_t counts[3] = {0, 0, 0};
-  for (uint32_t i : members) counts[out[i]]++;
-  for (int k = 0; k < 3; ++k) stats.fractions[size_t(k)] = double(counts[k]) / double(n);
-}
-
-}  // namespace
-
-ToneResult tone(const GBuffer& g) {
-  ToneResult r;
-  r.tone = Image<uint8_t>(g.width, g.height, kNoTone);
-  std::vector<std::vector<uint32_t>> sets(size_t(kClassCount) * 2);
-  for (size_t i = 0; i < g.flags.size(); ++i) {
-    if (!g.is_terrain(i)) continue;
-    sets[size_t(g.classes[i]) * 2 + (g.in_shade(i) ? 1 : 0)].push_back(uint32_t(i));
-  }
-  tbb::parallel_for(size_t(0), sets.size(), [&](size_t s) {
-    equalise_set(g, sets[s], r.tone, r.stats.sets[s / 2][s % 2]);
+    const int s = int(k / kBins);
+    for (size_t j = 0; j < m.size(); ++j) r.tone[m[j]] = tone_of_rank(s, start[k] + int64_t(j));
   });
+  std::array<std::array<int64_t, 3>, kSets> counts{};
+  for (size_t i = 0; i < N; ++i)
+    if (g.is_terrain(i)) counts[size_t(set_of(g, i))][r.tone[i]]++;
+  for (int s = 0; s < kSets; ++s) {
+    auto& st = r.stats.sets[size_t(s / 2)][size_t(s % 2)];
+    for (int t = 0; t < 3; ++t)
+      st.fractions[size_t(t)] = st.count ? double(counts[size_t(s)][size_t(t)]) / double(st.count) : 0.0;
+  }
   return r;
 }
 
