@@ -483,7 +483,14 @@ Report render_painting(const RenderRequest& rq) {
     for (Image<Rgba8>* l : layer_ptrs) *l = apply_transfer(*l, from, to_stats, c.transfer_space);
     tm.stage("color_transfer");
   }
-  const Image<Rgba8> final_img = composite({layer_ptrs.begin(), layer_ptrs.end()});
+  Image<Rgba8> final_img;
+  if (rq.layers_dir.empty()) {
+    // Nobody needs the sky layer on its own: compose the painting over it in place.
+    final_img = std::move(sky_layer);
+    composite_over(final_img, {layer_ptrs.begin() + 1, layer_ptrs.end()});
+  } else {
+    final_img = composite({layer_ptrs.begin(), layer_ptrs.end()});
+  }
   tm.stage("compose");
 
   if (!rq.output.empty()) write_rgba(rq.output, final_img, false);

@@ -14,15 +14,14 @@ Rgba8 over(Rgba8 top, Rgba8 bottom) {
   return to_rgba8(c, oa);
 }
 
-Image<Rgba8> composite(const std::vector<const Image<Rgba8>*>& layers) {
-  PANOMAP_CHECK(!layers.empty());
-  const int W = layers[0]->width(), H = layers[0]->height();
+void composite_over(Image<Rgba8>& out, const std::vector<const Image<Rgba8>*>& layers) {
+  const int W = out.width(), H = out.height();
   for (const auto* l : layers) PANOMAP_CHECK(l->width() == W && l->height() == H);
-  Image<Rgba8> out(W, H);
   tbb::parallel_for(0, H, [&](int y) {
     for (int x = 0; x < W; ++x) {
       // Accumulate in float so the 8-bit rounding happens once per pixel.
-      float r = 0, g = 0, b = 0, a = 0;
+      const Rgba8 b = out(x, y);
+      float a = b.a / 255.0f, r = b.r / 255.0f, g = b.g / 255.0f, bl = b.b / 255.0f;
       for (const auto* l : layers) {
         const Rgba8 p = (*l)(x, y);
         const float ta = p.a / 255.0f;
@@ -30,12 +29,18 @@ Image<Rgba8> composite(const std::vector<const Image<Rgba8>*>& layers) {
         const float oa = ta + a * (1 - ta);
         r = (p.r / 255.0f * ta + r * a * (1 - ta)) / oa;
         g = (p.g / 255.0f * ta + g * a * (1 - ta)) / oa;
-        b = (p.b / 255.0f * ta + b * a * (1 - ta)) / oa;
+        bl = (p.b / 255.0f * ta + bl * a * (1 - ta)) / oa;
         a = oa;
       }
-      out(x, y) = to_rgba8(Rgb{r, g, b}, 1.0f);
+      out(x, y) = to_rgba8(Rgb{r, g, bl}, 1.0f);
     }
   });
+}
+
+Image<Rgba8> composite(const std::vector<const Image<Rgba8>*>& layers) {
+  PANOMAP_CHECK(!layers.empty());
+  Image<Rgba8> out(layers[0]->width(), layers[0]->height());
+  composite_over(out, layers);
   return out;
 }
 

@@ -12,6 +12,8 @@ Rgba8 over(Rgba8 top, Rgba8 bottom);
 
 // Composites the layers in order (first = bottom) into an opaque image.
 Image<Rgba8> composite(const std::vector<const Image<Rgba8>*>& layers);
+// The same, over `bottom` in place (no fresh 76 MB image when the layers are not kept).
+void composite_over(Image<Rgba8>& bottom, const std::vector<const Image<Rgba8>*>& layers);
 
 // Mixes a per-pixel strength into a layer's colour: towards `color` by strength * amount
 // (used for silhouette halos and lines on the base layer).

@@ -1,5 +1,6 @@
 #include "shade/boundary_smoothing.h"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <array>
@@ -38,12 +39,23 @@ Image<Class> smooth_class_boundaries(const GBuffer& g, int radius) {
       if (last - x <= radius + 1) near_h(x, y) = 1;
     }
   });
-  tbb::parallel_for(0, W, [&](int x) {
-    int last = -1000000;
-    for (int y = 0; y < H; ++y) {
-      if (near_h(x, y)) last = y;
-      if (y - last <= radius + 1) near(x, y) = 1;
-    }
+  // Vertically, both ways, in column strips walked row by row (streams through memory).
+  tbb::parallel_for(tbb::blocked_range<int>(0, W, 256), [&](const tbb::blocked_range<int>& cols) {
+    std::vector<int> last(size_t(cols.size()));
+    std::fill(last.begin(), last.end(), -1000000);
+    for (int y = 0; y < H; ++y)
+      for (int x = cols.begin(); x < cols.end(); ++x) {
+        int& l = last[size_t(x - cols.begin())];
+        if (near_h(x, y)) l = y;
+        if (y - l <= radius + 1) near(x, y) = 1;
+      }
+    std::fill(last.begin(), last.end(), 1000000);
+    for (int y = H - 1; y >= 0; --y)
+      for (int x = cols.begin(); x < cols.end(); ++x) {
+        int& l = last[size_t(x - cols.begin())];
+        if (near_h(x, y)) l = y;
+        if (l - y <= radius + 1) near(x, y) = 1;
+      }
   });
   // Large boxes are sampled on a lattice of at most 7 x 7 taps spread over the box: the vote
   // is the same up to sampling noise, and the cost per pixel stays constant as the radius
