@@ -11,13 +11,16 @@
 
 namespace panomap::bench {
 
-inline std::string rainier() { return std::string(PANOMAP_SHARED_DATA) + "/mt_rainier_srtm3.tif"; }
+inline std::string rainier() {
+  return std::string(PANOMAP_SHARED_DATA) + "/mt_rainier_srtm3.tif";
+}
 
 // The Rainier tile resampled to w x h cells (the paper's 1889 x 1880 Yellowstone DEM size).
 inline std::string rainier_resampled(int w, int h) {
   gdal_init();
   const std::string out = (std::filesystem::temp_directory_path() /
-                           ("rainier_" + std::to_string(w) + "x" + std::to_string(h) + ".tif")).string();
+                           ("rainier_" + std::to_string(w) + "x" + std::to_string(h) + ".tif"))
+                              .string();
   if (std::filesystem::exists(out)) return out;
   GDALDatasetH src = GDALOpen(rainier().c_str(), GA_ReadOnly);
   std::string ws = std::to_string(w), hs = std::to_string(h);

@@ -47,7 +47,12 @@ void BM_SceneAndGBuffer(benchmark::State& state) {
     benchmark::DoNotOptimize(g.luminance.data());
   }
 }
-BENCHMARK(BM_SceneAndGBuffer)->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true)->UseRealTime();
+BENCHMARK(BM_SceneAndGBuffer)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->Repetitions(3)
+    ->ReportAggregatesOnly(true)
+    ->UseRealTime();
 
 void BM_BaseShading(benchmark::State& state) {
   Poster& p = poster();
@@ -58,7 +63,12 @@ void BM_BaseShading(benchmark::State& state) {
     benchmark::DoNotOptimize(b.data());
   }
 }
-BENCHMARK(BM_BaseShading)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true)->UseRealTime();
+BENCHMARK(BM_BaseShading)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(3)
+    ->ReportAggregatesOnly(true)
+    ->UseRealTime();
 
 void BM_FallLines(benchmark::State& state) {
   Poster& p = poster();
@@ -71,7 +81,12 @@ void BM_FallLines(benchmark::State& state) {
     benchmark::DoNotOptimize(l.pixels.data());
   }
 }
-BENCHMARK(BM_FallLines)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true)->UseRealTime();
+BENCHMARK(BM_FallLines)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(3)
+    ->ReportAggregatesOnly(true)
+    ->UseRealTime();
 
 void BM_Composite(benchmark::State& state) {
   Image<Rgba8> a(5284, 3587, Rgba8{10, 20, 30, 255}), b(5284, 3587, Rgba8{200, 100, 0, 128});

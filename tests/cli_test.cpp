@@ -8,9 +8,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "cli_util.h"
 #include "compose/composite.h"
 #include "compose/image_io.h"
-#include "cli_util.h"
 
 namespace panomap {
 namespace fs = std::filesystem;
@@ -44,8 +44,8 @@ TEST(Cli, UnknownLandcoverCodesWarnAndPaint) {
   lc.values.assign(10000, 42.0f);
   for (int i = 0; i < 500; ++i) lc.values[size_t(i)] = 77;  // not an NLCD code
   const std::string dir = fresh_dir("lc");
-  CliRun r = run("render " + kZion + " --landcover " + write_tiff("lc.tif", lc) + " --size 160x110 -o " +
-              dir + "/p.png --quiet");
+  CliRun r = run("render " + kZion + " --landcover " + write_tiff("lc.tif", lc) +
+                 " --size 160x110 -o " + dir + "/p.png --quiet");
   EXPECT_EQ(r.code, 0);
   ASSERT_EQ(r.err.size(), 1u);
   EXPECT_NE(r.err[0].find("77"), std::string::npos) << r.err[0];
@@ -54,7 +54,7 @@ TEST(Cli, UnknownLandcoverCodesWarnAndPaint) {
 TEST(Cli, StatsValidateAgainstTheSchema) {
   const std::string dir = fresh_dir("stats");
   CliRun r = run("render " + kZion + " --landcover " + shared_data("zion_nlcd2011.tif") +
-              " --size 320x220 --quiet --stats " + dir + "/s.json -o " + dir + "/p.png");
+                 " --size 320x220 --quiet --stats " + dir + "/s.json -o " + dir + "/p.png");
   ASSERT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
   const std::string cmd = "/usr/bin/python3 -m jsonschema -i " + dir + "/s.json " +
                           std::string(PANOMAP_SOURCE_DIR) + "/docs/stats.schema.json 2>&1";
@@ -62,7 +62,8 @@ TEST(Cli, StatsValidateAgainstTheSchema) {
   // A broken report must fail the same validation (the check can fail).
   std::ofstream(dir + "/bad.json") << "{\"input\": {\"width\": \"wide\"}}";
   const std::string bad = "/usr/bin/python3 -m jsonschema -i " + dir + "/bad.json " +
-                          std::string(PANOMAP_SOURCE_DIR) + "/docs/stats.schema.json >/dev/null 2>&1";
+                          std::string(PANOMAP_SOURCE_DIR) +
+                          "/docs/stats.schema.json >/dev/null 2>&1";
   EXPECT_NE(std::system(bad.c_str()), 0);
 }
 
@@ -78,8 +79,8 @@ TEST(Cli, IdenticalForOneAndTwoThreads) {
 
 TEST(Cli, LayerFilesCompositeToFinal) {
   const std::string dir = fresh_dir("layers");
-  CliRun r = run("render " + shared_data("mt_rainier_srtm3.tif") + " --size 400x270 --quiet --layers " + dir +
-              " -o " + dir + "/out.png");
+  CliRun r = run("render " + shared_data("mt_rainier_srtm3.tif") +
+                 " --size 400x270 --quiet --layers " + dir + " -o " + dir + "/out.png");
   ASSERT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
   std::vector<Image<Rgba8>> layers;
   for (const char* n : {"sky", "base", "water", "rock", "snow", "trees"})
@@ -93,9 +94,9 @@ TEST(Cli, LayerFilesCompositeToFinal) {
     worst = std::max({worst, std::abs(mine[i].r - fin[i].r), std::abs(mine[i].g - fin[i].g),
                       std::abs(mine[i].b - fin[i].b)});
   EXPECT_LE(worst, 1);
-  for (const char* n : {"luminance.png", "normal.png", "gradient.tif", "depth.tif", "class.tif", "shade.png",
-                        "tone.png", "fall_lines.png", "fall_lines_id.tif", "facing.tif", "tree_seeds.csv",
-                        "gbuffer.exr"})
+  for (const char* n : {"luminance.png", "normal.png", "gradient.tif", "depth.tif", "class.tif",
+                        "shade.png", "tone.png", "fall_lines.png", "fall_lines_id.tif",
+                        "facing.tif", "tree_seeds.csv", "gbuffer.exr"})
     EXPECT_TRUE(fs::exists(dir + "/" + n)) << n;
   EXPECT_EQ(slurp(dir + "/tree_seeds.csv").rfind("x,y,distance,facing,class,size\n", 0), 0u);
 }
@@ -112,7 +113,9 @@ TEST(Cli, GoldenSyntheticTerrain) {
   for (int y = 0; y < 96; ++y)
     for (int x = 0; x < 96; ++x) {
       double r = std::hypot(x - 40.0, y - 50.0);
-      s.values.push_back(float(300 + 2200 * std::exp(-r * r / 500.0) + 400 * std::sin(x / 9.0) * std::cos(y / 13.0) + 600 * (1 - y / 96.0)));
+      s.values.push_back(float(300 + 2200 * std::exp(-r * r / 500.0) +
+                               400 * std::sin(x / 9.0) * std::cos(y / 13.0) +
+                               600 * (1 - y / 96.0)));
     }
   const std::string dem = write_tiff("golden_dem.tif", s);
   const std::string dir = fresh_dir("golden");
@@ -121,14 +124,16 @@ TEST(Cli, GoldenSyntheticTerrain) {
   ASSERT_EQ(run(args + dir + "/b.png").code, 0);
   EXPECT_EQ(slurp(dir + "/a.png"), slurp(dir + "/b.png")) << "same seed, same image";
   const std::string golden = std::string(PANOMAP_SOURCE_DIR) + "/tests/golden/synthetic.png";
-  if (std::getenv("PANOMAP_UPDATE_GOLDEN")) fs::copy_file(dir + "/a.png", golden, fs::copy_options::overwrite_existing);
+  if (std::getenv("PANOMAP_UPDATE_GOLDEN"))
+    fs::copy_file(dir + "/a.png", golden, fs::copy_options::overwrite_existing);
   Image<Rgba8> got = read_rgba(dir + "/a.png"), want = read_rgba(golden);
   ASSERT_EQ(got.width(), want.width());
   ASSERT_EQ(got.height(), want.height());
   double sum = 0;
   int64_t big = 0;
   for (size_t i = 0; i < got.size(); ++i) {
-    int d = std::max({std::abs(got[i].r - want[i].r), std::abs(got[i].g - want[i].g), std::abs(got[i].b - want[i].b)});
+    int d = std::max({std::abs(got[i].r - want[i].r), std::abs(got[i].g - want[i].g),
+                      std::abs(got[i].b - want[i].b)});
     sum += d;
     big += d > 24;
   }
@@ -148,17 +153,23 @@ TEST(Cli, TransferSubcommandAndColorTarget) {
   const std::string dir = fresh_dir("transfer");
   ASSERT_EQ(run("render " + kZion + " --size 200x140 --quiet -o " + dir + "/src.png").code, 0);
   Image<Rgba8> warm(64, 64);
-  for (size_t i = 0; i < warm.size(); ++i) warm[i] = {uint8_t(180 + i % 60), uint8_t(90 + i % 40), 40, 255};
+  for (size_t i = 0; i < warm.size(); ++i)
+    warm[i] = {uint8_t(180 + i % 60), uint8_t(90 + i % 40), 40, 255};
   write_rgba(dir + "/target.png", warm, false);
   CliRun t = run("transfer " + dir + "/src.png " + dir + "/target.png -o " + dir + "/out.png");
   ASSERT_EQ(t.code, 0) << (t.err.empty() ? "" : t.err[0]);
   Image<Rgba8> src = read_rgba(dir + "/src.png"), out = read_rgba(dir + "/out.png");
   double rs = 0, ro = 0, bs = 0, bo = 0;
-  for (size_t i = 0; i < src.size(); ++i) { rs += src[i].r; ro += out[i].r; bs += src[i].b; bo += out[i].b; }
+  for (size_t i = 0; i < src.size(); ++i) {
+    rs += src[i].r;
+    ro += out[i].r;
+    bs += src[i].b;
+    bo += out[i].b;
+  }
   EXPECT_GT(ro, rs);  // redder
   EXPECT_LT(bo, bs);  // less blue
-  CliRun r = run("render " + kZion + " --size 200x140 --quiet --color-target " + dir + "/target.png -o " +
-                 dir + "/ct.png");
+  CliRun r = run("render " + kZion + " --size 200x140 --quiet --color-target " + dir +
+                 "/target.png -o " + dir + "/ct.png");
   ASSERT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
   Image<Rgba8> ct = read_rgba(dir + "/ct.png");
   double rc = 0;
@@ -170,13 +181,15 @@ TEST(Cli, CropPreviewAndMemoryGuard) {
   const std::string dir = fresh_dir("crop");
   // A window of the Rainier tile around the mountain, in lon/lat.
   CliRun r = run("render " + shared_data("mt_rainier_srtm3.tif") +
-                 " --crop -121.9,46.7,-121.6,46.95 --size 240x160 --quiet --stats " + dir + "/s.json -o " + dir + "/c.png");
+                 " --crop -121.9,46.7,-121.6,46.95 --size 240x160 --quiet --stats " + dir +
+                 "/s.json -o " + dir + "/c.png");
   ASSERT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
   EXPECT_NE(slurp(dir + "/s.json").find("\"grid_width\":"), std::string::npos);
   CliRun p = run("render " + kZion + " --preview --quiet -o " + dir + "/p.png");
   ASSERT_EQ(p.code, 0);
   EXPECT_EQ(read_rgba(dir + "/p.png").width(), 1280);
-  CliRun m = run("render " + kZion + " --size 8000x6000 --max-memory 0.5 --quiet -o " + dir + "/m.png");
+  CliRun m =
+      run("render " + kZion + " --size 8000x6000 --max-memory 0.5 --quiet -o " + dir + "/m.png");
   EXPECT_EQ(m.code, 2);
   ASSERT_EQ(m.err.size(), 1u);
   EXPECT_NE(m.err[0].find("GB"), std::string::npos) << m.err[0];

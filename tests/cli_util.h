@@ -29,7 +29,8 @@ inline std::string slurp(const std::string& p) {
 inline CliRun run(const std::string& args) {
   const std::string dir = temp_dir();
   const std::string o = dir + "/stdout.txt", e = dir + "/stderr.txt";
-  const std::string cmd = std::string(PANOMAP_BINARY) + " " + args + " >" + o + " 2>" + e + " </dev/null";
+  const std::string cmd =
+      std::string(PANOMAP_BINARY) + " " + args + " >" + o + " 2>" + e + " </dev/null";
   int status = std::system(cmd.c_str());
   CliRun r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -90,6 +91,5 @@ struct BadCase {
   std::string args;     // after "render", before -o
   std::string mention;  // the file, key or value the message must name
 };
-
 
 }  // namespace panomap::test

@@ -15,8 +15,8 @@ namespace panomap::test {
 
 struct TiffSpec {
   int width = 8, height = 8;
-  std::vector<float> values;              // width*height, row-major; empty = ramp
-  bool georef = true;                     // EPSG:32610 UTM grid at 30 m
+  std::vector<float> values;  // width*height, row-major; empty = ramp
+  bool georef = true;         // EPSG:32610 UTM grid at 30 m
   std::optional<double> nodata;
   std::array<double, 6> gt{500000, 30, 0, 5200000, 0, -30};
   int epsg = 32610;
@@ -48,7 +48,7 @@ inline std::string write_tiff(const std::string& name, const TiffSpec& s) {
   }
   if (s.nodata) ds->GetRasterBand(1)->SetNoDataValue(*s.nodata);
   CPLErr e = ds->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, s.width, s.height, v.data(), s.width,
-                                           s.height, GDT_Float32, 0, 0);
+                                            s.height, GDT_Float32, 0, 0);
   (void)e;
   GDALClose(ds);
   return path;

@@ -52,7 +52,9 @@ void write(const std::string& path, int w, int h, std::function<double(double, d
   std::printf("%s\n", path.c_str());
 }
 
-double smooth(double e, double x) { return std::clamp(0.5 + x / e, 0.0, 1.0); }
+double smooth(double e, double x) {
+  return std::clamp(0.5 + x / e, 0.0, 1.0);
+}
 
 }  // namespace
 
@@ -63,70 +65,76 @@ int main(int argc, char** argv) {
   // Berann trees: elongated, fatter at the bottom, rounded top.
   for (int k = 0; k < 3; ++k) {
     double fat = 0.42 + 0.05 * k, lean = (k - 1) * 0.03;
-    write(dir + "/berann/tree_" + std::to_string(k + 1) + ".png", 16, 40,
-          [=](double u, double v) {
-            double half = fat * std::pow(std::sin(std::min(1.0, v * 1.15) * kPi / 2), 0.8) *
-                          (0.75 + 0.25 * v);
-            double d = half - std::abs(u - 0.5 - lean * (1 - v));
-            return smooth(0.06, d) * smooth(0.04, 0.97 - v);
-          },
-          lit);
+    write(
+        dir + "/berann/tree_" + std::to_string(k + 1) + ".png", 16, 40,
+        [=](double u, double v) {
+          double half =
+              fat * std::pow(std::sin(std::min(1.0, v * 1.15) * kPi / 2), 0.8) * (0.75 + 0.25 * v);
+          double d = half - std::abs(u - 0.5 - lean * (1 - v));
+          return smooth(0.06, d) * smooth(0.04, 0.97 - v);
+        },
+        lit);
   }
   // Niehues evergreens: spiky cones.
   for (int k = 0; k < 3; ++k) {
-    write(dir + "/niehues/evergreen_" + std::to_string(k + 1) + ".png", 16, 40,
-          [=](double u, double v) {
-            double tiers = 4 + k;
-            double saw = std::fmod(v * tiers, 1.0);
-            double half = 0.46 * v * (0.7 + 0.3 * saw);
-            return smooth(0.05, half - std::abs(u - 0.5)) * smooth(0.04, 0.96 - v);
-          },
-          lit);
+    write(
+        dir + "/niehues/evergreen_" + std::to_string(k + 1) + ".png", 16, 40,
+        [=](double u, double v) {
+          double tiers = 4 + k;
+          double saw = std::fmod(v * tiers, 1.0);
+          double half = 0.46 * v * (0.7 + 0.3 * saw);
+          return smooth(0.05, half - std::abs(u - 0.5)) * smooth(0.04, 0.96 - v);
+        },
+        lit);
   }
   // Niehues deciduous: round crowns on a short trunk.
   for (int k = 0; k < 3; ++k) {
-    write(dir + "/niehues/deciduous_" + std::to_string(k + 1) + ".png", 20, 26,
-          [=](double u, double v) {
-            double cy = 0.40, r = 0.36 + 0.03 * k;
-            double bump = 0.03 * std::sin(std::atan2(v - cy, u - 0.5) * (5 + k));
-            double crown = r + bump - std::hypot((u - 0.5) * 1.0, (v - cy) * 0.8);
-            double trunk = std::min(0.06 - std::abs(u - 0.5), 0.98 - v) * (v > 0.6 ? 1 : -1);
-            return std::max(smooth(0.05, crown), smooth(0.03, trunk));
-          },
-          lit);
+    write(
+        dir + "/niehues/deciduous_" + std::to_string(k + 1) + ".png", 20, 26,
+        [=](double u, double v) {
+          double cy = 0.40, r = 0.36 + 0.03 * k;
+          double bump = 0.03 * std::sin(std::atan2(v - cy, u - 0.5) * (5 + k));
+          double crown = r + bump - std::hypot((u - 0.5) * 1.0, (v - cy) * 0.8);
+          double trunk = std::min(0.06 - std::abs(u - 0.5), 0.98 - v) * (v > 0.6 ? 1 : -1);
+          return std::max(smooth(0.05, crown), smooth(0.03, trunk));
+        },
+        lit);
   }
   // Cliff strokes: length along u, width along v. Berann: tapered, streaky, varied.
   for (int k = 0; k < 3; ++k) {
-    write(dir + "/berann/cliff_" + std::to_string(k + 1) + ".png", 128, 16,
-          [=](double u, double v) {
-            // Full width over most of the length, tapering at the ends (more on brush 3).
-            double taper = std::pow(std::sin(kPi * u), 0.2 + 0.1 * k) * (1 - 0.1 * k * u);
-            double across = taper * 0.5 - std::abs(v - 0.5);
-            // Streaks and grain vary the paint, but the body stays mostly opaque.
-            double streak = 0.86 + 0.14 * std::sin(v * 23 + k * 1.7) * std::sin(u * 9 + k);
-            double grain = 0.9 + 0.1 * h01(int(u * 128), int(v * 16) + 31 * k);
-            return smooth(0.05, across) * streak * grain;
-          },
-          [](double, double v) { return 1.05 - 0.2 * v; });
+    write(
+        dir + "/berann/cliff_" + std::to_string(k + 1) + ".png", 128, 16,
+        [=](double u, double v) {
+          // Full width over most of the length, tapering at the ends (more on brush 3).
+          double taper = std::pow(std::sin(kPi * u), 0.2 + 0.1 * k) * (1 - 0.1 * k * u);
+          double across = taper * 0.5 - std::abs(v - 0.5);
+          // Streaks and grain vary the paint, but the body stays mostly opaque.
+          double streak = 0.86 + 0.14 * std::sin(v * 23 + k * 1.7) * std::sin(u * 9 + k);
+          double grain = 0.9 + 0.1 * h01(int(u * 128), int(v * 16) + 31 * k);
+          return smooth(0.05, across) * streak * grain;
+        },
+        [](double, double v) { return 1.05 - 0.2 * v; });
   }
   // Niehues cliff strokes: simple, uniform lines.
   for (int k = 0; k < 2; ++k) {
-    write(dir + "/niehues/cliff_" + std::to_string(k + 1) + ".png", 128, 16,
-          [=](double u, double v) {
-            double taper = std::min(1.0, std::min(u, 1 - u) * (6 + 4 * k));
-            return smooth(0.06, taper * 0.48 - std::abs(v - 0.5));
-          },
-          [](double, double) { return 1.0; });
+    write(
+        dir + "/niehues/cliff_" + std::to_string(k + 1) + ".png", 128, 16,
+        [=](double u, double v) {
+          double taper = std::min(1.0, std::min(u, 1 - u) * (6 + 4 * k));
+          return smooth(0.06, taper * 0.48 - std::abs(v - 0.5));
+        },
+        [](double, double) { return 1.0; });
   }
   // Snow strokes: soft, broad, feathered.
   for (int k = 0; k < 2; ++k) {
-    write(dir + "/snow_" + std::to_string(k + 1) + ".png", 128, 16,
-          [=](double u, double v) {
-            double taper = std::pow(std::sin(kPi * u), 0.3);
-            double across = taper * 0.5 - std::abs(v - 0.5);
-            return smooth(0.15, across) * (0.85 + 0.15 * std::sin(u * 13 + k * 2.1));
-          },
-          [](double, double) { return 1.0; });
+    write(
+        dir + "/snow_" + std::to_string(k + 1) + ".png", 128, 16,
+        [=](double u, double v) {
+          double taper = std::pow(std::sin(kPi * u), 0.3);
+          double across = taper * 0.5 - std::abs(v - 0.5);
+          return smooth(0.15, across) * (0.85 + 0.15 * std::sin(u * 13 + k * 2.1));
+        },
+        [](double, double) { return 1.0; });
   }
   return 0;
 }

@@ -1,9 +1,9 @@
 #include "app/cli.h"
 
-#include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <iostream>
@@ -20,7 +20,8 @@ void parse_size(const std::string& s, Config& c) {
   char x = 0, extra = 0;
   if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
       w < 16 || h < 16 || w > 30000 || h > 30000)
-    throw InputError("--size " + s + ": expected WIDTHxHEIGHT with each side from 16 to 30000, e.g. 1920x1080");
+    throw InputError("--size " + s +
+                     ": expected WIDTHxHEIGHT with each side from 16 to 30000, e.g. 1920x1080");
   c.width = w;
   c.height = h;
 }
@@ -36,7 +37,7 @@ std::array<double, 4> parse_crop(const std::string& s) {
 
 struct Flags {
   std::string dem, landcover, style = "berann", scene, size, crop, crop_crs = "lonlat", output,
-              layers, stats, color_target;
+                              layers, stats, color_target;
   std::vector<std::string> sets;
   int64_t seed = -1;
   int threads = 0, dem_max = 0;
@@ -51,7 +52,8 @@ void add_common(CLI::App* cmd, Flags& f) {
   cmd->add_option("--scene", f.scene, "scene .toml (camera, light, terrain, ...)");
   cmd->add_option("--set", f.sets, "override any key: section.key=value");
   cmd->add_option("--size", f.size, "output size WIDTHxHEIGHT");
-  cmd->add_option("--pixel-size", f.pixel_size, "cell size in metres for a raster with no georeference");
+  cmd->add_option("--pixel-size", f.pixel_size,
+                  "cell size in metres for a raster with no georeference");
   cmd->add_option("--crop", f.crop, "MINX,MINY,MAXX,MAXY window of the DEM");
   cmd->add_option("--crop-crs", f.crop_crs, "lonlat (default) or native: the CRS of --crop");
   cmd->add_option("--dem-max", f.dem_max, "downsample the DEM so its longer side is at most N");
@@ -83,12 +85,15 @@ RenderRequest make_request(const Flags& f, bool for_render) {
       throw InputError("--crop-crs " + f.crop_crs + ": expected lonlat or native");
     rq.dem_options.crop_lonlat = f.crop_crs == "lonlat";
   }
-  if (f.dem_max < 0) throw InputError("--dem-max " + std::to_string(f.dem_max) + ": expected a positive number");
+  if (f.dem_max < 0)
+    throw InputError("--dem-max " + std::to_string(f.dem_max) + ": expected a positive number");
   if (f.dem_max > 0) {
-    if (f.dem_max < 3) throw InputError("--dem-max " + std::to_string(f.dem_max) + ": expected at least 3");
+    if (f.dem_max < 3)
+      throw InputError("--dem-max " + std::to_string(f.dem_max) + ": expected at least 3");
     rq.dem_options.dem_max = f.dem_max;
   }
-  if (f.threads < 0) throw InputError("--threads " + std::to_string(f.threads) + ": expected 0 (all) or more");
+  if (f.threads < 0)
+    throw InputError("--threads " + std::to_string(f.threads) + ": expected 0 (all) or more");
   rq.threads = f.threads;
   rq.quiet = f.quiet;
   if (for_render) {
@@ -118,8 +123,10 @@ int run_cli(int argc, char** argv) {
   render->add_option("--seed", f.seed, "seed of every random choice");
   render->add_option("--layers", f.layers, "folder for the layer files and G-buffer channels");
   render->add_option("--stats", f.stats, "write a JSON report (docs/stats.schema.json)");
-  render->add_option("--color-target", f.color_target, "painting whose colours to transfer (Reinhard)");
-  render->add_option("--max-memory", f.max_memory, "memory limit in GB (default: what is available)");
+  render->add_option("--color-target", f.color_target,
+                     "painting whose colours to transfer (Reinhard)");
+  render->add_option("--max-memory", f.max_memory,
+                     "memory limit in GB (default: what is available)");
   render->add_flag("--preview", f.preview, "a quick 1280x720 painting of the same scene");
   CLI::App* info = app.add_subcommand("info", "describe a DEM and the view render would choose");
   add_common(info, f);
@@ -143,7 +150,8 @@ int run_cli(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::string msg = e.what();
-    for (auto& ch : msg) if (ch == '\n') ch = ' ';
+    for (auto& ch : msg)
+      if (ch == '\n') ch = ' ';
     std::fprintf(stderr, "panomap: error: %s (see panomap --help)\n", msg.c_str());
     return 2;
   }
@@ -156,12 +164,16 @@ int run_cli(int argc, char** argv) {
       Report r = terrain_info(make_request(f, false));
       std::fputs(r.text.c_str(), stdout);
     } else if (*transfer) {
-      if (space != "lab" && space != "rgb") throw InputError("--space " + space + ": expected lab or rgb");
+      if (space != "lab" && space != "rgb")
+        throw InputError("--space " + space + ": expected lab or rgb");
       check_output_path(out);
       Image<Rgba8> s = read_rgba(src), t = read_rgba(tgt);
-      write_rgba(out, color_transfer(s, t, space == "lab" ? TransferSpace::lab : TransferSpace::rgb), false);
+      write_rgba(out,
+                 color_transfer(s, t, space == "lab" ? TransferSpace::lab : TransferSpace::rgb),
+                 false);
     } else if (*keys) {
-      if (markdown) std::fputs(scene_markdown().c_str(), stdout);
+      if (markdown)
+        std::fputs(scene_markdown().c_str(), stdout);
       else
         for (const KeyDoc& k : documented_keys())
           std::printf("%s = %s  # %s\n", k.key.c_str(), k.default_value.c_str(), k.meaning.c_str());

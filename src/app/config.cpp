@@ -3,12 +3,12 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <toml++/toml.h>
 #include <filesystem>
 #include <limits>
 #include <map>
 #include <set>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "core/check.h"
 #include "core/fs.h"
@@ -21,28 +21,33 @@ namespace {
 struct Origin {
   std::string file;  // "--set" for command-line overrides
   int line = 0;
-  fs::path dir;      // relative brush and image paths resolve against this
-  std::string where() const {
-    return line > 0 ? fmt::format("{}:{}", file, line) : file;
-  }
+  fs::path dir;  // relative brush and image paths resolve against this
+  std::string where() const { return line > 0 ? fmt::format("{}:{}", file, line) : file; }
 };
 
 std::string show(const toml::node& n) {
   std::ostringstream os;
-  if (auto s = n.as_string()) os << '"' << s->get() << '"';
-  else if (auto a = n.as_array()) os << *a;
-  else if (n.is_table()) os << "a table";
-  else if (auto i = n.as_integer()) os << i->get();
-  else if (auto f = n.as_floating_point()) os << f->get();
-  else if (auto b = n.as_boolean()) os << (b->get() ? "true" : "false");
-  else os << "a value";
+  if (auto s = n.as_string())
+    os << '"' << s->get() << '"';
+  else if (auto a = n.as_array())
+    os << *a;
+  else if (n.is_table())
+    os << "a table";
+  else if (auto i = n.as_integer())
+    os << i->get();
+  else if (auto f = n.as_floating_point())
+    os << f->get();
+  else if (auto b = n.as_boolean())
+    os << (b->get() ? "true" : "false");
+  else
+    os << "a value";
   return os.str();
 }
 
 [[noreturn]] void bad(const Origin& o, const std::string& key, const std::string& expected,
                       const toml::node& got) {
-  throw InputError(fmt::format("{}: key '{}': expected {}, got {}", o.where(), key, expected,
-                               show(got)));
+  throw InputError(
+      fmt::format("{}: key '{}': expected {}, got {}", o.where(), key, expected, show(got)));
 }
 
 struct Param {
@@ -93,7 +98,10 @@ class Registry {
     add({key, "number or \"auto\"", unit, section, meaning,
          [&ref, key, lo, hi, expected](const toml::node& n, const Origin& o) {
            if (auto s = n.as_string()) {
-             if (s->get() == "auto") { ref.reset(); return; }
+             if (s->get() == "auto") {
+               ref.reset();
+               return;
+             }
              bad(o, key, expected, n);
            }
            double v = number(n, o, key, expected);
@@ -105,8 +113,8 @@ class Registry {
   template <typename Int>
   void integer(const std::string& key, Int& ref, int64_t lo, int64_t hi, std::string unit,
                std::string section, std::string meaning, bool allow_auto = false) {
-    std::string expected = fmt::format("{}a whole number from {} to {}",
-                                       allow_auto ? "\"auto\" or " : "", lo, hi);
+    std::string expected =
+        fmt::format("{}a whole number from {} to {}", allow_auto ? "\"auto\" or " : "", lo, hi);
     add({key, allow_auto ? "integer or \"auto\"" : "integer", unit, section, meaning,
          [&ref, key, lo, hi, expected, allow_auto](const toml::node& n, const Origin& o) {
            if (auto s = n.as_string(); s && allow_auto && s->get() == "auto") {
@@ -144,7 +152,8 @@ class Registry {
            }
          },
          [&p, shade, far] {
-           return fmt::format("[\"{}\", \"{}\", \"{}\"]", to_hex(p.c[size_t(shade)][0][size_t(far)]),
+           return fmt::format("[\"{}\", \"{}\", \"{}\"]",
+                              to_hex(p.c[size_t(shade)][0][size_t(far)]),
                               to_hex(p.c[size_t(shade)][1][size_t(far)]),
                               to_hex(p.c[size_t(shade)][2][size_t(far)]));
          }});
@@ -182,21 +191,27 @@ class Registry {
            return s + "]";
          }});
   }
-  void image_path(const std::string& key, std::string& ref, std::string section, std::string meaning) {
+  void image_path(const std::string& key, std::string& ref, std::string section,
+                  std::string meaning) {
     add({key, "path", "file", section, meaning,
          [&ref, key](const toml::node& n, const Origin& o) {
            auto s = n.as_string();
            if (!s) bad(o, key, "a path to an image (or \"\" for none)", n);
-           if (s->get().empty()) { ref.clear(); return; }
+           if (s->get().empty()) {
+             ref.clear();
+             return;
+           }
            fs::path p(s->get());
            if (p.is_relative()) p = o.dir / p;
            if (!is_file(p))
-             throw InputError(fmt::format("{}: key '{}': image {} not found", o.where(), key, p.string()));
+             throw InputError(
+                 fmt::format("{}: key '{}': image {} not found", o.where(), key, p.string()));
            ref = p.string();
          },
          [&ref] { return "\"" + ref + "\""; }});
   }
-  void widths(const std::string& key, std::vector<double>& ref, std::string section, std::string meaning) {
+  void widths(const std::string& key, std::vector<double>& ref, std::string section,
+              std::string meaning) {
     add({key, "array of numbers", "px", section, meaning,
          [&ref, key](const toml::node& n, const Origin& o) {
            auto a = n.as_array();
@@ -226,7 +241,10 @@ class Registry {
            auto s = n.as_string();
            if (s)
              for (auto& [name, v] : options)
-               if (name == s->get()) { ref = v; return; }
+               if (name == s->get()) {
+                 ref = v;
+                 return;
+               }
            bad(o, key, "one of " + names, n);
          },
          [&ref, options] {
@@ -328,9 +346,12 @@ void Registry::build() {
   color("sky.zenith", c.base.sky.zenith, "4.2", "sky high above the horizon");
   real("sky.gradient_deg", c.base.sky.gradient_deg, 1, 90, "deg", "4.2",
        "elevation at which the sky reaches the zenith colour");
-  image_path("sky.image", c.base.sky.image, "4.2", "sky image, fitted to the picture (\"\" = gradient)");
+  image_path("sky.image", c.base.sky.image, "4.2",
+             "sky image, fitted to the picture (\"\" = gradient)");
   choice("silhouette.mode", c.base.silhouette.mode,
-         {{"halo", SilhouetteMode::halo}, {"line", SilhouetteMode::line}, {"none", SilhouetteMode::none}},
+         {{"halo", SilhouetteMode::halo},
+          {"line", SilhouetteMode::line},
+          {"none", SilhouetteMode::none}},
          "3.1", "silhouettes between overlapping ridges (principle 4)");
   real("silhouette.width_px", c.base.silhouette.width_px, 0.5, 100, "px", "3.1",
        "halo width at the reference width");
@@ -346,7 +367,8 @@ void Registry::build() {
   // trees (§4.3, Algorithm 2)
   real("trees.spacing_px", c.trees.spacing_px, 0.5, 500, "px", "4.3",
        "treeSpacing: stride after a seed on a surface facing the viewer");
-  real("trees.brush_width_px", c.trees.brush_width_px, 0.5, 200, "px", "4.3", "tree brush width in the foreground");
+  real("trees.brush_width_px", c.trees.brush_width_px, 0.5, 200, "px", "4.3",
+       "tree brush width in the foreground");
   real("trees.pad_px", c.trees.pad_px, 0, 100, "px", "5", "padding of the tree shape (paper: 3-4)");
   real("trees.perspective", c.trees.perspective, 0.05, 1, "", "4.3",
        "texel-size perspective factor: scale of the farthest trees");
@@ -360,9 +382,11 @@ void Registry::build() {
   // cliff and snow (§4.3)
   for (auto [k, opt] : {std::pair{Class::rock, &c.rock}, std::pair{Class::snow, &c.snow}}) {
     std::string n(class_name(k));
-    widths(n + ".widths_px", opt->widths_px, "5", n + " stroke widths, one picked at random (paper: 3-6)");
+    widths(n + ".widths_px", opt->widths_px, "5",
+           n + " stroke widths, one picked at random (paper: 3-6)");
     real(n + ".overlap_px", opt->overlap_px, 0, 50, "px", "4.3", n + " stroke overlap");
-    real(n + ".min_run_px", opt->min_run_px, 0, 100, "px", "4.3", "visible runs shorter than this are dropped");
+    real(n + ".min_run_px", opt->min_run_px, 0, 100, "px", "4.3",
+         "visible runs shorter than this are dropped");
     real(n + ".darken_max", opt->darken_max, 0, 1, "", "4.3",
          "random blend towards the next darker colour (paper: 0-50 %)");
     real(n + ".opacity", opt->opacity, 0, 1, "", "4.3", n + " stroke opacity");
@@ -370,22 +394,28 @@ void Registry::build() {
     palette("strokes." + n, c.stroke_colors[size_t(k)], n + " stroke colours");
   }
   // water (§4.3)
-  real("water.row_spacing_px", c.water.row_spacing_px, 1, 500, "px", "4.3", "distance between rows of water strokes");
+  real("water.row_spacing_px", c.water.row_spacing_px, 1, 500, "px", "4.3",
+       "distance between rows of water strokes");
   real("water.min_length_px", c.water.min_length_px, 1, 5000, "px", "4.3", "shortest water stroke");
   real("water.max_length_px", c.water.max_length_px, 1, 5000, "px", "4.3", "longest water stroke");
   real("water.width_px", c.water.width_px, 0.5, 100, "px", "4.3", "water stroke width");
   real("water.opacity", c.water.opacity, 0, 1, "", "4.3", "water stroke opacity");
   // land cover
   choice("landcover.default", c.landcover.default_class,
-         {{"auto", std::optional<Class>()}, {"water", std::optional(Class::water)},
-          {"snow", std::optional(Class::snow)}, {"rock", std::optional(Class::rock)},
-          {"evergreen", std::optional(Class::evergreen)}, {"deciduous", std::optional(Class::deciduous)},
+         {{"auto", std::optional<Class>()},
+          {"water", std::optional(Class::water)},
+          {"snow", std::optional(Class::snow)},
+          {"rock", std::optional(Class::rock)},
+          {"evergreen", std::optional(Class::evergreen)},
+          {"deciduous", std::optional(Class::deciduous)},
           {"grass", std::optional(Class::grass)}},
          "4.1", "class for land-cover codes not in landcover.codes (auto = classifier)");
   // colour transfer (§5)
-  choice("transfer.space", c.transfer_space, {{"lab", TransferSpace::lab}, {"rgb", TransferSpace::rgb}},
-         "5", "colour transfer statistics space: l-alpha-beta (Reinhard) or RGB (the paper)");
-  image_path("transfer.target", c.transfer_target, "5", "target painting for colour transfer (\"\" = none)");
+  choice("transfer.space", c.transfer_space,
+         {{"lab", TransferSpace::lab}, {"rgb", TransferSpace::rgb}}, "5",
+         "colour transfer statistics space: l-alpha-beta (Reinhard) or RGB (the paper)");
+  image_path("transfer.target", c.transfer_target, "5",
+             "target painting for colour transfer (\"\" = none)");
 }
 
 void apply_codes(Config& c, const toml::table& t, const Origin& o) {
@@ -398,7 +428,8 @@ void apply_codes(Config& c, const toml::table& t, const Origin& o) {
     char* end = nullptr;
     const long code = std::strtol(text.c_str(), &end, 10);
     if (!end || *end != '\0' || text.empty())
-      throw InputError(fmt::format("{}: key '{}': expected a whole-number land-cover code", at.where(), key));
+      throw InputError(
+          fmt::format("{}: key '{}': expected a whole-number land-cover code", at.where(), key));
     auto s = v.as_string();
     std::optional<Class> cls = s ? class_from_name(s->get()) : std::nullopt;
     if (!cls) bad(at, key, "a class name (water, snow, rock, evergreen, deciduous, grass)", v);
@@ -407,9 +438,11 @@ void apply_codes(Config& c, const toml::table& t, const Origin& o) {
   c.landcover.codes = codes;
 }
 
-void walk(Config& c, Registry& reg, const toml::table& t, const std::string& prefix, const Origin& o) {
+void walk(Config& c, Registry& reg, const toml::table& t, const std::string& prefix,
+          const Origin& o) {
   for (auto&& [k, v] : t) {
-    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    const std::string key =
+        prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     Origin at = o;
     at.line = int(v.source().begin.line);
     if (key == "base" && prefix.empty()) continue;  // handled by apply_file
@@ -427,7 +460,8 @@ void walk(Config& c, Registry& reg, const toml::table& t, const std::string& pre
       walk(c, reg, *tt, key, o);
       continue;
     }
-    throw InputError(fmt::format("{}: unknown key '{}'; see docs/scene.md for the keys", at.where(), key));
+    throw InputError(
+        fmt::format("{}: unknown key '{}'; see docs/scene.md for the keys", at.where(), key));
   }
 }
 
@@ -435,7 +469,8 @@ void apply_file_guarded(Config& c, const std::string& path, std::set<std::string
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw InputError(path + ": file not found");
   std::string canon = fs::weakly_canonical(path, ec).string();
-  if (!seen.insert(canon).second) throw InputError(path + ": style files form a cycle through 'base'");
+  if (!seen.insert(canon).second)
+    throw InputError(path + ": style files form a cycle through 'base'");
   toml::table t;
   try {
     t = toml::parse_file(path);
@@ -477,7 +512,8 @@ std::string resolve_style(const std::string& name) {
   }
   fs::path builtin = fs::path(data_dir()) / "styles" / (name + ".toml");
   if (!is_file(builtin))
-    throw InputError(fmt::format("--style {}: no such style; expected berann, niehues or a .toml file", name));
+    throw InputError(
+        fmt::format("--style {}: no such style; expected berann, niehues or a .toml file", name));
   return builtin.string();
 }
 
@@ -503,7 +539,8 @@ void apply_set(Config& c, const std::string& a) {
     t = s;
   }
   const toml::node& v = *t.get("v");
-  if (key == "landcover.codes") throw InputError("--set landcover.codes: set codes in a scene file");
+  if (key == "landcover.codes")
+    throw InputError("--set landcover.codes: set codes in a scene file");
   if (key.rfind("landcover.codes.", 0) == 0) {
     toml::table one;
     one.insert(key.substr(16), v);
@@ -513,7 +550,8 @@ void apply_set(Config& c, const std::string& a) {
     return;
   }
   const Param* p = reg.find(key);
-  if (!p) throw InputError(fmt::format("--set {}: unknown key; see docs/scene.md for the keys", key));
+  if (!p)
+    throw InputError(fmt::format("--set {}: unknown key; see docs/scene.md for the keys", key));
   p->set(v, o);
 }
 
@@ -549,7 +587,8 @@ std::string scene_markdown() {
   for (const KeyDoc& k : documented_keys()) {
     std::string def = k.default_value;
     if (def.size() > 60) def = def.substr(0, 57) + "...";
-    for (auto& ch : def) if (ch == '|') ch = '/';
+    for (auto& ch : def)
+      if (ch == '|') ch = '/';
     s += fmt::format("| `{}` | {} | {} | `{}` | {} |\n", k.key, k.meaning, k.unit, def, k.section);
   }
   return s;

@@ -32,9 +32,9 @@ struct Config {
   RenderOptions render;
   int smoothing_radius_px = -1;  // class boundary smoothing; -1 = auto (one DEM cell)
   BaseOptions base;
-  int tree_length_px = 50;       // fall-line cap for forest classes (paper §5: 50)
-  int cliff_length_px = 70;      // for rock and snow (paper §5: 70)
-  int field_smoothing_px = -1;   // direction-field smoothing; -1 = auto (one DEM cell)
+  int tree_length_px = 50;      // fall-line cap for forest classes (paper §5: 50)
+  int cliff_length_px = 70;     // for rock and snow (paper §5: 70)
+  int field_smoothing_px = -1;  // direction-field smoothing; -1 = auto (one DEM cell)
   TreeOptions trees;
   std::array<std::vector<std::string>, kClassCount> brushes;  // per class
   std::array<Palette, kClassCount> stroke_colors{};

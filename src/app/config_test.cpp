@@ -43,7 +43,8 @@ TEST(Config, DefaultsAndOverrides) {
 
 TEST(Config, ErrorsNameFileLineAndKey) {
   Config c = default_config();
-  std::string e = error_of([&] { apply_file(c, write_file("u.toml", "[camera]\ntilt_deg = 30\nzoom = 2\n")); });
+  std::string e =
+      error_of([&] { apply_file(c, write_file("u.toml", "[camera]\ntilt_deg = 30\nzoom = 2\n")); });
   EXPECT_NE(e.find("u.toml:3"), std::string::npos) << e;
   EXPECT_NE(e.find("camera.zoom"), std::string::npos) << e;
   e = error_of([&] { apply_file(c, write_file("t.toml", "[render]\nao_samples = \"many\"\n")); });
@@ -59,13 +60,16 @@ TEST(Config, ErrorsNameFileLineAndKey) {
   EXPECT_NE(e.find("render.width"), std::string::npos) << e;
   e = error_of([&] { apply_set(c, "nosuch.key=1"); });
   EXPECT_NE(e.find("nosuch.key"), std::string::npos) << e;
-  e = error_of([&] { apply_file(c, write_file("b.toml", "[trees]\nevergreen_brushes = [\"missing.png\"]\n")); });
+  e = error_of([&] {
+    apply_file(c, write_file("b.toml", "[trees]\nevergreen_brushes = [\"missing.png\"]\n"));
+  });
   EXPECT_NE(e.find("missing.png"), std::string::npos) << e;
 }
 
 TEST(Config, StyleStartsFromAnother) {
   Config c;
-  const std::string p = write_file("mine.toml", "base = \"niehues\"\n[sky]\nzenith = \"#102030\"\n");
+  const std::string p =
+      write_file("mine.toml", "base = \"niehues\"\n[sky]\nzenith = \"#102030\"\n");
   apply_file(c, p);
   EXPECT_EQ(to_hex(c.base.sky.zenith), "#102030");
   // From niehues: its evergreen brushes, and from berann through niehues: snow brushes.

@@ -1,7 +1,7 @@
 // A minimal JSON writer for the --stats report (objects, arrays, numbers, strings).
 #pragma once
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -9,8 +9,14 @@ namespace panomap {
 
 class Json {
  public:
-  Json& begin_object(const std::string& key = {}) { open(key, '{'); return *this; }
-  Json& begin_array(const std::string& key = {}) { open(key, '['); return *this; }
+  Json& begin_object(const std::string& key = {}) {
+    open(key, '{');
+    return *this;
+  }
+  Json& begin_array(const std::string& key = {}) {
+    open(key, '[');
+    return *this;
+  }
   Json& end() {
     char c = stack_.back() == '{' ? '}' : ']';
     stack_.pop_back();
@@ -23,17 +29,29 @@ class Json {
     out_ += std::isfinite(v) ? fmt::format("{:.6g}", v) : "null";
     return *this;
   }
-  Json& value(const std::string& key, int64_t v) { prefix(key); out_ += std::to_string(v); return *this; }
+  Json& value(const std::string& key, int64_t v) {
+    prefix(key);
+    out_ += std::to_string(v);
+    return *this;
+  }
   Json& value(const std::string& key, int v) { return value(key, int64_t(v)); }
-  Json& value(const std::string& key, const std::string& v) { prefix(key); out_ += quote(v); return *this; }
+  Json& value(const std::string& key, const std::string& v) {
+    prefix(key);
+    out_ += quote(v);
+    return *this;
+  }
   Json& value(const std::string& key, const char* v) { return value(key, std::string(v)); }
   const std::string& str() const { return out_; }
   static std::string quote(const std::string& s) {
     std::string q = "\"";
     for (char ch : s) {
-      if (ch == '"' || ch == '\\') { q += '\\'; q += ch; }
-      else if (static_cast<unsigned char>(ch) < 0x20) q += fmt::format("\\u{:04x}", int(ch));
-      else q += ch;
+      if (ch == '"' || ch == '\\') {
+        q += '\\';
+        q += ch;
+      } else if (static_cast<unsigned char>(ch) < 0x20)
+        q += fmt::format("\\u{:04x}", int(ch));
+      else
+        q += ch;
     }
     return q + "\"";
   }

@@ -1,3 +1,5 @@
 #include "app/cli.h"
 
-int main(int argc, char** argv) { return panomap::run_cli(argc, argv); }
+int main(int argc, char** argv) {
+  return panomap::run_cli(argc, argv);
+}

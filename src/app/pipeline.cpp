@@ -8,18 +8,18 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <memory>
 
 #include "app/json.h"
-#include "core/fs.h"
 #include "compose/color_transfer.h"
 #include "compose/composite.h"
 #include "compose/image_io.h"
+#include "core/fs.h"
 #include "core/hash.h"
 #include "render/gbuffer.h"
 #include "render/scene.h"
@@ -40,7 +40,8 @@ using Clock = std::chrono::steady_clock;
 // of a poster render; otherwise a plain log line per stage; nothing with --quiet.
 class Timings {
  public:
-  explicit Timings(bool quiet) : quiet_(quiet), tty_(isatty(2) != 0), start_(Clock::now()), last_(start_) {}
+  explicit Timings(bool quiet)
+      : quiet_(quiet), tty_(isatty(2) != 0), start_(Clock::now()), last_(start_) {}
   ~Timings() {
     if (tty_ && !quiet_ && drawn_) std::fputs("\n", stderr);
   }
@@ -58,7 +59,8 @@ class Timings {
     const double elapsed = total();
     const double eta = done_ > 0 ? elapsed / done_ * std::max(0.0, 1 - done_) : 0;
     const int width = 30, fill = int(std::lround(std::min(1.0, done_) * width));
-    std::fprintf(stderr, "\r[%s%s] %-12s %6.1f s  ETA %5.1f s ", std::string(size_t(fill), '#').c_str(),
+    std::fprintf(stderr, "\r[%s%s] %-12s %6.1f s  ETA %5.1f s ",
+                 std::string(size_t(fill), '#').c_str(),
                  std::string(size_t(width - fill), '.').c_str(), name.c_str(), elapsed, eta);
     std::fflush(stderr);
     drawn_ = true;
@@ -69,8 +71,8 @@ class Timings {
  private:
   static double weight(const std::string& n) {
     static const std::map<std::string, double> w = {
-        {"dem", .06},   {"classes", .01},    {"surface", .03}, {"bvh", .02},      {"light", .01},
-        {"gbuffer", .23}, {"smoothing", .03}, {"base", .04},   {"fall_lines", .2}, {"trees", .09},
+        {"dem", .06},     {"classes", .01},   {"surface", .03}, {"bvh", .02},       {"light", .01},
+        {"gbuffer", .23}, {"smoothing", .03}, {"base", .04},    {"fall_lines", .2}, {"trees", .09},
         {"strokes", .16}, {"water", .01},     {"compose", .03}, {"write", .08}};
     auto it = w.find(n);
     return it == w.end() ? 0.0 : it->second;
@@ -98,8 +100,12 @@ double available_memory_bytes() {
   return 8e9;
 }
 
-int scaled(double px, double s) { return std::max(1, int(std::lround(px * s))); }
-double scaledf(double px, double s) { return std::max(1.0, px * s); }
+int scaled(double px, double s) {
+  return std::max(1, int(std::lround(px * s)));
+}
+double scaledf(double px, double s) {
+  return std::max(1.0, px * s);
+}
 
 // Terrain through light: the part `info` and `render` share.
 struct Stage1 {
@@ -134,7 +140,12 @@ double choose_heading(const Terrain& t, const Config& c) {
       for (int i = 0; i < w; i += step) {
         if (t.state(i, j) == CellState::outside) continue;
         const double u = fx * i * t.dx - fy * j * t.dy, z = t.height(i, j);
-        n += 1; su += u; sh += z; suu += u * u; shh += z * z; suh += u * z;
+        n += 1;
+        su += u;
+        sh += z;
+        suu += u * u;
+        shh += z * z;
+        suh += u * z;
       }
     const double vu = suu / n - (su / n) * (su / n), vh = shh / n - (sh / n) * (sh / n);
     const double corr = vu > 0 && vh > 0 ? (suh / n - su / n * sh / n) / std::sqrt(vu * vh) : 0;
@@ -156,8 +167,9 @@ Stage1 prepare(const RenderRequest& rq, Timings& tm) {
     LandcoverResult lc = load_landcover(rq.landcover, s.terrain, c.landcover);
     s.terrain.classes = std::move(lc.classes);
     // Slivers the land cover misses (up to 1 % of the grid) take their neighbours' classes.
-    extend_landcover(s.terrain.classes, s.terrain.state,
-                     std::max(2, std::max(s.terrain.height.width(), s.terrain.height.height()) / 100));
+    extend_landcover(
+        s.terrain.classes, s.terrain.state,
+        std::max(2, std::max(s.terrain.height.width(), s.terrain.height.height()) / 100));
     s.unknown_codes = lc.unknown;
     s.landcover_coverage = lc.coverage;
     if (!lc.unknown.empty()) {
@@ -167,9 +179,10 @@ Stage1 prepare(const RenderRequest& rq, Timings& tm) {
         codes += (codes.empty() ? "" : ", ") + std::to_string(code);
         n += cnt;
       }
-      spdlog::warn("{}: {} cells have codes not in landcover.codes ({}); mapped by "
-                   "landcover.default",
-                   rq.landcover, n, codes);
+      spdlog::warn(
+          "{}: {} cells have codes not in landcover.codes ({}); mapped by "
+          "landcover.default",
+          rq.landcover, n, codes);
     }
   }
   classify(s.terrain, c.classify);
@@ -219,7 +232,8 @@ void write_view_json(Json& j, const Stage1& s, double shade_fraction) {
       .end();
   const auto shares = class_shares(t);
   j.begin_object("classes");
-  for (int k = 1; k < kClassCount; ++k) j.value(std::string(kClassNames[size_t(k)]), shares[size_t(k)]);
+  for (int k = 1; k < kClassCount; ++k)
+    j.value(std::string(kClassNames[size_t(k)]), shares[size_t(k)]);
   j.end();
   j.begin_object("class_codes");
   for (int k = 0; k < kClassCount; ++k) j.value(std::string(kClassNames[size_t(k)]), k);
@@ -230,8 +244,16 @@ void write_view_json(Json& j, const Stage1& s, double shade_fraction) {
       .value("tilt_deg", c.tilt_deg)
       .value("fov_deg", c.fov_deg)
       .value("distance_m", c.distance_m)
-      .begin_array("eye").value("", c.eye.x).value("", c.eye.y).value("", c.eye.z).end()
-      .begin_array("target").value("", c.target.x).value("", c.target.y).value("", c.target.z).end()
+      .begin_array("eye")
+      .value("", c.eye.x)
+      .value("", c.eye.y)
+      .value("", c.eye.z)
+      .end()
+      .begin_array("target")
+      .value("", c.target.x)
+      .value("", c.target.y)
+      .value("", c.target.z)
+      .end()
       .end();
   j.begin_object("light")
       .value("azimuth_deg", s.light.azimuth_deg)
@@ -248,9 +270,9 @@ Image<uint8_t> luminance8(const Image<float>& l) {
 
 // A class map in legible colours, for the class layer.
 Image<Rgba8> class_colors(const Image<Class>& c) {
-  static const Rgb k[kClassCount] = {{0, 0, 0},          {0.2f, 0.4f, 0.8f}, {0.95f, 0.95f, 1},
-                                     {0.55f, 0.45f, 0.4f}, {0.1f, 0.4f, 0.2f}, {0.45f, 0.65f, 0.25f},
-                                     {0.8f, 0.8f, 0.45f}};
+  static const Rgb k[kClassCount] = {
+      {0, 0, 0},          {0.2f, 0.4f, 0.8f},    {0.95f, 0.95f, 1},  {0.55f, 0.45f, 0.4f},
+      {0.1f, 0.4f, 0.2f}, {0.45f, 0.65f, 0.25f}, {0.8f, 0.8f, 0.45f}};
   Image<Rgba8> o(c.width(), c.height());
   for (size_t i = 0; i < c.size(); ++i) o[i] = to_rgba8(k[size_t(c[i])], 1);
   return o;
@@ -291,10 +313,12 @@ Report terrain_info(const RenderRequest& rq) {
     txt += fmt::format(" {} {:.1f} %", kClassNames[size_t(k)], 100.0 * shares[size_t(k)]);
   txt += "\n";
   const Camera& c = s.camera;
-  txt += fmt::format("camera          heading {:.1f} deg, tilt {:.1f} deg, fov {:.2f} deg, distance {:.0f} m\n",
-                     c.heading_deg, c.tilt_deg, c.fov_deg, c.distance_m);
-  txt += fmt::format("light           azimuth {:.1f} deg, altitude {:.1f} deg, shade {:.1f} % (probe)\n",
-                     s.light.azimuth_deg, s.light.altitude_deg, 100 * s.probe_shade);
+  txt += fmt::format(
+      "camera          heading {:.1f} deg, tilt {:.1f} deg, fov {:.2f} deg, distance {:.0f} m\n",
+      c.heading_deg, c.tilt_deg, c.fov_deg, c.distance_m);
+  txt += fmt::format(
+      "light           azimuth {:.1f} deg, altitude {:.1f} deg, shade {:.1f} % (probe)\n",
+      s.light.azimuth_deg, s.light.altitude_deg, 100 * s.probe_shade);
   return {j.str(), txt};
 }
 
@@ -316,7 +340,8 @@ Report render_painting(const RenderRequest& rq) {
     if (est_px > limit)
       throw InputError(fmt::format(
           "--size {}x{}: the render would need about {:.1f} GB, more than the {:.1f} GB "
-          "available; lower --size (or --dem-max)", W, H, est_px / 1e9, limit / 1e9));
+          "available; lower --size (or --dem-max)",
+          W, H, est_px / 1e9, limit / 1e9));
   }
   Timings tm(rq.quiet);
   Stage1 s = prepare(rq, tm);
@@ -326,7 +351,8 @@ Report render_painting(const RenderRequest& rq) {
     if (est > limit)
       throw InputError(fmt::format(
           "the render would need about {:.1f} GB, more than the {:.1f} GB available; lower "
-          "--size or --dem-max", est / 1e9, limit / 1e9));
+          "--size or --dem-max",
+          est / 1e9, limit / 1e9));
   }
   const double px = W / kReferenceWidth;  // pixel-parameter scale (notes A11)
   RenderOptions ro = c.render;
@@ -341,8 +367,8 @@ Report render_painting(const RenderRequest& rq) {
       s.camera.focal_px * std::sqrt(s.terrain.dx * s.terrain.dy) / s.camera.distance_m;
   const int auto_radius = std::clamp(int(std::lround(magnification)), 1, 8);
 
-  const Image<Class> classes = smooth_class_boundaries(
-      g, c.smoothing_radius_px >= 0 ? c.smoothing_radius_px : auto_radius);
+  const Image<Class> classes =
+      smooth_class_boundaries(g, c.smoothing_radius_px >= 0 ? c.smoothing_radius_px : auto_radius);
   g.classes = classes;  // the G-buffer's class channel is the smoothed one from here on
   tm.stage("smoothing");
 
@@ -350,9 +376,11 @@ Report render_painting(const RenderRequest& rq) {
   const Image<float> depth01 = normalised_distance(g);
   Image<Rgba8> base = base_colour(g, classes, tr.tone, depth01, c.base);
   if (c.base.silhouette.mode != SilhouetteMode::none) {
-    const Image<float> sil = silhouettes(g, c.base.silhouette, scaledf(c.base.silhouette.width_px, px));
+    const Image<float> sil =
+        silhouettes(g, c.base.silhouette, scaledf(c.base.silhouette.width_px, px));
     tint(base, sil,
-         c.base.silhouette.mode == SilhouetteMode::halo ? c.base.sky.horizon : c.base.silhouette.line_color,
+         c.base.silhouette.mode == SilhouetteMode::halo ? c.base.sky.horizon
+                                                        : c.base.silhouette.line_color,
          float(c.base.silhouette.strength));
   }
   Image<Rgba8> sky_layer = sky(s.camera, c.base.sky, horizon_row(g));
@@ -367,10 +395,12 @@ Report render_painting(const RenderRequest& rq) {
     Image<uint8_t> shade_img(W, H), tone_img(W, H), cls8(W, H);
     for (size_t i = 0; i < g.flags.size(); ++i) {
       const Vec3 n = g.normal[i];
-      nrm[i] = g.is_terrain(i) ? to_rgba8(Rgb{n.x * 0.5f + 0.5f, n.y * 0.5f + 0.5f, n.z * 0.5f + 0.5f}, 1)
-                               : Rgba8{0, 0, 0, 255};
+      nrm[i] = g.is_terrain(i)
+                   ? to_rgba8(Rgb{n.x * 0.5f + 0.5f, n.y * 0.5f + 0.5f, n.z * 0.5f + 0.5f}, 1)
+                   : Rgba8{0, 0, 0, 255};
       const Vec2 d = g.gradient[i];
-      grad[i] = to_rgba8(Rgb{d.x * 0.5f + 0.5f, d.y * 0.5f + 0.5f, g.is_terrain(i) ? 0.5f : 0.0f}, 1);
+      grad[i] =
+          to_rgba8(Rgb{d.x * 0.5f + 0.5f, d.y * 0.5f + 0.5f, g.is_terrain(i) ? 0.5f : 0.0f}, 1);
       shade_img[i] = g.is_terrain(i) ? (g.in_shade(i) ? 80 : 255) : 0;
       tone_img[i] = tr.tone[i] == kNoTone ? 0 : uint8_t(230 - 90 * tr.tone[i]);
       cls8[i] = uint8_t(classes[i]);
@@ -414,7 +444,8 @@ Report render_painting(const RenderRequest& rq) {
   FallLineOptions fo;
   for (Class k : {Class::evergreen, Class::deciduous})
     fo.max_length[size_t(k)] = scaled(c.tree_length_px, px);
-  for (Class k : {Class::rock, Class::snow}) fo.max_length[size_t(k)] = scaled(c.cliff_length_px, px);
+  for (Class k : {Class::rock, Class::snow})
+    fo.max_length[size_t(k)] = scaled(c.cliff_length_px, px);
   const FallField field =
       fall_field(g, classes, c.field_smoothing_px >= 0 ? c.field_smoothing_px : auto_radius);
   g.gradient = {};  // the field holds its own smoothed copy
@@ -430,7 +461,8 @@ Report render_painting(const RenderRequest& rq) {
   std::array<std::vector<Brush>, kClassCount> brushes;
   for (int k = 1; k < kClassCount; ++k)
     if (!c.brushes[size_t(k)].empty())
-      brushes[size_t(k)] = load_brushes(c.brushes[size_t(k)], std::string(kClassNames[size_t(k)]) + " brushes");
+      brushes[size_t(k)] =
+          load_brushes(c.brushes[size_t(k)], std::string(kClassNames[size_t(k)]) + " brushes");
   const std::vector<TreeSeed> seeds = tree_seeds(lines, g, classes, tr.tone, depth01, to);
   Image<Rgba8> trees = paint_trees(seeds, depth01, brushes, c.stroke_colors, to, W, H);
   std::vector<uint32_t> tree_px;
@@ -453,12 +485,14 @@ Report render_painting(const RenderRequest& rq) {
   StrokeLayer rock, snow;
   tbb::parallel_invoke(
       [&] {
-        rock = skeletal_strokes(Class::rock, lines, field, tr.tone, depth01, brushes[size_t(Class::rock)],
-                                c.stroke_colors[size_t(Class::rock)], stroke_opts(c.rock));
+        rock = skeletal_strokes(Class::rock, lines, field, tr.tone, depth01,
+                                brushes[size_t(Class::rock)], c.stroke_colors[size_t(Class::rock)],
+                                stroke_opts(c.rock));
       },
       [&] {
-        snow = skeletal_strokes(Class::snow, lines, field, tr.tone, depth01, brushes[size_t(Class::snow)],
-                                c.stroke_colors[size_t(Class::snow)], stroke_opts(c.snow));
+        snow = skeletal_strokes(Class::snow, lines, field, tr.tone, depth01,
+                                brushes[size_t(Class::snow)], c.stroke_colors[size_t(Class::snow)],
+                                stroke_opts(c.snow));
       });
   tm.stage("strokes");
   WaterOptions wo = c.water;
@@ -470,8 +504,8 @@ Report render_painting(const RenderRequest& rq) {
   StrokeLayer water = water_strokes(g, classes, sky_layer, wo);
   tm.stage("water");
 
-  std::vector<Image<Rgba8>*> layer_ptrs = {&sky_layer, &base, &water.layer, &rock.layer,
-                                           &snow.layer, &trees};
+  std::vector<Image<Rgba8>*> layer_ptrs = {&sky_layer,  &base,       &water.layer,
+                                           &rock.layer, &snow.layer, &trees};
   const std::string target = !rq.color_target.empty() ? rq.color_target : c.transfer_target;
   if (!target.empty()) {
     // Reinhard transfer (§5): statistics of the composite against the target; the same
@@ -547,7 +581,8 @@ Report render_painting(const RenderRequest& rq) {
       .value("jittered_density_cv", jcv)
       .end();
   j.begin_object("strokes");
-  for (auto [name, l] : {std::pair{"rock", &rock}, std::pair{"snow", &snow}, std::pair{"water", &water}})
+  for (auto [name, l] :
+       {std::pair{"rock", &rock}, std::pair{"snow", &snow}, std::pair{"water", &water}})
     j.begin_object(name).value("count", l->count).value("coverage", l->coverage).end();
   j.end();
   j.begin_object("timings_s");
@@ -559,7 +594,8 @@ Report render_painting(const RenderRequest& rq) {
   j.value("seed", int64_t(c.seed));
   j.end();
   if (!rq.stats_path.empty()) write_text(rq.stats_path, j.str() + "\n");
-  if (!rq.quiet && !isatty(2)) spdlog::info("total          {:7.2f} s, peak {:.0f} MB", tm.total(), peak_rss_mb());
+  if (!rq.quiet && !isatty(2))
+    spdlog::info("total          {:7.2f} s, peak {:.0f} MB", tm.total(), peak_rss_mb());
   return {j.str(), {}};
 }
 

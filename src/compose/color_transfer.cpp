@@ -20,8 +20,7 @@ Rgb lab_to_rgb(const std::array<float, 3>& v) {
   double a = v[0] / std::sqrt(3.0), b = v[1] / std::sqrt(6.0), c = v[2] / std::sqrt(2.0);
   double L = std::pow(10.0, a + b + c), M = std::pow(10.0, a + b - c),
          S = std::pow(10.0, a - 2 * b);
-  return {float(4.4679 * L - 3.5873 * M + 0.1193 * S),
-          float(-1.2186 * L + 2.3809 * M - 0.1624 * S),
+  return {float(4.4679 * L - 3.5873 * M + 0.1193 * S), float(-1.2186 * L + 2.3809 * M - 0.1624 * S),
           float(0.0497 * L - 0.2439 * M + 1.2045 * S)};
 }
 
@@ -38,7 +37,8 @@ ChannelStats channel_stats(const std::vector<std::array<float, 3>>& px) {
       double d = p[size_t(c)] - s.mean[size_t(c)];
       s.sigma[size_t(c)] += d * d;
     }
-  for (int c = 0; c < 3; ++c) s.sigma[size_t(c)] = std::sqrt(s.sigma[size_t(c)] / double(px.size()));
+  for (int c = 0; c < 3; ++c)
+    s.sigma[size_t(c)] = std::sqrt(s.sigma[size_t(c)] / double(px.size()));
   return s;
 }
 

@@ -11,7 +11,8 @@ namespace {
 Image<Rgba8> noise(int w, int h, uint64_t seed, Rgb base, float spread) {
   Image<Rgba8> im(w, h);
   for (size_t i = 0; i < im.size(); ++i) {
-    Rgb c{base.r + spread * (hash_float(seed, i, 0) - 0.5f), base.g + spread * (hash_float(seed, i, 1) - 0.5f),
+    Rgb c{base.r + spread * (hash_float(seed, i, 0) - 0.5f),
+          base.g + spread * (hash_float(seed, i, 1) - 0.5f),
           base.b + spread * (hash_float(seed, i, 2) - 0.5f)};
     im[i] = to_rgba8(c, 1);
   }
@@ -35,7 +36,10 @@ TEST(ColorTransfer, MatchesTargetStatistics) {
   // And the clamped 8-bit result moves the source's mean colour towards the target's.
   const Image<Rgba8> out = color_transfer(src, tgt, TransferSpace::lab);
   double sr = 0, orr = 0;
-  for (size_t i = 0; i < out.size(); ++i) { sr += src[i].r; orr += out[i].r; }
+  for (size_t i = 0; i < out.size(); ++i) {
+    sr += src[i].r;
+    orr += out[i].r;
+  }
   EXPECT_GT(orr / out.size(), sr / out.size() + 30);
 }
 

@@ -54,7 +54,8 @@ void write_oiio(const std::string& path, int w, int h, int nch, OIIO::TypeDesc t
       spec.attribute("oiio:UnassociatedAlpha", 1);  // our layers are straight alpha
     }
     const std::string ext = lower_ext(path);
-    if (ext == ".png") spec.attribute("png:compressionLevel", 2);  // level 6 costs 1 s more at poster size
+    if (ext == ".png")
+      spec.attribute("png:compressionLevel", 2);  // level 6 costs 1 s more at poster size
     if (ext == ".tif" || ext == ".tiff") spec.attribute("compression", "lzw");
     if (!out->open(tmp, spec) || !out->write_image(type, data) || !out->close())
       throw InputError(path + ": could not write the image (" + out->geterror() + ")");
@@ -139,7 +140,8 @@ void write_text(const std::string& path, const std::string& text) {
 void write_channels(const std::string& path, int w, int h, const std::vector<NamedChannel>& ch) {
   atomic_write(path, [&](const std::string& tmp) {
     auto out = OIIO::ImageOutput::create(path);
-    if (!out) throw InputError(path + ": this build of OpenImageIO cannot write " + lower_ext(path));
+    if (!out)
+      throw InputError(path + ": this build of OpenImageIO cannot write " + lower_ext(path));
     OIIO::ImageSpec spec(w, h, int(ch.size()), OIIO::TypeDesc::FLOAT);
     spec.channelnames.clear();
     for (const auto& c : ch) spec.channelnames.push_back(c.name);
@@ -155,7 +157,8 @@ void write_channels(const std::string& path, int w, int h, const std::vector<Nam
       if (!out->write_scanline(y, 0, OIIO::TypeDesc::FLOAT, row.data()))
         throw InputError(path + ": could not write the image (" + out->geterror() + ")");
     }
-    if (!out->close()) throw InputError(path + ": could not write the image (" + out->geterror() + ")");
+    if (!out->close())
+      throw InputError(path + ": could not write the image (" + out->geterror() + ")");
   });
 }
 
@@ -173,8 +176,10 @@ Image<Rgba8> read_rgba(const std::string& path) {
   Image<Rgba8> img(spec.width, spec.height);
   for (size_t i = 0; i < img.size(); ++i) {
     const uint8_t* p = &px[i * size_t(nc)];
-    if (nc >= 3) img[i] = {p[0], p[1], p[2], nc >= 4 ? p[3] : uint8_t(255)};
-    else img[i] = {p[0], p[0], p[0], nc == 2 ? p[1] : uint8_t(255)};
+    if (nc >= 3)
+      img[i] = {p[0], p[1], p[2], nc >= 4 ? p[3] : uint8_t(255)};
+    else
+      img[i] = {p[0], p[0], p[0], nc == 2 ? p[1] : uint8_t(255)};
   }
   return img;
 }

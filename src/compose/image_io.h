@@ -18,9 +18,9 @@ void check_output_path(const std::string& path);
 // PNG (8-bit) or TIFF (16-bit) by extension; RGB or RGBA.
 void write_rgba(const std::string& path, const Image<Rgba8>& img, bool with_alpha);
 void write_gray8(const std::string& path, const Image<uint8_t>& img);
-void write_float(const std::string& path, const Image<float>& img);        // 32-bit TIFF
-void write_float2(const std::string& path, const Image<Vec2>& img);        // 2-channel TIFF
-void write_uint32(const std::string& path, const Image<uint32_t>& img);    // 32-bit TIFF
+void write_float(const std::string& path, const Image<float>& img);      // 32-bit TIFF
+void write_float2(const std::string& path, const Image<Vec2>& img);      // 2-channel TIFF
+void write_uint32(const std::string& path, const Image<uint32_t>& img);  // 32-bit TIFF
 void write_text(const std::string& path, const std::string& text);
 
 Image<Rgba8> read_rgba(const std::string& path);

@@ -22,7 +22,6 @@ class InternalError : public std::runtime_error {
 
 }  // namespace panomap
 
-#define PANOMAP_CHECK(cond) \
-  ((cond) ? (void)0 : ::panomap::check_failed(#cond, __FILE__, __LINE__))
+#define PANOMAP_CHECK(cond) ((cond) ? (void)0 : ::panomap::check_failed(#cond, __FILE__, __LINE__))
 #define PANOMAP_CHECK_MSG(cond, msg) \
   ((cond) ? (void)0 : ::panomap::check_failed(#cond, __FILE__, __LINE__, (msg)))

@@ -16,8 +16,12 @@ struct Rgb {
   Rgb operator*(float s) const { return {r * s, g * s, b * s}; }
   bool operator==(const Rgb&) const = default;
 };
-inline float luminance(Rgb c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
-inline Rgb mix(Rgb a, Rgb b, float t) { return a + (b - a) * t; }
+inline float luminance(Rgb c) {
+  return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
+}
+inline Rgb mix(Rgb a, Rgb b, float t) {
+  return a + (b - a) * t;
+}
 
 // Straight (not premultiplied) alpha, 8 bits: the layer format, 4 B/px.
 struct Rgba8 {
@@ -25,9 +29,15 @@ struct Rgba8 {
   bool operator==(const Rgba8&) const = default;
 };
 
-inline uint8_t to_u8(float v) { return uint8_t(clamp01(v) * 255.0f + 0.5f); }
-inline Rgba8 to_rgba8(Rgb c, float a) { return {to_u8(c.r), to_u8(c.g), to_u8(c.b), to_u8(a)}; }
-inline Rgb to_rgb(Rgba8 p) { return {p.r / 255.0f, p.g / 255.0f, p.b / 255.0f}; }
+inline uint8_t to_u8(float v) {
+  return uint8_t(clamp01(v) * 255.0f + 0.5f);
+}
+inline Rgba8 to_rgba8(Rgb c, float a) {
+  return {to_u8(c.r), to_u8(c.g), to_u8(c.b), to_u8(a)};
+}
+inline Rgb to_rgb(Rgba8 p) {
+  return {p.r / 255.0f, p.g / 255.0f, p.b / 255.0f};
+}
 
 // "#rrggbb" -> Rgb; returns false when the text is not of that form.
 bool parse_hex_color(const std::string& text, Rgb& out);

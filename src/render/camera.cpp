@@ -15,8 +15,14 @@ Camera make_camera(const Surface& s, int width, int height, const CameraOptions&
   };
   for (int j = 0; j < s.height; j += step)
     for (int i = 0; i < s.width; i += step) add(i, j);
-  for (int j = 0; j < s.height; ++j) { add(0, j); add(s.width - 1, j); }
-  for (int i = 0; i < s.width; ++i) { add(i, 0); add(i, s.height - 1); }
+  for (int j = 0; j < s.height; ++j) {
+    add(0, j);
+    add(s.width - 1, j);
+  }
+  for (int i = 0; i < s.width; ++i) {
+    add(i, 0);
+    add(i, s.height - 1);
+  }
   return make_camera(pts, width, height, o);
 }
 
@@ -27,8 +33,8 @@ Camera make_camera(const std::vector<Vec3>& points, int width, int height, const
   c.heading_deg = o.heading_deg;
   c.tilt_deg = o.tilt_deg;
   const double hd = deg2rad(o.heading_deg), tl = deg2rad(o.tilt_deg);
-  c.forward = normalize(Vec3d{std::sin(hd) * std::cos(tl), std::cos(hd) * std::cos(tl),
-                              -std::sin(tl)});
+  c.forward =
+      normalize(Vec3d{std::sin(hd) * std::cos(tl), std::cos(hd) * std::cos(tl), -std::sin(tl)});
   c.right = normalize(cross(c.forward, Vec3d{0, 0, 1}));
   c.up = cross(c.right, c.forward);
 
@@ -54,12 +60,15 @@ Camera make_camera(const std::vector<Vec3>& points, int width, int height, const
     double z = dot(d, c.forward);
     if (z <= 1) return;
     double X = dot(d, c.right) / z, Y = dot(d, c.up) / z;
-    xmin = std::min(xmin, X); xmax = std::max(xmax, X);
-    ymin = std::min(ymin, Y); ymax = std::max(ymax, Y);
+    xmin = std::min(xmin, X);
+    xmax = std::max(xmax, X);
+    ymin = std::min(ymin, Y);
+    ymax = std::max(ymax, Y);
   });
   if (!(xmax > xmin) || !(ymax > ymin))
-    throw InputError("camera: the terrain is not in front of the camera; check "
-                     "camera.distance_m and camera.tilt_deg");
+    throw InputError(
+        "camera: the terrain is not in front of the camera; check "
+        "camera.distance_m and camera.tilt_deg");
   // The far band of the terrain (top 20 % of its image height) is narrower than the near
   // edge; `fill` crops the sides towards it so the terrain reaches both picture edges.
   double fxmin = 1e300, fxmax = -1e300;

@@ -9,23 +9,23 @@
 namespace panomap {
 
 struct CameraOptions {
-  double heading_deg = 0;                 // compass direction the viewer looks toward
-  double tilt_deg = 30;                   // angle below horizontal
-  std::optional<double> fov_deg;          // horizontal field of view; auto: fit the terrain
-  std::optional<double> distance_m;       // eye to terrain centre; auto: a far viewpoint
-  double distance_factor = 3.0;           // auto distance = factor * terrain extent
-  double sky_band = 0.12;                 // share of the picture height kept for sky
-  double fill = 1.0;                      // 0: the whole terrain fits the width; 1: the far
-                                          // band fills it (near corners cropped)
-  double crop_foreground = 0.2;           // share of the terrain's picture height that may
-                                          // run off the bottom so the terrain fills the width
+  double heading_deg = 0;            // compass direction the viewer looks toward
+  double tilt_deg = 30;              // angle below horizontal
+  std::optional<double> fov_deg;     // horizontal field of view; auto: fit the terrain
+  std::optional<double> distance_m;  // eye to terrain centre; auto: a far viewpoint
+  double distance_factor = 3.0;      // auto distance = factor * terrain extent
+  double sky_band = 0.12;            // share of the picture height kept for sky
+  double fill = 1.0;                 // 0: the whole terrain fits the width; 1: the far
+                                     // band fills it (near corners cropped)
+  double crop_foreground = 0.2;      // share of the terrain's picture height that may
+                                     // run off the bottom so the terrain fills the width
 };
 
 struct Camera {
   int width = 0, height = 0;
   Vec3d eye, forward, right, up;
-  double focal_px = 1;   // focal length in pixels
-  double cx = 0, cy = 0; // principal point (pixels; y down)
+  double focal_px = 1;    // focal length in pixels
+  double cx = 0, cy = 0;  // principal point (pixels; y down)
   double heading_deg = 0, tilt_deg = 0, distance_m = 0, fov_deg = 0;
   Vec3d target;
 
@@ -56,6 +56,7 @@ struct Camera {
 // Builds the camera for an output size; framing comes from the surface's vertices (or from
 // framing_points(), which gives the same view without building the surface).
 Camera make_camera(const Surface& surface, int width, int height, const CameraOptions& options);
-Camera make_camera(const std::vector<Vec3>& points, int width, int height, const CameraOptions& options);
+Camera make_camera(const std::vector<Vec3>& points, int width, int height,
+                   const CameraOptions& options);
 
 }  // namespace panomap

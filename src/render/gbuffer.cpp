@@ -60,15 +60,23 @@ float vertex_ao(const TerrainScene& scene, size_t v, const RenderOptions& o) {
       int idx = base + k;
       valid[k] = idx < total ? -1 : 0;
       float u1 = (float(idx % strata) + hash_float(o.seed, v, uint64_t(2 * idx))) / strata;
-      float u2 = (float((idx / strata) % strata) + hash_float(o.seed, v, uint64_t(2 * idx + 1))) /
-                 strata;
+      float u2 =
+          (float((idx / strata) % strata) + hash_float(o.seed, v, uint64_t(2 * idx + 1))) / strata;
       float r = std::sqrt(u1), phi = float(2 * kPi) * u2;
       Vec3 d = normalize(t * (r * std::cos(phi)) + b * (r * std::sin(phi)) +
                          n * std::sqrt(std::max(0.0f, 1 - u1)));
-      rays.org_x[k] = origin.x; rays.org_y[k] = origin.y; rays.org_z[k] = origin.z;
-      rays.dir_x[k] = d.x; rays.dir_y[k] = d.y; rays.dir_z[k] = d.z;
-      rays.tnear[k] = 0; rays.tfar[k] = float(o.ao_distance_m);
-      rays.mask[k] = ~0u; rays.time[k] = 0; rays.id[k] = unsigned(k); rays.flags[k] = 0;
+      rays.org_x[k] = origin.x;
+      rays.org_y[k] = origin.y;
+      rays.org_z[k] = origin.z;
+      rays.dir_x[k] = d.x;
+      rays.dir_y[k] = d.y;
+      rays.dir_z[k] = d.z;
+      rays.tnear[k] = 0;
+      rays.tfar[k] = float(o.ao_distance_m);
+      rays.mask[k] = ~0u;
+      rays.time[k] = 0;
+      rays.id[k] = unsigned(k);
+      rays.flags[k] = 0;
     }
     rtcOccluded16(valid, scene.handle(), &ctx, &rays);
     for (int k = 0; k < 16; ++k)
@@ -128,10 +136,17 @@ GBuffer render(const TerrainScene& scene, const Camera& cam, const Light& light,
           py[k] = ty * kTile + k / kTile;
           valid[k] = (px[k] < W && py[k] < H) ? -1 : 0;
           Vec3 d = to_f(cam.ray(px[k] + 0.5, py[k] + 0.5));
-          rh.ray.org_x[k] = eye.x; rh.ray.org_y[k] = eye.y; rh.ray.org_z[k] = eye.z;
-          rh.ray.dir_x[k] = d.x; rh.ray.dir_y[k] = d.y; rh.ray.dir_z[k] = d.z;
-          rh.ray.tnear[k] = 0; rh.ray.tfar[k] = std::numeric_limits<float>::infinity();
-          rh.ray.mask[k] = ~0u; rh.ray.time[k] = 0; rh.ray.id[k] = unsigned(k);
+          rh.ray.org_x[k] = eye.x;
+          rh.ray.org_y[k] = eye.y;
+          rh.ray.org_z[k] = eye.z;
+          rh.ray.dir_x[k] = d.x;
+          rh.ray.dir_y[k] = d.y;
+          rh.ray.dir_z[k] = d.z;
+          rh.ray.tnear[k] = 0;
+          rh.ray.tfar[k] = std::numeric_limits<float>::infinity();
+          rh.ray.mask[k] = ~0u;
+          rh.ray.time[k] = 0;
+          rh.ray.id[k] = unsigned(k);
           rh.ray.flags[k] = 0;
           rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
         }
@@ -178,10 +193,18 @@ GBuffer render(const TerrainScene& scene, const Camera& cam, const Light& light,
           }
           const Vec3 so = p + ng * (1e-4f * t + 0.05f);
           svalid[k] = -1;
-          sh.org_x[k] = so.x; sh.org_y[k] = so.y; sh.org_z[k] = so.z;
-          sh.dir_x[k] = L.x; sh.dir_y[k] = L.y; sh.dir_z[k] = L.z;
-          sh.tnear[k] = 0; sh.tfar[k] = std::numeric_limits<float>::infinity();
-          sh.mask[k] = ~0u; sh.time[k] = 0; sh.id[k] = unsigned(k); sh.flags[k] = 0;
+          sh.org_x[k] = so.x;
+          sh.org_y[k] = so.y;
+          sh.org_z[k] = so.z;
+          sh.dir_x[k] = L.x;
+          sh.dir_y[k] = L.y;
+          sh.dir_z[k] = L.z;
+          sh.tnear[k] = 0;
+          sh.tfar[k] = std::numeric_limits<float>::infinity();
+          sh.mask[k] = ~0u;
+          sh.time[k] = 0;
+          sh.id[k] = unsigned(k);
+          sh.flags[k] = 0;
         }
         bool any = false;
         for (int k = 0; k < 16; ++k) any |= svalid[k] != 0;
@@ -229,12 +252,13 @@ GBuffer render(const TerrainScene& scene, const Camera& cam, const Light& light,
       Vec3 n = g.normal[i];
       {
         const Vec2 f = s.forward;
-        const double X = s.bend.x_of_arc(
-            dot(Vec2{float((c.i0 - (s.width - 1) / 2.0) * s.dx),
-                     float(((s.height - 1) / 2.0 - c.j0) * s.dy)}, f) - s.near_u);
+        const double X = s.bend.x_of_arc(dot(Vec2{float((c.i0 - (s.width - 1) / 2.0) * s.dx),
+                                                  float(((s.height - 1) / 2.0 - c.j0) * s.dy)},
+                                             f) -
+                                         s.near_u);
         const double th = s.bend.angle(X);
-        n = normalize(Vec3{float(-f.x * std::sin(th)), float(-f.y * std::sin(th)),
-                           float(std::cos(th))});
+        n = normalize(
+            Vec3{float(-f.x * std::sin(th)), float(-f.y * std::sin(th)), float(std::cos(th))});
       }
       const Vec3 r = lowered_reflection(d, n, deg2rad(o.reflection_lowering_deg));
       const Vec3 origin = p + n * (1e-4f * g.distance[i] + 0.5f);
@@ -264,15 +288,16 @@ double shade_fraction(const GBuffer& g) {
   return terrain ? double(shade) / double(terrain) : 0;
 }
 
-LightChoice choose_light(const TerrainScene& scene, const Camera& camera,
-                         const LightOptions& o) {
+LightChoice choose_light(const TerrainScene& scene, const Camera& camera, const LightOptions& o) {
   const Surface& s = scene.surface();
   // Dominant gradient direction from the structure tensor of the plan gradients; ridges and
   // valleys run across it.
   double jxx = 0, jxy = 0, jyy = 0;
   for (size_t k = 0; k < s.gradient.size(); k += 7) {
     double gx = s.gradient[k].x, gy = s.gradient[k].y;
-    jxx += gx * gx; jxy += gx * gy; jyy += gy * gy;
+    jxx += gx * gx;
+    jxy += gx * gy;
+    jyy += gy * gy;
   }
   const double grad_angle = 0.5 * std::atan2(2 * jxy, jxx - jyy);  // from +x (east)
   const double grad_az = 90 - rad2deg(grad_angle);                 // as a compass azimuth
@@ -284,9 +309,14 @@ LightChoice choose_light(const TerrainScene& scene, const Camera& camera,
   const double sx = double(pw) / camera.width;
   const int ph = std::max(16, int(std::lround(camera.height * sx)));
   Camera pc = camera;
-  pc.width = pw; pc.height = ph;
-  pc.focal_px *= sx; pc.cx *= sx; pc.cy *= sx;
-  struct Probe { Vec3 p, n, ng; };
+  pc.width = pw;
+  pc.height = ph;
+  pc.focal_px *= sx;
+  pc.cx *= sx;
+  pc.cy *= sx;
+  struct Probe {
+    Vec3 p, n, ng;
+  };
   std::vector<Probe> probes;
   const Vec3 eye = to_f(pc.eye);
   for (int y = 0; y < ph; ++y)
@@ -313,14 +343,17 @@ LightChoice choose_light(const TerrainScene& scene, const Camera& camera,
   };
 
   std::vector<double> azimuths, altitudes;
-  if (o.azimuth_deg) azimuths = {*o.azimuth_deg};
+  if (o.azimuth_deg)
+    azimuths = {*o.azimuth_deg};
   else
     // Front-left of the viewer: from the left (-90) turning towards the viewer's side, which
     // lights the slopes that face the viewer and keeps a share of them in shade.
     for (double phi : {0.0, 15.0, 30.0, 45.0, 60.0})
       azimuths.push_back(std::fmod(camera.heading_deg - 90 - phi + 720, 360));
-  if (o.altitude_deg) altitudes = {*o.altitude_deg};
-  else altitudes = {20, 30, 40, 50};
+  if (o.altitude_deg)
+    altitudes = {*o.altitude_deg};
+  else
+    altitudes = {20, 30, 40, 50};
 
   LightChoice best;
   double best_score = 1e300;

@@ -44,11 +44,11 @@ struct GBuffer {
 };
 
 struct RenderOptions {
-  int ao_samples = 16;                 // cosine-weighted rays per DEM vertex in shade
-  double ao_distance_m = 2000;         // AO rays stop here
-  double ambient = 0.35;               // shade luminance = ambient * AO (notes A7)
-  double reflection_lowering_deg = 12; // water: angle to the normal increased by this
-  double sky_luminance = 0.85;         // what a reflection ray that escapes sees
+  int ao_samples = 16;                  // cosine-weighted rays per DEM vertex in shade
+  double ao_distance_m = 2000;          // AO rays stop here
+  double ambient = 0.35;                // shade luminance = ambient * AO (notes A7)
+  double reflection_lowering_deg = 12;  // water: angle to the normal increased by this
+  double sky_luminance = 0.85;          // what a reflection ray that escapes sees
   uint64_t seed = 1;
 };
 

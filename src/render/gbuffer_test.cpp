@@ -38,7 +38,8 @@ Vec3 hit_point(const Camera& c, const GBuffer& g, int x, int y) {
 }  // namespace
 
 TEST(GBuffer, ProjectedGradientOnAConeFromAboveIsRadial) {
-  Terrain cone = synthetic_terrain(121, 121, 20, [](double x, double y) { return 2000 - 0.7 * std::hypot(x, y); });
+  Terrain cone = synthetic_terrain(
+      121, 121, 20, [](double x, double y) { return 2000 - 0.7 * std::hypot(x, y); });
   Rig r = rig(cone, 0, 89.5, 200, 200);
   GBuffer g = render(*r.scene, r.camera, Light{225, 40}, RenderOptions{});
   double apex_x, apex_y;
@@ -76,9 +77,8 @@ TEST(GBuffer, ProjectedGradientOnATiltedPlaneAtThirtyDegrees) {
 
 TEST(GBuffer, WallCastsAShadowWhereGeometrySays) {
   // A 300 m north-south wall at x = 0; light from the west at 20 degrees: shadow 824 m long.
-  Terrain t = synthetic_terrain(161, 161, 20, [](double x, double) {
-    return std::abs(x) < 30 ? 300.0 : 0.0;
-  });
+  Terrain t = synthetic_terrain(161, 161, 20,
+                                [](double x, double) { return std::abs(x) < 30 ? 300.0 : 0.0; });
   Rig r = rig(t, 0, 60, 240, 240);
   GBuffer g = render(*r.scene, r.camera, Light{270, 20}, RenderOptions{});
   const double len = 300 / std::tan(deg2rad(20));
@@ -89,8 +89,14 @@ TEST(GBuffer, WallCastsAShadowWhereGeometrySays) {
       if (!g.is_terrain(i)) continue;
       Vec3 p = hit_point(r.camera, g, x, y);
       if (p.z > 1 || std::abs(p.y) > 1200) continue;
-      if (p.x > 80 && p.x < 0.8 * len) { ++in; shade_in += g.in_shade(i); }
-      if (p.x > 1.2 * len || p.x < -80) { ++out; lit_out += !g.in_shade(i); }
+      if (p.x > 80 && p.x < 0.8 * len) {
+        ++in;
+        shade_in += g.in_shade(i);
+      }
+      if (p.x > 1.2 * len || p.x < -80) {
+        ++out;
+        lit_out += !g.in_shade(i);
+      }
     }
   ASSERT_GT(in, 100);
   ASSERT_GT(out, 100);
@@ -109,10 +115,14 @@ TEST(GBuffer, AmbientOcclusionOpenPlaneVersusValley) {
   double sum = 0;
   int n = 0;
   for (size_t i = 0; i < gp.flags.size(); ++i)
-    if (gp.is_terrain(i)) { sum += gp.luminance[i]; ++n; }
+    if (gp.is_terrain(i)) {
+      sum += gp.luminance[i];
+      ++n;
+    }
   ASSERT_GT(n, 100);
   EXPECT_GT(sum / n, 0.97);
-  Terrain valley = synthetic_terrain(81, 81, 25, [](double x, double) { return 100 + std::abs(x); });
+  Terrain valley =
+      synthetic_terrain(81, 81, 25, [](double x, double) { return 100 + std::abs(x); });
   Rig rv = rig(valley, 0, 50);
   GBuffer gv = render(*rv.scene, rv.camera, below, o);
   double vsum = 0;
@@ -122,7 +132,10 @@ TEST(GBuffer, AmbientOcclusionOpenPlaneVersusValley) {
       size_t i = gv.flags.index(x, y);
       if (!gv.is_terrain(i)) continue;
       Vec3 p = hit_point(rv.camera, gv, x, y);
-      if (std::abs(p.x) < 200 && std::abs(p.y) < 600) { vsum += gv.luminance[i]; ++vn; }
+      if (std::abs(p.x) < 200 && std::abs(p.y) < 600) {
+        vsum += gv.luminance[i];
+        ++vn;
+      }
     }
   ASSERT_GT(vn, 20);
   EXPECT_LT(vsum / vn, 0.8);

@@ -25,8 +25,7 @@ void TerrainScene::filter_outside(const RTCFilterFunctionNArguments* args) {
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
     float gx, gy;
-    self->grid_coords(RTCHitN_u(args->hit, args->N, i), RTCHitN_v(args->hit, args->N, i), gx,
-                      gy);
+    self->grid_coords(RTCHitN_u(args->hit, args->N, i), RTCHitN_v(args->hit, args->N, i), gx, gy);
     int x = std::clamp(int(gx + 0.5f), 0, s.width - 1);
     int y = std::clamp(int(gy + 0.5f), 0, s.height - 1);
     if (s.state(x, y) == CellState::outside) args->valid[i] = 0;
@@ -74,9 +73,15 @@ GridHit TerrainScene::intersect(Vec3 o, Vec3 d, float tfar) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh{};
-  rh.ray.org_x = o.x; rh.ray.org_y = o.y; rh.ray.org_z = o.z;
-  rh.ray.dir_x = d.x; rh.ray.dir_y = d.y; rh.ray.dir_z = d.z;
-  rh.ray.tnear = 0; rh.ray.tfar = tfar; rh.ray.mask = ~0u;
+  rh.ray.org_x = o.x;
+  rh.ray.org_y = o.y;
+  rh.ray.org_z = o.z;
+  rh.ray.dir_x = d.x;
+  rh.ray.dir_y = d.y;
+  rh.ray.dir_z = d.z;
+  rh.ray.tnear = 0;
+  rh.ray.tfar = tfar;
+  rh.ray.mask = ~0u;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(scene_, &ctx, &rh);
   GridHit h;
@@ -91,9 +96,15 @@ bool TerrainScene::occluded(Vec3 o, Vec3 d, float tfar) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRay r{};
-  r.org_x = o.x; r.org_y = o.y; r.org_z = o.z;
-  r.dir_x = d.x; r.dir_y = d.y; r.dir_z = d.z;
-  r.tnear = 0; r.tfar = tfar; r.mask = ~0u;
+  r.org_x = o.x;
+  r.org_y = o.y;
+  r.org_z = o.z;
+  r.dir_x = d.x;
+  r.dir_y = d.y;
+  r.dir_z = d.z;
+  r.tnear = 0;
+  r.tfar = tfar;
+  r.mask = ~0u;
   rtcOccluded1(scene_, &ctx, &r);
   return r.tfar < 0;
 }

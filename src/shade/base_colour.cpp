@@ -146,7 +146,8 @@ Image<Rgba8> sky(const Camera& cam, const SkyOptions& o, double horizon) {
     double sc = std::max(double(cam.width) / spec.width, double(cam.height) / spec.height);
     int rw = std::max(cam.width, int(std::ceil(spec.width * sc)));
     int rh = std::max(cam.height, int(std::ceil(spec.height * sc)));
-    OIIO::ImageBuf resized = OIIO::ImageBufAlgo::resize(src, "", 0, OIIO::ROI(0, rw, 0, rh, 0, 1, 0, spec.nchannels));
+    OIIO::ImageBuf resized =
+        OIIO::ImageBufAlgo::resize(src, "", 0, OIIO::ROI(0, rw, 0, rh, 0, 1, 0, spec.nchannels));
     const int ox = (rw - cam.width) / 2, oy = (rh - cam.height) / 2;
     std::vector<float> px(size_t(std::max(3, spec.nchannels)));
     for (int y = 0; y < cam.height; ++y)

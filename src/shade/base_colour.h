@@ -18,7 +18,7 @@ struct AerialOptions {
 enum class SilhouetteMode { none, halo, line };
 struct SilhouetteOptions {
   SilhouetteMode mode = SilhouetteMode::halo;
-  double width_px = 6;        // at the 5284-px reference width, scaled by the caller
+  double width_px = 6;  // at the 5284-px reference width, scaled by the caller
   double strength = 0.45;
   Rgb line_color{0.25f, 0.22f, 0.2f};
 };
@@ -26,8 +26,8 @@ struct SilhouetteOptions {
 struct SkyOptions {
   Rgb horizon{0.86f, 0.89f, 0.92f};  // also the aerial-perspective haze colour
   Rgb zenith{0.42f, 0.58f, 0.80f};
-  double gradient_deg = 25;          // elevation above the horizon where zenith is reached
-  std::string image;                 // optional sky image, fitted to the picture
+  double gradient_deg = 25;  // elevation above the horizon where zenith is reached
+  std::string image;         // optional sky image, fitted to the picture
 };
 
 struct BaseOptions {
@@ -42,9 +42,8 @@ struct BaseOptions {
 Image<float> normalised_distance(const GBuffer& g);
 
 // Base colour layer: terrain pixels opaque, sky transparent.
-Image<Rgba8> base_colour(const GBuffer& g, const Image<Class>& classes,
-                         const Image<uint8_t>& tone, const Image<float>& depth01,
-                         const BaseOptions& options);
+Image<Rgba8> base_colour(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
+                         const Image<float>& depth01, const BaseOptions& options);
 
 // Applies aerial perspective to one colour at normalised distance t.
 Rgb aerial(Rgb c, float t, const AerialOptions& a, Rgb haze);

@@ -52,7 +52,9 @@ TEST(BaseColour, AerialPerspectiveMonotoneInDistance) {
   AerialOptions a;
   const Rgb haze{0.85f, 0.88f, 0.92f};
   const Rgb c{0.3f, 0.5f, 0.1f};
-  auto dist = [&](Rgb x) { return std::abs(x.r - haze.r) + std::abs(x.g - haze.g) + std::abs(x.b - haze.b); };
+  auto dist = [&](Rgb x) {
+    return std::abs(x.r - haze.r) + std::abs(x.g - haze.g) + std::abs(x.b - haze.b);
+  };
   auto sat = [](Rgb x) { return std::max({x.r, x.g, x.b}) - std::min({x.r, x.g, x.b}); };
   double prev_d = 1e9, prev_s = 1e9;
   for (float t = 0; t <= 1.0f; t += 0.05f) {
@@ -89,8 +91,10 @@ TEST(BaseColour, SkyFillsExactlyThePixelsWithNoTerrain) {
     for (int x = 0; x < 50; ++x) {
       bool sky_px = y < 12;
       EXPECT_EQ(base(x, y).a, sky_px ? 0 : 255);
-      if (sky_px) EXPECT_EQ(out(x, y), s(x, y));
-      else EXPECT_EQ(out(x, y), base(x, y));
+      if (sky_px)
+        EXPECT_EQ(out(x, y), s(x, y));
+      else
+        EXPECT_EQ(out(x, y), base(x, y));
     }
 }
 

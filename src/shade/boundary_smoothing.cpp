@@ -86,7 +86,10 @@ Image<Class> smooth_class_boundaries(const GBuffer& g, int radius) {
       int best = count[size_t(own)];
       Class pick = own;
       for (int c = 1; c < kClassCount; ++c)
-        if (count[size_t(c)] > best) { best = count[size_t(c)]; pick = Class(c); }
+        if (count[size_t(c)] > best) {
+          best = count[size_t(c)];
+          pick = Class(c);
+        }
       out[i] = pick;
     }
   });

@@ -34,7 +34,10 @@ TEST(BoundarySmoothing, NotAcrossDepthDiscontinuities) {
   GBuffer g = blank_gbuffer(40, 40, Class::grass);
   for (int y = 0; y < 40; ++y)
     for (int x = 0; x < 40; ++x)
-      if (y < 20) { g.classes(x, y) = Class::rock; g.distance(x, y) = 9000; }  // far ridge
+      if (y < 20) {
+        g.classes(x, y) = Class::rock;
+        g.distance(x, y) = 9000;
+      }                             // far ridge
   g.classes(10, 25) = Class::rock;  // a speck on the near surface next to the far rock
   g.classes(10, 21) = Class::rock;  // rock touching the boundary on the near side
   Image<Class> out = smooth_class_boundaries(g, 3);

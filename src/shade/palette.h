@@ -30,7 +30,10 @@ struct Palette {
       for (int k = 0; k < 3; ++k) {
         Rgb o = at(s == 1, k, t01);
         float lo = luminance(o);
-        if (lo < ls && lo > best_l) { best_l = lo; best = o; }
+        if (lo < ls && lo > best_l) {
+          best_l = lo;
+          best = o;
+        }
       }
     return best;
   }

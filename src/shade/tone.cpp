@@ -12,7 +12,9 @@ namespace {
 constexpr int kBins = 4096;
 constexpr int kSets = kClassCount * 2;  // (class, light/shade)
 
-int set_of(const GBuffer& g, size_t i) { return int(g.classes[i]) * 2 + (g.in_shade(i) ? 1 : 0); }
+int set_of(const GBuffer& g, size_t i) {
+  return int(g.classes[i]) * 2 + (g.in_shade(i) ? 1 : 0);
+}
 
 }  // namespace
 
@@ -34,7 +36,8 @@ ToneResult tone(const GBuffer& g) {
   }
   std::array<float, kSets> scale;
   for (int s = 0; s < kSets; ++s)
-    scale[size_t(s)] = hi[size_t(s)] > lo[size_t(s)] ? float(kBins) / (hi[size_t(s)] - lo[size_t(s)]) : 0.0f;
+    scale[size_t(s)] =
+        hi[size_t(s)] > lo[size_t(s)] ? float(kBins) / (hi[size_t(s)] - lo[size_t(s)]) : 0.0f;
   auto bin_of = [&](int s, size_t i) {
     return std::min(kBins - 1, int((g.luminance[i] - lo[size_t(s)]) * scale[size_t(s)]));
   };
@@ -56,7 +59,8 @@ ToneResult tone(const GBuffer& g) {
       acc += hist[size_t(s) * kBins + size_t(b)];
     }
     r.stats.sets[size_t(s / 2)][size_t(s % 2)].count = acc;
-    cut[size_t(s)] = {int64_t(std::llround(double(acc) / 3)), int64_t(std::llround(2.0 * double(acc) / 3))};
+    cut[size_t(s)] = {int64_t(std::llround(double(acc) / 3)),
+                      int64_t(std::llround(2.0 * double(acc) / 3))};
     for (int b = 0; b < kBins; ++b) {
       const size_t k = size_t(s) * kBins + size_t(b);
       for (int64_t c : cut[size_t(s)])
@@ -71,8 +75,10 @@ ToneResult tone(const GBuffer& g) {
     if (!g.is_terrain(i)) continue;
     const int s = set_of(g, i);
     const size_t k = size_t(s) * kBins + size_t(bin_of(s, i));
-    if (split[k]) boundary[k].push_back(uint32_t(i));
-    else r.tone[i] = tone_of_rank(s, start[k]);
+    if (split[k])
+      boundary[k].push_back(uint32_t(i));
+    else
+      r.tone[i] = tone_of_rank(s, start[k]);
   }
   // Equal luminances are split by the spatially smooth ray distance (nearer first), then by
   // index, so a flat DEM gets clean contours (notes A8).
@@ -93,7 +99,8 @@ ToneResult tone(const GBuffer& g) {
   for (int s = 0; s < kSets; ++s) {
     auto& st = r.stats.sets[size_t(s / 2)][size_t(s % 2)];
     for (int t = 0; t < 3; ++t)
-      st.fractions[size_t(t)] = st.count ? double(counts[size_t(s)][size_t(t)]) / double(st.count) : 0.0;
+      st.fractions[size_t(t)] =
+          st.count ? double(counts[size_t(s)][size_t(t)]) / double(st.count) : 0.0;
   }
   return r;
 }

@@ -24,8 +24,7 @@ float Brush::sample(const Image<float>& im, float u, float v) {
 }
 
 Brush load_brush(const std::string& path) {
-  if (!is_file(path))
-    throw InputError(path + ": brush image not found");
+  if (!is_file(path)) throw InputError(path + ": brush image not found");
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);  // tone must not be premultiplied by alpha
   OIIO::ImageBuf buf(path, 0, 0, nullptr, &config);

@@ -15,7 +15,9 @@ struct Brush {
   // Bilinear sample at (u, v) in [0,1]^2 (u across the width, v down the height).
   float alpha_at(float u, float v) const { return sample(alpha, u, v); }
   float tone_at(float u, float v) const { return sample(tone, u, v); }
-  float aspect() const { return alpha.width() > 0 ? float(alpha.height()) / float(alpha.width()) : 1; }
+  float aspect() const {
+    return alpha.width() > 0 ? float(alpha.height()) / float(alpha.width()) : 1;
+  }
 
  private:
   static float sample(const Image<float>& im, float u, float v);

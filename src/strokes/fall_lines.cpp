@@ -49,7 +49,11 @@ FallField fall_field(const GBuffer& g, const Image<Class>& classes, int radius) 
     int a = 0;
     while (a < n) {
       const uint8_t l = lab[a];
-      if (l == 0) { out[a] = {0, 0}; ++a; continue; }
+      if (l == 0) {
+        out[a] = {0, 0};
+        ++a;
+        continue;
+      }
       if (l & FallField::kEdge) {
         Vec2 sum{0, 0};
         for (int d = -radius; d <= radius; ++d) {
@@ -276,7 +280,9 @@ FallLines fall_lines(const FallField& f, const FallLineOptions& o) {
   });
 
   // Seam joining, in a fixed order (class, band, path). A path is a chain of task paths.
-  struct Ref { uint32_t task, path; };
+  struct Ref {
+    uint32_t task, path;
+  };
   struct Chain {
     std::vector<Ref> parts;
     uint32_t len = 0, exit = kNone;

@@ -106,16 +106,24 @@ TEST(FallLines, MatchesAPlainReferenceOn200x200) {
     int x = int(p % 200), y = int(p / 200);
     Vec2 pos{x + 0.5f, y + 0.5f};
     raw[p].push_back(p);
-    while (int(raw[p].size()) < L && advance(f, g.classes[p], pos, x, y)) raw[p].push_back(uint32_t(y * 200 + x));
+    while (int(raw[p].size()) < L && advance(f, g.classes[p], pos, x, y))
+      raw[p].push_back(uint32_t(y * 200 + x));
   }
   std::set<std::vector<uint32_t>> reference;
   for (Class c : {Class::rock, Class::snow}) {
     std::vector<uint32_t> members;
     float lo = 1e30f, hi = -1e30f;
     for (uint32_t i = 0; i < raw.size(); ++i)
-      if (g.classes[i] == c) { members.push_back(i); lo = std::min(lo, g.elevation[i]); hi = std::max(hi, g.elevation[i]); }
-    auto bucket = [&](uint32_t i) { return 1023 - std::min(1023, int((g.elevation[i] - lo) * 1024 / (hi - lo))); };
-    std::stable_sort(members.begin(), members.end(), [&](uint32_t a, uint32_t b) { return bucket(a) < bucket(b); });
+      if (g.classes[i] == c) {
+        members.push_back(i);
+        lo = std::min(lo, g.elevation[i]);
+        hi = std::max(hi, g.elevation[i]);
+      }
+    auto bucket = [&](uint32_t i) {
+      return 1023 - std::min(1023, int((g.elevation[i] - lo) * 1024 / (hi - lo)));
+    };
+    std::stable_sort(members.begin(), members.end(),
+                     [&](uint32_t a, uint32_t b) { return bucket(a) < bucket(b); });
     std::vector<char> claimed(raw.size(), 0);
     for (uint32_t p : members) {
       if (claimed[p]) continue;
@@ -129,7 +137,8 @@ TEST(FallLines, MatchesAPlainReferenceOn200x200) {
     }
   }
   std::set<std::vector<uint32_t>> ours;
-  for (size_t k = 0; k < lines.count(); ++k) ours.insert({lines.path(k).begin(), lines.path(k).end()});
+  for (size_t k = 0; k < lines.count(); ++k)
+    ours.insert({lines.path(k).begin(), lines.path(k).end()});
   EXPECT_EQ(ours.size(), reference.size());
   EXPECT_TRUE(ours == reference);
 }

@@ -87,7 +87,8 @@ StrokeLayer skeletal_strokes(Class cls, const FallLines& lines, const FallField&
       int px = int(std::floor(p.x)), py = int(std::floor(p.y));
       while (int(pos.size()) < o.extend_to_px && advance(field, cls, p, px, py)) {
         pos.push_back(p);
-        const bool free = for_disc(pos.size() - 1, [&](int x, int y) { return occupancy(x, y) == 0; });
+        const bool free =
+            for_disc(pos.size() - 1, [&](int x, int y) { return occupancy(x, y) == 0; });
         if (!free) {
           pos.pop_back();
           break;
@@ -96,15 +97,22 @@ StrokeLayer skeletal_strokes(Class cls, const FallLines& lines, const FallField&
       }
     }
     for (size_t i = 0; i < pos.size();) {
-      if (!drawn[i]) { ++i; continue; }
+      if (!drawn[i]) {
+        ++i;
+        continue;
+      }
       size_t j = i;
       while (j < pos.size() && drawn[j]) ++j;
-      if (double(j - i) < o.min_run_px) std::fill(drawn.begin() + long(i), drawn.begin() + long(j), 0);
+      if (double(j - i) < o.min_run_px)
+        std::fill(drawn.begin() + long(i), drawn.begin() + long(j), 0);
       i = j;
     }
     for (size_t i = 0; i < pos.size(); ++i) {
       if (!drawn[i]) continue;
-      for_disc(i, [&](int x, int y) { occupancy(x, y) = id; return true; });
+      for_disc(i, [&](int x, int y) {
+        occupancy(x, y) = id;
+        return true;
+      });
       out.footprints.push_back({pos[i].x, pos[i].y, fw <= 1 ? 0.0f : fr, id});
     }
     if (std::find(drawn.begin(), drawn.end(), 1) == drawn.end()) continue;
@@ -126,7 +134,8 @@ StrokeLayer skeletal_strokes(Class cls, const FallLines& lines, const FallField&
     for (size_t i = 0; i < pos.size(); ++i) {
       if (!drawn[i]) continue;
       const Vec2 a = pos[i];
-      const Vec2 nb = i + 1 < pos.size() ? pos[i + 1] : (i > 0 ? a + (a - pos[i - 1]) : a + Vec2{0, 1});
+      const Vec2 nb =
+          i + 1 < pos.size() ? pos[i + 1] : (i > 0 ? a + (a - pos[i - 1]) : a + Vec2{0, 1});
       const Vec2 seg = nb - a;
       const float sl = std::max(1e-3f, length(seg));
       const Vec2 t = seg * (1.0f / sl), n{-t.y, t.x};
@@ -161,7 +170,8 @@ StrokeLayer water_strokes(const GBuffer& g, const Image<Class>& classes, const I
   out.layer = Image<Rgba8>(W, H);
   // The sky's darkest and lightest colours (2nd and 98th luminance percentiles).
   std::vector<std::pair<float, Rgb>> sk;
-  for (size_t i = 0; i < sky.size(); i += 97) sk.push_back({luminance(to_rgb(sky[i])), to_rgb(sky[i])});
+  for (size_t i = 0; i < sky.size(); i += 97)
+    sk.push_back({luminance(to_rgb(sky[i])), to_rgb(sky[i])});
   std::sort(sk.begin(), sk.end(), [](auto& a, auto& b) { return a.first < b.first; });
   const Rgb dark = sk.empty() ? Rgb{0.3f, 0.4f, 0.6f} : sk[sk.size() * 2 / 100].second;
   const Rgb light = sk.empty() ? Rgb{0.9f, 0.9f, 0.9f} : sk[sk.size() * 98 / 100].second;
@@ -185,9 +195,13 @@ StrokeLayer water_strokes(const GBuffer& g, const Image<Class>& classes, const I
     if (y >= H) break;
     int x = 0;
     while (x < W) {
-      if (!is_water(x, y)) { ++x; continue; }
+      if (!is_water(x, y)) {
+        ++x;
+        continue;
+      }
       const uint64_t id = uint64_t(y) * uint64_t(W) + uint64_t(x);
-      const float len = float(o.min_length_px + (o.max_length_px - o.min_length_px) * hash_float(o.seed, id, 8));
+      const float len =
+          float(o.min_length_px + (o.max_length_px - o.min_length_px) * hash_float(o.seed, id, 8));
       const int gap = int(std::lround(len * (0.2 + 0.8 * hash_float(o.seed, id, 9))));
       const int xe = std::min(W, x + std::max(2, int(len)));
       const int xm = std::min(W - 1, (x + xe) / 2);

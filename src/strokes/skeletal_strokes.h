@@ -11,9 +11,9 @@ namespace panomap {
 
 struct StrokeOptions {
   std::vector<double> widths_px{3, 4, 5, 6};  // picked at random per stroke (paper §5: 3-6)
-  double overlap_px = 1;     // drawn strokes may overlap by this much
-  double min_run_px = 4;     // visible runs shorter than this are dropped (specks)
-  double darken_max = 0.5;   // random blend towards the next darker colour, 0..this
+  double overlap_px = 1;                      // drawn strokes may overlap by this much
+  double min_run_px = 4;                      // visible runs shorter than this are dropped (specks)
+  double darken_max = 0.5;  // random blend towards the next darker colour, 0..this
   double opacity = 0.9;
   // A pruned path ends where it meets one claimed earlier; its stroke may go on down the
   // same fall line to this length (0 = the pruned length), still subject to occupancy, so
@@ -31,8 +31,8 @@ struct Footprint {
 struct StrokeLayer {
   Image<Rgba8> layer;
   std::vector<Footprint> footprints;
-  int64_t count = 0;          // strokes with at least one visible run
-  double coverage = 0;        // share of the class's pixels under a stroke
+  int64_t count = 0;    // strokes with at least one visible run
+  double coverage = 0;  // share of the class's pixels under a stroke
 };
 
 // Paths are processed longest first. At each path point the occupancy footprint, a disc of

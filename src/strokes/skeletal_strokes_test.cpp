@@ -27,7 +27,9 @@ double orientation(const Image<Rgba8>& layer) {
     for (int x = 1; x + 1 < layer.width(); ++x) {
       double gx = (layer(x + 1, y).a - layer(x - 1, y).a) / 2.0;
       double gy = (layer(x, y + 1).a - layer(x, y - 1).a) / 2.0;
-      jxx += gx * gx; jxy += gx * gy; jyy += gy * gy;
+      jxx += gx * gx;
+      jxy += gx * gy;
+      jyy += gy * gy;
     }
   double grad = 0.5 * std::atan2(2 * jxy, jxx - jyy);
   double o = rad2deg(grad) + 90;
@@ -64,15 +66,18 @@ TEST(SkeletalStrokes, FootprintsNeverOverlap) {
   StrokeOptions o;
   Image<uint8_t> tone(200, 160, kMedium);
   Image<float> d01(200, 160, 0.0f);
-  StrokeLayer l = skeletal_strokes(Class::rock, s.lines, s.field, tone, d01, {solid_brush()}, Palette{}, o);
+  StrokeLayer l =
+      skeletal_strokes(Class::rock, s.lines, s.field, tone, d01, {solid_brush()}, Palette{}, o);
   ASSERT_GT(l.count, 20);
   std::map<uint32_t, uint32_t> owner;  // pixel -> stroke
   for (const Footprint& f : l.footprints) {
     const int cx = int(std::floor(f.x)), cy = int(std::floor(f.y)), ri = int(std::ceil(f.r));
     for (int y = cy - ri; y <= cy + ri; ++y)
       for (int x = cx - ri; x <= cx + ri; ++x) {
-        bool in = f.r == 0 ? (x == cx && y == cy)
-                           : (x + 0.5f - f.x) * (x + 0.5f - f.x) + (y + 0.5f - f.y) * (y + 0.5f - f.y) <= f.r * f.r;
+        bool in = f.r == 0
+                      ? (x == cx && y == cy)
+                      : (x + 0.5f - f.x) * (x + 0.5f - f.x) + (y + 0.5f - f.y) * (y + 0.5f - f.y) <=
+                            f.r * f.r;
         if (!in || x < 0 || y < 0 || x >= 200 || y >= 160) continue;
         auto [it, fresh] = owner.emplace(uint32_t(y * 200 + x), f.id);
         ASSERT_TRUE(fresh || it->second == f.id) << "pixel " << x << "," << y << " in two strokes";
@@ -99,7 +104,8 @@ TEST(SkeletalStrokes, FollowTheFallLines) {
     StrokeOptions o;
     o.widths_px = {5};
     o.overlap_px = 0;
-    StrokeLayer l = skeletal_strokes(Class::rock, s.lines, s.field, tone, d01, {ridge_brush()}, Palette{}, o);
+    StrokeLayer l =
+        skeletal_strokes(Class::rock, s.lines, s.field, tone, d01, {ridge_brush()}, Palette{}, o);
     double err = std::abs(orientation(l.layer) - angle);
     err = std::min(err, 180 - err);
     EXPECT_LT(err, 5.0) << angle;

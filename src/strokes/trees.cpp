@@ -59,14 +59,14 @@ Image<Rgba8> paint_trees(const std::vector<TreeSeed>& seeds, const Image<float>&
   // Back to front: far trees first, so near ones overlap them.
   std::vector<uint32_t> order(seeds.size());
   std::iota(order.begin(), order.end(), 0u);
-  std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
-    return seeds[a].distance > seeds[b].distance;
-  });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](uint32_t a, uint32_t b) { return seeds[a].distance > seeds[b].distance; });
   for (uint32_t k : order) {
     const TreeSeed& t = seeds[k];
     const auto& set = brushes[size_t(t.cls)];
     if (set.empty()) continue;
-    const Brush& b = set[std::min(set.size() - 1, size_t(hash_float(o.seed, t.index, 1) * float(set.size())))];
+    const Brush& b =
+        set[std::min(set.size() - 1, size_t(hash_float(o.seed, t.index, 1) * float(set.size())))];
     const size_t pi = layer.index(int(t.x), int(t.y));
     const float d01 = depth01[pi];
     const Palette& pal = colors[size_t(t.cls)];
@@ -97,8 +97,8 @@ Image<Rgba8> paint_trees(const std::vector<TreeSeed>& seeds, const Image<float>&
   return layer;
 }
 
-double density_cv(const std::vector<uint32_t>& trees, const GBuffer& g,
-                  const Image<Class>& classes, double focal_px) {
+double density_cv(const std::vector<uint32_t>& trees, const GBuffer& g, const Image<Class>& classes,
+                  double focal_px) {
   // Deciles of facing over forest pixels from a fine histogram (a sort of 12 M floats costs
   // a second at poster size).
   constexpr int kBins = 4096;

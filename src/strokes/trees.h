@@ -11,23 +11,23 @@
 namespace panomap {
 
 struct TreeOptions {
-  double spacing_px = 8;         // treeSpacing: stride along a path on a surface facing the viewer
-  double brush_width_px = 7;     // tree brush width at the near end
-  double pad_px = 3;             // paper §5: "pad the shape by 3 pixels" to control spacing
-  double perspective = 0.6;      // scale of the farthest trees (principle 1: not true perspective)
-  double darken_max = 0.3;       // random blend towards the next darker colour, 0..this
+  double spacing_px = 8;      // treeSpacing: stride along a path on a surface facing the viewer
+  double brush_width_px = 7;  // tree brush width at the near end
+  double pad_px = 3;          // paper §5: "pad the shape by 3 pixels" to control spacing
+  double perspective = 0.6;   // scale of the farthest trees (principle 1: not true perspective)
+  double darken_max = 0.3;    // random blend towards the next darker colour, 0..this
   uint64_t seed = 1;
 };
 
 struct TreeSeed {
-  float x = 0, y = 0;       // pixel position (the seed pixel's centre)
-  float distance = 0;       // ray distance, metres
-  float facing = 0;         // dot(-ray, n)
-  float scale = 1;          // brush scale s(p)
+  float x = 0, y = 0;  // pixel position (the seed pixel's centre)
+  float distance = 0;  // ray distance, metres
+  float facing = 0;    // dot(-ray, n)
+  float scale = 1;     // brush scale s(p)
   Class cls = Class::none;
   uint8_t tone = 0;
   bool shade = false;
-  uint32_t index = 0;       // order of placement, the id for randomness
+  uint32_t index = 0;  // order of placement, the id for randomness
 };
 
 // Brush scale at normalised distance t: lerp(1, perspective, t) (notes A5).
@@ -55,8 +55,8 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
 // upright; one brush picked at random per tree; colour from the class's 12 tree colours.
 Image<Rgba8> paint_trees(const std::vector<TreeSeed>& seeds, const Image<float>& depth01,
                          const std::array<std::vector<Brush>, kClassCount>& brushes,
-                         const std::array<Palette, kClassCount>& colors,
-                         const TreeOptions& options, int width, int height);
+                         const std::array<Palette, kClassCount>& colors, const TreeOptions& options,
+                         int width, int height);
 
 // Coefficient of variation of trees per square metre of rendered surface across the deciles
 // of dot(-ray, n) over forest pixels (issue: density_cv; notes A15).

@@ -55,7 +55,8 @@ TEST(TreeSeeds, CentreTestSpacing) {
   for (const auto& s : seeds) dec += s.cls == Class::deciduous;
   EXPECT_GT(dec, 5);
   // Far trees are smaller (perspective factor).
-  for (const auto& s : seeds) ASSERT_NEAR(s.scale, tree_scale(o, f.depth01(int(s.x), int(s.y))), 1e-6);
+  for (const auto& s : seeds)
+    ASSERT_NEAR(s.scale, tree_scale(o, f.depth01(int(s.x), int(s.y))), 1e-6);
 }
 
 TEST(TreeSeeds, StrideShrinksWhereTheSurfaceTurnsAwayAndNeverBelowOne) {
@@ -108,7 +109,8 @@ TEST(TreeSeeds, DensityCvBeatsJitteredSampling) {
   std::vector<uint32_t> px;
   for (const auto& s : seeds) px.push_back(uint32_t(f.g.flags.index(int(s.x), int(s.y))));
   double ours = density_cv(px, f.g, f.g.classes, 1000);
-  double jit = density_cv(jittered_tree_pixels(f.g, f.g.classes, seeds.size(), 1), f.g, f.g.classes, 1000);
+  double jit =
+      density_cv(jittered_tree_pixels(f.g, f.g.classes, seeds.size(), 1), f.g, f.g.classes, 1000);
   EXPECT_LT(ours, jit);
 }
 

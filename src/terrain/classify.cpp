@@ -44,7 +44,10 @@ void mark_lakes(const Terrain& t, const ClassifyOptions& o, Image<uint8_t>& wate
       bool f = true;
       for (int dy = -1; dy <= 1 && f; ++dy)
         for (int dx = -1; dx <= 1; ++dx)
-          if (std::abs(z(x + dx, y + dy) - z(x, y)) > tol) { f = false; break; }
+          if (std::abs(z(x + dx, y + dy) - z(x, y)) > tol) {
+            f = false;
+            break;
+          }
       flat(x, y) = f;
     }
   Image<int32_t> comp(w, h, -1);
@@ -67,8 +70,14 @@ void mark_lakes(const Terrain& t, const ClassifyOptions& o, Image<uint8_t>& wate
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
             int nx = cx + dx, ny = cy + dy;
-            if (!z.contains(nx, ny)) { closed = false; continue; }
-            if (t.state(nx, ny) == CellState::outside) { closed = false; continue; }
+            if (!z.contains(nx, ny)) {
+              closed = false;
+              continue;
+            }
+            if (t.state(nx, ny) == CellState::outside) {
+              closed = false;
+              continue;
+            }
             if (flat(nx, ny) && comp(nx, ny) < 0 && std::abs(z(nx, ny) - level) <= tol) {
               comp(nx, ny) = id;
               stack.push_back(int(z.index(nx, ny)));
@@ -81,7 +90,10 @@ void mark_lakes(const Terrain& t, const ClassifyOptions& o, Image<uint8_t>& wate
       // A flat area reaching the raster's edge may drain off the map: not a closed basin.
       for (int i : members) {
         int cx = i % w, cy = i / w;
-        if (cx <= 1 || cy <= 1 || cx >= w - 2 || cy >= h - 2) { closed = false; break; }
+        if (cx <= 1 || cy <= 1 || cx >= w - 2 || cy >= h - 2) {
+          closed = false;
+          break;
+        }
       }
       if (!closed || int64_t(members.size()) < min_cells) continue;
       for (int i : members) {
@@ -117,7 +129,10 @@ void classify(Terrain& t, const ClassifyOptions& o) {
       int n = 0;
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx)
-          if (z.contains(x + dx, y + dy)) { sum += z(x + dx, y + dy); ++n; }
+          if (z.contains(x + dx, y + dy)) {
+            sum += z(x + dx, y + dy);
+            ++n;
+          }
       zs(x, y) = sum / float(n);
     }
   const Image<float> slope = slope_degrees(zs, t.dx, t.dy);
@@ -125,9 +140,8 @@ void classify(Terrain& t, const ClassifyOptions& o) {
   mark_lakes(t, o, water);
 
   const double relief = t.max_height - t.min_height;
-  const double snowline =
-      o.snowline_m.value_or(std::max(t.min_height + o.snowline_fraction * relief,
-                                     0.8 * climatic_snowline(t.georef.center_lat)));
+  const double snowline = o.snowline_m.value_or(std::max(
+      t.min_height + o.snowline_fraction * relief, 0.8 * climatic_snowline(t.georef.center_lat)));
   const double treeline = snowline - o.treeline_below_snow_m;
   const double deciduous_top = t.min_height + o.deciduous_fraction * (treeline - t.min_height);
   const float pole = t.georef.center_lat >= 0 ? 1.0f : -1.0f;  // +y is north
@@ -148,11 +162,16 @@ void classify(Terrain& t, const ClassifyOptions& o) {
         float gl = std::hypot(gx, gy);
         float facing_pole = gl > 1e-4f ? (-gy / gl) * pole : 0.0f;  // downhill . poleward
         double local_snow = snowline - o.snow_aspect_shift_m * facing_pole;
-        if (hz >= local_snow && s <= o.snow_max_slope_deg) c = Class::snow;
-        else if (s >= o.rock_slope_deg || hz >= treeline) c = Class::rock;
-        else if (s <= o.grass_slope_deg) c = Class::grass;
-        else if (hz <= deciduous_top) c = Class::deciduous;
-        else c = Class::evergreen;
+        if (hz >= local_snow && s <= o.snow_max_slope_deg)
+          c = Class::snow;
+        else if (s >= o.rock_slope_deg || hz >= treeline)
+          c = Class::rock;
+        else if (s <= o.grass_slope_deg)
+          c = Class::grass;
+        else if (hz <= deciduous_top)
+          c = Class::deciduous;
+        else
+          c = Class::evergreen;
       }
       t.classes(x, y) = c;
     }

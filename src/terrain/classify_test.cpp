@@ -23,17 +23,19 @@ TEST(Classify, ConeWithALakeAtItsFoot) {
     double r = std::hypot(x, y);
     double h = std::max(500.0, 3500 - 0.75 * r);
     double lr = std::hypot(x - 2800, y);
-    if (lr < 500) h = 480;                                       // lake surface, flat
-    else if (lr < 700) h = std::max(h, 480 + (lr - 500) * 0.2);  // rim above it
-    return h + 0.3 * std::sin(x / 97.0) * std::cos(y / 83.0);   // a little texture
+    if (lr < 500)
+      h = 480;  // lake surface, flat
+    else if (lr < 700)
+      h = std::max(h, 480 + (lr - 500) * 0.2);                 // rim above it
+    return h + 0.3 * std::sin(x / 97.0) * std::cos(y / 83.0);  // a little texture
   }));
   classify(t, ClassifyOptions{});
   auto at = [&](double x, double y) {
     int i = int(std::lround(x / 50 + 80)), j = int(std::lround(80 - y / 50));
     return t.classes(i, j);
   };
-  EXPECT_EQ(at(2800, 0), Class::water);   // lake
-  EXPECT_EQ(at(0, 200), Class::snow);     // summit
+  EXPECT_EQ(at(2800, 0), Class::water);  // lake
+  EXPECT_EQ(at(0, 200), Class::snow);    // summit
   EXPECT_NE(at(-3500, -3500), Class::snow);
   EXPECT_EQ(at(-3700, -3700), Class::grass);  // flat plain
   // Forest belt on the moderate lower slopes.
@@ -44,7 +46,8 @@ TEST(Classify, ConeWithALakeAtItsFoot) {
 }
 
 TEST(Classify, GentlePlaneIsGrassNotWater) {
-  Terrain t = unclassified(synthetic_terrain(60, 60, 30, [](double x, double) { return 800 + 0.02 * x; }));
+  Terrain t =
+      unclassified(synthetic_terrain(60, 60, 30, [](double x, double) { return 800 + 0.02 * x; }));
   classify(t, ClassifyOptions{});
   for (size_t i = 0; i < t.classes.size(); ++i) ASSERT_EQ(t.classes[i], Class::grass);
 }
@@ -52,7 +55,9 @@ TEST(Classify, GentlePlaneIsGrassNotWater) {
 TEST(Classify, CliffIsRock) {
   // Plain, a 60-degree wall, plateau.
   Terrain t = unclassified(synthetic_terrain(80, 40, 20, [](double x, double) {
-    return x < -100 ? 600 : x > 100 ? 600 + 200 * std::tan(deg2rad(60)) : 600 + (x + 100) * std::tan(deg2rad(60));
+    return x < -100  ? 600
+           : x > 100 ? 600 + 200 * std::tan(deg2rad(60))
+                     : 600 + (x + 100) * std::tan(deg2rad(60));
   }));
   classify(t, ClassifyOptions{});
   EXPECT_EQ(t.classes(40, 20), Class::rock);
@@ -92,7 +97,10 @@ TEST(Classify, PlausibleOnRainier) {
     double total = 0;
     for (int dj = -r; dj <= r; ++dj)
       for (int di = -r; di <= r; ++di)
-        if (t.classes.contains(i + di, j + dj)) { n[size_t(t.classes(i + di, j + dj))]++; total++; }
+        if (t.classes.contains(i + di, j + dj)) {
+          n[size_t(t.classes(i + di, j + dj))]++;
+          total++;
+        }
     for (double& v : n) v /= total;
     return n;
   };
@@ -105,7 +113,9 @@ TEST(Classify, PlausibleOnRainier) {
   // Forest dominates the whole tile's lower slopes.
   std::array<double, kClassCount> all{};
   for (size_t k = 0; k < t.classes.size(); ++k) all[size_t(t.classes[k])]++;
-  EXPECT_GT((all[size_t(Class::evergreen)] + all[size_t(Class::deciduous)]) / double(t.classes.size()), 0.4);
+  EXPECT_GT(
+      (all[size_t(Class::evergreen)] + all[size_t(Class::deciduous)]) / double(t.classes.size()),
+      0.4);
   EXPECT_LT(all[size_t(Class::snow)] / double(t.classes.size()), 0.05);
 }
 

@@ -3,9 +3,9 @@
 #include <ogr_spatialref.h>
 #include <spdlog/spdlog.h>
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 
 #include "core/check.h"
 #include "core/vec.h"
@@ -44,7 +44,10 @@ Image<CellState> classify_nodata(const Image<uint8_t>& valid) {
   for (int y = 0; y < h; ++y) {
     int l = -1, r = -1;
     for (int x = 0; x < w; ++x)
-      if (valid(x, y)) { if (l < 0) l = x; r = x; }
+      if (valid(x, y)) {
+        if (l < 0) l = x;
+        r = x;
+      }
     if (l >= 0) {
       pts.emplace_back(l - 0.5, y);
       pts.emplace_back(r + 0.5, y);
@@ -54,7 +57,8 @@ Image<CellState> classify_nodata(const Image<uint8_t>& valid) {
   std::sort(pts.begin(), pts.end());
   pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
   auto cross = [](auto o, auto a, auto b) {
-    return (a.first - o.first) * (b.second - o.second) - (a.second - o.second) * (b.first - o.first);
+    return (a.first - o.first) * (b.second - o.second) -
+           (a.second - o.second) * (b.first - o.first);
   };
   std::vector<std::pair<double, double>> hull(2 * pts.size());
   size_t k = 0;
@@ -110,9 +114,10 @@ double scan_source(GDALRasterBand* band, double vertical_factor, const std::stri
         continue;
       }
       if (!std::isfinite(v))
-        throw InputError(fmt::format("{}: height {} at cell ({}, {}) is not a number; declare "
-                                     "it as the raster's nodata value or fix the file",
-                                     path, v, x, y));
+        throw InputError(
+            fmt::format("{}: height {} at cell ({}, {}) is not a number; declare "
+                        "it as the raster's nodata value or fix the file",
+                        path, v, x, y));
       if (std::abs(v * vertical_factor) > kMaxAbsHeight)
         throw InputError(fmt::format(
             "{}: height {:g} m at cell ({}, {}) is outside +-{} m; if it marks missing data, "
@@ -153,14 +158,15 @@ Terrain load_dem(const std::string& path, const DemOptions& options) {
   const bool scanned = source_cells <= options.max_cells;
   if (scanned) t.nodata_fraction = scan_source(band, vertical_factor, path);
 
-  DatasetPtr work;             // what we read heights from, after any warp
+  DatasetPtr work;  // what we read heights from, after any warp
   GDALDataset* read_from = src.get();
   std::array<double, 6> out_gt{};
 
   if (!georeferenced) {
     if (!options.pixel_size_m)
-      throw InputError(path + ": the raster has no georeference (no CRS or geotransform); "
-                              "give its cell size with --pixel-size METRES");
+      throw InputError(path +
+                       ": the raster has no georeference (no CRS or geotransform); "
+                       "give its cell size with --pixel-size METRES");
     if (!(*options.pixel_size_m > 0) || !std::isfinite(*options.pixel_size_m))
       throw InputError(fmt::format("--pixel-size {}: expected a positive number of metres",
                                    *options.pixel_size_m));
@@ -184,9 +190,10 @@ Terrain load_dem(const std::string& path, const DemOptions& options) {
     const double sx = std::hypot(gt[1], gt[4]), sy = std::hypot(gt[2], gt[5]);
     const bool finite = std::all_of(gt, gt + 6, [](double v) { return std::isfinite(v); });
     if (!finite || !(sx > 0) || !(sy > 0) || std::abs(gt[1] * gt[5] - gt[2] * gt[4]) <= 0)
-      throw InputError(fmt::format("{}: the geotransform ({:g}, {:g}, {:g}, {:g}, {:g}, {:g}) is "
-                                   "degenerate; expected finite, non-zero cell sizes",
-                                   path, gt[0], gt[1], gt[2], gt[3], gt[4], gt[5]));
+      throw InputError(
+          fmt::format("{}: the geotransform ({:g}, {:g}, {:g}, {:g}, {:g}, {:g}) is "
+                      "degenerate; expected finite, non-zero cell sizes",
+                      path, gt[0], gt[1], gt[2], gt[3], gt[4], gt[5]));
     const bool geographic = srs->IsGeographic();
     const bool rotated = gt[2] != 0 || gt[4] != 0;
     // Centre of the raster in lon/lat, for the local projection and the classifier.
@@ -206,8 +213,8 @@ Terrain load_dem(const std::string& path, const DemOptions& options) {
         t.georef.center_lat = ly;
       }
     }
-    std::vector<std::string> args = {"-of", "MEM", "-ot", "Float32", "-dstnodata", "nan",
-                                     "-wo", "INIT_DEST=NO_DATA"};
+    std::vector<std::string> args = {"-of",        "MEM", "-ot", "Float32",
+                                     "-dstnodata", "nan", "-wo", "INIT_DEST=NO_DATA"};
     OGRSpatialReference target(*srs);
     double res_m = 0;  // target cell size in metres
     double linear = 1;
@@ -252,7 +259,8 @@ Terrain load_dem(const std::string& path, const DemOptions& options) {
       const auto& c = *options.crop;
       args.insert(args.end(), {"-te", fmt::format("{:.10g}", c[0]), fmt::format("{:.10g}", c[1]),
                                fmt::format("{:.10g}", c[2]), fmt::format("{:.10g}", c[3])});
-      if (options.crop_lonlat) args.insert(args.end(), {"-te_srs", "EPSG:4326"});
+      if (options.crop_lonlat)
+        args.insert(args.end(), {"-te_srs", "EPSG:4326"});
       else {
         char* wkt = nullptr;
         srs->exportToWkt(&wkt);
@@ -262,8 +270,10 @@ Terrain load_dem(const std::string& path, const DemOptions& options) {
       warp = true;
     }
     if (!std::isfinite(res_m) || !(res_m > 0))
-      throw InputError(fmt::format("{}: the cell size works out to {:g} m; expected a positive "
-                                   "size (check the CRS units and geotransform)", path, res_m));
+      throw InputError(
+          fmt::format("{}: the cell size works out to {:g} m; expected a positive "
+                      "size (check the CRS units and geotransform)",
+                      path, res_m));
     if (warp) {
       char* wkt = nullptr;
       target.exportToWkt(&wkt);
@@ -290,16 +300,17 @@ Terrain load_dem(const std::string& path, const DemOptions& options) {
     t.georef.has_crs = true;
     // The grid must run north-up: rows from north to south.
     if (out_gt[5] > 0)
-      throw InputError(path + ": the raster runs south-up (positive row spacing); "
-                              "expected a north-up raster");
+      throw InputError(path +
+                       ": the raster runs south-up (positive row spacing); "
+                       "expected a north-up raster");
   }
   t.georef.geotransform = out_gt;
 
   const int w = read_from->GetRasterXSize(), h = read_from->GetRasterYSize();
   if (int64_t(w) * h > options.max_cells)
-    throw InputError(fmt::format(
-        "{}: the prepared DEM would be {}x{} cells, more than {}; use --dem-max N", path, w, h,
-        options.max_cells));
+    throw InputError(
+        fmt::format("{}: the prepared DEM would be {}x{} cells, more than {}; use --dem-max N",
+                    path, w, h, options.max_cells));
   Image<float> z(w, h);
   GDALRasterBand* rb = read_from->GetRasterBand(1);
   if (rb->RasterIO(GF_Read, 0, 0, w, h, z.data(), w, h, GDT_Float32, 0, 0) != CE_None)
@@ -323,9 +334,10 @@ Terrain load_dem(const std::string& path, const DemOptions& options) {
         continue;
       }
       if (!std::isfinite(v))
-        throw InputError(fmt::format("{}: height {} at cell ({}, {}) is not a number; declare "
-                                     "it as the raster's nodata value or fix the file",
-                                     path, v, x, y));
+        throw InputError(
+            fmt::format("{}: height {} at cell ({}, {}) is not a number; declare "
+                        "it as the raster's nodata value or fix the file",
+                        path, v, x, y));
       double m = v * vertical_factor;
       if (std::abs(m) > kMaxAbsHeight)
         throw InputError(fmt::format(
@@ -337,8 +349,10 @@ Terrain load_dem(const std::string& path, const DemOptions& options) {
     }
   if (n_valid == 0) throw InputError(path + ": every cell of the DEM is nodata");
   if (n_valid < 9)
-    throw InputError(fmt::format("{}: only {} cells of the DEM hold data; at least 9 (3x3) are "
-                                 "needed", path, n_valid));
+    throw InputError(
+        fmt::format("{}: only {} cells of the DEM hold data; at least 9 (3x3) are "
+                    "needed",
+                    path, n_valid));
   if (!scanned) t.nodata_fraction = 1.0 - double(n_valid) / (double(w) * h);
 
   // Crop to the bounding box of valid cells, so nodata margins never enter the picture.
@@ -346,13 +360,15 @@ Terrain load_dem(const std::string& path, const DemOptions& options) {
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
       if (valid(x, y)) {
-        x0 = std::min(x0, x); x1 = std::max(x1, x);
-        y0 = std::min(y0, y); y1 = std::max(y1, y);
+        x0 = std::min(x0, x);
+        x1 = std::max(x1, x);
+        y0 = std::min(y0, y);
+        y1 = std::max(y1, y);
       }
   const int cw = x1 - x0 + 1, ch = y1 - y0 + 1;
   if (cw < 3 || ch < 3)
-    throw InputError(fmt::format("{}: the valid cells span only {}x{}; at least 3x3 are needed",
-                                 path, cw, ch));
+    throw InputError(
+        fmt::format("{}: the valid cells span only {}x{}; at least 3x3 are needed", path, cw, ch));
   Image<float> zc(cw, ch);
   Image<uint8_t> vc(cw, ch);
   for (int y = 0; y < ch; ++y)
@@ -366,8 +382,8 @@ Terrain load_dem(const std::string& path, const DemOptions& options) {
 
   // Fill every nodata cell (voids and the excluded margin, whose heights only shape normals at
   // the edge) with GDAL's inverse-distance fill plus smoothing.
-  bool any_missing = std::any_of(vc.pixels().begin(), vc.pixels().end(),
-                                 [](uint8_t v) { return v == 0; });
+  bool any_missing =
+      std::any_of(vc.pixels().begin(), vc.pixels().end(), [](uint8_t v) { return v == 0; });
   if (any_missing) {
     GDALDriver* mem = GetGDALDriverManager()->GetDriverByName("MEM");
     DatasetPtr tmp(mem->Create("", cw, ch, 2, GDT_Float32, nullptr));
@@ -380,8 +396,8 @@ Terrain load_dem(const std::string& path, const DemOptions& options) {
     for (size_t i = 0; i < vc.size(); ++i) maskf[i] = vc[i] ? 1.0f : 0.0f;
     PANOMAP_CHECK(hb->RasterIO(GF_Write, 0, 0, cw, ch, zc.data(), cw, ch, GDT_Float32, 0, 0) ==
                   CE_None);
-    PANOMAP_CHECK(mb->RasterIO(GF_Write, 0, 0, cw, ch, maskf.data(), cw, ch, GDT_Float32, 0,
-                               0) == CE_None);
+    PANOMAP_CHECK(mb->RasterIO(GF_Write, 0, 0, cw, ch, maskf.data(), cw, ch, GDT_Float32, 0, 0) ==
+                  CE_None);
     // Work rasters in memory: by default GDAL puts them as files in the current folder.
     char** fill_opts = CSLSetNameValue(nullptr, "TEMP_FILE_DRIVER", "MEM");
     CPLErr err = GDALFillNodata(GDALRasterBand::ToHandle(hb), GDALRasterBand::ToHandle(mb),

@@ -44,10 +44,13 @@ TEST(LoadDem, EdgeNodataIsLeftOutAndVoidsAreFilled) {
   s.nodata = -9999;
   for (int y = 0; y < 20; ++y)
     for (int x = 0; x < 20; ++x) {
-      bool edge = x + y < 4;                                   // ragged corner
-      bool hole = x >= 9 && x <= 11 && y >= 9 && y <= 11;        // interior void
-      bool rim = x >= 8 && x <= 11 && y == 19;                   // a void on the edge
-      if (rim) { s.values.push_back(-9999.0f); continue; }
+      bool edge = x + y < 4;                               // ragged corner
+      bool hole = x >= 9 && x <= 11 && y >= 9 && y <= 11;  // interior void
+      bool rim = x >= 8 && x <= 11 && y == 19;             // a void on the edge
+      if (rim) {
+        s.values.push_back(-9999.0f);
+        continue;
+      }
       s.values.push_back(edge || hole ? -9999.0f : float(500 + x * 5));
     }
   Terrain t = load_dem(write_tiff("voids.tif", s), DemOptions{});
@@ -111,10 +114,9 @@ TEST(Landcover, ZionSharesMatchTheNlcdFile) {
   LandcoverResult r = load_landcover(shared_data("zion_nlcd2011.tif"), t, table);
   EXPECT_GT(r.coverage, 0.97);
   // Shares in the file itself (README pixel counts, mapped through the same table).
-  const std::map<int, double> counts = {{11, 1209},   {21, 14149}, {22, 3173},  {23, 195},
-                                        {31, 106070}, {41, 196044}, {42, 564668}, {43, 6825},
-                                        {52, 545771}, {71, 4878},  {81, 8460},  {82, 268},
-                                        {90, 6422},   {95, 75}};
+  const std::map<int, double> counts = {
+      {11, 1209}, {21, 14149},  {22, 3173}, {23, 195},  {31, 106070}, {41, 196044}, {42, 564668},
+      {43, 6825}, {52, 545771}, {71, 4878}, {81, 8460}, {82, 268},    {90, 6422},   {95, 75}};
   std::array<double, kClassCount> expect{};
   double total = 0;
   for (auto [code, n] : counts) {
@@ -124,9 +126,13 @@ TEST(Landcover, ZionSharesMatchTheNlcdFile) {
   std::array<double, kClassCount> got{};
   double covered = 0;
   for (size_t i = 0; i < r.classes.size(); ++i)
-    if (r.classes[i] != Class::none) { got[size_t(r.classes[i])]++; covered++; }
+    if (r.classes[i] != Class::none) {
+      got[size_t(r.classes[i])]++;
+      covered++;
+    }
   for (int k = 1; k < kClassCount; ++k)
-    EXPECT_NEAR(got[size_t(k)] / covered, expect[size_t(k)] / total, 0.02) << kClassNames[size_t(k)];
+    EXPECT_NEAR(got[size_t(k)] / covered, expect[size_t(k)] / total, 0.02)
+        << kClassNames[size_t(k)];
 }
 
 TEST(Landcover, SliversTakeTheirNeighboursClasses) {

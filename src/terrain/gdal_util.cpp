@@ -37,7 +37,8 @@ DatasetPtr open_raster(const std::string& path, const char* what) {
   if (VSI_ISDIR(st.st_mode))
     throw InputError(path + ": " + what + " is a folder; expected a raster file");
   if (st.st_size == 0)
-    throw InputError(path + ": " + what + " file is empty; expected a raster (GeoTIFF, .dem, .hgt, .asc, ...)");
+    throw InputError(path + ": " + what +
+                     " file is empty; expected a raster (GeoTIFF, .dem, .hgt, .asc, ...)");
   CPLErrorReset();
   GDALDataset* ds = GDALDataset::FromHandle(
       GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr));

@@ -20,8 +20,9 @@ LandcoverTable nlcd_table() {
   t.codes[43] = Class::deciduous;  // mixed forest: painted as deciduous (its broadleaf part
                                    // is what sets it apart from pure evergreen stands)
   for (int c : {52, 71, 81, 82, 90, 95}) t.codes[c] = Class::grass;
-  for (int c : {21, 22, 23, 24}) t.codes[c] = Class::grass;  // developed: open ground at map
-                                                             // scale, painted as grass
+  for (int c : {21, 22, 23, 24})
+    t.codes[c] = Class::grass;  // developed: open ground at map
+                                // scale, painted as grass
   return t;
 }
 
@@ -42,32 +43,48 @@ LandcoverResult load_landcover(const std::string& path, const Terrain& terrain,
           "(it is {}x{})",
           path, terrain.source_width, terrain.source_height, src->GetRasterXSize(),
           src->GetRasterYSize()));
-    if (src->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, w, h, codes.data(), w, h, GDT_Int32, 0,
-                                        0) != CE_None)
+    if (src->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, w, h, codes.data(), w, h, GDT_Int32, 0, 0) !=
+        CE_None)
       throw InputError(path + ": could not read the land cover (" + last_gdal_error() + ")");
   } else {
     double gt[6];
     if (src->GetGeoTransform(gt) != CE_None || !src->GetSpatialRef())
-      throw InputError(path + ": the land cover has no georeference; it needs a CRS and a "
-                              "geotransform to be placed on the DEM");
+      throw InputError(path +
+                       ": the land cover has no georeference; it needs a CRS and a "
+                       "geotransform to be placed on the DEM");
     const auto& g = terrain.georef.geotransform;
     const double minx = g[0], maxy = g[3];
     const double maxx = g[0] + g[1] * w, miny = g[3] + g[5] * h;
-    std::vector<std::string> args = {
-        "-of", "MEM", "-ot", "Int32", "-r", "near", "-dstnodata", "-1",
-        "-wo", "INIT_DEST=NO_DATA", "-t_srs", terrain.georef.crs_wkt,
-        "-te", fmt::format("{:.10g}", minx), fmt::format("{:.10g}", miny),
-        fmt::format("{:.10g}", maxx), fmt::format("{:.10g}", maxy),
-        "-ts", std::to_string(w), std::to_string(h)};
+    std::vector<std::string> args = {"-of",
+                                     "MEM",
+                                     "-ot",
+                                     "Int32",
+                                     "-r",
+                                     "near",
+                                     "-dstnodata",
+                                     "-1",
+                                     "-wo",
+                                     "INIT_DEST=NO_DATA",
+                                     "-t_srs",
+                                     terrain.georef.crs_wkt,
+                                     "-te",
+                                     fmt::format("{:.10g}", minx),
+                                     fmt::format("{:.10g}", miny),
+                                     fmt::format("{:.10g}", maxx),
+                                     fmt::format("{:.10g}", maxy),
+                                     "-ts",
+                                     std::to_string(w),
+                                     std::to_string(h)};
     DatasetPtr warped;
     try {
       warped = warp_to_memory(src.get(), args, path);
     } catch (const InputError&) {
-      throw InputError(path + ": the land cover does not overlap the DEM (it could not be "
-                              "placed on the DEM's grid); expected a land cover of the same area");
+      throw InputError(path +
+                       ": the land cover does not overlap the DEM (it could not be "
+                       "placed on the DEM's grid); expected a land cover of the same area");
     }
-    if (warped->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, w, h, codes.data(), w, h, GDT_Int32,
-                                           0, 0) != CE_None)
+    if (warped->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, w, h, codes.data(), w, h, GDT_Int32, 0,
+                                           0) != CE_None)
       throw InputError(path + ": could not read the land cover (" + last_gdal_error() + ")");
   }
 
@@ -88,8 +105,9 @@ LandcoverResult load_landcover(const std::string& path, const Terrain& terrain,
   }
   r.coverage = cells ? double(covered) / double(cells) : 0;
   if (covered == 0)
-    throw InputError(path + ": the land cover does not overlap the DEM; expected a land cover "
-                            "of the same area");
+    throw InputError(path +
+                     ": the land cover does not overlap the DEM; expected a land cover "
+                     "of the same area");
   return r;
 }
 

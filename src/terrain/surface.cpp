@@ -48,8 +48,7 @@ double BaseBend::x_of_arc(double s) const {
   return x;
 }
 
-std::vector<Vec3> flat_gradients(const std::vector<float>& e, int w, int h, double dx,
-                                 double dy) {
+std::vector<Vec3> flat_gradients(const std::vector<float>& e, int w, int h, double dx, double dy) {
   std::vector<Vec3> g(e.size());
   tbb::parallel_for(0, h, [&](int j) {
     for (int i = 0; i < w; ++i) {
@@ -137,12 +136,19 @@ std::vector<Vec3> framing_points(const Terrain& t, const SurfaceOptions& o, int 
   std::vector<Vec3> pts;
   double th, kap;
   auto add = [&](int i, int j) {
-    if (t.state(i, j) != CellState::outside) pts.push_back(b.position(i, j, ex(t.height(i, j)), th, kap));
+    if (t.state(i, j) != CellState::outside)
+      pts.push_back(b.position(i, j, ex(t.height(i, j)), th, kap));
   };
   for (int j = 0; j < h; j += step)
     for (int i = 0; i < w; i += step) add(i, j);
-  for (int j = 0; j < h; ++j) { add(0, j); add(w - 1, j); }
-  for (int i = 0; i < w; ++i) { add(i, 0); add(i, h - 1); }
+  for (int j = 0; j < h; ++j) {
+    add(0, j);
+    add(w - 1, j);
+  }
+  for (int i = 0; i < w; ++i) {
+    add(i, 0);
+    add(i, h - 1);
+  }
   return pts;
 }
 

@@ -42,17 +42,17 @@ struct BaseBend {
 };
 
 struct Surface {
-  int width = 0, height = 0;        // grid vertices
-  double dx = 1, dy = 1;            // metres
-  std::vector<Vec3> position;       // curved, exaggerated, world (x east, y north, z up)
-  std::vector<Vec3> normal;         // unit, from the 8 triangles around each vertex
-  std::vector<Vec3> gradient;       // g = (h'x, h'y, |grad h'|^2), carried through the bend
-  std::vector<float> elevation;     // h', exaggerated metres (orders fall lines upstream-first)
+  int width = 0, height = 0;     // grid vertices
+  double dx = 1, dy = 1;         // metres
+  std::vector<Vec3> position;    // curved, exaggerated, world (x east, y north, z up)
+  std::vector<Vec3> normal;      // unit, from the 8 triangles around each vertex
+  std::vector<Vec3> gradient;    // g = (h'x, h'y, |grad h'|^2), carried through the bend
+  std::vector<float> elevation;  // h', exaggerated metres (orders fall lines upstream-first)
   Image<Class> classes;
   Image<CellState> state;
-  Vec2 forward{0, 1};               // horizontal view axis the base is bent along
+  Vec2 forward{0, 1};  // horizontal view axis the base is bent along
   BaseBend bend;
-  double near_u = 0;                // along-axis coordinate of the near edge
+  double near_u = 0;  // along-axis coordinate of the near edge
   size_t index(int i, int j) const { return size_t(j) * size_t(width) + size_t(i); }
 };
 

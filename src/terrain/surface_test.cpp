@@ -50,9 +50,8 @@ TEST(Normals, PlaneIsExact) {
 
 TEST(Normals, SphereCapAndCone) {
   const double R = 5000;
-  Terrain cap = synthetic_terrain(61, 61, 20, [&](double x, double y) {
-    return std::sqrt(R * R - x * x - y * y) - 4000;
-  });
+  Terrain cap = synthetic_terrain(
+      61, 61, 20, [&](double x, double y) { return std::sqrt(R * R - x * x - y * y) - 4000; });
   Surface s = build_surface(cap, flat_options());
   double worst = 0;
   for (int j = 1; j < 60; ++j)
@@ -62,7 +61,8 @@ TEST(Normals, SphereCapAndCone) {
       worst = std::max(worst, angle_deg(s.normal[s.index(i, j)], analytic));
     }
   EXPECT_LT(worst, 0.2);
-  Terrain cone = synthetic_terrain(61, 61, 20, [](double x, double y) { return 2000 - 0.5 * std::hypot(x, y); });
+  Terrain cone = synthetic_terrain(
+      61, 61, 20, [](double x, double y) { return 2000 - 0.5 * std::hypot(x, y); });
   Surface c = build_surface(cone, flat_options());
   worst = 0;
   for (int j = 1; j < 60; ++j)
@@ -77,7 +77,8 @@ TEST(Normals, SphereCapAndCone) {
 }
 
 TEST(Curving, ZeroIsIdentity) {
-  Terrain t = synthetic_terrain(11, 13, 50, [](double x, double y) { return 100 + x * 0.1 + y * y * 1e-4; });
+  Terrain t = synthetic_terrain(11, 13, 50,
+                                [](double x, double y) { return 100 + x * 0.1 + y * y * 1e-4; });
   Surface s = build_surface(t, flat_options(30));
   for (int j = 0; j < 13; ++j)
     for (int i = 0; i < 11; ++i) {
@@ -94,7 +95,8 @@ TEST(Curving, KeepsArcLengthAndLiftsTheFarSide) {
   o.curvature_deg = 30;
   Surface s = build_surface(t, o);
   double arc = 0;
-  for (int j = 399; j >= 0; --j) arc += length(s.position[s.index(2, j)] - s.position[s.index(2, j + 1)]);
+  for (int j = 399; j >= 0; --j)
+    arc += length(s.position[s.index(2, j)] - s.position[s.index(2, j + 1)]);
   const double straight = 400 * 250;
   EXPECT_NEAR(arc / straight, 1.0, 1e-3);
   EXPECT_GT(s.position[s.index(2, 0)].z, 1000);  // far (north) edge lifted

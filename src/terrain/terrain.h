@@ -20,19 +20,19 @@ enum class CellState : uint8_t {
 };
 
 struct Georef {
-  std::string crs_wkt;       // metric CRS of the grid ("" for a plain heightmap)
-  std::string crs_name;      // human-readable
+  std::string crs_wkt;   // metric CRS of the grid ("" for a plain heightmap)
+  std::string crs_name;  // human-readable
   std::array<double, 6> geotransform{0, 1, 0, 0, 0, -1};  // GDAL convention, in crs units
-  double center_lat = 45;    // degrees, for the hemisphere-aware classifier (45 if unknown)
+  double center_lat = 45;  // degrees, for the hemisphere-aware classifier (45 if unknown)
   double center_lon = 0;
   bool has_crs = false;
 };
 
 struct Terrain {
-  Image<float> height;       // metres above sea level
+  Image<float> height;  // metres above sea level
   Image<CellState> state;
-  Image<Class> classes;      // filled by landcover and/or classify()
-  double dx = 1, dy = 1;     // cell size in metres (x east, y south-to-north along rows)
+  Image<Class> classes;   // filled by landcover and/or classify()
+  double dx = 1, dy = 1;  // cell size in metres (x east, y south-to-north along rows)
   Georef georef;
   // Facts about the source, for `info` and --stats.
   int source_width = 0, source_height = 0;
@@ -42,19 +42,19 @@ struct Terrain {
 };
 
 struct DemOptions {
-  std::optional<double> pixel_size_m;  // --pixel-size, for rasters with no georeference
+  std::optional<double> pixel_size_m;         // --pixel-size, for rasters with no georeference
   std::optional<std::array<double, 4>> crop;  // minx, miny, maxx, maxy
-  bool crop_lonlat = true;             // crop in lon/lat (else in the DEM's CRS)
-  int dem_max = 0;                     // downsample so the longer side is at most this (0: off)
-  int64_t max_cells = 64'000'000;      // refuse larger grids before allocating
+  bool crop_lonlat = true;                    // crop in lon/lat (else in the DEM's CRS)
+  int dem_max = 0;                 // downsample so the longer side is at most this (0: off)
+  int64_t max_cells = 64'000'000;  // refuse larger grids before allocating
 };
 
 // Reads any raster GDAL can read, makes it metric, north-up and void-free.
 Terrain load_dem(const std::string& path, const DemOptions& options);
 
 struct LandcoverTable {
-  std::map<int, Class> codes;           // land-cover code -> class
-  std::optional<Class> default_class;   // unknown codes; nullopt = automatic classifier
+  std::map<int, Class> codes;          // land-cover code -> class
+  std::optional<Class> default_class;  // unknown codes; nullopt = automatic classifier
 };
 LandcoverTable nlcd_table();
 

@@ -33,7 +33,8 @@ TEST(BadInput, OneLineExitTwoNoOutputFile) {
   const std::string wrong = write_text_file("wrong.toml", "[render]\nao_samples = \"lots\"\n");
   const std::string range = write_text_file("range.toml", "[render]\nwidth = -640\n");
   const std::string zero = write_text_file("zero.toml", "[fall_lines]\ntree_length_px = 0\n");
-  const std::string brush = write_text_file("brush.toml", "[rock]\nbrushes = [\"no_such_brush.png\"]\n");
+  const std::string brush =
+      write_text_file("brush.toml", "[rock]\nbrushes = [\"no_such_brush.png\"]\n");
   const std::string skyimg = write_text_file("sky.toml", "[sky]\nimage = \"no_such_sky.png\"\n");
   const std::string text_tif = write_text_file("text.tif", "this is not a raster\n");
   const std::string empty = write_text_file("empty.tif", "");
@@ -55,7 +56,8 @@ TEST(BadInput, OneLineExitTwoNoOutputFile) {
       {"+inf heights", write_tiff("pinf.tif", with(INFINITY)), "inf"},
       {"-inf heights", write_tiff("ninf.tif", with(-INFINITY)), "inf"},
       {"heights of 1e30", write_tiff("e30.tif", with(1e30f)), "1e+30"},
-      {"land cover with no overlap", kZion + " --landcover " + write_tiff("far.tif", far), "far.tif"},
+      {"land cover with no overlap", kZion + " --landcover " + write_tiff("far.tif", far),
+       "far.tif"},
       {"TOML syntax error", kZion + " --scene " + syntax, "syntax.toml:1"},
       {"unknown key", kZion + " --scene " + unknown, "camera.zoom"},
       {"wrong type", kZion + " --scene " + wrong, "render.ao_samples"},
@@ -85,7 +87,8 @@ TEST(BadInput, OneLineExitTwoNoOutputFile) {
   }
   // Output paths.
   for (auto [name, out, mention] :
-       {std::tuple{"missing output folder", temp_dir() + "/no/such/dir/p.png", std::string("does not exist")},
+       {std::tuple{"missing output folder", temp_dir() + "/no/such/dir/p.png",
+                   std::string("does not exist")},
         std::tuple{"output is a folder", folder, std::string("folder")},
         std::tuple{"unsupported format", out_dir + "/p.jpg", std::string(".jpg")}}) {
     SCOPED_TRACE(name);

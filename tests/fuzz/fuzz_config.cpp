@@ -22,7 +22,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   // The same bytes as a --set value.
   try {
-    panomap::apply_set(c, "camera.tilt_deg=" + std::string(reinterpret_cast<const char*>(data), size));
+    panomap::apply_set(c,
+                       "camera.tilt_deg=" + std::string(reinterpret_cast<const char*>(data), size));
   } catch (const panomap::InputError&) {
   }
   return 0;

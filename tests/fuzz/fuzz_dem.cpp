@@ -11,7 +11,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   panomap::gdal_init();
   const std::string path = "/vsimem/fuzz.tif";
-  VSILFILE* f = VSIFileFromMemBuffer(path.c_str(), const_cast<GByte*>(data), vsi_l_offset(size), FALSE);
+  VSILFILE* f =
+      VSIFileFromMemBuffer(path.c_str(), const_cast<GByte*>(data), vsi_l_offset(size), FALSE);
   if (!f) return 0;
   VSIFCloseL(f);
   panomap::DemOptions o;
