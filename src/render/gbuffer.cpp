@@ -33,6 +33,22 @@ T bilerp(const Surface& s, const Interp& c, F&& at) {
   return (v00 * (1 - c.a) + v10 * c.a) * (1 - c.b) + (v01 * (1 - c.a) + v11 * c.a) * c.b;
 }
 
+// Lane k of a 16-wide ray packet.
+void set_ray(RTCRay16& r, int k, Vec3 o, Vec3 d, float tfar) {
+  r.org_x[k] = o.x;
+  r.org_y[k] = o.y;
+  r.org_z[k] = o.z;
+  r.dir_x[k] = d.x;
+  r.dir_y[k] = d.y;
+  r.dir_z[k] = d.z;
+  r.tnear[k] = 0;
+  r.tfar[k] = tfar;
+  r.mask[k] = ~0u;
+  r.time[k] = 0;
+  r.id[k] = unsigned(k);
+  r.flags[k] = 0;
+}
+
 // Orthonormal basis around n, for cosine-weighted hemisphere samples.
 void basis(Vec3 n, Vec3& t, Vec3& b) {
   Vec3 a = std::abs(n.z) < 0.9f ? Vec3{0, 0, 1} : Vec3{1, 0, 0};
@@ -65,18 +81,7 @@ float vertex_ao(const TerrainScene& scene, size_t v, const RenderOptions& o) {
       float r = std::sqrt(u1), phi = float(2 * kPi) * u2;
       Vec3 d = normalize(t * (r * std::cos(phi)) + b * (r * std::sin(phi)) +
                          n * std::sqrt(std::max(0.0f, 1 - u1)));
-      rays.org_x[k] = origin.x;
-      rays.org_y[k] = origin.y;
-      rays.org_z[k] = origin.z;
-      rays.dir_x[k] = d.x;
-      rays.dir_y[k] = d.y;
-      rays.dir_z[k] = d.z;
-      rays.tnear[k] = 0;
-      rays.tfar[k] = float(o.ao_distance_m);
-      rays.mask[k] = ~0u;
-      rays.time[k] = 0;
-      rays.id[k] = unsigned(k);
-      rays.flags[k] = 0;
+      set_ray(rays, k, origin, d, float(o.ao_distance_m));
     }
     rtcOccluded16(valid, scene.handle(), &ctx, &rays);
     for (int k = 0; k < 16; ++k)
@@ -136,18 +141,7 @@ GBuffer render(const TerrainScene& scene, const Camera& cam, const Light& light,
           py[k] = ty * kTile + k / kTile;
           valid[k] = (px[k] < W && py[k] < H) ? -1 : 0;
           Vec3 d = to_f(cam.ray(px[k] + 0.5, py[k] + 0.5));
-          rh.ray.org_x[k] = eye.x;
-          rh.ray.org_y[k] = eye.y;
-          rh.ray.org_z[k] = eye.z;
-          rh.ray.dir_x[k] = d.x;
-          rh.ray.dir_y[k] = d.y;
-          rh.ray.dir_z[k] = d.z;
-          rh.ray.tnear[k] = 0;
-          rh.ray.tfar[k] = std::numeric_limits<float>::infinity();
-          rh.ray.mask[k] = ~0u;
-          rh.ray.time[k] = 0;
-          rh.ray.id[k] = unsigned(k);
-          rh.ray.flags[k] = 0;
+          set_ray(rh.ray, k, eye, d, std::numeric_limits<float>::infinity());
           rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
         }
         rtcIntersect16(valid, scene.handle(), &ctx, &rh);
@@ -193,18 +187,7 @@ GBuffer render(const TerrainScene& scene, const Camera& cam, const Light& light,
           }
           const Vec3 so = p + ng * (1e-4f * t + 0.05f);
           svalid[k] = -1;
-          sh.org_x[k] = so.x;
-          sh.org_y[k] = so.y;
-          sh.org_z[k] = so.z;
-          sh.dir_x[k] = L.x;
-          sh.dir_y[k] = L.y;
-          sh.dir_z[k] = L.z;
-          sh.tnear[k] = 0;
-          sh.tfar[k] = std::numeric_limits<float>::infinity();
-          sh.mask[k] = ~0u;
-          sh.time[k] = 0;
-          sh.id[k] = unsigned(k);
-          sh.flags[k] = 0;
+          set_ray(sh, k, so, L, std::numeric_limits<float>::infinity());
         }
         bool any = false;
         for (int k = 0; k < 16; ++k) any |= svalid[k] != 0;
