@@ -296,7 +296,7 @@ void Registry::build() {
   // camera (§4.1, §5 "we view them from a far distance")
   real_auto("camera.heading_deg", c.heading_deg, -360, 360, "deg", "4.1",
             "compass direction the viewer looks toward (0 = north); auto = of north, east, "
-            "west and south the one that shows the terrain largest in the picture");
+            "west and south the one that fills the picture best, high ground in the back");
   real("camera.tilt_deg", c.camera.tilt_deg, 1, 89, "deg", "4.1", "angle of view below horizontal");
   real_auto("camera.fov_deg", c.camera.fov_deg, 0.5, 120, "deg", "4.1",
             "horizontal field of view; auto = framed so the terrain fills the width");

@@ -119,11 +119,12 @@ struct Stage1 {
   double probe_shade = 0;
 };
 
-// The automatic viewpoint: of the four compass headings, the one that shows the terrain
-// largest (pixels per metre at its centre) with its high ground in the background, as
-// panorama painters compose (mountains rising against the sky, the foreground open):
-// score = scale * exp(0.6 * corr(distance along the view, elevation)). Near-ties (5 %) go to
-// north, then east, west, south: maps are read north-up.
+// The automatic viewpoint: of the four compass headings, the one whose framed view fills the
+// picture best with its high ground in the background, as panorama painters compose
+// (mountains rising against the sky, the foreground open): score = fill *
+// exp(0.3 * corr(distance along the view, elevation)), fill = the share of the picture below
+// the sky band that the terrain's image box covers. Near-ties (5 %) go to north, then east,
+// west, south: maps are read north-up.
 double choose_heading(const Terrain& t, const Config& c) {
   const int w = t.height.width(), h = t.height.height();
   const int step = std::max(1, std::max(w, h) / 128);
@@ -133,23 +134,29 @@ double choose_heading(const Terrain& t, const Config& c) {
     so.heading_deg = hd;
     CameraOptions co = c.camera;
     co.heading_deg = hd;
-    const Camera cam = make_camera(framing_points(t, so, step), c.width, c.height, co);
+    const std::vector<Vec3> pts = framing_points(t, so, step);
+    const Camera cam = make_camera(pts, c.width, c.height, co);
+    // Coverage on a coarse 48 x 32 lattice of the picture below the sky band.
+    constexpr int kGx = 48, kGy = 32;
+    std::vector<uint8_t> hit(kGx * kGy, 0);
+    const double top = co.sky_band * c.height;
+    for (const Vec3& p : pts) {
+      double x, y;
+      if (!cam.project(to_d(p), x, y) || x < 0 || x >= c.width || y < top || y >= c.height) continue;
+      hit[size_t(int((y - top) / (c.height - top) * kGy) * kGx + int(x / c.width * kGx))] = 1;
+    }
+    const double fill = double(std::count(hit.begin(), hit.end(), 1)) / double(hit.size());
     const double fx = std::sin(deg2rad(hd)), fy = std::cos(deg2rad(hd));
     double n = 0, su = 0, sh = 0, suu = 0, shh = 0, suh = 0;
     for (int j = 0; j < h; j += step)
       for (int i = 0; i < w; i += step) {
         if (t.state(i, j) == CellState::outside) continue;
         const double u = fx * i * t.dx - fy * j * t.dy, z = t.height(i, j);
-        n += 1;
-        su += u;
-        sh += z;
-        suu += u * u;
-        shh += z * z;
-        suh += u * z;
+        n += 1; su += u; sh += z; suu += u * u; shh += z * z; suh += u * z;
       }
     const double vu = suu / n - (su / n) * (su / n), vh = shh / n - (sh / n) * (sh / n);
     const double corr = vu > 0 && vh > 0 ? (suh / n - su / n * sh / n) / std::sqrt(vu * vh) : 0;
-    const double score = cam.focal_px / cam.distance_m * std::exp(0.6 * corr);
+    const double score = fill * std::exp(0.3 * corr);
     if (score > best_score * 1.05) {
       best_score = score;
       best = hd;
