@@ -46,38 +46,24 @@ Image<float> silhouettes(const GBuffer& g, const SilhouetteOptions& o, double wi
   Image<float> s(W, H, 0.0f);
   if (o.mode == SilhouetteMode::none) return s;
   const int r = std::max(1, int(std::lround(width_px)));
-  // A pixel is on a silhouette when a neighbour is on a nearer, separate surface (far side),
-  // or, for lines, when a neighbour is farther and separate (near crest) or sky above it.
+  // A pixel is on a silhouette when a neighbour lies on a separate surface: nearer for a halo
+  // (the pixel is on the far slope just behind a crest), farther for a line (the pixel is
+  // the near crest itself).
+  const bool line = o.mode == SilhouetteMode::line;
   tbb::parallel_for(0, H, [&](int y) {
     for (int x = 0; x < W; ++x) {
       const size_t i = s.index(x, y);
       if (!g.is_terrain(i)) continue;
-      float near_t = 0;
       bool edge = false;
       for (int dy = -1; dy <= 1 && !edge; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          int xx = x + dx, yy = y + dy;
+        for (int dx = -1; dx <= 1 && !edge; ++dx) {
+          const int xx = x + dx, yy = y + dy;
           if ((dx == 0 && dy == 0) || !g.flags.contains(xx, yy)) continue;
-          size_t j = s.index(xx, yy);
-          if (o.mode == SilhouetteMode::line) {
-            if (g.is_terrain(j) && g.distance[j] > g.distance[i] && !g.continuous(i, j)) {
-              edge = true;
-              break;
-            }
-          } else if (g.is_terrain(j) && g.distance[j] < g.distance[i] && !g.continuous(i, j)) {
-            edge = true;
-            near_t = g.distance[j];
-            break;
-          }
+          const size_t j = s.index(xx, yy);
+          if (!g.is_terrain(j) || g.continuous(i, j)) continue;
+          edge = line ? g.distance[j] > g.distance[i] : g.distance[j] < g.distance[i];
         }
-      if (!edge) continue;
-      if (o.mode == SilhouetteMode::line) {
-        s[i] = 1.0f;
-        continue;
-      }
-      // Halo: fade over r pixels into the far surface (rows above the crest, in practice).
-      (void)near_t;
-      s[i] = std::max(s[i], 1.0f);
+      if (edge) s[i] = 1.0f;
     }
   });
   if (o.mode == SilhouetteMode::halo) {
