@@ -67,7 +67,6 @@ RenderRequest make_request(const Flags& f, bool for_render) {
   rq.landcover = f.landcover;
   Config c;
   apply_file(c, resolve_style(f.style));
-  c.style_name = f.style;
   if (!f.scene.empty()) apply_file(c, f.scene);
   for (const auto& s : f.sets) apply_set(c, s);
   if (f.preview) {

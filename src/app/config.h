@@ -44,7 +44,6 @@ struct Config {
   std::string transfer_target;
   int width = 1920, height = 1300;
   uint64_t seed = 1;
-  std::string style_name = "berann";
 };
 
 // One documented key.

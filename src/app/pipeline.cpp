@@ -110,8 +110,6 @@ double scaledf(double px, double s) {
 // Terrain through light: the part `info` and `render` share.
 struct Stage1 {
   Terrain terrain;
-  std::map<int, int64_t> unknown_codes;
-  double landcover_coverage = -1;
   Surface surface;
   Camera camera;
   std::unique_ptr<TerrainScene> scene;
@@ -142,7 +140,8 @@ double choose_heading(const Terrain& t, const Config& c) {
     const double top = co.sky_band * c.height;
     for (const Vec3& p : pts) {
       double x, y;
-      if (!cam.project(to_d(p), x, y) || x < 0 || x >= c.width || y < top || y >= c.height) continue;
+      if (!cam.project(to_d(p), x, y) || x < 0 || x >= c.width || y < top || y >= c.height)
+        continue;
       hit[size_t(int((y - top) / (c.height - top) * kGy) * kGx + int(x / c.width * kGx))] = 1;
     }
     const double fill = double(std::count(hit.begin(), hit.end(), 1)) / double(hit.size());
@@ -152,7 +151,12 @@ double choose_heading(const Terrain& t, const Config& c) {
       for (int i = 0; i < w; i += step) {
         if (t.state(i, j) == CellState::outside) continue;
         const double u = fx * i * t.dx - fy * j * t.dy, z = t.height(i, j);
-        n += 1; su += u; sh += z; suu += u * u; shh += z * z; suh += u * z;
+        n += 1;
+        su += u;
+        sh += z;
+        suu += u * u;
+        shh += z * z;
+        suh += u * z;
       }
     const double vu = suu / n - (su / n) * (su / n), vh = shh / n - (sh / n) * (sh / n);
     const double corr = vu > 0 && vh > 0 ? (suh / n - su / n * sh / n) / std::sqrt(vu * vh) : 0;
@@ -177,8 +181,6 @@ Stage1 prepare(const RenderRequest& rq, Timings& tm) {
     extend_landcover(
         s.terrain.classes, s.terrain.state,
         std::max(2, std::max(s.terrain.height.width(), s.terrain.height.height()) / 100));
-    s.unknown_codes = lc.unknown;
-    s.landcover_coverage = lc.coverage;
     if (!lc.unknown.empty()) {
       std::string codes;
       int64_t n = 0;

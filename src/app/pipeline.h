@@ -30,8 +30,6 @@ struct Report {
   std::string text;  // the human summary (info)
 };
 
-struct Prepared;  // terrain through light, shared by info and render
-
 Report render_painting(const RenderRequest& request);
 Report terrain_info(const RenderRequest& request);
 
