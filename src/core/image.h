@@ -1,20 +1,85 @@
 // Image<T>: the one raster type every stage uses. Row-major, contiguous, value semantics.
 #pragma once
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
 #include <cstddef>
+#include <cstdlib>
+#include <memory>
+#include <new>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "core/check.h"
 
 namespace panomap {
 
+// Pixel storage from calloc, with plain pixel values left as the zero bytes it returns. A
+// poster-sized channel comes as fresh pages from the system, which are zero already; zeroing
+// them again in user space would take one page fault per 4 KB, serially, which costs more
+// than the writes themselves.
+template <typename T>
+struct PixelAllocator : std::allocator<T> {
+  template <typename U>
+  struct rebind {
+    using other = PixelAllocator<U>;
+  };
+  using value_type = T;
+  PixelAllocator() = default;
+  template <typename U>
+  PixelAllocator(const PixelAllocator<U>&) noexcept {}
+  T* allocate(size_t n) {
+    void* p = std::calloc(n, sizeof(T));
+    if (!p && n) throw std::bad_alloc();
+    return static_cast<T*>(p);
+  }
+  void deallocate(T* p, size_t) noexcept { std::free(p); }
+  template <typename U>
+  bool operator==(const PixelAllocator<U>&) const noexcept {
+    return true;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    // Plain pixel values (trivially copyable aggregates: implicit-lifetime types) start their
+    // life in the zeroed storage, without a write.
+    if constexpr (sizeof...(Args) == 0 && std::is_trivially_copyable_v<U>)
+      (void)p;
+    else
+      ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+
+// Maps the pages of a fresh block writable in a few system calls spread over the threads,
+// instead of one fault per page later. Stages mostly read a pixel before they write it
+// (compositing over, occupancy tests), and a read of an untouched page would map the shared
+// zero page only for the write after it to fault again.
+void prefault(void* data, size_t bytes);
+
 template <typename T>
 class Image {
  public:
   Image() = default;
-  Image(int width, int height, T fill = T{})
-      : width_(width), height_(height), data_(size_t(width) * size_t(height), fill) {
+  Image(int width, int height, T fill = T{}) : width_(width), height_(height) {
     PANOMAP_CHECK(width >= 0 && height >= 0);
+    const size_t n = size_t(width) * size_t(height);
+    if constexpr (std::is_trivially_copyable_v<T>) {
+      data_.resize(n);  // zero bytes, see PixelAllocator
+      constexpr size_t kChunk = (size_t(1) << 20) / sizeof(T) + 1;
+      T* d = data_.data();
+      if (is_zero(fill)) {
+        if (n * sizeof(T) >= (size_t(8) << 20)) prefault(d, n * sizeof(T));
+      } else if (n <= kChunk)
+        std::fill(d, d + n, fill);
+      else
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kChunk),
+                          [&](const tbb::blocked_range<size_t>& r) {
+                            std::fill(d + r.begin(), d + r.end(), fill);
+                          });
+    } else {
+      data_.assign(n, fill);
+    }
   }
 
   int width() const { return width_; }
@@ -41,9 +106,13 @@ class Image {
   bool operator==(const Image&) const = default;
 
  private:
+  static bool is_zero(const T& v) {
+    const auto* b = reinterpret_cast<const unsigned char*>(&v);
+    return std::all_of(b, b + sizeof(T), [](unsigned char c) { return c == 0; });
+  }
   int width_ = 0;
   int height_ = 0;
-  std::vector<T> data_;
+  std::vector<T, PixelAllocator<T>> data_;
 };
 
 }  // namespace panomap

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/hash.h"
 #include "synthetic.h"
 
 namespace panomap {
@@ -45,6 +46,29 @@ TEST(BoundarySmoothing, NotAcrossDepthDiscontinuities) {
   // far rock's boundary is untouched.
   EXPECT_EQ(out(10, 21), Class::grass);
   for (int x = 0; x < 40; ++x) EXPECT_EQ(out(x, 19), Class::rock);
+}
+
+// Away from depth breaks the running-sum vote must equal the plain (2r+1)^2 box vote, for
+// every radius and any class pattern.
+TEST(BoundarySmoothing, MatchesTheFullBoxVoteOnOneSurface) {
+  for (int r : {1, 2, 4, 6}) {
+    GBuffer g = blank_gbuffer(90, 70, Class::grass);
+    for (size_t i = 0; i < g.classes.size(); ++i)
+      g.classes[i] = Class(1 + hash(uint64_t(r), i) % 4);  // water, snow, rock, evergreen
+    const Image<Class> out = smooth_class_boundaries(g, r);
+    for (int y = 0; y < 70; ++y)
+      for (int x = 0; x < 90; ++x) {
+        std::array<int, kClassCount> count{};
+        for (int yy = std::max(0, y - r); yy <= std::min(69, y + r); ++yy)
+          for (int xx = std::max(0, x - r); xx <= std::min(89, x + r); ++xx)
+            count[size_t(g.classes(xx, yy))]++;
+        const Class own = g.classes(x, y);
+        Class pick = own;
+        for (int c = 1; c < kClassCount; ++c)
+          if (count[size_t(c)] > count[size_t(pick)]) pick = Class(c);
+        ASSERT_EQ(out(x, y), pick) << "r=" << r << " at " << x << "," << y;
+      }
+  }
 }
 
 }  // namespace panomap

@@ -35,7 +35,9 @@ TEST(Tone, EachToneHoldsAThirdOfItsSet) {
       EXPECT_GE(min_light, max_medium);
     }
   for (size_t i = 0; i < g.flags.size(); ++i)
-    if (!g.is_terrain(i)) ASSERT_EQ(r.tone[i], kNoTone);
+    if (!g.is_terrain(i)) {
+      ASSERT_EQ(r.tone[i], kNoTone);
+    }
 }
 
 TEST(Tone, EqualLuminancesSplitIntoContiguousRegions) {

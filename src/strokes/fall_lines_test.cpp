@@ -80,7 +80,9 @@ TEST(FallLines, DisjointCoveringSortedConnected) {
     auto p = lines.path(k);
     ASSERT_GE(p.size(), 1u);
     ASSERT_LE(p.size(), 50u);
-    if (k > 0) ASSERT_LE(lines.length(k), lines.length(k - 1)) << "sorted longest first";
+    if (k > 0) {
+      ASSERT_LE(lines.length(k), lines.length(k - 1)) << "sorted longest first";
+    }
     const Class c = g.classes[p[0]];
     for (size_t i = 0; i < p.size(); ++i) {
       cover[p[i]]++;

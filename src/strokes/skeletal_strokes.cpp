@@ -1,7 +1,13 @@
 #include "strokes/skeletal_strokes.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <functional>
+#include <numeric>
 
 #include "core/hash.h"
 
@@ -175,27 +181,48 @@ StrokeLayer water_strokes(const GBuffer& g, const Image<Class>& classes, const I
   std::sort(sk.begin(), sk.end(), [](auto& a, auto& b) { return a.first < b.first; });
   const Rgb dark = sk.empty() ? Rgb{0.3f, 0.4f, 0.6f} : sk[sk.size() * 2 / 100].second;
   const Rgb light = sk.empty() ? Rgb{0.9f, 0.9f, 0.9f} : sk[sk.size() * 98 / 100].second;
-  // Water luminance range (2-98 %).
-  std::vector<float> wl;
-  for (size_t i = 0; i < g.flags.size(); ++i)
-    if (g.is_terrain(i) && classes[i] == Class::water) wl.push_back(g.luminance[i]);
-  if (wl.empty()) return out;
-  std::sort(wl.begin(), wl.end());
-  const float lo = wl[wl.size() * 2 / 100], hi = wl[std::min(wl.size() - 1, wl.size() * 98 / 100)];
+  auto is_water = [&](size_t i) { return g.is_terrain(i) && classes[i] == Class::water; };
+  // Water luminance range (2-98 %), from a histogram: luminance lies in [0, 1].
+  constexpr int kBins = 1024;
+  using Histogram = std::array<int64_t, kBins>;
+  auto bin = [](float l) { return std::clamp(int(l * float(kBins)), 0, kBins - 1); };
+  const Histogram hist = tbb::parallel_reduce(
+      tbb::blocked_range<int>(0, H), Histogram{},
+      [&](const tbb::blocked_range<int>& rows, Histogram h) {
+        for (int y = rows.begin(); y < rows.end(); ++y)
+          for (size_t i = g.flags.index(0, y), e = i + size_t(W); i < e; ++i)
+            if (is_water(i)) h[size_t(bin(g.luminance[i]))]++;
+        return h;
+      },
+      [](Histogram a, const Histogram& b) {
+        for (size_t k = 0; k < a.size(); ++k) a[k] += b[k];
+        return a;
+      });
+  const int64_t water_px = std::accumulate(hist.begin(), hist.end(), int64_t{0});
+  if (water_px == 0) return out;
+  auto percentile = [&](int64_t rank) {
+    int64_t seen = 0;
+    for (int k = 0; k < kBins; ++k)
+      if ((seen += hist[size_t(k)]) > rank) return (float(k) + 0.5f) / float(kBins);
+    return 1.0f;
+  };
+  const float lo = percentile(water_px * 2 / 100), hi = percentile(water_px * 98 / 100);
   const int spacing = std::max(2, int(std::lround(o.row_spacing_px)));
   const float hw = float(std::max(1.0, o.width_px)) / 2;
-  auto is_water = [&](int x, int y) {
-    size_t i = g.flags.index(x, y);
-    return g.is_terrain(i) && classes[i] == Class::water;
+  const int reach = int(std::ceil(hw));
+  // A stroke covers each of its pixels once, so it is composited straight into the layer.
+  auto paint = [&](size_t i, float a, Rgb col) {
+    Rgba8& d = out.layer[i];
+    const float da = d.a / 255.0f;
+    const float oa = a + da * (1 - a);
+    if (oa > 0) d = to_rgba8((col * a + to_rgb(d) * (da * (1 - a))) * (1.0f / oa), oa);
   };
-  Scratch scratch{Image<uint8_t>(W, H, 0), {}};
-  int64_t water_px = 0, covered = 0;
   for (int row = 0; row * spacing < H; ++row) {
     const int y = row * spacing + int(hash_float(o.seed, uint64_t(row), 7) * float(spacing));
     if (y >= H) break;
     int x = 0;
     while (x < W) {
-      if (!is_water(x, y)) {
+      if (!is_water(g.flags.index(x, y))) {
         ++x;
         continue;
       }
@@ -209,26 +236,32 @@ StrokeLayer water_strokes(const GBuffer& g, const Image<Class>& classes, const I
       const float lum = hi > lo ? clamp01((g.luminance[ci] - lo) / (hi - lo)) : 0.5f;
       const Rgb col = mix(dark, light, lum);
       const float taper = std::max(1.0f, len * 0.25f);
-      for (int xx = x; xx < xe; ++xx) {
-        const float s = float(xx - x) + 0.5f;
-        const float a_end = std::min({1.0f, s / taper, (float(xe - x) - s) / taper});
-        for (int dy = -int(std::ceil(hw)); dy <= int(std::ceil(hw)); ++dy) {
-          const int yy = y + dy;
-          if (yy < 0 || yy >= H || !is_water(xx, yy)) continue;  // clipped to the water
-          const float across = 1.0f - std::min(1.0f, std::abs(float(dy)) / (hw + 0.5f));
-          scratch.put(xx, yy, float(o.opacity) * a_end * across);
+      for (int dy = -reach; dy <= reach; ++dy) {
+        const int yy = y + dy;
+        if (yy < 0 || yy >= H) continue;
+        const float across = 1.0f - std::min(1.0f, std::abs(float(dy)) / (hw + 0.5f));
+        for (int xx = x; xx < xe; ++xx) {
+          const size_t j = g.flags.index(xx, yy);
+          if (!is_water(j)) continue;  // clipped to the water
+          const float s = float(xx - x) + 0.5f;
+          const float a_end = std::min({1.0f, s / taper, (float(xe - x) - s) / taper});
+          const uint8_t a = to_u8(float(o.opacity) * a_end * across);
+          if (a > 0) paint(j, float(a) / 255.0f, col);
         }
       }
-      scratch.flush(out.layer, col);
       ++out.count;
       x = xe + gap;
     }
   }
-  for (size_t i = 0; i < out.layer.size(); ++i)
-    if (g.is_terrain(i) && classes[i] == Class::water) {
-      ++water_px;
-      if (out.layer[i].a >= 64) ++covered;
-    }
+  const int64_t covered = tbb::parallel_reduce(
+      tbb::blocked_range<int>(0, H), int64_t{0},
+      [&](const tbb::blocked_range<int>& rows, int64_t n) {
+        for (int y = rows.begin(); y < rows.end(); ++y)
+          for (size_t i = g.flags.index(0, y), e = i + size_t(W); i < e; ++i)
+            n += is_water(i) && out.layer[i].a >= 64;
+        return n;
+      },
+      std::plus<>());
   out.coverage = water_px ? double(covered) / double(water_px) : 0;
   return out;
 }

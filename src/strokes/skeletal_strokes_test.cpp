@@ -143,7 +143,9 @@ TEST(WaterStrokes, HorizontalAndClippedToTheWater) {
   StrokeLayer l = water_strokes(g, g.classes, sky, o);
   ASSERT_GT(l.count, 30);
   for (size_t i = 0; i < l.layer.size(); ++i)
-    if (l.layer[i].a > 0) ASSERT_EQ(g.classes[i], Class::water);
+    if (l.layer[i].a > 0) {
+      ASSERT_EQ(g.classes[i], Class::water);
+    }
   double o_deg = orientation(l.layer);
   EXPECT_LT(std::min(o_deg, 180 - o_deg), 2.0);
 }
