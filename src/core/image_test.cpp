@@ -4,6 +4,7 @@
 
 #include "core/color.h"
 #include "core/hash.h"
+#include "core/vec.h"
 
 namespace panomap {
 
@@ -15,6 +16,29 @@ TEST(Image, RowMajorContiguous) {
   EXPECT_EQ(im.row(1)[2], 5);
   EXPECT_TRUE(im.contains(2, 1));
   EXPECT_FALSE(im.contains(3, 0));
+}
+
+// Storage comes from calloc with plain values left unwritten, big rasters prefaulted and
+// filled in parallel: every pixel must still hold the fill, in every size class, and after
+// the same memory is handed out again.
+TEST(Image, FillHoldsForSmallAndPosterSizedRasters) {
+  for (int round = 0; round < 2; ++round)
+    for (int w : {1, 300, 3000}) {
+      const int h = w == 1 ? 1 : 1500;
+      Image<Rgba8> zero(w, h);
+      Image<Rgba8> red(w, h, Rgba8{255, 0, 0, 255});
+      Image<Vec2> v(w, h, Vec2{0.5f, -1});
+      for (size_t i = 0; i < zero.size(); ++i) {
+        ASSERT_EQ(zero[i], Rgba8{}) << w << " at " << i;
+        ASSERT_EQ(red[i], (Rgba8{255, 0, 0, 255})) << w << " at " << i;
+        ASSERT_EQ(v[i].x, 0.5f);
+        ASSERT_EQ(v[i].y, -1.0f);
+      }
+      // Dirty the memory before it is freed: the next round's zero raster must not see it.
+      for (size_t i = 0; i < zero.size(); ++i) zero[i] = Rgba8{1, 2, 3, 4};
+      Image<Rgba8> copy = red;
+      EXPECT_EQ(copy, red);
+    }
 }
 
 TEST(Hash, DeterministicAndUniform) {
