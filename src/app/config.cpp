@@ -283,6 +283,8 @@ void Registry::build() {
        "treeline as a height below the snowline");
   real("classify.rock_slope_deg", c.classify.rock_slope_deg, 0, 90, "deg", "-",
        "slopes steeper than this are rock (cliffs)");
+  real("classify.cliff_slope_deg", c.classify.cliff_slope_deg, 0, 90, "deg", "-",
+       "over a land cover: cells steeper than this are rock whatever their code; 90 = off");
   real("classify.grass_slope_deg", c.classify.grass_slope_deg, 0, 90, "deg", "-",
        "slopes gentler than this below the treeline are grass (valley floors)");
   real("classify.deciduous_fraction", c.classify.deciduous_fraction, 0, 1, "", "-",

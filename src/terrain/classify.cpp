@@ -148,8 +148,12 @@ void classify(Terrain& t, const ClassifyOptions& o) {
 
   tbb::parallel_for(0, h, [&](int y) {
     for (int x = 0; x < w; ++x) {
-      if (t.classes(x, y) != Class::none || t.state(x, y) == CellState::outside) continue;
+      if (t.state(x, y) == CellState::outside) continue;
       const float hz = z(x, y), s = slope(x, y);
+      if (Class& lc = t.classes(x, y); lc != Class::none) {
+        if (lc != Class::water && s >= o.cliff_slope_deg) lc = Class::rock;
+        continue;
+      }
       Class c;
       if (water(x, y) || hz <= o.sea_level_m) {
         c = Class::water;

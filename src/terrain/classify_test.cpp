@@ -64,6 +64,31 @@ TEST(Classify, CliffIsRock) {
   EXPECT_NE(t.classes(5, 20), Class::rock);
 }
 
+// Over a land cover, a cliff the land cover calls forest or grass is rock; water stays
+// water, gentle ground keeps its land-cover class, and 90 degrees turns the rule off.
+TEST(Classify, LandcoverCliffsAreRock) {
+  auto wall = [](double x, double) {
+    return x < -100  ? 600
+           : x > 100 ? 600 + 200 * std::tan(deg2rad(60))
+                     : 600 + (x + 100) * std::tan(deg2rad(60));
+  };
+  for (double cliff : {38.0, 90.0}) {
+    Terrain t = synthetic_terrain(80, 40, 20, wall);
+    t.classes = Image<Class>(80, 40, Class::evergreen);
+    t.classes(40, 10) = Class::water;
+    t.classes(40, 30) = Class::grass;
+    ClassifyOptions o;
+    o.cliff_slope_deg = cliff;
+    classify(t, o);
+    const Class on_cliff = cliff < 90 ? Class::rock : Class::evergreen;
+    EXPECT_EQ(t.classes(40, 20), on_cliff);
+    EXPECT_EQ(t.classes(40, 30), cliff < 90 ? Class::rock : Class::grass);
+    EXPECT_EQ(t.classes(40, 10), Class::water);
+    EXPECT_EQ(t.classes(5, 20), Class::evergreen);   // plain
+    EXPECT_EQ(t.classes(75, 20), Class::evergreen);  // plateau
+  }
+}
+
 TEST(Classify, KeepsLandcoverClasses) {
   Terrain t = unclassified(synthetic_terrain(20, 20, 30, [](double, double) { return 100.0; }));
   t.classes(3, 3) = Class::rock;

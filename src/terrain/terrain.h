@@ -79,6 +79,8 @@ struct ClassifyOptions {
   double snow_max_slope_deg = 42;    // steeper than this: no snow holds, it is rock
   double treeline_below_snow_m = 550;
   double rock_slope_deg = 38;
+  double cliff_slope_deg =
+      38;  // land-cover cells this steep are rock (as rock_slope_deg); 90 = off
   double grass_slope_deg = 5;
   double deciduous_fraction = 0.35;  // lowest share of the forest belt is deciduous
   double lake_min_area_m2 = 200'000;
@@ -89,7 +91,9 @@ struct ClassifyOptions {
 // snowline, so low hills do not turn to snow and rock).
 double climatic_snowline(double lat_deg);
 
-// Automatic classification from the DEM alone; writes only cells that are Class::none.
+// Automatic classification from the DEM alone, for the cells that are Class::none; cells a
+// land cover classed keep their class, except cliffs (slope >= cliff_slope_deg), which are
+// rock: a painter shows a cliff as rock, and a 30 m land-cover grid misses most of them.
 void classify(Terrain& terrain, const ClassifyOptions& options);
 
 // Slope in degrees from central differences on metric heights.
