@@ -464,6 +464,8 @@ Report render_painting(const RenderRequest& rq) {
 
   TreeOptions to = c.trees;
   to.seed = c.seed;
+  to.aerial = c.base.aerial;
+  to.haze = c.base.sky.horizon;
   to.spacing_px = scaledf(to.spacing_px, px);
   to.brush_width_px = scaledf(to.brush_width_px, px);
   to.pad_px = to.pad_px * px;
@@ -484,6 +486,8 @@ Report render_painting(const RenderRequest& rq) {
 
   auto stroke_opts = [&](StrokeOptions o) {
     o.seed = c.seed;
+    o.aerial = c.base.aerial;
+    o.haze = c.base.sky.horizon;
     for (auto& w : o.widths_px) w = scaledf(w, px);
     o.overlap_px *= px;
     o.min_run_px = scaledf(o.min_run_px, px);

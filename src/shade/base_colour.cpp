@@ -35,12 +35,6 @@ Image<float> normalised_distance(const GBuffer& g) {
   return out;
 }
 
-Rgb aerial(Rgb c, float t, const AerialOptions& a, Rgb haze) {
-  const float grey = luminance(c);
-  c = mix(c, Rgb{grey, grey, grey}, float(a.desaturation) * t);
-  return mix(c, haze, float(a.strength) * t);
-}
-
 Image<float> silhouettes(const GBuffer& g, const SilhouetteOptions& o, double width_px) {
   const int W = g.width, H = g.height;
   Image<float> s(W, H, 0.0f);

@@ -10,11 +10,6 @@
 
 namespace panomap {
 
-struct AerialOptions {
-  double strength = 0.35;      // blend towards the haze colour at the far end
-  double desaturation = 0.25;  // loss of saturation at the far end
-};
-
 enum class SilhouetteMode { none, halo, line };
 struct SilhouetteOptions {
   SilhouetteMode mode = SilhouetteMode::halo;
@@ -44,9 +39,6 @@ Image<float> normalised_distance(const GBuffer& g);
 // Base colour layer: terrain pixels opaque, sky transparent.
 Image<Rgba8> base_colour(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
                          const Image<float>& depth01, const BaseOptions& options);
-
-// Applies aerial perspective to one colour at normalised distance t.
-Rgb aerial(Rgb c, float t, const AerialOptions& a, Rgb haze);
 
 // Silhouette strength per pixel in [0, 1] (0 = none): where depth jumps between overlapping
 // ridges, on the far side (halo) or on the near crest (line).

@@ -39,4 +39,18 @@ struct Palette {
   }
 };
 
+// Aerial perspective (§4.2): towards grey and the haze (the sky's horizon colour) with the
+// normalised distance. Base colours, trees and strokes all take it, so a far forest fades
+// like the ground under it.
+struct AerialOptions {
+  double strength = 0.35;      // blend towards the haze colour at the far end
+  double desaturation = 0.25;  // loss of saturation at the far end
+};
+
+inline Rgb aerial(Rgb c, float t, const AerialOptions& a, Rgb haze) {
+  const float grey = luminance(c);
+  c = mix(c, Rgb{grey, grey, grey}, float(a.desaturation) * t);
+  return mix(c, haze, float(a.strength) * t);
+}
+
 }  // namespace panomap

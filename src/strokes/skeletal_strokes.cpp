@@ -134,8 +134,9 @@ StrokeLayer skeletal_strokes(Class cls, const FallLines& lines, const FallField&
     const float d01 = depth01[origin];
     const bool shade = g.in_shade(origin);
     const int tn = tone[origin] == kNoTone ? int(kMedium) : int(tone[origin]);
-    const Rgb col = mix(colors.at(shade, tn, d01), colors.next_darker(shade, tn, d01),
-                        float(o.darken_max) * hash_float(o.seed, id, 3));
+    const Rgb col = aerial(mix(colors.at(shade, tn, d01), colors.next_darker(shade, tn, d01),
+                               float(o.darken_max) * hash_float(o.seed, id, 3)),
+                           d01, o.aerial, o.haze);
     const float hw = float(w / 2);
     for (size_t i = 0; i < pos.size(); ++i) {
       if (!drawn[i]) continue;

@@ -19,6 +19,8 @@ struct StrokeOptions {
   // same fall line to this length (0 = the pruned length), still subject to occupancy, so
   // strokes read as long brushwork instead of stopping at every merge.
   int extend_to_px = 0;
+  AerialOptions aerial{0, 0};  // as the base colours' (the caller passes those)
+  Rgb haze{};
   uint64_t seed = 1;
 };
 

@@ -71,8 +71,9 @@ Image<Rgba8> paint_trees(const std::vector<TreeSeed>& seeds, const Image<float>&
     const float d01 = depth01[pi];
     const Palette& pal = colors[size_t(t.cls)];
     const Rgb base = pal.at(t.shade, t.tone, d01);
-    const Rgb col = mix(base, pal.next_darker(t.shade, t.tone, d01),
-                        float(o.darken_max) * hash_float(o.seed, t.index, 2));
+    const Rgb col = aerial(mix(base, pal.next_darker(t.shade, t.tone, d01),
+                               float(o.darken_max) * hash_float(o.seed, t.index, 2)),
+                           d01, o.aerial, o.haze);
     const float bw = std::max(1.0f, float(o.brush_width_px) * t.scale);
     const float bh = bw * b.aspect();
     // Anchored bottom-centre on the seed.

@@ -11,11 +11,13 @@
 namespace panomap {
 
 struct TreeOptions {
-  double spacing_px = 8;      // treeSpacing: stride along a path on a surface facing the viewer
-  double brush_width_px = 7;  // tree brush width at the near end
-  double pad_px = 3;          // paper §5: "pad the shape by 3 pixels" to control spacing
-  double perspective = 0.6;   // scale of the farthest trees (principle 1: not true perspective)
-  double darken_max = 0.3;    // random blend towards the next darker colour, 0..this
+  double spacing_px = 8;       // treeSpacing: stride along a path on a surface facing the viewer
+  double brush_width_px = 7;   // tree brush width at the near end
+  double pad_px = 3;           // paper §5: "pad the shape by 3 pixels" to control spacing
+  double perspective = 0.6;    // scale of the farthest trees (principle 1: not true perspective)
+  double darken_max = 0.3;     // random blend towards the next darker colour, 0..this
+  AerialOptions aerial{0, 0};  // as the base colours' (the caller passes those)
+  Rgb haze{};
   uint64_t seed = 1;
 };
 

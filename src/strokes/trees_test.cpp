@@ -98,6 +98,41 @@ TEST(TreeSeeds, SameTreesLayerForOneAndTwoThreads) {
   EXPECT_EQ(a, c);
 }
 
+// Trees take the base's aerial perspective: with full strength and no darkening, a tree on
+// the far edge is the haze colour and a near one keeps its palette colour.
+TEST(TreeSeeds, FarTreesFadeIntoTheHaze) {
+  Forest f = forest(160, 120);
+  TreeOptions o;
+  o.darken_max = 0;
+  o.aerial = {1.0, 0.0};
+  o.haze = Rgb{1, 0, 0};
+  std::array<std::vector<Brush>, kClassCount> brushes;
+  Brush b;
+  b.alpha = Image<float>(4, 8, 1.0f);
+  b.tone = Image<float>(4, 8, 1.0f);
+  brushes[size_t(Class::evergreen)] = brushes[size_t(Class::deciduous)] = {b};
+  std::array<Palette, kClassCount> colors{};
+  for (auto& p : colors)
+    for (auto& shade : p.c)
+      for (auto& tone : shade) tone = {Rgb{0, 0, 1}, Rgb{0, 0, 1}};
+  std::vector<TreeSeed> seeds = {TreeSeed{80, 119}, TreeSeed{80, 8}};  // near, far
+  for (auto& t : seeds) {
+    t.cls = Class::evergreen;
+    t.tone = kMedium;
+  }
+  seeds[0].distance = 1;
+  seeds[1].distance = 2;
+  seeds[1].index = 1;
+  const Image<Rgba8> l = paint_trees(seeds, f.depth01, brushes, colors, o, 160, 120);
+  const Rgba8 near = l(80, 117), far = l(80, 6);
+  EXPECT_EQ(near.a, 255);
+  EXPECT_LT(near.r, 10);
+  EXPECT_GT(near.b, 200);
+  EXPECT_EQ(far.a, 255);
+  EXPECT_GT(far.r, 200);  // depth01 there is 1 - 8/120
+  EXPECT_LT(far.b, 40);
+}
+
 TEST(TreeSeeds, DensityCvBeatsJitteredSampling) {
   // Facing varies across the image: image-space jitter ignores it, Algorithm 2 does not.
   Forest f = forest(400, 300);
