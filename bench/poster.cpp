@@ -14,7 +14,7 @@ namespace {
 panomap::RenderRequest request(int width, int height, int dem_max) {
   spdlog::set_level(spdlog::level::warn);
   panomap::RenderRequest rq;
-  rq.dem = panomap::bench::rainier_resampled(1889, 1880);
+  rq.dem = {panomap::bench::rainier_resampled(1889, 1880)};
   rq.config.width = width;
   rq.config.height = height;
   rq.dem_options.dem_max = dem_max;

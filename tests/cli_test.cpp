@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <gdal_utils.h>
+
 #include "cli_util.h"
 #include "compose/composite.h"
 #include "compose/image_io.h"
@@ -34,6 +36,31 @@ TEST(Cli, FlatDemPaintsAndRotatedGeotransformIsWarped) {
   rot.gt = {500000, 25, 8, 5200000, 8, -25};
   CliRun rr = run("render " + write_tiff("rot.tif", rot) + kSmall + " -o " + dir + "/rot.png");
   EXPECT_EQ(rr.code, 0) << (rr.err.empty() ? "" : rr.err[0]);
+}
+
+// Zion cut into two tiles paints byte for byte like Zion in one file.
+TEST(Cli, TilesPaintLikeTheWholeRaster) {
+  gdal_init();
+  const std::string dir = fresh_dir("tiles");
+  auto cut = [&](const std::string& name, int x0, int w) {
+    const std::string out = dir + "/" + name;
+    std::vector<std::string> args = {"-srcwin", std::to_string(x0), "0", std::to_string(w), "457"};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    GDALTranslateOptions* o = GDALTranslateOptionsNew(argv.data(), nullptr);
+    GDALDatasetH src = GDALOpen(kZion.c_str(), GA_ReadOnly);
+    GDALClose(GDALTranslate(out.c_str(), src, o, nullptr));
+    GDALClose(src);
+    GDALTranslateOptionsFree(o);
+    return out;
+  };
+  const std::string west = cut("west.tif", 0, 250), east = cut("east.tif", 250, 215);
+  CliRun a = run("render " + west + " " + east + kSmall + " -o " + dir + "/tiles.png");
+  ASSERT_EQ(a.code, 0) << (a.err.empty() ? "" : a.err[0]);
+  CliRun b = run("render " + kZion + kSmall + " -o " + dir + "/whole.png");
+  ASSERT_EQ(b.code, 0);
+  EXPECT_EQ(slurp(dir + "/tiles.png"), slurp(dir + "/whole.png"));
 }
 
 TEST(Cli, UnknownLandcoverCodesWarnAndPaint) {

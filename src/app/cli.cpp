@@ -36,8 +36,9 @@ std::array<double, 4> parse_crop(const std::string& s) {
 }
 
 struct Flags {
-  std::string dem, landcover, style = "berann", scene, size, crop, crop_crs = "lonlat", output,
-                              layers, stats, color_target;
+  std::vector<std::string> dem;
+  std::string landcover, style = "berann", scene, size, crop, crop_crs = "lonlat", output, layers,
+                         stats, color_target;
   std::vector<std::string> sets;
   int64_t seed = -1;
   int threads = 0, dem_max = 0;
@@ -46,7 +47,10 @@ struct Flags {
 };
 
 void add_common(CLI::App* cmd, Flags& f) {
-  cmd->add_option("DEM", f.dem, "elevation raster (GeoTIFF, .dem, .hgt, .asc, ...)")->required();
+  cmd->add_option("DEM", f.dem,
+                  "elevation raster (GeoTIFF, .dem, .hgt, .asc, ...); several tiles are "
+                  "mosaicked")
+      ->required();
   cmd->add_option("--landcover", f.landcover, "land-cover raster (NLCD codes by default)");
   cmd->add_option("--style", f.style, "berann, niehues or a style .toml");
   cmd->add_option("--scene", f.scene, "scene .toml (camera, light, terrain, ...)");

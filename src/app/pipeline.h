@@ -11,7 +11,7 @@
 namespace panomap {
 
 struct RenderRequest {
-  std::string dem;
+  std::vector<std::string> dem;  // one raster, or tiles to mosaic
   std::string landcover;
   Config config = default_config();
   DemOptions dem_options;

@@ -132,7 +132,22 @@ double scan_source(GDALRasterBand* band, double vertical_factor, const std::stri
 }  // namespace
 
 Terrain load_dem(const std::string& path, const DemOptions& options) {
-  DatasetPtr src = open_raster(path, "DEM");
+  return load_dem(std::vector<std::string>{path}, options);
+}
+
+Terrain load_dem(const std::vector<std::string>& paths, const DemOptions& options) {
+  PANOMAP_CHECK(!paths.empty());
+  DatasetPtr src, coverage;  // coverage: where a mosaic's tiles lie (none for one raster)
+  if (paths.size() == 1) {
+    src = open_raster(paths[0], "DEM");
+  } else {
+    Mosaic m = mosaic(paths, "DEM");
+    src = std::move(m.raster);
+    coverage = std::move(m.coverage);
+  }
+  // What messages call the input: the file, or the first tile and how many more.
+  const std::string path =
+      paths.size() == 1 ? paths[0] : fmt::format("{} (+{} more tiles)", paths[0], paths.size() - 1);
   Terrain t;
   t.source_width = src->GetRasterXSize();
   t.source_height = src->GetRasterYSize();
@@ -160,6 +175,8 @@ Terrain load_dem(const std::string& path, const DemOptions& options) {
 
   DatasetPtr work;  // what we read heights from, after any warp
   GDALDataset* read_from = src.get();
+  DatasetPtr coverage_work;  // the coverage on the same grid
+  GDALDataset* coverage_from = coverage.get();
   std::array<double, 6> out_gt{};
 
   if (!georeferenced) {
@@ -284,6 +301,18 @@ Terrain load_dem(const std::string& path, const DemOptions& options) {
                                fmt::format("{:.10g}", res_units)});
       work = warp_to_memory(src.get(), args, path);
       read_from = work.get();
+      if (coverage) {
+        // The same grid, nearest neighbour; 2 off the mosaic's extent, where the heights are
+        // nodata anyway (so only true gaps, 0, count).
+        std::vector<std::string> cargs = args;
+        for (size_t k = 0; k + 1 < cargs.size(); ++k) {
+          if (cargs[k] == "-ot") cargs[k + 1] = "Byte";
+          if (cargs[k] == "-dstnodata") cargs[k + 1] = "2";
+          if (cargs[k] == "-r") cargs[k + 1] = "near";
+        }
+        coverage_work = warp_to_memory(coverage.get(), cargs, path);
+        coverage_from = coverage_work.get();
+      }
       read_from->GetGeoTransform(out_gt.data());
       t.dx = std::abs(out_gt[1]) * (geographic ? 1.0 : linear);
       t.dy = std::abs(out_gt[5]) * (geographic ? 1.0 : linear);
@@ -317,6 +346,12 @@ Terrain load_dem(const std::string& path, const DemOptions& options) {
     throw InputError(path + ": could not read the heights (" + last_gdal_error() +
                      "); the file may be truncated or corrupt");
 
+  // Gaps between mosaic tiles: nodata, and left out below however they lie.
+  Image<uint8_t> covered(w, h, 1);
+  if (coverage_from && coverage_from->GetRasterBand(1)->RasterIO(
+                           GF_Read, 0, 0, w, h, covered.data(), w, h, GDT_Byte, 0, 0) != CE_None)
+    throw InternalError(path + ": could not read the tiles' coverage");
+
   // Nodata: the source's declared value (when not warped) and NaN (our warp's nodata).
   int has_nodata = 0;
   double nodata = rb->GetNoDataValue(&has_nodata);
@@ -327,6 +362,10 @@ Terrain load_dem(const std::string& path, const DemOptions& options) {
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       float v = z(x, y);
+      if (covered(x, y) == 0) {
+        valid(x, y) = 0;
+        continue;
+      }
       bool is_nd = (native_nodata && (v == nd || (std::isnan(nd) && std::isnan(v)))) ||
                    (read_from != src.get() && std::isnan(v));
       if (is_nd) {
@@ -379,6 +418,10 @@ Terrain load_dem(const std::string& path, const DemOptions& options) {
   t.georef.geotransform[0] += x0 * out_gt[1] + y0 * out_gt[2];
   t.georef.geotransform[3] += x0 * out_gt[4] + y0 * out_gt[5];
   t.state = classify_nodata(vc);
+  // Not a void but a gap between tiles: outside, not filled in.
+  for (int y = 0; y < ch; ++y)
+    for (int x = 0; x < cw; ++x)
+      if (covered(x + x0, y + y0) == 0) t.state(x, y) = CellState::outside;
 
   // Fill every nodata cell (voids and the excluded margin, whose heights only shape normals at
   // the edge) with GDAL's inverse-distance fill plus smoothing.

@@ -100,6 +100,61 @@ TEST(LoadDem, ConstantDemIsValid) {
   EXPECT_EQ(t.max_height, 1234);
 }
 
+namespace {
+// Tiles cut from a ramp on one UTM grid: (col, row) offsets in cells, sizes in cells.
+std::string ramp_tile(const std::string& name, int col, int row, int w, int h) {
+  TiffSpec s;
+  s.width = w;
+  s.height = h;
+  s.gt = {500000.0 + 30 * col, 30, 0, 5200000.0 - 30 * row, 0, -30};
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) s.values.push_back(float(100 + 3 * (x + col) + 2 * (y + row)));
+  return write_tiff(name, s);
+}
+}  // namespace
+
+// Tiles that cover a rectangle mosaic into exactly the raster they were cut from.
+TEST(LoadDem, TilesMosaicIntoTheWholeRaster) {
+  const Terrain whole = load_dem(ramp_tile("whole.tif", 0, 0, 40, 30), DemOptions{});
+  const Terrain tiled = load_dem(std::vector<std::string>{ramp_tile("nw.tif", 0, 0, 25, 12),
+                                                          ramp_tile("ne.tif", 25, 0, 15, 12),
+                                                          ramp_tile("s.tif", 0, 12, 40, 18)},
+                                 DemOptions{});
+  EXPECT_EQ(tiled.height, whole.height);
+  EXPECT_EQ(tiled.state, whole.state);
+  EXPECT_EQ(tiled.dx, whole.dx);
+  EXPECT_EQ(tiled.georef.geotransform, whole.georef.geotransform);
+}
+
+// A gap between tiles is not a void: it is left out, not filled in, even inside the data's
+// outline (two tiles touching at a corner).
+TEST(LoadDem, GapsBetweenTilesAreLeftOut) {
+  const Terrain t = load_dem(std::vector<std::string>{ramp_tile("a.tif", 0, 0, 20, 20),
+                                                      ramp_tile("b.tif", 20, 20, 20, 20)},
+                             DemOptions{});
+  ASSERT_EQ(t.height.width(), 40);
+  ASSERT_EQ(t.height.height(), 40);
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 40; ++x) {
+      const bool in_tile = (x < 20 && y < 20) || (x >= 20 && y >= 20);
+      EXPECT_EQ(t.state(x, y) == CellState::outside, !in_tile) << x << "," << y;
+    }
+}
+
+TEST(LoadDem, TilesInAnotherCrsAreRefused) {
+  TiffSpec other;
+  other.epsg = 32611;
+  try {
+    load_dem(std::vector<std::string>{ramp_tile("utm10.tif", 0, 0, 8, 8),
+                                      write_tiff("utm11.tif", other)},
+             DemOptions{});
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("utm11.tif"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("gdalwarp"), std::string::npos) << e.what();
+  }
+}
+
 TEST(LoadDem, DemMaxDownsamples) {
   DemOptions o;
   o.dem_max = 300;

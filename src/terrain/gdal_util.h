@@ -23,6 +23,17 @@ void gdal_init();
 // Opens a raster or throws InputError naming the file.
 DatasetPtr open_raster(const std::string& path, const char* what);
 
+// Several rasters (DEM tiles) as one: an in-memory VRT mosaic at the finest tile resolution.
+// Every tile must open and share the first one's CRS and band count, or InputError names the
+// tile and what would be right. Gaps between the tiles read as nodata, and `coverage` (a Byte
+// raster on the mosaic's grid) is 1 where a tile lies and 0 in the gaps, so the gaps can be
+// left out instead of filled like voids.
+struct Mosaic {
+  DatasetPtr raster;
+  DatasetPtr coverage;
+};
+Mosaic mosaic(const std::vector<std::string>& paths, const char* what);
+
 // Runs GDALWarp with gdalwarp-style arguments into a MEM dataset; throws InputError with
 // GDAL's reason on failure.
 DatasetPtr warp_to_memory(GDALDataset* src, const std::vector<std::string>& args,

@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/image.h"
 #include "terrain/classes.h"
@@ -51,6 +52,8 @@ struct DemOptions {
 
 // Reads any raster GDAL can read, makes it metric, north-up and void-free.
 Terrain load_dem(const std::string& path, const DemOptions& options);
+// The same for DEM tiles mosaicked into one (see mosaic() in gdal_util.h).
+Terrain load_dem(const std::vector<std::string>& paths, const DemOptions& options);
 
 struct LandcoverTable {
   std::map<int, Class> codes;          // land-cover code -> class

@@ -73,6 +73,8 @@ TEST(BadInput, OneLineExitTwoNoOutputFile) {
       {"unknown flag", kZion + " --frobnicate", "frobnicate"},
       {"negative threads", kZion + " --threads -2", "--threads"},
       {"bad crop", kZion + " --crop 1,2,3", "--crop"},
+      {"tiles in two CRSs", kZion + " " + write_tiff("utm.tif", TiffSpec{}), "utm.tif"},
+      {"missing tile", kZion + " " + temp_dir() + "/no_tile.tif", "no_tile.tif"},
   };
   const std::string out_dir = fresh_dir("bad_out");
   for (const BadCase& c : cases) {
