@@ -117,15 +117,33 @@ struct Stage1 {
   double probe_shade = 0;
 };
 
+}  // namespace
+
 // The automatic viewpoint: of the four compass headings, the one whose framed view fills the
-// picture best with its high ground in the background, as panorama painters compose
-// (mountains rising against the sky, the foreground open): score = fill *
-// exp(0.3 * corr(distance along the view, elevation)), fill = the share of the picture below
-// the sky band that the terrain's image box covers. Near-ties (5 %) go to north, then east,
-// west, south: maps are read north-up.
+// picture best with its high ground in the background, as panorama painters compose (the
+// main range across the back, the main massif in the middle distance or behind, mountains
+// rising against the sky, the foreground open): score = fill^2 * exp(high + summits - 1),
+// fill = the share of the picture below the sky band that the terrain covers (squared: an
+// empty margin beside a deep, narrow view spoils a panorama more than anything), high and
+// summits = how far up the terrain's part of the picture the highest 10 % and 0.5 % of the
+// cells stand on average (0 at the bottom or cropped, 1 at the top). Near-ties (5 %) go to
+// north, then east, west, south: maps are read north-up.
 double choose_heading(const Terrain& t, const Config& c) {
   const int w = t.height.width(), h = t.height.height();
   const int step = std::max(1, std::max(w, h) / 128);
+  // The high ground (highest 10 % of the sampled cells) and the summits (highest 0.5 %), in
+  // framing_points' order.
+  std::vector<float> sampled;
+  for (int j = 0; j < h; j += step)
+    for (int i = 0; i < w; i += step)
+      if (t.state(i, j) != CellState::outside) sampled.push_back(t.height(i, j));
+  auto quantile = [&](double q) {
+    std::vector<float> v = sampled;
+    const size_t k = std::min(v.size() - 1, size_t(double(v.size()) * q));
+    std::nth_element(v.begin(), v.begin() + long(k), v.end());
+    return v[k];
+  };
+  const float high_ground = quantile(0.9), summit_height = quantile(0.995);
   double best = 0, best_score = -1;
   for (double hd : {0.0, 90.0, 270.0, 180.0}) {
     SurfaceOptions so = c.surface;
@@ -145,22 +163,26 @@ double choose_heading(const Terrain& t, const Config& c) {
       hit[size_t(int((y - top) / (c.height - top) * kGy) * kGx + int(x / c.width * kGx))] = 1;
     }
     const double fill = double(std::count(hit.begin(), hit.end(), 1)) / double(hit.size());
-    const double fx = std::sin(deg2rad(hd)), fy = std::cos(deg2rad(hd));
-    double n = 0, su = 0, sh = 0, suu = 0, shh = 0, suh = 0;
-    for (int j = 0; j < h; j += step)
-      for (int i = 0; i < w; i += step) {
-        if (t.state(i, j) == CellState::outside) continue;
-        const double u = fx * i * t.dx - fy * j * t.dy, z = t.height(i, j);
-        n += 1;
-        su += u;
-        sh += z;
-        suu += u * u;
-        shh += z * z;
-        suh += u * z;
+    // How far back the high ground and the summits stand: 1 at the top of the terrain's part
+    // of the picture, 0 at the bottom or cropped off. Berann and Niehues put the main range
+    // across the back and the main massif in the middle distance or behind, never in the
+    // foreground corner.
+    auto far_share = [&](float above) {
+      double sum = 0;
+      int count = 0;
+      for (size_t q = 0; q < sampled.size(); ++q) {
+        if (sampled[q] < above) continue;
+        ++count;
+        double x, y;
+        if (!cam.project(to_d(pts[q]), x, y) || x < 0 || x >= c.width || y >= c.height) continue;
+        sum += std::clamp(1.0 - (y - top) / (c.height - top), 0.0, 1.0);
       }
-    const double vu = suu / n - (su / n) * (su / n), vh = shh / n - (sh / n) * (sh / n);
-    const double corr = vu > 0 && vh > 0 ? (suh / n - su / n * sh / n) / std::sqrt(vu * vh) : 0;
-    const double score = fill * std::exp(0.3 * corr);
+      return count ? sum / count : 0.5;
+    };
+    const double high_far = far_share(high_ground), summit_far = far_share(summit_height);
+    const double score = fill * fill * std::exp(high_far + summit_far - 1);
+    spdlog::debug("heading {}: fill {:.3f}, high ground {:.3f}, summits {:.3f}, score {:.3f}", hd,
+                  fill, high_far, summit_far, score);
     if (score > best_score * 1.05) {
       best_score = score;
       best = hd;
@@ -168,6 +190,8 @@ double choose_heading(const Terrain& t, const Config& c) {
   }
   return best;
 }
+
+namespace {
 
 Stage1 prepare(const RenderRequest& rq, Timings& tm) {
   const Config& c = rq.config;
