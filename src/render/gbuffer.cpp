@@ -156,7 +156,7 @@ GBuffer render(const TerrainScene& scene, const Camera& cam, const Light& light,
           const Vec3 d{rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]};
           const Vec3 p = eye + d * t;
           float gx, gy;
-          scene.grid_coords(rh.hit.u[k], rh.hit.v[k], gx, gy);
+          scene.grid_coords(rh.hit.geomID[k], rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], gx, gy);
           grid_hit[i] = {gx, gy};
           const Interp c = cell_of(s, gx, gy);
           Vec3 n = normalize(bilerp<Vec3>(s, c, [&](size_t v) { return s.normal[v]; }));

@@ -177,3 +177,42 @@ TEST(Light, AutomaticLightBalancesShade) {
 }
 
 }  // namespace panomap
+
+namespace panomap {
+using namespace test;
+
+// The scene is built from tiles of 128 cells: a ray straight down onto any vertex, in any
+// tile (clean or along the data's outline), reports that vertex's grid coordinates, and rays
+// pass through outside cells however the tiles fall.
+TEST(TerrainScene, TilesReportGridCoordinatesAndLetRaysThroughOutsideCells) {
+  Terrain t =
+      synthetic_terrain(300, 170, 10, [](double x, double y) { return 100 + 0.02 * x + 0.01 * y; });
+  for (int y = 0; y < 170; ++y)
+    for (int x = 0; x < 300; ++x)
+      if (x >= 200 && y >= 100) t.state(x, y) = CellState::outside;
+  const Surface s = build_surface(t, flat_options());
+  const TerrainScene scene(s);
+  for (auto [i, j] : {std::pair{3, 4},
+                      {127, 50},
+                      {128, 128},
+                      {129, 60},
+                      {250, 20},
+                      {150, 160},
+                      {190, 99},
+                      {299, 0}}) {
+    const Vec3 p = s.position[size_t(j) * 300 + size_t(i)];
+    // A hair towards the grid's centre (rows run north to south), so edge vertices hit too.
+    const Vec3 in{i < 150 ? 0.01f : -0.01f, j < 85 ? -0.01f : 0.01f, 50};
+    const GridHit h = scene.intersect(p + in, Vec3{0, 0, -1});
+    ASSERT_GE(h.t, 0) << i << "," << j;
+    EXPECT_NEAR(h.gx, float(i), 0.01f) << i << "," << j;
+    EXPECT_NEAR(h.gy, float(j), 0.01f) << i << "," << j;
+  }
+  for (auto [i, j] : {std::pair{230, 130}, {299, 169}, {260, 101}}) {
+    const Vec3 p = s.position[size_t(j) * 300 + size_t(i)];
+    EXPECT_LT(scene.intersect(p + Vec3{0, 0, 50}, Vec3{0, 0, -1}).t, 0) << i << "," << j;
+    EXPECT_FALSE(scene.occluded(p + Vec3{0, 0, 50}, Vec3{0, 0, -1})) << i << "," << j;
+  }
+}
+
+}  // namespace panomap

@@ -25,11 +25,39 @@ void TerrainScene::filter_outside(const RTCFilterFunctionNArguments* args) {
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
     float gx, gy;
-    self->grid_coords(RTCHitN_u(args->hit, args->N, i), RTCHitN_v(args->hit, args->N, i), gx, gy);
+    self->grid_coords(RTCHitN_geomID(args->hit, args->N, i), RTCHitN_primID(args->hit, args->N, i),
+                      RTCHitN_u(args->hit, args->N, i), RTCHitN_v(args->hit, args->N, i), gx, gy);
     int x = std::clamp(int(gx + 0.5f), 0, s.width - 1);
     int y = std::clamp(int(gy + 0.5f), 0, s.height - 1);
     if (s.state(x, y) == CellState::outside) args->valid[i] = 0;
   }
+}
+
+unsigned TerrainScene::add_tiles(const std::vector<Tile>& tiles, bool filtered) {
+  const Surface& s = surface_;
+  RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_GRID);
+  // Every geometry shares the one vertex buffer of the whole surface.
+  rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, vertices_.data(),
+                             0, sizeof(Vec3), s.position.size());
+  auto* grid = static_cast<RTCGrid*>(rtcSetNewGeometryBuffer(
+      geom, RTC_BUFFER_TYPE_GRID, 0, RTC_FORMAT_GRID, sizeof(RTCGrid), tiles.size()));
+  PANOMAP_CHECK(grid != nullptr);
+  for (size_t k = 0; k < tiles.size(); ++k) {
+    const Tile& t = tiles[k];
+    grid[k].startVertexID = unsigned(size_t(t.y0) * size_t(s.width) + size_t(t.x0));
+    grid[k].stride = unsigned(s.width);
+    grid[k].width = uint16_t(t.w);
+    grid[k].height = uint16_t(t.h);
+  }
+  if (filtered) {
+    rtcSetGeometryUserData(geom, this);
+    rtcSetGeometryIntersectFilterFunction(geom, filter_outside);
+    rtcSetGeometryOccludedFilterFunction(geom, filter_outside);
+  }
+  rtcCommitGeometry(geom);
+  const unsigned id = rtcAttachGeometry(scene_, geom);
+  rtcReleaseGeometry(geom);
+  return id;
 }
 
 TerrainScene::TerrainScene(const Surface& s) : surface_(s) {
@@ -39,27 +67,26 @@ TerrainScene::TerrainScene(const Surface& s) : surface_(s) {
   rtcSetDeviceErrorFunction(device_, device_error, nullptr);
   scene_ = rtcNewScene(device_);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);
-  RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_GRID);
-  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), s.position.size()));
-  PANOMAP_CHECK(vertices != nullptr);
-  std::memcpy(vertices, s.position.data(), s.position.size() * sizeof(Vec3));
-  auto* grid = static_cast<RTCGrid*>(
-      rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_GRID, 0, RTC_FORMAT_GRID, sizeof(RTCGrid), 1));
-  grid->startVertexID = 0;
-  grid->stride = unsigned(s.width);
-  grid->width = uint16_t(s.width);
-  grid->height = uint16_t(s.height);
-  const bool any_outside = std::any_of(s.state.pixels().begin(), s.state.pixels().end(),
-                                       [](CellState c) { return c == CellState::outside; });
-  if (any_outside) {
-    rtcSetGeometryUserData(geom, this);
-    rtcSetGeometryIntersectFilterFunction(geom, filter_outside);
-    rtcSetGeometryOccludedFilterFunction(geom, filter_outside);
+  // Embree may read 16 bytes from the last vertex: pad the shared buffer.
+  vertices_.resize(s.position.size() + 2);
+  std::copy(s.position.begin(), s.position.end(), vertices_.begin());
+  std::vector<Tile> clean, mixed;
+  for (int y0 = 0; y0 < s.height - 1; y0 += kTileCells)
+    for (int x0 = 0; x0 < s.width - 1; x0 += kTileCells) {
+      const Tile t{x0, y0, std::min(kTileCells, s.width - 1 - x0) + 1,
+                   std::min(kTileCells, s.height - 1 - y0) + 1};
+      int outside = 0;
+      for (int y = y0; y < y0 + t.h; ++y)
+        for (int x = x0; x < x0 + t.w; ++x) outside += s.state(x, y) == CellState::outside;
+      if (outside == t.w * t.h) continue;  // nothing of it is in the picture
+      (outside ? mixed : clean).push_back(t);
+    }
+  for (const auto* set : {&clean, &mixed}) {
+    if (set->empty()) continue;
+    const unsigned id = add_tiles(*set, set == &mixed);
+    PANOMAP_CHECK(id < tiles_.size());
+    tiles_[id] = *set;
   }
-  rtcCommitGeometry(geom);
-  rtcAttachGeometry(scene_, geom);
-  rtcReleaseGeometry(geom);
   rtcCommitScene(scene_);
   PANOMAP_CHECK_MSG(rtcGetDeviceError(device_) == RTC_ERROR_NONE, "embree scene build failed");
 }
@@ -86,7 +113,7 @@ GridHit TerrainScene::intersect(Vec3 o, Vec3 d, float tfar) const {
   rtcIntersect1(scene_, &ctx, &rh);
   GridHit h;
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return h;
-  grid_coords(rh.hit.u, rh.hit.v, h.gx, h.gy);
+  grid_coords(rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, h.gx, h.gy);
   h.t = rh.ray.tfar;
   h.ng = {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
   return h;

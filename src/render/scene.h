@@ -1,7 +1,10 @@
 // Embree behind a small RAII wrapper: one device (with one error callback), one scene holding
-// the terrain as a grid geometry (RTC_GEOMETRY_TYPE_GRID: fast to build, small), built once.
+// the terrain as grid geometry (RTC_GEOMETRY_TYPE_GRID: fast to build, small), built once.
 #pragma once
 #include <embree3/rtcore.h>
+
+#include <array>
+#include <vector>
 
 #include "terrain/surface.h"
 
@@ -26,15 +29,26 @@ class TerrainScene {
   // Single-ray helpers for the incoherent few (reflections, probes).
   GridHit intersect(Vec3 origin, Vec3 dir, float tfar = 1e30f) const;
   bool occluded(Vec3 origin, Vec3 dir, float tfar = 1e30f) const;
-  // The grid hit u, v (Embree's [0,1] across the whole grid) as vertex coordinates.
-  void grid_coords(float u, float v, float& gx, float& gy) const {
-    gx = u * float(surface_.width - 1);
-    gy = v * float(surface_.height - 1);
+  // A hit's u, v (Embree's [0,1] across the tile it hit) as vertex coordinates.
+  void grid_coords(unsigned geom, unsigned prim, float u, float v, float& gx, float& gy) const {
+    const Tile& t = tiles_[geom][prim];
+    gx = float(t.x0) + u * float(t.w - 1);
+    gy = float(t.y0) + v * float(t.h - 1);
   }
 
  private:
+  // The grid in tiles of kTileCells x kTileCells cells (sharing their border vertices): tiles
+  // wholly outside the data are left out, tiles wholly inside need no filter, and only the
+  // few along the data's outline run the per-hit filter that lets rays through outside cells.
+  static constexpr int kTileCells = 128;
+  struct Tile {
+    int x0, y0, w, h;  // first vertex, size in vertices
+  };
   static void filter_outside(const struct RTCFilterFunctionNArguments* args);
+  unsigned add_tiles(const std::vector<Tile>& tiles, bool filtered);
   const Surface& surface_;
+  std::array<std::vector<Tile>, 2> tiles_;  // by geometry ID
+  std::vector<Vec3> vertices_;              // the surface's positions, padded for Embree
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
 };
