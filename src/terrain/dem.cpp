@@ -302,14 +302,32 @@ Terrain load_dem(const std::vector<std::string>& paths, const DemOptions& option
       work = warp_to_memory(src.get(), args, path);
       read_from = work.get();
       if (coverage) {
-        // The same grid, nearest neighbour; 2 off the mosaic's extent, where the heights are
-        // nodata anyway (so only true gaps, 0, count).
-        std::vector<std::string> cargs = args;
-        for (size_t k = 0; k + 1 < cargs.size(); ++k) {
-          if (cargs[k] == "-ot") cargs[k + 1] = "Byte";
-          if (cargs[k] == "-dstnodata") cargs[k + 1] = "2";
-          if (cargs[k] == "-r") cargs[k + 1] = "near";
-        }
+        // Onto exactly the heights' grid, nearest neighbour; 2 off the mosaic's extent, where
+        // the heights are nodata anyway (so only true gaps, 0, count).
+        double hg[6];
+        read_from->GetGeoTransform(hg);
+        const int ow = read_from->GetRasterXSize(), oh = read_from->GetRasterYSize();
+        auto num = [](double v) { return fmt::format("{:.17g}", v); };
+        const std::vector<std::string> cargs = {"-of",
+                                                "MEM",
+                                                "-ot",
+                                                "Byte",
+                                                "-dstnodata",
+                                                "2",
+                                                "-wo",
+                                                "INIT_DEST=NO_DATA",
+                                                "-r",
+                                                "near",
+                                                "-t_srs",
+                                                target_wkt,
+                                                "-te",
+                                                num(hg[0]),
+                                                num(hg[3] + oh * hg[5]),
+                                                num(hg[0] + ow * hg[1]),
+                                                num(hg[3]),
+                                                "-ts",
+                                                std::to_string(ow),
+                                                std::to_string(oh)};
         coverage_work = warp_to_memory(coverage.get(), cargs, path);
         coverage_from = coverage_work.get();
       }
@@ -348,8 +366,11 @@ Terrain load_dem(const std::vector<std::string>& paths, const DemOptions& option
 
   // Gaps between mosaic tiles: nodata, and left out below however they lie.
   Image<uint8_t> covered(w, h, 1);
-  if (coverage_from && coverage_from->GetRasterBand(1)->RasterIO(
-                           GF_Read, 0, 0, w, h, covered.data(), w, h, GDT_Byte, 0, 0) != CE_None)
+  // (Unwarped, the coverage may be coarser than the heights: read its whole extent into w x h.)
+  if (coverage_from &&
+      coverage_from->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, coverage_from->GetRasterXSize(),
+                                                coverage_from->GetRasterYSize(), covered.data(), w,
+                                                h, GDT_Byte, 0, 0) != CE_None)
     throw InternalError(path + ": could not read the tiles' coverage");
 
   // Nodata: the source's declared value (when not warped) and NaN (our warp's nodata).

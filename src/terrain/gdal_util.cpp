@@ -121,26 +121,35 @@ Mosaic mosaic(const std::vector<std::string>& paths, const char* what) {
   Mosaic m;
   m.raster = DatasetPtr(GDALDataset::FromHandle(out));
 
-  // Coverage: each tile's window on the mosaic's grid.
+  // Coverage: each tile's window on the mosaic's extent, on a grid of at most 16 M cells (tiles
+  // far apart in one CRS make a vast, mostly empty mosaic; load_dem then asks for --crop or
+  // --dem-max before reading it). A coarse cell that a tile touches counts as covered.
   const int W = m.raster->GetRasterXSize(), H = m.raster->GetRasterYSize();
   std::array<double, 6> vgt{};
   m.raster->GetGeoTransform(vgt.data());
-  std::vector<uint8_t> cover(size_t(W) * size_t(H), 0);
+  const double f = std::max(1.0, std::ceil(std::sqrt(double(W) * double(H) / 16e6)));
+  const int cw = int(std::ceil(W / f)), ch = int(std::ceil(H / f));
+  std::array<double, 6> cgt = vgt;  // the same extent in cw x ch cells
+  cgt[1] = vgt[1] * W / cw;
+  cgt[5] = vgt[5] * H / ch;
+  std::vector<uint8_t> cover(size_t(cw) * size_t(ch), 0);
   for (const Tile& t : tiles) {
-    auto col = [&](double x) { return std::clamp(int(std::lround((x - vgt[0]) / vgt[1])), 0, W); };
-    auto row = [&](double y) { return std::clamp(int(std::lround((y - vgt[3]) / vgt[5])), 0, H); };
-    const int x0 = col(t.gt[0]), x1 = col(t.gt[0] + t.w * t.gt[1]);
-    const int y0 = row(t.gt[3]), y1 = row(t.gt[3] + t.h * t.gt[5]);
-    for (int y = std::min(y0, y1); y < std::max(y0, y1); ++y)
-      std::fill_n(cover.begin() + long(size_t(y) * size_t(W)) + std::min(x0, x1), std::abs(x1 - x0),
-                  uint8_t(1));
+    const double ca = (t.gt[0] - cgt[0]) / cgt[1], cb = (t.gt[0] + t.w * t.gt[1] - cgt[0]) / cgt[1];
+    const double ra = (t.gt[3] - cgt[3]) / cgt[5], rb = (t.gt[3] + t.h * t.gt[5] - cgt[3]) / cgt[5];
+    // A hair inside, so a tile edge on a cell boundary does not claim the next cell.
+    const int x0 = std::clamp(int(std::floor(std::min(ca, cb) + 1e-6)), 0, cw);
+    const int x1 = std::clamp(int(std::ceil(std::max(ca, cb) - 1e-6)), 0, cw);
+    const int y0 = std::clamp(int(std::floor(std::min(ra, rb) + 1e-6)), 0, ch);
+    const int y1 = std::clamp(int(std::ceil(std::max(ra, rb) - 1e-6)), 0, ch);
+    for (int y = y0; y < y1; ++y)
+      std::fill_n(cover.begin() + long(size_t(y) * size_t(cw)) + x0, x1 - x0, uint8_t(1));
   }
   GDALDriver* mem = GetGDALDriverManager()->GetDriverByName("MEM");
-  m.coverage = DatasetPtr(mem->Create("", W, H, 1, GDT_Byte, nullptr));
+  m.coverage = DatasetPtr(mem->Create("", cw, ch, 1, GDT_Byte, nullptr));
   PANOMAP_CHECK(m.coverage != nullptr);
-  m.coverage->SetGeoTransform(vgt.data());
+  m.coverage->SetGeoTransform(cgt.data());
   m.coverage->SetSpatialRef(m.raster->GetSpatialRef());
-  PANOMAP_CHECK(m.coverage->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, W, H, cover.data(), W, H,
+  PANOMAP_CHECK(m.coverage->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, cw, ch, cover.data(), cw, ch,
                                                        GDT_Byte, 0, 0) == CE_None);
   return m;
 }
