@@ -71,7 +71,7 @@ Image<Class> smooth_class_boundaries(const GBuffer& g, int radius) {
   // those few pixels test every tap; everywhere else the box is one surface and its counts
   // come from running sums, at a cost per pixel that does not depend on the radius.
   Image<uint8_t> mark(W, H, 0);
-  constexpr uint8_t kEdge = 16, kBreak = 32;  // sources, cleared by the vertical pass
+  constexpr uint8_t kEdge = 16, kBreak = 32;  // the sources the row dilations spread
   tbb::parallel_for(0, H, [&](int y) {
     uint8_t* m = &mark(0, y);
     for (int x = 0; x < W; ++x) {
