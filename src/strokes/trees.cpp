@@ -1,5 +1,7 @@
 #include "strokes/trees.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -61,14 +63,21 @@ Image<Rgba8> paint_trees(const std::vector<TreeSeed>& seeds, const Image<float>&
   std::iota(order.begin(), order.end(), 0u);
   std::stable_sort(order.begin(), order.end(),
                    [&](uint32_t a, uint32_t b) { return seeds[a].distance > seeds[b].distance; });
+  struct Stamp {
+    const Brush* brush;
+    Rgb col;
+    float x0, y0, bw, bh;
+    int ix0, iy0, ix1, iy1;
+  };
+  std::vector<Stamp> stamps;
+  stamps.reserve(order.size());
   for (uint32_t k : order) {
     const TreeSeed& t = seeds[k];
     const auto& set = brushes[size_t(t.cls)];
     if (set.empty()) continue;
     const Brush& b =
         set[std::min(set.size() - 1, size_t(hash_float(o.seed, t.index, 1) * float(set.size())))];
-    const size_t pi = layer.index(int(t.x), int(t.y));
-    const float d01 = depth01[pi];
+    const float d01 = depth01[layer.index(int(t.x), int(t.y))];
     const Palette& pal = colors[size_t(t.cls)];
     const Rgb base = pal.at(t.shade, t.tone, d01);
     const Rgb col = aerial(mix(base, pal.next_darker(t.shade, t.tone, d01),
@@ -78,23 +87,38 @@ Image<Rgba8> paint_trees(const std::vector<TreeSeed>& seeds, const Image<float>&
     const float bh = bw * b.aspect();
     // Anchored bottom-centre on the seed.
     const float x0 = t.x - bw / 2, y0 = t.y - bh;
-    const int ix0 = int(std::floor(x0)), iy0 = int(std::floor(y0));
-    const int ix1 = int(std::ceil(x0 + bw)), iy1 = int(std::ceil(t.y));
-    for (int y = std::max(0, iy0); y < std::min(H, iy1); ++y)
-      for (int x = std::max(0, ix0); x < std::min(W, ix1); ++x) {
-        const float u = (float(x) + 0.5f - x0) / bw, v = (float(y) + 0.5f - y0) / bh;
-        if (u < 0 || u > 1 || v < 0 || v > 1) continue;
-        const float a = b.alpha_at(u, v);
-        if (a <= 0.004f) continue;
-        const Rgb c = col * b.tone_at(u, v);
-        Rgba8& d = layer(x, y);
-        const float da = d.a / 255.0f;
-        const float oa = a + da * (1 - a);
-        const Rgb dc = to_rgb(d);
-        const Rgb oc = (c * a + dc * (da * (1 - a))) * (1.0f / oa);
-        d = to_rgba8(oc, oa);
-      }
+    const int ix0 = std::max(0, int(std::floor(x0))), iy0 = std::max(0, int(std::floor(y0)));
+    const int ix1 = std::min(W, int(std::ceil(x0 + bw))), iy1 = std::min(H, int(std::ceil(t.y)));
+    if (ix0 < ix1 && iy0 < iy1) stamps.push_back({&b, col, x0, y0, bw, bh, ix0, iy0, ix1, iy1});
   }
+  // Rows in bands, painted in parallel: each band composites, in the same back-to-front
+  // order, every tree that reaches into it, so each pixel gets exactly the serial result.
+  constexpr int kBand = 32;
+  const int bands = (H + kBand - 1) / kBand;
+  std::vector<std::vector<uint32_t>> in_band(size_t(std::max(0, bands)));
+  for (uint32_t k = 0; k < stamps.size(); ++k)
+    for (int band = stamps[k].iy0 / kBand; band <= (stamps[k].iy1 - 1) / kBand; ++band)
+      in_band[size_t(band)].push_back(k);
+  tbb::parallel_for(0, bands, [&](int band) {
+    const int by0 = band * kBand, by1 = std::min(H, by0 + kBand);
+    for (uint32_t k : in_band[size_t(band)]) {
+      const Stamp& st = stamps[k];
+      for (int y = std::max(by0, st.iy0); y < std::min(by1, st.iy1); ++y)
+        for (int x = st.ix0; x < st.ix1; ++x) {
+          const float u = (float(x) + 0.5f - st.x0) / st.bw, v = (float(y) + 0.5f - st.y0) / st.bh;
+          if (u < 0 || u > 1 || v < 0 || v > 1) continue;
+          const float a = st.brush->alpha_at(u, v);
+          if (a <= 0.004f) continue;
+          const Rgb c = st.col * st.brush->tone_at(u, v);
+          Rgba8& d = layer(x, y);
+          const float da = d.a / 255.0f;
+          const float oa = a + da * (1 - a);
+          const Rgb dc = to_rgb(d);
+          const Rgb oc = (c * a + dc * (da * (1 - a))) * (1.0f / oa);
+          d = to_rgba8(oc, oa);
+        }
+    }
+  });
   return layer;
 }
 
