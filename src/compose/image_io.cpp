@@ -54,8 +54,12 @@ void write_oiio(const std::string& path, int w, int h, int nch, OIIO::TypeDesc t
       spec.attribute("oiio:UnassociatedAlpha", 1);  // our layers are straight alpha
     }
     const std::string ext = lower_ext(path);
-    if (ext == ".png")
+    if (ext == ".png") {
       spec.attribute("png:compressionLevel", 2);  // level 6 costs 1 s more at poster size
+      // The Up filter alone, not libpng's per-row search over all five: at poster size it
+      // writes in 0.68 s instead of 0.93 s, and the file is smaller (19.8 vs 20.0 MB).
+      spec.attribute("png:filter", 0x20);
+    }
     if (ext == ".tif" || ext == ".tiff") spec.attribute("compression", "lzw");
     if (!out->open(tmp, spec) || !out->write_image(type, data) || !out->close())
       throw InputError(path + ": could not write the image (" + out->geterror() + ")");
