@@ -2,6 +2,7 @@
 #include <gdal_alg.h>
 #include <ogr_spatialref.h>
 #include <spdlog/spdlog.h>
+#include <tbb/task_arena.h>
 
 #include <fmt/format.h>
 #include <algorithm>
@@ -230,8 +231,20 @@ Terrain load_dem(const std::vector<std::string>& paths, const DemOptions& option
         t.georef.center_lat = ly;
       }
     }
-    std::vector<std::string> args = {"-of",        "MEM", "-ot", "Float32",
-                                     "-dstnodata", "nan", "-wo", "INIT_DEST=NO_DATA"};
+    // The warp on as many threads as the run allows (--threads): GDAL computes each output
+    // chunk on its own, so the result does not depend on the count.
+    std::vector<std::string> args = {
+        "-of",
+        "MEM",
+        "-ot",
+        "Float32",
+        "-dstnodata",
+        "nan",
+        "-wo",
+        "INIT_DEST=NO_DATA",
+        "-multi",
+        "-wo",
+        fmt::format("NUM_THREADS={}", tbb::this_task_arena::max_concurrency())};
     OGRSpatialReference target(*srs);
     double res_m = 0;  // target cell size in metres
     double linear = 1;
