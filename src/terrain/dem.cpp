@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/check.h"
 #include "core/vec.h"
@@ -458,10 +459,36 @@ Terrain load_dem(const std::vector<std::string>& paths, const DemOptions& option
       if (covered(x + x0, y + y0) == 0) t.state(x, y) = CellState::outside;
 
   // Fill every nodata cell (voids and the excluded margin, whose heights only shape normals at
-  // the edge) with GDAL's inverse-distance fill plus smoothing.
+  // the edge) with GDAL's inverse-distance fill plus smoothing. Its cost grows with the search
+  // distance, and only the margin's first few rings matter, so it searches kFillReach cells
+  // unless a void holds a cell farther than that from data (then as far as it takes); margin
+  // cells beyond the reach, never seen and never part of a normal, take the lowest height.
   bool any_missing =
       std::any_of(vc.pixels().begin(), vc.pixels().end(), [](uint8_t v) { return v == 0; });
   if (any_missing) {
+    constexpr int kFillReach = 64;
+    // Chessboard distance to the nearest valid cell, capped (two-pass chamfer).
+    constexpr int kFar = kFillReach + 1;
+    Image<uint8_t> dist(cw, ch, uint8_t(kFar));
+    for (size_t i = 0; i < vc.size(); ++i)
+      if (vc[i]) dist[i] = 0;
+    auto relax = [&](int x, int y, int dx, int dy) {
+      if (!dist.contains(x + dx, y + dy)) return;
+      dist(x, y) = uint8_t(std::min<int>(dist(x, y), dist(x + dx, y + dy) + 1));
+    };
+    for (int y = 0; y < ch; ++y)
+      for (int x = 0; x < cw; ++x)
+        for (auto [dx, dy] : {std::pair{-1, -1}, {0, -1}, {1, -1}, {-1, 0}}) relax(x, y, dx, dy);
+    for (int y = ch - 1; y >= 0; --y)
+      for (int x = cw - 1; x >= 0; --x)
+        for (auto [dx, dy] : {std::pair{1, 1}, {0, 1}, {-1, 1}, {1, 0}}) relax(x, y, dx, dy);
+    bool deep_void = false;
+    for (size_t i = 0; i < dist.size() && !deep_void; ++i)
+      deep_void = dist[i] >= kFar && t.state[i] == CellState::filled;
+    float lowest = std::numeric_limits<float>::infinity();
+    for (size_t i = 0; i < zc.size(); ++i)
+      if (vc[i]) lowest = std::min(lowest, zc[i]);
+
     GDALDriver* mem = GetGDALDriverManager()->GetDriverByName("MEM");
     DatasetPtr tmp(mem->Create("", cw, ch, 2, GDT_Float32, nullptr));
     PANOMAP_CHECK(tmp != nullptr);
@@ -477,12 +504,16 @@ Terrain load_dem(const std::vector<std::string>& paths, const DemOptions& option
                   CE_None);
     // Work rasters in memory: by default GDAL puts them as files in the current folder.
     char** fill_opts = CSLSetNameValue(nullptr, "TEMP_FILE_DRIVER", "MEM");
-    CPLErr err = GDALFillNodata(GDALRasterBand::ToHandle(hb), GDALRasterBand::ToHandle(mb),
-                                double(std::max(cw, ch)), 0, 2, fill_opts, nullptr, nullptr);
+    const double reach = deep_void ? double(std::max(cw, ch)) : double(kFillReach);
+    CPLErr err = GDALFillNodata(GDALRasterBand::ToHandle(hb), GDALRasterBand::ToHandle(mb), reach,
+                                0, 2, fill_opts, nullptr, nullptr);
     CSLDestroy(fill_opts);
     PANOMAP_CHECK_MSG(err == CE_None, last_gdal_error());
     PANOMAP_CHECK(hb->RasterIO(GF_Read, 0, 0, cw, ch, zc.data(), cw, ch, GDT_Float32, 0, 0) ==
                   CE_None);
+    if (!deep_void)
+      for (size_t i = 0; i < zc.size(); ++i)
+        if (dist[i] >= kFar) zc[i] = lowest;
   }
   t.height = std::move(zc);
   t.classes = Image<Class>(cw, ch, Class::none);

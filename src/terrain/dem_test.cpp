@@ -61,6 +61,23 @@ TEST(LoadDem, EdgeNodataIsLeftOutAndVoidsAreFilled) {
   EXPECT_EQ(t.state(9, 19), CellState::filled) << "a void touching the edge is still a void";
 }
 
+// The fill searches a short way unless a void needs more: a void far wider than that is
+// still filled smoothly all through, not left flat or at the lowest height.
+TEST(LoadDem, WideVoidsAreFilledAllThrough) {
+  TiffSpec s;
+  s.width = s.height = 300;
+  s.nodata = -9999;
+  for (int y = 0; y < 300; ++y)
+    for (int x = 0; x < 300; ++x) {
+      const bool hole = x >= 40 && x < 260 && y >= 40 && y < 260;
+      s.values.push_back(hole ? -9999.0f : float(1000 + 2 * x));
+    }
+  const Terrain t = load_dem(write_tiff("wide_void.tif", s), DemOptions{});
+  EXPECT_EQ(t.state(150, 150), CellState::filled);
+  EXPECT_NEAR(t.height(150, 150), 1300, 40);  // the ramp, roughly: interpolated across
+  EXPECT_LT(t.height(100, 150), t.height(200, 150));
+}
+
 TEST(LoadDem, RefusesWhatIsNotAHeight) {
   TiffSpec nan;
   nan.values.assign(64, 100.0f);
