@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 #include "gdal_fixtures.h"
 #include "synthetic.h"
@@ -38,21 +39,26 @@ TEST(LoadDem, EveryFileInSharedData) {
   }
 }
 
-TEST(LoadDem, EdgeNodataIsLeftOutAndVoidsAreFilled) {
+namespace {
+// An n x n ramp z = base + slope * x with nodata (-9999) where `missing` says.
+TiffSpec ramp_with_voids(int n, float base, float slope,
+                         const std::function<bool(int, int)>& missing) {
   TiffSpec s;
-  s.width = s.height = 20;
+  s.width = s.height = n;
   s.nodata = -9999;
-  for (int y = 0; y < 20; ++y)
-    for (int x = 0; x < 20; ++x) {
-      bool edge = x + y < 4;                               // ragged corner
-      bool hole = x >= 9 && x <= 11 && y >= 9 && y <= 11;  // interior void
-      bool rim = x >= 8 && x <= 11 && y == 19;             // a void on the edge
-      if (rim) {
-        s.values.push_back(-9999.0f);
-        continue;
-      }
-      s.values.push_back(edge || hole ? -9999.0f : float(500 + x * 5));
-    }
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x)
+      s.values.push_back(missing(x, y) ? -9999.0f : base + slope * float(x));
+  return s;
+}
+}  // namespace
+
+TEST(LoadDem, EdgeNodataIsLeftOutAndVoidsAreFilled) {
+  const TiffSpec s = ramp_with_voids(20, 500, 5, [](int x, int y) {
+    return x + y < 4 ||                                 // ragged corner
+           (x >= 9 && x <= 11 && y >= 9 && y <= 11) ||  // interior void
+           (x >= 8 && x <= 11 && y == 19);              // a void on the edge
+  });
   Terrain t = load_dem(write_tiff("voids.tif", s), DemOptions{});
   EXPECT_EQ(t.state(0, 0), CellState::outside);
   EXPECT_EQ(t.state(10, 10), CellState::filled);
@@ -64,14 +70,8 @@ TEST(LoadDem, EdgeNodataIsLeftOutAndVoidsAreFilled) {
 // The fill searches a short way unless a void needs more: a void far wider than that is
 // still filled smoothly all through, not left flat or at the lowest height.
 TEST(LoadDem, WideVoidsAreFilledAllThrough) {
-  TiffSpec s;
-  s.width = s.height = 300;
-  s.nodata = -9999;
-  for (int y = 0; y < 300; ++y)
-    for (int x = 0; x < 300; ++x) {
-      const bool hole = x >= 40 && x < 260 && y >= 40 && y < 260;
-      s.values.push_back(hole ? -9999.0f : float(1000 + 2 * x));
-    }
+  const TiffSpec s = ramp_with_voids(
+      300, 1000, 2, [](int x, int y) { return x >= 40 && x < 260 && y >= 40 && y < 260; });
   const Terrain t = load_dem(write_tiff("wide_void.tif", s), DemOptions{});
   EXPECT_EQ(t.state(150, 150), CellState::filled);
   EXPECT_NEAR(t.height(150, 150), 1300, 40);  // the ramp, roughly: interpolated across
