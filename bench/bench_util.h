@@ -4,6 +4,8 @@
 #include <gdal_priv.h>
 #include <gdal_utils.h>
 
+#include <benchmark/benchmark.h>
+
 #include <filesystem>
 #include <string>
 
@@ -13,6 +15,11 @@ namespace panomap::bench {
 
 inline std::string rainier() {
   return std::string(PANOMAP_SHARED_DATA) + "/mt_rainier_srtm3.tif";
+}
+
+// The figures the README quotes: one whole run per repetition, the median of three, wall time.
+inline void median_of_3(benchmark::internal::Benchmark* b) {
+  b->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true)->UseRealTime();
 }
 
 // The Rainier tile resampled to w x h cells (the paper's 1889 x 1880 Yellowstone DEM size).

@@ -30,23 +30,13 @@ void BM_Poster(benchmark::State& state) {
   getrusage(RUSAGE_SELF, &u);
   state.counters["peak_rss_mb"] = double(u.ru_maxrss) / 1024.0;
 }
-BENCHMARK(BM_Poster)
-    ->Unit(benchmark::kSecond)
-    ->Iterations(1)
-    ->Repetitions(3)
-    ->ReportAggregatesOnly(true)
-    ->UseRealTime();
+BENCHMARK(BM_Poster)->Unit(benchmark::kSecond)->Apply(panomap::bench::median_of_3);
 
 void BM_Preview(benchmark::State& state) {
   const panomap::RenderRequest rq = request(1280, 720, 1000);  // as --preview does
   for (auto _ : state) panomap::render_painting(rq);
 }
-BENCHMARK(BM_Preview)
-    ->Unit(benchmark::kSecond)
-    ->Iterations(1)
-    ->Repetitions(3)
-    ->ReportAggregatesOnly(true)
-    ->UseRealTime();
+BENCHMARK(BM_Preview)->Unit(benchmark::kSecond)->Apply(panomap::bench::median_of_3);
 
 }  // namespace
 

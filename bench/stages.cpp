@@ -47,12 +47,7 @@ void BM_SceneAndGBuffer(benchmark::State& state) {
     benchmark::DoNotOptimize(g.luminance.data());
   }
 }
-BENCHMARK(BM_SceneAndGBuffer)
-    ->Unit(benchmark::kSecond)
-    ->Iterations(1)
-    ->Repetitions(3)
-    ->ReportAggregatesOnly(true)
-    ->UseRealTime();
+BENCHMARK(BM_SceneAndGBuffer)->Unit(benchmark::kSecond)->Apply(panomap::bench::median_of_3);
 
 void BM_BaseShading(benchmark::State& state) {
   Poster& p = poster();
@@ -63,12 +58,7 @@ void BM_BaseShading(benchmark::State& state) {
     benchmark::DoNotOptimize(b.data());
   }
 }
-BENCHMARK(BM_BaseShading)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(1)
-    ->Repetitions(3)
-    ->ReportAggregatesOnly(true)
-    ->UseRealTime();
+BENCHMARK(BM_BaseShading)->Unit(benchmark::kMillisecond)->Apply(panomap::bench::median_of_3);
 
 void BM_FallLines(benchmark::State& state) {
   Poster& p = poster();
@@ -81,12 +71,7 @@ void BM_FallLines(benchmark::State& state) {
     benchmark::DoNotOptimize(l.pixels.data());
   }
 }
-BENCHMARK(BM_FallLines)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(1)
-    ->Repetitions(3)
-    ->ReportAggregatesOnly(true)
-    ->UseRealTime();
+BENCHMARK(BM_FallLines)->Unit(benchmark::kMillisecond)->Apply(panomap::bench::median_of_3);
 
 void BM_Composite(benchmark::State& state) {
   Image<Rgba8> a(5284, 3587, Rgba8{10, 20, 30, 255}), b(5284, 3587, Rgba8{200, 100, 0, 128});

@@ -39,6 +39,15 @@ inline Rgb to_rgb(Rgba8 p) {
   return {p.r / 255.0f, p.g / 255.0f, p.b / 255.0f};
 }
 
+// Paints colour c with coverage a over the straight-alpha pixel d (Porter-Duff over): the
+// one blend every brush, stroke and stamp uses.
+inline void paint_over(Rgba8& d, Rgb c, float a) {
+  const float da = d.a / 255.0f;
+  const float oa = a + da * (1 - a);
+  if (oa <= 0) return;
+  d = to_rgba8((c * a + to_rgb(d) * (da * (1 - a))) * (1.0f / oa), oa);
+}
+
 // "#rrggbb" -> Rgb; returns false when the text is not of that form.
 bool parse_hex_color(const std::string& text, Rgb& out);
 std::string to_hex(Rgb c);

@@ -28,13 +28,8 @@ struct Scratch {
   }
   void flush(Image<Rgba8>& layer, Rgb col) {
     for (uint32_t i : touched) {
-      const float a = alpha[i] / 255.0f;
+      paint_over(layer[i], col, alpha[i] / 255.0f);
       alpha[i] = 0;
-      Rgba8& d = layer[i];
-      const float da = d.a / 255.0f;
-      const float oa = a + da * (1 - a);
-      if (oa <= 0) continue;
-      d = to_rgba8((col * a + to_rgb(d) * (da * (1 - a))) * (1.0f / oa), oa);
     }
     touched.clear();
   }
@@ -211,13 +206,7 @@ StrokeLayer water_strokes(const GBuffer& g, const Image<Class>& classes, const I
   const int spacing = std::max(2, int(std::lround(o.row_spacing_px)));
   const float hw = float(std::max(1.0, o.width_px)) / 2;
   const int reach = int(std::ceil(hw));
-  // A stroke covers each of its pixels once, so it is composited straight into the layer.
-  auto paint = [&](size_t i, float a, Rgb col) {
-    Rgba8& d = out.layer[i];
-    const float da = d.a / 255.0f;
-    const float oa = a + da * (1 - a);
-    if (oa > 0) d = to_rgba8((col * a + to_rgb(d) * (da * (1 - a))) * (1.0f / oa), oa);
-  };
+  // A stroke covers each of its pixels once, so it is painted straight into the layer.
   for (int row = 0; row * spacing < H; ++row) {
     const int y = row * spacing + int(hash_float(o.seed, uint64_t(row), 7) * float(spacing));
     if (y >= H) break;
@@ -247,7 +236,7 @@ StrokeLayer water_strokes(const GBuffer& g, const Image<Class>& classes, const I
           const float s = float(xx - x) + 0.5f;
           const float a_end = std::min({1.0f, s / taper, (float(xe - x) - s) / taper});
           const uint8_t a = to_u8(float(o.opacity) * a_end * across);
-          if (a > 0) paint(j, float(a) / 255.0f, col);
+          if (a > 0) paint_over(out.layer[j], col, float(a) / 255.0f);
         }
       }
       ++out.count;

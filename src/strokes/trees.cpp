@@ -109,13 +109,7 @@ Image<Rgba8> paint_trees(const std::vector<TreeSeed>& seeds, const Image<float>&
           if (u < 0 || u > 1 || v < 0 || v > 1) continue;
           const float a = st.brush->alpha_at(u, v);
           if (a <= 0.004f) continue;
-          const Rgb c = st.col * st.brush->tone_at(u, v);
-          Rgba8& d = layer(x, y);
-          const float da = d.a / 255.0f;
-          const float oa = a + da * (1 - a);
-          const Rgb dc = to_rgb(d);
-          const Rgb oc = (c * a + dc * (da * (1 - a))) * (1.0f / oa);
-          d = to_rgba8(oc, oa);
+          paint_over(layer(x, y), st.col * st.brush->tone_at(u, v), a);
         }
     }
   });

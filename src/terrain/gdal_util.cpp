@@ -69,6 +69,9 @@ Mosaic mosaic(const std::vector<std::string>& paths, const char* what) {
   std::vector<Tile> tiles;
   OGRSpatialReference crs;
   int bands = 0;
+  // Gaps between the tiles (and tiles without a nodata value of their own) read as nodata,
+  // never as a silent 0 m: the first tile's nodata value, or SRTM's.
+  std::string vrt_nodata = "-32768";
   for (size_t k = 0; k < paths.size(); ++k) {
     const DatasetPtr tile = open_raster(paths[k], what);
     const OGRSpatialReference* c = tile->GetSpatialRef();
@@ -83,6 +86,9 @@ Mosaic mosaic(const std::vector<std::string>& paths, const char* what) {
     if (k == 0) {
       crs = *c;
       bands = tile->GetRasterCount();
+      int has_nodata = 0;
+      const double nd = tile->GetRasterBand(1)->GetNoDataValue(&has_nodata);
+      if (has_nodata) vrt_nodata = fmt::format("{}", nd);
     } else if (!c->IsSame(&crs)) {
       throw InputError(paths[k] + ": its CRS (" + std::string(c->GetName()) + ") differs from " +
                        paths[0] + "'s (" + crs.GetName() +
@@ -93,15 +99,6 @@ Mosaic mosaic(const std::vector<std::string>& paths, const char* what) {
                        "; tiles must match");
     }
     tiles.push_back(t);
-  }
-  // Gaps between the tiles (and tiles without a nodata value of their own) read as nodata,
-  // never as a silent 0 m.
-  std::string vrt_nodata = "-32768";
-  {
-    const DatasetPtr first = open_raster(paths[0], what);
-    int has_nodata = 0;
-    const double nd = first->GetRasterBand(1)->GetNoDataValue(&has_nodata);
-    if (has_nodata) vrt_nodata = fmt::format("{}", nd);
   }
   std::vector<std::string> args = {"-resolution", "highest", "-vrtnodata", vrt_nodata};
   std::vector<char*> argv;
