@@ -9,23 +9,34 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(PANOMAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PANOMAP_FUZZ "Build libFuzzer targets (clang only)" OFF)
 option(PANOMAP_BENCH "Build the benchmarks" ON)
+option(PANOMAP_TESTS "Build the tests" ON)
+if(PANOMAP_FUZZ)
+  # The fuzzers run with ASan+UBSan, and so must everything that links the instrumented library.
+  set(PANOMAP_SANITIZE ON)
+endif()
 
 find_package(GDAL CONFIG REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
-find_package(OpenImageIO REQUIRED)
+# OpenImageIO through pkg-config: Debian's CMake config also declares its command-line tools
+# (iconvert, oiiotool, ...) and fails when openimageio-tools is not installed.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
-find_package(GTest REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+if(PANOMAP_TESTS)
+  find_package(GTest REQUIRED)
+endif()
 if(PANOMAP_BENCH)
   find_package(benchmark REQUIRED)
 endif()
 
 # One place for warnings, so every target gets the same set.
 add_library(panomap_warnings INTERFACE)
-target_compile_options(panomap_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
-                       -Wno-missing-field-initializers)
+target_compile_options(panomap_warnings INTERFACE -Wall -Wextra -Wpedantic
+                       -Wno-missing-field-initializers $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>)
 
 add_library(panomap_sanitize INTERFACE)
 if(PANOMAP_SANITIZE)
@@ -39,29 +50,43 @@ file(GLOB PANOMAP_SOURCES CONFIGURE_DEPENDS
      src/strokes/*.cpp src/compose/*.cpp src/app/*.cpp)
 list(FILTER PANOMAP_SOURCES EXCLUDE REGEX "_test\\.cpp$|/main\\.cpp$")
 
+include(GNUInstallDirs)
+# The commit goes into `panomap --version`, regenerated at every build.
+add_custom_target(panomap_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/gen/git_commit.h
+          -P ${PROJECT_SOURCE_DIR}/cmake/git_commit.cmake
+  BYPRODUCTS ${PROJECT_BINARY_DIR}/gen/git_commit.h)
+
 add_library(panomap_lib STATIC ${PANOMAP_SOURCES})
-target_include_directories(panomap_lib PUBLIC src)
+add_dependencies(panomap_lib panomap_git_commit)
+target_include_directories(panomap_lib PUBLIC src ${PROJECT_BINARY_DIR}/gen)
+# Styles and brushes: share/panomap under the install prefix, found relative to the binary;
+# from a build folder, the source tree.
 target_compile_definitions(panomap_lib PUBLIC PANOMAP_VERSION="${PROJECT_VERSION}"
-                           PANOMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(panomap_lib PUBLIC GDAL::GDAL embree TBB::tbb OpenImageIO::OpenImageIO
+                           PANOMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           PANOMAP_INSTALL_BINDIR="${CMAKE_INSTALL_BINDIR}"
+                           PANOMAP_INSTALL_DATADIR="${CMAKE_INSTALL_DATADIR}/panomap")
+target_link_libraries(panomap_lib PUBLIC GDAL::GDAL embree TBB::tbb PkgConfig::OIIO
                       tomlplusplus::tomlplusplus CLI11::CLI11 spdlog::spdlog
+                      nlohmann_json::nlohmann_json
                       PRIVATE panomap_warnings panomap_sanitize)
 target_link_libraries(panomap_lib INTERFACE panomap_sanitize)
 
 add_executable(panomap src/app/main.cpp)
 target_link_libraries(panomap PRIVATE panomap_lib panomap_warnings)
 
-enable_testing()
-file(GLOB PANOMAP_TESTS CONFIGURE_DEPENDS src/*/*_test.cpp tests/*_test.cpp tests/*/*_test.cpp)
-add_executable(panomap_tests ${PANOMAP_TESTS})
-target_link_libraries(panomap_tests PRIVATE panomap_lib panomap_warnings GTest::gtest_main)
-target_include_directories(panomap_tests PRIVATE tests)
-target_compile_definitions(panomap_tests PRIVATE
-  PANOMAP_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
-  PANOMAP_BINARY="$<TARGET_FILE:panomap>")
-add_dependencies(panomap_tests panomap)
-include(GoogleTest)
-gtest_discover_tests(panomap_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+if(PANOMAP_TESTS)
+  enable_testing()
+  file(GLOB PANOMAP_TEST_SOURCES CONFIGURE_DEPENDS
+       src/*/*_test.cpp tests/*_test.cpp tests/*/*_test.cpp)
+  add_executable(panomap_tests ${PANOMAP_TEST_SOURCES})
+  target_link_libraries(panomap_tests PRIVATE panomap_lib panomap_warnings GTest::gtest_main)
+  target_include_directories(panomap_tests PRIVATE tests)
+  target_compile_definitions(panomap_tests PRIVATE PANOMAP_BINARY="$<TARGET_FILE:panomap>")
+  add_dependencies(panomap_tests panomap)
+  include(GoogleTest)
+  gtest_discover_tests(panomap_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endif()
 
 if(PANOMAP_BENCH)
   file(GLOB PANOMAP_BENCHES CONFIGURE_DEPENDS bench/*.cpp)
@@ -70,8 +95,6 @@ if(PANOMAP_BENCH)
     add_executable(bench_${name} ${b})
     target_link_libraries(bench_${name} PRIVATE panomap_lib benchmark::benchmark)
     target_include_directories(bench_${name} PRIVATE bench)
-    target_compile_definitions(bench_${name} PRIVATE
-      PANOMAP_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
   endforeach()
 endif()
 
@@ -88,4 +111,27 @@ endif()
 
 # One-off generator of the committed brush images (brushes/); not needed to build panomap.
 add_executable(make_brushes EXCLUDE_FROM_ALL tools/make_brushes.cpp)
-target_link_libraries(make_brushes PRIVATE OpenImageIO::OpenImageIO)
+target_link_libraries(make_brushes PRIVATE PkgConfig::OIIO)
+
+# Install layout (the Debian package): bin/panomap, share/panomap/{styles,brushes,data},
+# share/doc/panomap.
+install(TARGETS panomap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY styles brushes DESTINATION ${CMAKE_INSTALL_DATADIR}/panomap)
+install(FILES data/mt_rainier_srtm3.tif DESTINATION ${CMAKE_INSTALL_DATADIR}/panomap/data)
+install(FILES README.md docs/scene.md docs/styles.md docs/stats.schema.json
+        DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES data/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} RENAME DATA.md)
+
+# `scripts/package`: a .deb whose dependencies come from the shared libraries the binary links.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME panomap)
+set(CPACK_PACKAGE_CONTACT "panomap developers <panomap@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Panorama maps painted from a DEM and a land cover")
+set(CPACK_DEBIAN_PACKAGE_DESCRIPTION
+    "Paints panorama maps in the manner of Heinrich Berann and James Niehues from GIS data\n(Bratkova, Shirley and Thompson, Expressive rendering of mountainous terrain).")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_PACKAGE_INSTALL_DIRECTORY panomap)
+set(CPACK_STRIP_FILES ON)
+include(CPack)

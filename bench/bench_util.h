@@ -13,8 +13,9 @@
 
 namespace panomap::bench {
 
+// The bundled sample (data/), so the benchmarks run on a fresh clone.
 inline std::string rainier() {
-  return std::string(PANOMAP_SHARED_DATA) + "/mt_rainier_srtm3.tif";
+  return std::string(PANOMAP_SOURCE_DIR) + "/data/mt_rainier_srtm3.tif";
 }
 
 // The figures the README quotes: one whole run per repetition, the median of three, wall time.

@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 P=build/release/panomap
 T=$(mktemp -d)
-DEM=../shared/data/mt_rainier_srtm3.tif
+DEM=data/mt_rainier_srtm3.tif
 gdalwarp -q -overwrite -ts 2402 2402 -r cubic "$DEM" "$T/dem4x.tif"
 for k in 1 2 3; do
   $P render "$DEM" --size 2642x1794 --quiet --stats "$T/half$k.json" -o "$T/half.png"

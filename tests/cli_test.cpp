@@ -19,7 +19,9 @@ namespace fs = std::filesystem;
 using namespace test;
 
 TEST(Cli, HelpAndVersionExitZero) {
-  EXPECT_EQ(run("--version").code, 0);
+  const CliRun v = run("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_EQ(v.out.rfind(std::string("panomap ") + PANOMAP_VERSION + " (commit ", 0), 0u) << v.out;
   EXPECT_EQ(run("render --help").code, 0);
   EXPECT_EQ(run("info --help").code, 0);
 }
@@ -80,7 +82,7 @@ TEST(Cli, UnknownLandcoverCodesWarnAndPaint) {
 
 TEST(Cli, StatsValidateAgainstTheSchema) {
   const std::string dir = fresh_dir("stats");
-  CliRun r = run("render " + kZion + " --landcover " + shared_data("zion_nlcd2011.tif") +
+  CliRun r = run("render " + kZion + " --landcover " + repo_data("zion_nlcd2011.tif") +
                  " --size 320x220 --quiet --stats " + dir + "/s.json -o " + dir + "/p.png");
   ASSERT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
   const std::string cmd = "/usr/bin/python3 -m jsonschema -i " + dir + "/s.json " +
@@ -106,7 +108,7 @@ TEST(Cli, IdenticalForOneAndTwoThreads) {
 
 TEST(Cli, LayerFilesCompositeToFinal) {
   const std::string dir = fresh_dir("layers");
-  CliRun r = run("render " + shared_data("mt_rainier_srtm3.tif") +
+  CliRun r = run("render " + repo_data("mt_rainier_srtm3.tif") +
                  " --size 400x270 --quiet --layers " + dir + " -o " + dir + "/out.png");
   ASSERT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
   std::vector<Image<Rgba8>> layers;
@@ -133,18 +135,7 @@ TEST(Cli, LayerFilesCompositeToFinal) {
 // may differ by more than 24/255 in a channel and the mean difference stays under 1.5/255.
 // Regenerate with PANOMAP_UPDATE_GOLDEN=1 after an intended change, and look at it.
 TEST(Cli, GoldenSyntheticTerrain) {
-  TiffSpec s;
-  s.width = s.height = 96;
-  s.gt = {500000, 200, 0, 5200000, 0, -200};  // 19 km across, mountains up to 3.5 km
-  s.values.clear();
-  for (int y = 0; y < 96; ++y)
-    for (int x = 0; x < 96; ++x) {
-      double r = std::hypot(x - 40.0, y - 50.0);
-      s.values.push_back(float(300 + 2200 * std::exp(-r * r / 500.0) +
-                               400 * std::sin(x / 9.0) * std::cos(y / 13.0) +
-                               600 * (1 - y / 96.0)));
-    }
-  const std::string dem = write_tiff("golden_dem.tif", s);
+  const std::string dem = write_tiff("golden_dem.tif", golden_terrain());
   const std::string dir = fresh_dir("golden");
   const std::string args = "render " + dem + " --size 320x220 --quiet --seed 3 -o ";
   ASSERT_EQ(run(args + dir + "/a.png").code, 0);
@@ -169,7 +160,7 @@ TEST(Cli, GoldenSyntheticTerrain) {
 }
 
 TEST(Cli, InfoDescribesTheDem) {
-  CliRun r = run("info " + shared_data("mt_st_helens_10m.dem") + " --quiet");
+  CliRun r = run("info " + repo_data("mt_st_helens_10m.dem") + " --quiet");
   ASSERT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("elevation"), std::string::npos);
   EXPECT_NE(r.out.find("light"), std::string::npos);
@@ -207,7 +198,7 @@ TEST(Cli, TransferSubcommandAndColorTarget) {
 TEST(Cli, CropPreviewAndMemoryGuard) {
   const std::string dir = fresh_dir("crop");
   // A window of the Rainier tile around the mountain, in lon/lat.
-  CliRun r = run("render " + shared_data("mt_rainier_srtm3.tif") +
+  CliRun r = run("render " + repo_data("mt_rainier_srtm3.tif") +
                  " --crop -121.9,46.7,-121.6,46.95 --size 240x160 --quiet --stats " + dir +
                  "/s.json -o " + dir + "/c.png");
   ASSERT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);

@@ -83,7 +83,7 @@ inline std::string huge_header() {
   return p;
 }
 
-inline const std::string kZion = shared_data("zion_srtm.tif");
+inline const std::string kZion = repo_data("zion_srtm.tif");
 inline const std::string kSmall = " --size 160x110 --quiet";
 
 struct BadCase {

@@ -3,6 +3,7 @@
 #include <gdal_priv.h>
 #include <ogr_spatialref.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -52,6 +53,23 @@ inline std::string write_tiff(const std::string& name, const TiffSpec& s) {
   (void)e;
   GDALClose(ds);
   return path;
+}
+
+// The golden image's terrain: 96 x 96 cells of 200 m (19 km across), a massif up to 3.5 km
+// over rolling hills on a slope.
+inline TiffSpec golden_terrain() {
+  TiffSpec s;
+  s.width = s.height = 96;
+  s.gt = {500000, 200, 0, 5200000, 0, -200};
+  s.values.clear();
+  for (int y = 0; y < 96; ++y)
+    for (int x = 0; x < 96; ++x) {
+      double r = std::hypot(x - 40.0, y - 50.0);
+      s.values.push_back(float(300 + 2200 * std::exp(-r * r / 500.0) +
+                               400 * std::sin(x / 9.0) * std::cos(y / 13.0) +
+                               600 * (1 - y / 96.0)));
+    }
+  return s;
 }
 
 }  // namespace panomap::test

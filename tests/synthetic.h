@@ -65,9 +65,13 @@ inline GBuffer blank_gbuffer(int w, int h, Class cls = Class::rock) {
   return g;
 }
 
-// Path of a file in ../shared/data (tests may read it directly).
-inline std::string shared_data(const std::string& name) {
-  return std::string(PANOMAP_SHARED_DATA) + "/" + name;
+// Path of a real data file bundled with the repository: the sample in data/, the rest in
+// data/test/ (provenance in data/README.md). St Helens is kept gzipped, as GDAL reads it.
+inline std::string repo_data(const std::string& name) {
+  const std::string root = std::string(PANOMAP_SOURCE_DIR) + "/data/";
+  if (name == "mt_rainier_srtm3.tif") return root + name;
+  if (name == "mt_st_helens_10m.dem") return "/vsigzip/" + root + "test/" + name + ".gz";
+  return root + "test/" + name;
 }
 
 }  // namespace panomap::test

@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "app/pipeline.h"
+#include "git_commit.h"
 #include "compose/color_transfer.h"
 #include "compose/image_io.h"
 
@@ -117,7 +118,8 @@ int run_cli(int argc, char** argv) {
   spdlog::set_default_logger(logger);
   spdlog::set_pattern("panomap: %v");
   CLI::App app{"panomap: panorama maps painted from GIS data (Bratkova, Shirley, Thompson)"};
-  app.set_version_flag("--version", std::string("panomap ") + PANOMAP_VERSION);
+  app.set_version_flag("--version", std::string("panomap ") + PANOMAP_VERSION + " (commit " +
+                                        PANOMAP_GIT_COMMIT + ")");
   app.require_subcommand(1);
   Flags f;
   CLI::App* render = app.add_subcommand("render", "paint a panorama map");

@@ -135,7 +135,7 @@ class Registry {
            auto s = n.as_string();
            if (!s || !parse_hex_color(s->get(), ref)) bad(o, key, "a colour \"#rrggbb\"", n);
          },
-         [&ref] { return "\"" + to_hex(ref) + "\""; }});
+         [&ref] { return fmt::format("\"{}\"", to_hex(ref)); }});
   }
   // Three colours, light/medium/dark, for one of a palette's {light, shade} x {near, far}.
   void triple(const std::string& key, Palette& p, int shade, int far, std::string meaning) {
@@ -499,11 +499,21 @@ void apply_file_guarded(Config& c, const std::string& path, std::set<std::string
 
 std::string data_dir() {
   if (const char* env = std::getenv("PANOMAP_DATA_DIR"); env && *env) return env;
+  auto has_data = [](const fs::path& p) { return is_dir(p / "styles") && is_dir(p / "brushes"); };
   std::error_code ec;
-  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  // Installed: <prefix>/bin/panomap finds <prefix>/share/panomap, wherever the prefix is.
+  fs::path prefix = exe.parent_path();
+  for (const auto& part : fs::path(PANOMAP_INSTALL_BINDIR))
+    if (!part.empty()) prefix = prefix.parent_path();
+  if (has_data(prefix / PANOMAP_INSTALL_DATADIR)) return (prefix / PANOMAP_INSTALL_DATADIR).string();
+  // Run from a build folder inside the source tree.
   for (fs::path p = exe.parent_path(); !p.empty() && p != p.root_path(); p = p.parent_path())
-    if (is_dir(p / "styles") && is_dir(p / "brushes")) return p.string();
-  return PANOMAP_SOURCE_DIR;
+    if (has_data(p)) return p.string();
+  if (has_data(PANOMAP_SOURCE_DIR)) return PANOMAP_SOURCE_DIR;
+  throw InternalError("styles and brushes not found in " +
+                      (prefix / PANOMAP_INSTALL_DATADIR).string() +
+                      " nor beside the binary; reinstall panomap or set PANOMAP_DATA_DIR");
 }
 
 std::string resolve_style(const std::string& name) {

@@ -22,10 +22,12 @@ std::string lower_ext(const std::string& path) {
 }
 
 std::string temp_name(const std::string& path) {
-  fs::path p(path);
-  return (p.parent_path() / ("." + p.filename().string() + ".tmp" + std::to_string(::getpid()) +
-                             p.extension().string()))
-      .string();
+  // Built by append: GCC 12 warns (-Wrestrict, a false positive) on "." + std::string.
+  const fs::path p(path);
+  std::string name(1, '.');
+  name.append(p.filename().string()).append(".tmp").append(std::to_string(::getpid()));
+  name.append(p.extension().string());
+  return (p.parent_path() / name).string();
 }
 
 // Writes through a temporary file, then renames it into place.

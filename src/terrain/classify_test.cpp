@@ -103,7 +103,7 @@ namespace panomap {
 // On the real Rainier tile: snow and glaciers on Rainier and Adams, forest on the lower
 // slopes, rock between (issue "Foundation").
 TEST(Classify, PlausibleOnRainier) {
-  Terrain t = load_dem(test::shared_data("mt_rainier_srtm3.tif"), DemOptions{});
+  Terrain t = load_dem(test::repo_data("mt_rainier_srtm3.tif"), DemOptions{});
   classify(t, ClassifyOptions{});
   OGRSpatialReference grid, wgs;
   grid.importFromWkt(t.georef.crs_wkt.c_str());

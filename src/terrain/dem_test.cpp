@@ -17,9 +17,9 @@ struct Expect {
   double nodata, nodata_tol;
 };
 
-// Facts from ../shared/data/README.md: metres per pixel after preparation, elevation range in
+// Facts from data/README.md: metres per pixel after preparation, elevation range in
 // metres (St. Helens is stored in feet), nodata share, square cells after warping lat/lon.
-TEST(LoadDem, EveryFileInSharedData) {
+TEST(LoadDem, EveryBundledRealDem) {
   const Expect cases[] = {
       {"zion_srtm.tif", std::sqrt(74.0 * 92.6), 2.0, 1024, 2892, 25, 0.0, 1e-9},
       {"mt_rainier_srtm3.tif", std::sqrt(64.3 * 92.6), 2.0, 263, 4371, 25, 0.0063, 0.0005},
@@ -28,7 +28,7 @@ TEST(LoadDem, EveryFileInSharedData) {
   };
   for (const Expect& e : cases) {
     SCOPED_TRACE(e.file);
-    Terrain t = load_dem(shared_data(e.file), DemOptions{});
+    Terrain t = load_dem(repo_data(e.file), DemOptions{});
     EXPECT_NEAR(t.dx, e.cell_m, e.cell_tol);
     EXPECT_NEAR(t.dy, t.dx, 1e-6 * t.dx) << "cells must be square";
     EXPECT_NEAR(t.min_height, e.lo, e.range_tol);
@@ -175,15 +175,15 @@ TEST(LoadDem, TilesInAnotherCrsAreRefused) {
 TEST(LoadDem, DemMaxDownsamples) {
   DemOptions o;
   o.dem_max = 300;
-  Terrain t = load_dem(shared_data("mt_st_helens_10m.dem"), o);
+  Terrain t = load_dem(repo_data("mt_st_helens_10m.dem"), o);
   EXPECT_LE(std::max(t.height.width(), t.height.height()), 301);
   EXPECT_NEAR(t.dx, 14000.0 / 300, 1.0);
 }
 
 TEST(Landcover, ZionSharesMatchTheNlcdFile) {
-  Terrain t = load_dem(shared_data("zion_srtm.tif"), DemOptions{});
+  Terrain t = load_dem(repo_data("zion_srtm.tif"), DemOptions{});
   LandcoverTable table = nlcd_table();
-  LandcoverResult r = load_landcover(shared_data("zion_nlcd2011.tif"), t, table);
+  LandcoverResult r = load_landcover(repo_data("zion_nlcd2011.tif"), t, table);
   EXPECT_GT(r.coverage, 0.97);
   // Shares in the file itself (README pixel counts, mapped through the same table).
   const std::map<int, double> counts = {
@@ -221,7 +221,7 @@ TEST(Landcover, SliversTakeTheirNeighboursClasses) {
 }
 
 TEST(Landcover, NoOverlapIsAnError) {
-  Terrain t = load_dem(shared_data("zion_srtm.tif"), DemOptions{});
+  Terrain t = load_dem(repo_data("zion_srtm.tif"), DemOptions{});
   TiffSpec far;  // UTM 45N, the other side of the globe
   far.epsg = 32645;
   far.values.assign(64, 42.0f);

@@ -25,6 +25,9 @@ void gdal_init() {
     // Never try the network for a CRS grid or a remote file.
     CPLSetConfigOption("GDAL_HTTP_TIMEOUT", "1");
     CPLSetConfigOption("PROJ_NETWORK", "OFF");
+    // Inputs are only read: no .properties index beside a gzipped raster, no .aux.xml.
+    CPLSetConfigOption("CPL_VSIL_GZIP_WRITE_PROPERTIES", "NO");
+    CPLSetConfigOption("GDAL_PAM_ENABLED", "NO");
   });
 }
 
