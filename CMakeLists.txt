@@ -46,8 +46,8 @@ if(PANOMAP_SANITIZE)
 endif()
 
 file(GLOB PANOMAP_SOURCES CONFIGURE_DEPENDS
-     src/core/*.cpp src/terrain/*.cpp src/render/*.cpp src/shade/*.cpp
-     src/strokes/*.cpp src/compose/*.cpp src/app/*.cpp)
+     src/core/*.cpp src/terrain/*.cpp src/view/*.cpp src/render/*.cpp src/shade/*.cpp
+     src/strokes/*.cpp src/labels/*.cpp src/compose/*.cpp src/io/*.cpp src/app/*.cpp)
 list(FILTER PANOMAP_SOURCES EXCLUDE REGEX "_test\\.cpp$|/main\\.cpp$")
 
 include(GNUInstallDirs)

@@ -8,7 +8,8 @@
 #include "app/config.h"
 #include "bench_util.h"
 #include "compose/composite.h"
-#include "render/gbuffer.h"
+#include "render/render.h"
+#include "render/scene.h"
 #include "shade/base_colour.h"
 #include "shade/tone.h"
 #include "strokes/fall_lines.h"
@@ -30,8 +31,8 @@ struct Poster {
     surface = build_surface(terrain, config.surface);
     camera = make_camera(surface, 5284, 3587, config.camera);
     TerrainScene scene(surface);
-    light = choose_light(scene, camera, config.light).light;
-    g = render(scene, camera, light, config.render);
+    light = choose_light(scene, surface, camera, config.light).light;
+    g = render(scene, surface, camera, light, config.render, config.seed);
   }
 };
 Poster& poster() {
@@ -43,7 +44,7 @@ void BM_SceneAndGBuffer(benchmark::State& state) {
   Poster& p = poster();
   for (auto _ : state) {
     TerrainScene scene(p.surface);
-    GBuffer g = render(scene, p.camera, p.light, p.config.render);
+    GBuffer g = render(scene, p.surface, p.camera, p.light, p.config.render, p.config.seed);
     benchmark::DoNotOptimize(g.luminance.data());
   }
 }

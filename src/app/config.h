@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "compose/color_transfer.h"
-#include "render/camera.h"
-#include "render/gbuffer.h"
+#include "view/camera.h"
+#include "render/render.h"
 #include "shade/base_colour.h"
 #include "strokes/skeletal_strokes.h"
 #include "strokes/trees.h"

@@ -21,8 +21,9 @@
 #include "compose/image_io.h"
 #include "core/fs.h"
 #include "core/hash.h"
-#include "render/gbuffer.h"
+#include "render/render.h"
 #include "render/scene.h"
+#include "view/heading.h"
 #include "shade/base_colour.h"
 #include "shade/boundary_smoothing.h"
 #include "shade/tone.h"
@@ -119,78 +120,6 @@ struct Stage1 {
 
 }  // namespace
 
-// The automatic viewpoint: of the four compass headings, the one whose framed view fills the
-// picture best with its high ground in the background, as panorama painters compose (the
-// main range across the back, the main massif in the middle distance or behind, mountains
-// rising against the sky, the foreground open): score = fill^2 * exp(high + summits - 1),
-// fill = the share of the picture below the sky band that the terrain covers (squared: an
-// empty margin beside a deep, narrow view spoils a panorama more than anything), high and
-// summits = how far up the terrain's part of the picture the highest 10 % and 0.5 % of the
-// cells stand on average (0 at the bottom or cropped, 1 at the top). Near-ties (5 %) go to
-// north, then east, west, south: maps are read north-up.
-double choose_heading(const Terrain& t, const Config& c) {
-  const int w = t.height.width(), h = t.height.height();
-  const int step = std::max(1, std::max(w, h) / 128);
-  // The high ground (highest 10 % of the sampled cells) and the summits (highest 0.5 %), in
-  // framing_points' order.
-  std::vector<float> sampled;
-  for (int j = 0; j < h; j += step)
-    for (int i = 0; i < w; i += step)
-      if (t.state(i, j) != CellState::outside) sampled.push_back(t.height(i, j));
-  auto quantile = [&](double q) {
-    std::vector<float> v = sampled;
-    const size_t k = std::min(v.size() - 1, size_t(double(v.size()) * q));
-    std::nth_element(v.begin(), v.begin() + long(k), v.end());
-    return v[k];
-  };
-  const float high_ground = quantile(0.9), summit_height = quantile(0.995);
-  double best = 0, best_score = -1;
-  for (double hd : {0.0, 90.0, 270.0, 180.0}) {
-    SurfaceOptions so = c.surface;
-    so.heading_deg = hd;
-    CameraOptions co = c.camera;
-    co.heading_deg = hd;
-    const std::vector<Vec3> pts = framing_points(t, so, step);
-    const Camera cam = make_camera(pts, c.width, c.height, co);
-    // Coverage on a coarse 48 x 32 lattice of the picture below the sky band.
-    constexpr int kGx = 48, kGy = 32;
-    std::vector<uint8_t> hit(kGx * kGy, 0);
-    const double top = co.sky_band * c.height;
-    for (const Vec3& p : pts) {
-      double x, y;
-      if (!cam.project(to_d(p), x, y) || x < 0 || x >= c.width || y < top || y >= c.height)
-        continue;
-      hit[size_t(int((y - top) / (c.height - top) * kGy) * kGx + int(x / c.width * kGx))] = 1;
-    }
-    const double fill = double(std::count(hit.begin(), hit.end(), 1)) / double(hit.size());
-    // How far back the high ground and the summits stand: 1 at the top of the terrain's part
-    // of the picture, 0 at the bottom or cropped off. Berann and Niehues put the main range
-    // across the back and the main massif in the middle distance or behind, never in the
-    // foreground corner.
-    auto far_share = [&](float above) {
-      double sum = 0;
-      int count = 0;
-      for (size_t q = 0; q < sampled.size(); ++q) {
-        if (sampled[q] < above) continue;
-        ++count;
-        double x, y;
-        if (!cam.project(to_d(pts[q]), x, y) || x < 0 || x >= c.width || y >= c.height) continue;
-        sum += std::clamp(1.0 - (y - top) / (c.height - top), 0.0, 1.0);
-      }
-      return count ? sum / count : 0.5;
-    };
-    const double high_far = far_share(high_ground), summit_far = far_share(summit_height);
-    const double score = fill * fill * std::exp(high_far + summit_far - 1);
-    spdlog::debug("heading {}: fill {:.3f}, high ground {:.3f}, summits {:.3f}, score {:.3f}", hd,
-                  fill, high_far, summit_far, score);
-    if (score > best_score * 1.05) {
-      best_score = score;
-      best = hd;
-    }
-  }
-  return best;
-}
-
 namespace {
 
 Stage1 prepare(const RenderRequest& rq, Timings& tm) {
@@ -222,14 +151,15 @@ Stage1 prepare(const RenderRequest& rq, Timings& tm) {
   tm.stage("classes");
   SurfaceOptions so = c.surface;
   CameraOptions co = c.camera;
-  co.heading_deg = c.heading_deg ? *c.heading_deg : choose_heading(s.terrain, c);
+  co.heading_deg = c.heading_deg ? *c.heading_deg
+                                 : choose_heading(s.terrain, c.surface, c.camera, c.width, c.height);
   so.heading_deg = co.heading_deg;
   s.surface = build_surface(s.terrain, so);
   tm.stage("surface");
   s.camera = make_camera(s.surface, c.width, c.height, co);
   s.scene = std::make_unique<TerrainScene>(s.surface);
   tm.stage("bvh");
-  LightChoice lc = choose_light(*s.scene, s.camera, c.light);
+  LightChoice lc = choose_light(*s.scene, s.surface, s.camera, c.light);
   s.light = lc.light;
   s.probe_shade = lc.shade_fraction;
   tm.stage("light");
@@ -388,12 +318,10 @@ Report render_painting(const RenderRequest& rq) {
           est / 1e9, limit / 1e9));
   }
   const double px = W / kReferenceWidth;  // pixel-parameter scale (notes A11)
-  RenderOptions ro = c.render;
-  ro.seed = c.seed;
-  GBuffer g = render(*s.scene, s.camera, s.light, ro);
+  GBuffer g = render(*s.scene, s.surface, s.camera, s.light, c.render, c.seed);
   s.scene.reset();  // free the BVH before the stroke stages
   tm.stage("gbuffer");
-  const double shade = shade_fraction(g);
+  const double shade = shade_fraction(g.flags);
   // One DEM cell in image pixels at the terrain centre: the staircase size of the class
   // raster and the scale of the direction field's noise.
   const double magnification =

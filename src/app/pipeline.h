@@ -33,9 +33,6 @@ struct Report {
 Report render_painting(const RenderRequest& request);
 Report terrain_info(const RenderRequest& request);
 
-// The automatic camera heading (0, 90, 180 or 270 degrees) for camera.heading_deg = auto.
-double choose_heading(const Terrain& terrain, const Config& config);
-
 // Estimated peak memory of a render, bytes (the memory guard).
 double estimate_memory(int64_t dem_cells, int width, int height);
 

@@ -16,7 +16,10 @@ Rgba8 over(Rgba8 top, Rgba8 bottom) {
 
 void composite_over(Image<Rgba8>& out, const std::vector<const Image<Rgba8>*>& layers) {
   const int W = out.width(), H = out.height();
-  for (const auto* l : layers) PANOMAP_CHECK(l->width() == W && l->height() == H);
+  for (const auto* l : layers) {
+    PANOMAP_CHECK_EQ(l->width(), W);
+    PANOMAP_CHECK_EQ(l->height(), H);
+  }
   tbb::parallel_for(0, H, [&](int y) {
     for (int x = 0; x < W; ++x) {
       // Accumulate in float so the 8-bit rounding happens once per pixel.

@@ -1,13 +1,13 @@
-// The preliminary terrain image (paper §4.1): a G-buffer of named per-pixel channels.
+// The preliminary terrain image (paper §4.1): a G-buffer of named per-pixel channels. Plain
+// data: it knows nothing of the ray tracer that fills it.
 #pragma once
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 
 #include "core/image.h"
-#include "render/camera.h"
-#include "render/light.h"
-#include "render/scene.h"
+#include "core/vec.h"
+#include "terrain/classes.h"
 
 namespace panomap {
 
@@ -29,7 +29,7 @@ struct GBuffer {
   Image<float> distance;   // ray distance from the eye, metres; +inf for sky
   Image<float> elevation;  // exaggerated elevation h' at the hit (orders fall lines)
   Image<float> facing;     // dot(-ray, n): how squarely the surface faces the viewer
-  Image<Class> classes;    // land-cover class of the nearest grid vertex
+  Image<Class> classes;    // land-cover class of the nearest grid vertex (not smoothed)
   Image<uint8_t> flags;    // GFlag bits
   // Depth continuity: neighbours `sep` pixels apart lie on one surface when their distances
   // differ by less than jump_per_px * distance * sep (a pixel's footprint times a margin
@@ -43,28 +43,7 @@ struct GBuffer {
   bool in_shade(size_t i) const { return flags[i] & kShade; }
 };
 
-struct RenderOptions {
-  int ao_samples = 16;                  // cosine-weighted rays per DEM vertex in shade
-  double ao_distance_m = 2000;          // AO rays stop here
-  double ambient = 0.35;                // shade luminance = ambient * AO (notes A7)
-  double reflection_lowering_deg = 12;  // water: angle to the normal increased by this
-  double sky_luminance = 0.85;          // what a reflection ray that escapes sees
-  uint64_t seed = 1;
-};
-
-GBuffer render(const TerrainScene& scene, const Camera& camera, const Light& light,
-               const RenderOptions& options);
-
-// Principle 7 and Imhof: from the front-left, diagonal to the dominant ridge direction, with a
-// good balance of light and shade as seen from the camera (probed at low resolution).
-struct LightChoice {
-  Light light;
-  double shade_fraction = 0;  // of the probe
-};
-LightChoice choose_light(const TerrainScene& scene, const Camera& camera,
-                         const LightOptions& options);
-
 // Share of terrain pixels in shade.
-double shade_fraction(const GBuffer& g);
+double shade_fraction(const Image<uint8_t>& flags);
 
 }  // namespace panomap

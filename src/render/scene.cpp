@@ -1,5 +1,6 @@
 #include "render/scene.h"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -20,31 +21,29 @@ void device_error(void*, RTCError code, const char* str) {
 // rays pass through them as if they were not there.
 void TerrainScene::filter_outside(const RTCFilterFunctionNArguments* args) {
   const auto* self = static_cast<const TerrainScene*>(args->geometryUserPtr);
-  const Surface& s = self->surface_;
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
     float gx, gy;
     self->grid_coords(RTCHitN_geomID(args->hit, args->N, i), RTCHitN_primID(args->hit, args->N, i),
                       RTCHitN_u(args->hit, args->N, i), RTCHitN_v(args->hit, args->N, i), gx, gy);
-    int x = std::clamp(int(gx + 0.5f), 0, s.width - 1);
-    int y = std::clamp(int(gy + 0.5f), 0, s.height - 1);
-    if (s.state(x, y) == CellState::outside) args->valid[i] = 0;
+    int x = std::clamp(int(gx + 0.5f), 0, self->width_ - 1);
+    int y = std::clamp(int(gy + 0.5f), 0, self->height_ - 1);
+    if (self->outside(x, y)) args->valid[i] = 0;
   }
 }
 
 unsigned TerrainScene::add_tiles(const std::vector<Tile>& tiles, bool filtered) {
-  const Surface& s = surface_;
   RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_GRID);
   // Every geometry shares the one vertex buffer of the whole surface.
   rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, vertices_.data(),
-                             0, sizeof(Vec3), s.position.size());
+                             0, sizeof(Vec3), vertices_.size() - 2);
   auto* grid = static_cast<RTCGrid*>(rtcSetNewGeometryBuffer(
       geom, RTC_BUFFER_TYPE_GRID, 0, RTC_FORMAT_GRID, sizeof(RTCGrid), tiles.size()));
   PANOMAP_CHECK(grid != nullptr);
   for (size_t k = 0; k < tiles.size(); ++k) {
     const Tile& t = tiles[k];
-    grid[k].startVertexID = unsigned(size_t(t.y0) * size_t(s.width) + size_t(t.x0));
-    grid[k].stride = unsigned(s.width);
+    grid[k].startVertexID = unsigned(size_t(t.y0) * size_t(width_) + size_t(t.x0));
+    grid[k].stride = unsigned(width_);
     grid[k].width = uint16_t(t.w);
     grid[k].height = uint16_t(t.h);
   }
@@ -59,8 +58,10 @@ unsigned TerrainScene::add_tiles(const std::vector<Tile>& tiles, bool filtered) 
   return id;
 }
 
-TerrainScene::TerrainScene(const Surface& s) : surface_(s) {
+TerrainScene::TerrainScene(const Surface& s) : width_(s.width), height_(s.height) {
   PANOMAP_CHECK(s.width >= 2 && s.height >= 2 && s.width <= 32767 && s.height <= 32767);
+  outside_.resize(s.state.size());
+  for (size_t i = 0; i < s.state.size(); ++i) outside_[i] = s.state[i] == CellState::outside;
   device_ = rtcNewDevice(nullptr);
   PANOMAP_CHECK_MSG(device_ != nullptr, "could not create an Embree device");
   rtcSetDeviceErrorFunction(device_, device_error, nullptr);
@@ -83,11 +84,17 @@ TerrainScene::TerrainScene(const Surface& s) : surface_(s) {
   for (const auto* set : {&clean, &mixed}) {
     if (set->empty()) continue;
     const unsigned id = add_tiles(*set, set == &mixed);
-    PANOMAP_CHECK(id < tiles_.size());
+    PANOMAP_CHECK_LT(id, tiles_.size());
     tiles_[id] = *set;
   }
   rtcCommitScene(scene_);
   PANOMAP_CHECK_MSG(rtcGetDeviceError(device_) == RTC_ERROR_NONE, "embree scene build failed");
+}
+
+void TerrainScene::check_device(const char* what) const {
+  const RTCError e = rtcGetDeviceError(device_);
+  if (e != RTC_ERROR_NONE)
+    throw InternalError(fmt::format("Embree error {} while {}", int(e), what));
 }
 
 TerrainScene::~TerrainScene() {

@@ -25,7 +25,11 @@ class TerrainScene {
   TerrainScene& operator=(const TerrainScene&) = delete;
 
   RTCScene handle() const { return scene_; }
-  const Surface& surface() const { return surface_; }
+  int grid_width() const { return width_; }
+  int grid_height() const { return height_; }
+  // Embree reports errors to a callback; this turns one raised since the last call into an
+  // InternalError naming `what` (ray queries return no status of their own).
+  void check_device(const char* what) const;
   // Single-ray helpers for the incoherent few (reflections, probes).
   GridHit intersect(Vec3 origin, Vec3 dir, float tfar = 1e30f) const;
   bool occluded(Vec3 origin, Vec3 dir, float tfar = 1e30f) const;
@@ -46,7 +50,10 @@ class TerrainScene {
   };
   static void filter_outside(const struct RTCFilterFunctionNArguments* args);
   unsigned add_tiles(const std::vector<Tile>& tiles, bool filtered);
-  const Surface& surface_;
+  bool outside(int x, int y) const { return outside_[size_t(y) * size_t(width_) + size_t(x)]; }
+  // The scene owns what its filter reads: it may outlive the Surface it was built from.
+  int width_ = 0, height_ = 0;
+  std::vector<uint8_t> outside_;            // per vertex: left out of the picture
   std::array<std::vector<Tile>, 2> tiles_;  // by geometry ID
   std::vector<Vec3> vertices_;              // the surface's positions, padded for Embree
   RTCDevice device_ = nullptr;

@@ -7,6 +7,7 @@
 
 #include "render/gbuffer.h"
 #include "shade/palette.h"
+#include "view/camera.h"
 
 namespace panomap {
 

@@ -1,4 +1,4 @@
-#include "render/gbuffer.h"
+#include "render/render.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -11,6 +11,7 @@
 
 #include "core/check.h"
 #include "core/hash.h"
+#include "render/scene.h"
 
 namespace panomap {
 namespace {
@@ -58,8 +59,8 @@ void basis(Vec3 n, Vec3& t, Vec3& b) {
 
 // Ambient occlusion at one vertex: the cosine-weighted unoccluded fraction of the hemisphere
 // (stratified, jittered by hash(seed, vertex), so independent of thread count).
-float vertex_ao(const TerrainScene& scene, size_t v, const RenderOptions& o) {
-  const Surface& s = scene.surface();
+float vertex_ao(const TerrainScene& scene, const Surface& s, size_t v, const RenderOptions& o,
+                uint64_t seed) {
   const Vec3 n = s.normal[v];
   Vec3 t, b;
   basis(n, t, b);
@@ -75,9 +76,9 @@ float vertex_ao(const TerrainScene& scene, size_t v, const RenderOptions& o) {
     for (int k = 0; k < 16; ++k) {
       int idx = base + k;
       valid[k] = idx < total ? -1 : 0;
-      float u1 = (float(idx % strata) + hash_float(o.seed, v, uint64_t(2 * idx))) / strata;
+      float u1 = (float(idx % strata) + hash_float(seed, v, uint64_t(2 * idx))) / strata;
       float u2 =
-          (float((idx / strata) % strata) + hash_float(o.seed, v, uint64_t(2 * idx + 1))) / strata;
+          (float((idx / strata) % strata) + hash_float(seed, v, uint64_t(2 * idx + 1))) / strata;
       float r = std::sqrt(u1), phi = float(2 * kPi) * u2;
       Vec3 d = normalize(t * (r * std::cos(phi)) + b * (r * std::sin(phi)) +
                          n * std::sqrt(std::max(0.0f, 1 - u1)));
@@ -102,12 +103,7 @@ Vec3 lowered_reflection(Vec3 d, Vec3 n, double lower) {
   return normalize(n * float(std::cos(th)) + tang * float(std::sin(th)));
 }
 
-}  // namespace
-
-GBuffer render(const TerrainScene& scene, const Camera& cam, const Light& light,
-               const RenderOptions& o) {
-  const Surface& s = scene.surface();
-  const int W = cam.width, H = cam.height;
+GBuffer empty_gbuffer(int W, int H, double focal_px) {
   GBuffer g;
   g.width = W;
   g.height = H;
@@ -119,12 +115,46 @@ GBuffer render(const TerrainScene& scene, const Camera& cam, const Light& light,
   g.facing = Image<float>(W, H, 0);
   g.classes = Image<Class>(W, H, Class::none);
   g.flags = Image<uint8_t>(W, H, kSky);
-  g.jump_per_px = float(kDepthJumpFootprints / cam.focal_px);
-  Image<Vec2> grid_hit(W, H);  // transient: where each pixel met the grid, for AO
-  const Vec3 L = to_f(light.direction());
+  g.jump_per_px = float(kDepthJumpFootprints / focal_px);
+  return g;
+}
+
+// One primary hit: every channel of pixel i. Returns false where the pixel faces away from
+// the light (in shade without a shadow ray).
+bool record_hit(const Surface& s, const Camera& cam, Vec3 eye, Vec3 L, Vec3 d, float t,
+                Vec2 grid, size_t i, GBuffer& g) {
+  const Vec3 p = eye + d * t;
+  const Interp c = cell_of(s, grid.x, grid.y);
+  const Vec3 n = normalize(bilerp<Vec3>(s, c, [&](size_t v) { return s.normal[v]; }));
+  const Vec3 gr = bilerp<Vec3>(s, c, [&](size_t v) { return s.gradient[v]; });
+  const int ni = std::clamp(int(grid.x + 0.5f), 0, s.width - 1);
+  const int nj = std::clamp(int(grid.y + 0.5f), 0, s.height - 1);
+  g.classes[i] = s.classes(ni, nj);
+  g.flags[i] = s.state(ni, nj) == CellState::filled ? kFilled : 0;
+  g.distance[i] = t;
+  g.elevation[i] = bilerp<float>(s, c, [&](size_t v) { return s.elevation[v]; });
+  g.normal[i] = n;
+  g.facing[i] = -dot(d, n);
+  // Projected negative gradient through the camera Jacobian at the hit (notes §1.2).
+  // g's horizontal length is the slope; below 1e-4 the downhill direction is noise.
+  const float slope = std::sqrt(gr.x * gr.x + gr.y * gr.y + gr.z * gr.z);
+  if (slope > 1e-4f) {
+    Vec2 dir = cam.project_direction(to_d(p), to_d(-gr));
+    float len = length(dir);
+    if (len > 0) g.gradient[i] = dir * (1.0f / len);
+  }
+  const float ndl = dot(n, L);
+  g.luminance[i] = std::max(0.0f, ndl);
+  if (ndl <= 0) g.flags[i] |= kShade;
+  return ndl > 0;
+}
+
+// Primary and shadow rays in 4x4 packets (rtcIntersect16, rtcOccluded16).
+void primary_pass(const TerrainScene& scene, const Surface& s, const Camera& cam, Vec3 L,
+                  GBuffer& g, Image<Vec2>& grid_hit) {
+  const int W = cam.width, H = cam.height;
   const Vec3 eye = to_f(cam.eye);
   const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
-
   tbb::parallel_for(tbb::blocked_range<int>(0, tiles_y), [&](const tbb::blocked_range<int>& r) {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
@@ -148,58 +178,36 @@ GBuffer render(const TerrainScene& scene, const Camera& cam, const Light& light,
 
         alignas(64) RTCRay16 sh;
         alignas(64) int svalid[16];
+        bool any = false;
         for (int k = 0; k < 16; ++k) {
           svalid[k] = 0;
           if (!valid[k] || rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;
           const size_t i = g.flags.index(px[k], py[k]);
           const float t = rh.ray.tfar[k];
           const Vec3 d{rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]};
-          const Vec3 p = eye + d * t;
           float gx, gy;
           scene.grid_coords(rh.hit.geomID[k], rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], gx, gy);
           grid_hit[i] = {gx, gy};
-          const Interp c = cell_of(s, gx, gy);
-          Vec3 n = normalize(bilerp<Vec3>(s, c, [&](size_t v) { return s.normal[v]; }));
-          const Vec3 gr = bilerp<Vec3>(s, c, [&](size_t v) { return s.gradient[v]; });
-          const int ni = std::clamp(int(gx + 0.5f), 0, s.width - 1);
-          const int nj = std::clamp(int(gy + 0.5f), 0, s.height - 1);
-          g.classes[i] = s.classes(ni, nj);
-          g.flags[i] = s.state(ni, nj) == CellState::filled ? kFilled : 0;
-          g.distance[i] = t;
-          g.elevation[i] = bilerp<float>(s, c, [&](size_t v) { return s.elevation[v]; });
-          g.normal[i] = n;
-          g.facing[i] = -dot(d, n);
-          // Projected negative gradient through the camera Jacobian at the hit (notes §1.2).
-          // g's horizontal length is the slope; below 1e-4 the downhill direction is noise.
-          const float slope = std::sqrt(gr.x * gr.x + gr.y * gr.y + gr.z * gr.z);
-          if (slope > 1e-4f) {
-            Vec2 dir = cam.project_direction(to_d(p), to_d(-gr));
-            float len = length(dir);
-            if (len > 0) g.gradient[i] = dir * (1.0f / len);
-          }
-          const float ndl = dot(n, L);
-          g.luminance[i] = std::max(0.0f, ndl);
+          if (!record_hit(s, cam, eye, L, d, t, {gx, gy}, i, g)) continue;
           Vec3 ng = normalize(Vec3{rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]});
           if (dot(ng, d) > 0) ng = -ng;
-          if (ndl <= 0) {
-            g.flags[i] |= kShade;
-            continue;
-          }
-          const Vec3 so = p + ng * (1e-4f * t + 0.05f);
+          const Vec3 so = eye + d * t + ng * (1e-4f * t + 0.05f);
           svalid[k] = -1;
+          any = true;
           set_ray(sh, k, so, L, std::numeric_limits<float>::infinity());
         }
-        bool any = false;
-        for (int k = 0; k < 16; ++k) any |= svalid[k] != 0;
         if (!any) continue;
         rtcOccluded16(svalid, scene.handle(), &sctx, &sh);
         for (int k = 0; k < 16; ++k)
           if (svalid[k] && sh.tfar[k] < 0) g.flags(px[k], py[k]) |= kShade;
       }
   });
+}
 
-  // Ambient occlusion per DEM vertex, only where shade needs it (notes A7): smooth, cheap and
-  // independent of the output size and thread count.
+// Ambient occlusion per DEM vertex, only where shade needs it (notes A7): smooth, cheap and
+// independent of the output size and thread count.
+void ambient_pass(const TerrainScene& scene, const Surface& s, const RenderOptions& o,
+                  uint64_t seed, const Image<Vec2>& grid_hit, GBuffer& g) {
   std::vector<uint8_t> need(s.position.size(), 0);
   for (size_t i = 0; i < g.flags.size(); ++i) {
     if ((g.flags[i] & (kShade | kSky)) != kShade) continue;
@@ -211,38 +219,42 @@ GBuffer render(const TerrainScene& scene, const Camera& cam, const Light& light,
   tbb::parallel_for(tbb::blocked_range<size_t>(0, need.size(), 1024),
                     [&](const tbb::blocked_range<size_t>& r) {
                       for (size_t v = r.begin(); v < r.end(); ++v)
-                        if (need[v]) ao[v] = vertex_ao(scene, v, o);
+                        if (need[v]) ao[v] = vertex_ao(scene, s, v, o, seed);
                     });
-  tbb::parallel_for(0, H, [&](int y) {
-    for (int x = 0; x < W; ++x) {
+  tbb::parallel_for(0, g.height, [&](int y) {
+    for (int x = 0; x < g.width; ++x) {
       const size_t i = g.flags.index(x, y);
       if ((g.flags[i] & (kShade | kSky)) != kShade) continue;
       const Interp c = cell_of(s, grid_hit[i].x, grid_hit[i].y);
       g.luminance[i] = float(o.ambient) * bilerp<float>(s, c, [&](size_t v) { return ao[v]; });
     }
   });
+}
 
-  // Water: the luminance of what the lowered reflection ray sees, terrain or sky (§4.1).
-  tbb::parallel_for(0, H, [&](int y) {
-    for (int x = 0; x < W; ++x) {
+// The base normal under a grid cell: water is level, so it reflects about this, not the
+// interpolated terrain normal, which leans at the shore.
+Vec3 base_normal(const Surface& s, const Interp& c) {
+  const Vec2 f = s.forward;
+  const double X = s.bend.x_of_arc(dot(Vec2{float((c.i0 - (s.width - 1) / 2.0) * s.dx),
+                                            float(((s.height - 1) / 2.0 - c.j0) * s.dy)},
+                                       f) -
+                                   s.near_u);
+  const double th = s.bend.angle(X);
+  return normalize(
+      Vec3{float(-f.x * std::sin(th)), float(-f.y * std::sin(th)), float(std::cos(th))});
+}
+
+// Water: the luminance of what the lowered reflection ray sees, terrain or sky (§4.1).
+void water_pass(const TerrainScene& scene, const Surface& s, const Camera& cam, Vec3 L,
+                const RenderOptions& o, const Image<Vec2>& grid_hit, GBuffer& g) {
+  const Vec3 eye = to_f(cam.eye);
+  tbb::parallel_for(0, g.height, [&](int y) {
+    for (int x = 0; x < g.width; ++x) {
       const size_t i = g.flags.index(x, y);
       if ((g.flags[i] & kSky) || g.classes[i] != Class::water) continue;
       const Vec3 d = to_f(cam.ray(x + 0.5, y + 0.5));
       const Vec3 p = eye + d * g.distance[i];
-      // Water is level: reflect about the base normal under it, not the interpolated
-      // terrain normal, which leans at the shore.
-      const Interp c = cell_of(s, grid_hit[i].x, grid_hit[i].y);
-      Vec3 n = g.normal[i];
-      {
-        const Vec2 f = s.forward;
-        const double X = s.bend.x_of_arc(dot(Vec2{float((c.i0 - (s.width - 1) / 2.0) * s.dx),
-                                                  float(((s.height - 1) / 2.0 - c.j0) * s.dy)},
-                                             f) -
-                                         s.near_u);
-        const double th = s.bend.angle(X);
-        n = normalize(
-            Vec3{float(-f.x * std::sin(th)), float(-f.y * std::sin(th)), float(std::cos(th))});
-      }
+      const Vec3 n = base_normal(s, cell_of(s, grid_hit[i].x, grid_hit[i].y));
       const Vec3 r = lowered_reflection(d, n, deg2rad(o.reflection_lowering_deg));
       const Vec3 origin = p + n * (1e-4f * g.distance[i] + 0.5f);
       const GridHit h = scene.intersect(origin, r);
@@ -258,101 +270,65 @@ GBuffer render(const TerrainScene& scene, const Camera& cam, const Light& light,
       g.luminance[i] = lum;
     }
   });
+}
+
+}  // namespace
+
+GBuffer render(const TerrainScene& scene, const Surface& s, const Camera& cam, const Light& light,
+               const RenderOptions& o, uint64_t seed) {
+  PANOMAP_CHECK_EQ(scene.grid_width(), s.width);
+  PANOMAP_CHECK_EQ(scene.grid_height(), s.height);
+  GBuffer g = empty_gbuffer(cam.width, cam.height, cam.focal_px);
+  Image<Vec2> grid_hit(cam.width, cam.height);  // transient: where each pixel met the grid
+  const Vec3 L = to_f(light.direction());
+  primary_pass(scene, s, cam, L, g, grid_hit);
+  ambient_pass(scene, s, o, seed, grid_hit, g);
+  water_pass(scene, s, cam, L, o, grid_hit, g);
+  scene.check_device("rendering the G-buffer");
   return g;
 }
 
-double shade_fraction(const GBuffer& g) {
+double shade_fraction(const Image<uint8_t>& flags) {
   int64_t terrain = 0, shade = 0;
-  for (size_t i = 0; i < g.flags.size(); ++i) {
-    if (g.flags[i] & kSky) continue;
+  for (size_t i = 0; i < flags.size(); ++i) {
+    if (flags[i] & kSky) continue;
     ++terrain;
-    if (g.flags[i] & kShade) ++shade;
+    if (flags[i] & kShade) ++shade;
   }
   return terrain ? double(shade) / double(terrain) : 0;
 }
 
-LightChoice choose_light(const TerrainScene& scene, const Camera& camera, const LightOptions& o) {
-  const Surface& s = scene.surface();
-  // Dominant gradient direction from the structure tensor of the plan gradients; ridges and
-  // valleys run across it.
-  double jxx = 0, jxy = 0, jyy = 0;
-  for (size_t k = 0; k < s.gradient.size(); k += 7) {
-    double gx = s.gradient[k].x, gy = s.gradient[k].y;
-    jxx += gx * gx;
-    jxy += gx * gy;
-    jyy += gy * gy;
-  }
-  const double grad_angle = 0.5 * std::atan2(2 * jxy, jxx - jyy);  // from +x (east)
-  const double grad_az = 90 - rad2deg(grad_angle);                 // as a compass azimuth
-  const double anisotropy =
-      std::sqrt((jxx - jyy) * (jxx - jyy) + 4 * jxy * jxy) / std::max(1e-12, jxx + jyy);
-
-  // Low-resolution probe: primary hits once, then one shadow ray per candidate light.
-  const int pw = 192;
-  const double sx = double(pw) / camera.width;
-  const int ph = std::max(16, int(std::lround(camera.height * sx)));
-  Camera pc = camera;
-  pc.width = pw;
-  pc.height = ph;
-  pc.focal_px *= sx;
-  pc.cx *= sx;
-  pc.cy *= sx;
-  struct Probe {
-    Vec3 p, n, ng;
-  };
-  std::vector<Probe> probes;
-  const Vec3 eye = to_f(pc.eye);
-  for (int y = 0; y < ph; ++y)
-    for (int x = 0; x < pw; ++x) {
-      Vec3 d = to_f(pc.ray(x + 0.5, y + 0.5));
+std::vector<SurfaceHit> probe_hits(const TerrainScene& scene, const Surface& s,
+                                   const Camera& cam) {
+  std::vector<SurfaceHit> hits;
+  const Vec3 eye = to_f(cam.eye);
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x) {
+      Vec3 d = to_f(cam.ray(x + 0.5, y + 0.5));
       GridHit h = scene.intersect(eye, d);
       if (h.t <= 0) continue;
       const Interp c = cell_of(s, h.gx, h.gy);
       Vec3 n = normalize(bilerp<Vec3>(s, c, [&](size_t v) { return s.normal[v]; }));
       Vec3 ng = normalize(h.ng);
       if (dot(ng, d) > 0) ng = -ng;
-      probes.push_back({eye + d * h.t, n, ng});
+      hits.push_back({eye + d * h.t, n, ng});
     }
-  auto probe_shade = [&](const Light& l) {
-    if (probes.empty()) return 0.0;
-    const Vec3 L = to_f(l.direction());
-    std::atomic<int> shade{0};
-    tbb::parallel_for(size_t(0), probes.size(), [&](size_t k) {
-      const Probe& q = probes[k];
-      float t = length(q.p - eye);
-      if (dot(q.n, L) <= 0 || scene.occluded(q.p + q.ng * (1e-4f * t + 0.05f), L)) ++shade;
-    });
-    return double(shade) / double(probes.size());
-  };
+  scene.check_device("probing the terrain");
+  return hits;
+}
 
-  std::vector<double> azimuths, altitudes;
-  if (o.azimuth_deg)
-    azimuths = {*o.azimuth_deg};
-  else
-    // Front-left of the viewer: from the left (-90) turning towards the viewer's side, which
-    // lights the slopes that face the viewer and keeps a share of them in shade.
-    for (double phi : {0.0, 15.0, 30.0, 45.0, 60.0})
-      azimuths.push_back(std::fmod(camera.heading_deg - 90 - phi + 720, 360));
-  if (o.altitude_deg)
-    altitudes = {*o.altitude_deg};
-  else
-    altitudes = {20, 30, 40, 50};
-
-  LightChoice best;
-  double best_score = 1e300;
-  for (double az : azimuths)
-    for (double alt : altitudes) {
-      Light l{az, alt};
-      double sf = probe_shade(l);
-      // Imhof: diagonal to the dominant direction, weighted by how dominant it is.
-      double diag = std::abs(std::cos(2 * deg2rad(az - grad_az))) * std::min(1.0, 4 * anisotropy);
-      double score = std::abs(sf - o.target_shade) / std::max(0.05, o.target_shade) + 0.5 * diag;
-      if (score < best_score) {
-        best_score = score;
-        best = {l, sf};
-      }
-    }
-  return best;
+double probe_shade(const TerrainScene& scene, const std::vector<SurfaceHit>& hits, Vec3d eye_d,
+                   const Light& light) {
+  if (hits.empty()) return 0.0;
+  const Vec3 L = to_f(light.direction()), eye = to_f(eye_d);
+  std::atomic<int> shade{0};
+  tbb::parallel_for(size_t(0), hits.size(), [&](size_t k) {
+    const SurfaceHit& q = hits[k];
+    float t = length(q.p - eye);
+    if (dot(q.n, L) <= 0 || scene.occluded(q.p + q.ng * (1e-4f * t + 0.05f), L)) ++shade;
+  });
+  scene.check_device("probing the light");
+  return double(shade) / double(hits.size());
 }
 
 }  // namespace panomap

@@ -21,4 +21,17 @@ struct LightOptions {
   double target_shade = 0.28;          // wanted share of terrain pixels in shade
 };
 
+class TerrainScene;
+struct Surface;
+struct Camera;
+
+// Principle 7 and Imhof: from the front-left, diagonal to the dominant ridge direction, with a
+// good balance of light and shade as seen from the camera (probed at low resolution).
+struct LightChoice {
+  Light light;
+  double shade_fraction = 0;  // of the probe
+};
+LightChoice choose_light(const TerrainScene& scene, const Surface& surface, const Camera& camera,
+                         const LightOptions& options);
+
 }  // namespace panomap

@@ -1,4 +1,4 @@
-#include "render/camera.h"
+#include "view/camera.h"
 
 #include <algorithm>
 #include <cmath>
@@ -47,7 +47,7 @@ Camera make_camera(const std::vector<Vec3>& points, int width, int height, const
     lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
     hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
   });
-  PANOMAP_CHECK(hi.x >= lo.x);
+  PANOMAP_CHECK_GE(hi.x, lo.x);
   c.target = (lo + hi) * 0.5;
   const double extent = std::max({hi.x - lo.x, hi.y - lo.y, 1.0});
   c.distance_m = o.distance_m.value_or(o.distance_factor * extent);

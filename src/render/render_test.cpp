@@ -1,4 +1,5 @@
-#include "render/gbuffer.h"
+#include "render/render.h"
+#include "render/scene.h"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
@@ -41,7 +42,7 @@ TEST(GBuffer, ProjectedGradientOnAConeFromAboveIsRadial) {
   Terrain cone = synthetic_terrain(
       121, 121, 20, [](double x, double y) { return 2000 - 0.7 * std::hypot(x, y); });
   Rig r = rig(cone, 0, 89.5, 200, 200);
-  GBuffer g = render(*r.scene, r.camera, Light{225, 40}, RenderOptions{});
+  GBuffer g = render(*r.scene, r.surface, r.camera, Light{225, 40}, RenderOptions{}, 1);
   double apex_x, apex_y;
   ASSERT_TRUE(r.camera.project(Vec3d{0, 0, 2000}, apex_x, apex_y));
   double sum = 0;
@@ -67,7 +68,7 @@ TEST(GBuffer, ProjectedGradientOnATiltedPlaneAtThirtyDegrees) {
   // plan-view (-1, 0).
   Terrain plane = synthetic_terrain(101, 101, 10, [](double x, double) { return 1000 + x; });
   Rig r = rig(plane, 0, 30, 200, 200, 40);
-  GBuffer g = render(*r.scene, r.camera, Light{225, 40}, RenderOptions{});
+  GBuffer g = render(*r.scene, r.surface, r.camera, Light{225, 40}, RenderOptions{}, 1);
   const Vec2 d = g.gradient(100, 100);
   ASSERT_TRUE(g.is_terrain(g.flags.index(100, 100)));
   const double expected = rad2deg(std::atan2(std::cos(deg2rad(30)), -1.0));
@@ -80,7 +81,7 @@ TEST(GBuffer, WallCastsAShadowWhereGeometrySays) {
   Terrain t = synthetic_terrain(161, 161, 20,
                                 [](double x, double) { return std::abs(x) < 30 ? 300.0 : 0.0; });
   Rig r = rig(t, 0, 60, 240, 240);
-  GBuffer g = render(*r.scene, r.camera, Light{270, 20}, RenderOptions{});
+  GBuffer g = render(*r.scene, r.surface, r.camera, Light{270, 20}, RenderOptions{}, 1);
   const double len = 300 / std::tan(deg2rad(20));
   int shade_in = 0, in = 0, lit_out = 0, out = 0;
   for (int y = 0; y < 240; ++y)
@@ -111,7 +112,7 @@ TEST(GBuffer, AmbientOcclusionOpenPlaneVersusValley) {
   const Light below{0, -30};  // everything in shade: luminance is AO
   Terrain plane = synthetic_terrain(81, 81, 25, [](double, double) { return 100.0; });
   Rig rp = rig(plane, 0, 50);
-  GBuffer gp = render(*rp.scene, rp.camera, below, o);
+  GBuffer gp = render(*rp.scene, rp.surface, rp.camera, below, o, 1);
   double sum = 0;
   int n = 0;
   for (size_t i = 0; i < gp.flags.size(); ++i)
@@ -124,7 +125,7 @@ TEST(GBuffer, AmbientOcclusionOpenPlaneVersusValley) {
   Terrain valley =
       synthetic_terrain(81, 81, 25, [](double x, double) { return 100 + std::abs(x); });
   Rig rv = rig(valley, 0, 50);
-  GBuffer gv = render(*rv.scene, rv.camera, below, o);
+  GBuffer gv = render(*rv.scene, rv.surface, rv.camera, below, o, 1);
   double vsum = 0;
   int vn = 0;
   for (int y = 0; y < gv.height; ++y)
@@ -149,11 +150,11 @@ TEST(GBuffer, SameSceneOneAndTwoThreadsIdentical) {
   GBuffer a, b;
   {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-    a = render(*r.scene, r.camera, Light{240, 25}, RenderOptions{});
+    a = render(*r.scene, r.surface, r.camera, Light{240, 25}, RenderOptions{}, 1);
   }
   {
     tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
-    b = render(*r.scene, r.camera, Light{240, 25}, RenderOptions{});
+    b = render(*r.scene, r.surface, r.camera, Light{240, 25}, RenderOptions{}, 1);
   }
   EXPECT_EQ(a.luminance, b.luminance);
   EXPECT_EQ(a.flags, b.flags);
@@ -168,7 +169,7 @@ TEST(Light, AutomaticLightBalancesShade) {
   });
   Rig r = rig(t, 0, 35);
   LightOptions lo;
-  LightChoice c = choose_light(*r.scene, r.camera, lo);
+  LightChoice c = choose_light(*r.scene, r.surface, r.camera, lo);
   EXPECT_GT(c.shade_fraction, 0.1);
   EXPECT_LT(c.shade_fraction, 0.5);
   // From the viewer's left (heading 0: the west half of the compass).

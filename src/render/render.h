@@ -1,0 +1,39 @@
+// The ray tracer's entry points (paper §4.1): the G-buffer, and the few single rays that the
+// automatic light probes with. Only render/ sees Embree; callers pass the scene through.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "render/gbuffer.h"
+#include "terrain/surface.h"
+#include "view/camera.h"
+#include "view/light.h"
+
+namespace panomap {
+
+class TerrainScene;
+
+struct RenderOptions {
+  int ao_samples = 16;                  // cosine-weighted rays per DEM vertex in shade
+  double ao_distance_m = 2000;          // AO rays stop here
+  double ambient = 0.35;                // shade luminance = ambient * AO (notes A7)
+  double reflection_lowering_deg = 12;  // water: angle to the normal increased by this
+  double sky_luminance = 0.85;          // what a reflection ray that escapes sees
+};
+
+// Primary rays in 4x4 packets, shadow rays, AO per DEM vertex in shade, lowered reflections
+// on water. Randomness (AO directions) is hash(seed, vertex): independent of the threads.
+GBuffer render(const TerrainScene& scene, const Surface& surface, const Camera& camera,
+               const Light& light, const RenderOptions& options, uint64_t seed);
+
+// A primary hit of a probe camera: position, interpolated and geometric normal.
+struct SurfaceHit {
+  Vec3 p, n, ng;
+};
+std::vector<SurfaceHit> probe_hits(const TerrainScene& scene, const Surface& surface,
+                                   const Camera& camera);
+// Share of the hits in shade under `light` (facing away, or a blocked shadow ray).
+double probe_shade(const TerrainScene& scene, const std::vector<SurfaceHit>& hits, Vec3d eye,
+                   const Light& light);
+
+}  // namespace panomap

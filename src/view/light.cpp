@@ -1,0 +1,77 @@
+#include "view/light.h"
+
+#include <cmath>
+#include <vector>
+
+#include "render/render.h"
+
+namespace panomap {
+namespace {
+
+// Dominant gradient direction of the plan gradients (structure tensor), as a compass azimuth,
+// and how dominant it is (0: none, 1: all slopes one way). Ridges and valleys run across it.
+void dominant_gradient(const Surface& s, double& azimuth_deg, double& anisotropy) {
+  double jxx = 0, jxy = 0, jyy = 0;
+  for (size_t k = 0; k < s.gradient.size(); k += 7) {
+    double gx = s.gradient[k].x, gy = s.gradient[k].y;
+    jxx += gx * gx;
+    jxy += gx * gy;
+    jyy += gy * gy;
+  }
+  const double grad_angle = 0.5 * std::atan2(2 * jxy, jxx - jyy);  // from +x (east)
+  azimuth_deg = 90 - rad2deg(grad_angle);
+  anisotropy = std::sqrt((jxx - jyy) * (jxx - jyy) + 4 * jxy * jxy) / std::max(1e-12, jxx + jyy);
+}
+
+// The camera at a 192-pixel-wide probe resolution, same view.
+Camera probe_camera(const Camera& camera) {
+  const int pw = 192;
+  const double sx = double(pw) / camera.width;
+  Camera pc = camera;
+  pc.width = pw;
+  pc.height = std::max(16, int(std::lround(camera.height * sx)));
+  pc.focal_px *= sx;
+  pc.cx *= sx;
+  pc.cy *= sx;
+  return pc;
+}
+
+}  // namespace
+
+LightChoice choose_light(const TerrainScene& scene, const Surface& s, const Camera& camera,
+                         const LightOptions& o) {
+  double grad_az = 0, anisotropy = 0;
+  dominant_gradient(s, grad_az, anisotropy);
+  // Low-resolution probe: primary hits once, then one shadow ray per candidate light.
+  const std::vector<SurfaceHit> hits = probe_hits(scene, s, probe_camera(camera));
+  std::vector<double> azimuths, altitudes;
+  if (o.azimuth_deg)
+    azimuths = {*o.azimuth_deg};
+  else
+    // Front-left of the viewer: from the left (-90) turning towards the viewer's side, which
+    // lights the slopes that face the viewer and keeps a share of them in shade.
+    for (double phi : {0.0, 15.0, 30.0, 45.0, 60.0})
+      azimuths.push_back(std::fmod(camera.heading_deg - 90 - phi + 720, 360));
+  if (o.altitude_deg)
+    altitudes = {*o.altitude_deg};
+  else
+    altitudes = {20, 30, 40, 50};
+
+  LightChoice best;
+  double best_score = 1e300;
+  for (double az : azimuths)
+    for (double alt : altitudes) {
+      Light l{az, alt};
+      double sf = probe_shade(scene, hits, camera.eye, l);
+      // Imhof: diagonal to the dominant direction, weighted by how dominant it is.
+      double diag = std::abs(std::cos(2 * deg2rad(az - grad_az))) * std::min(1.0, 4 * anisotropy);
+      double score = std::abs(sf - o.target_shade) / std::max(0.05, o.target_shade) + 0.5 * diag;
+      if (score < best_score) {
+        best_score = score;
+        best = {l, sf};
+      }
+    }
+  return best;
+}
+
+}  // namespace panomap
