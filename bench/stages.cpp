@@ -53,7 +53,7 @@ BENCHMARK(BM_SceneAndGBuffer)->Unit(benchmark::kSecond)->Apply(panomap::bench::m
 void BM_BaseShading(benchmark::State& state) {
   Poster& p = poster();
   for (auto _ : state) {
-    ToneResult t = tone(p.g);
+    ToneResult t = tone(p.g, p.g.classes);
     Image<float> d = normalised_distance(p.g);
     Image<Rgba8> b = base_colour(p.g, p.g.classes, t.tone, d, p.config.base);
     benchmark::DoNotOptimize(b.data());
@@ -67,8 +67,8 @@ void BM_FallLines(benchmark::State& state) {
   for (Class c : {Class::rock, Class::snow}) o.max_length[size_t(c)] = 70;
   for (Class c : {Class::evergreen, Class::deciduous}) o.max_length[size_t(c)] = 50;
   for (auto _ : state) {
-    FallField f = fall_field(p.g, p.g.classes, 5);
-    FallLines l = fall_lines(f, o);
+    FallField f = fall_field(p.g.gradient, p.g, p.g.classes, 5);
+    FallLines l = fall_lines(f, p.g.elevation, p.g, o);
     benchmark::DoNotOptimize(l.pixels.data());
   }
 }

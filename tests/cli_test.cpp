@@ -10,9 +10,11 @@
 
 #include <gdal_utils.h>
 
+#include <nlohmann/json.hpp>
+
 #include "cli_util.h"
 #include "compose/composite.h"
-#include "compose/image_io.h"
+#include "io/image_io.h"
 
 namespace panomap {
 namespace fs = std::filesystem;
@@ -202,7 +204,10 @@ TEST(Cli, CropPreviewAndMemoryGuard) {
                  " --crop -121.9,46.7,-121.6,46.95 --size 240x160 --quiet --stats " + dir +
                  "/s.json -o " + dir + "/c.png");
   ASSERT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
-  EXPECT_NE(slurp(dir + "/s.json").find("\"grid_width\":"), std::string::npos);
+  // The crop is a window of the 1201 x 1201 tile: the prepared grid is smaller.
+  const nlohmann::json stats = nlohmann::json::parse(slurp(dir + "/s.json"));
+  EXPECT_GT(stats["input"]["grid_width"].get<int>(), 100);
+  EXPECT_LT(stats["input"]["grid_width"].get<int>(), 1201);
   CliRun p = run("render " + kZion + " --preview --quiet -o " + dir + "/p.png");
   ASSERT_EQ(p.code, 0);
   EXPECT_EQ(read_rgba(dir + "/p.png").width(), 1280);

@@ -60,8 +60,8 @@ struct Case {
 const std::vector<Case>& cases() {
   static const std::vector<Case> c = {
       {"rainier", "render " + repo_data("mt_rainier_srtm3.tif")},
-      {"zion", "render " + repo_data("zion_srtm.tif") + " --landcover " +
-                   repo_data("zion_nlcd2011.tif")},
+      {"zion",
+       "render " + repo_data("zion_srtm.tif") + " --landcover " + repo_data("zion_nlcd2011.tif")},
       {"st_helens", "render " + repo_data("mt_st_helens_10m.dem")},
   };
   return c;
@@ -124,8 +124,8 @@ TEST(GoldenHashes, RealRendersAt1600x1000) {
 
 TEST(GoldenHashes, SyntheticTerrain) {
   check_or_update(render_and_hash(
-      "synthetic", "render " + write_tiff("hash_dem.tif", golden_terrain()) +
-                       " --size 320x220 --seed 3"));
+      "synthetic",
+      "render " + write_tiff("hash_dem.tif", golden_terrain()) + " --size 320x220 --seed 3"));
 }
 
 // The hash check itself can fail: one changed byte changes the hash.

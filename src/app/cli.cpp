@@ -9,9 +9,9 @@
 #include <iostream>
 
 #include "app/pipeline.h"
-#include "git_commit.h"
 #include "compose/color_transfer.h"
-#include "compose/image_io.h"
+#include "git_commit.h"
+#include "io/image_io.h"
 
 namespace panomap {
 namespace {

@@ -506,7 +506,8 @@ std::string data_dir() {
   fs::path prefix = exe.parent_path();
   for (const auto& part : fs::path(PANOMAP_INSTALL_BINDIR))
     if (!part.empty()) prefix = prefix.parent_path();
-  if (has_data(prefix / PANOMAP_INSTALL_DATADIR)) return (prefix / PANOMAP_INSTALL_DATADIR).string();
+  if (has_data(prefix / PANOMAP_INSTALL_DATADIR))
+    return (prefix / PANOMAP_INSTALL_DATADIR).string();
   // Run from a build folder inside the source tree.
   for (fs::path p = exe.parent_path(); !p.empty() && p != p.root_path(); p = p.parent_path())
     if (has_data(p)) return p.string();
@@ -565,6 +566,43 @@ void apply_set(Config& c, const std::string& a) {
   if (!p)
     throw InputError(fmt::format("--set {}: unknown key; see docs/scene.md for the keys", key));
   p->set(v, o);
+}
+
+Config at_output_size(Config c) {
+  const double s = c.width / kReferenceWidth;
+  auto size = [s](double px) { return std::max(1.0, px * s); };
+  auto length = [s](int px) { return std::max(1, int(std::lround(px * s))); };
+  c.base.silhouette.width_px = size(c.base.silhouette.width_px);
+  for (StrokeOptions* o : {&c.rock, &c.snow}) {
+    o->seed = c.seed;
+    o->aerial = c.base.aerial;
+    o->haze = c.base.sky.horizon;
+    for (auto& w : o->widths_px) w = size(w);
+    o->overlap_px *= s;
+    o->min_run_px = size(o->min_run_px);
+    o->extend_to_px = length(c.cliff_length_px);
+  }
+  c.trees.seed = c.seed;
+  c.trees.aerial = c.base.aerial;
+  c.trees.haze = c.base.sky.horizon;
+  c.trees.spacing_px = size(c.trees.spacing_px);
+  c.trees.brush_width_px = size(c.trees.brush_width_px);
+  c.trees.pad_px *= s;
+  c.water.seed = c.seed;
+  c.water.row_spacing_px = size(c.water.row_spacing_px);
+  c.water.min_length_px = size(c.water.min_length_px);
+  c.water.max_length_px = std::max(c.water.min_length_px, size(c.water.max_length_px));
+  c.water.width_px = size(c.water.width_px);
+  c.tree_length_px = length(c.tree_length_px);
+  c.cliff_length_px = length(c.cliff_length_px);
+  return c;
+}
+
+FallLineOptions fall_line_options(const Config& c) {
+  FallLineOptions fo;
+  for (Class k : {Class::evergreen, Class::deciduous}) fo.max_length[size_t(k)] = c.tree_length_px;
+  for (Class k : {Class::rock, Class::snow}) fo.max_length[size_t(k)] = c.cliff_length_px;
+  return fo;
 }
 
 Config default_config() {

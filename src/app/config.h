@@ -8,13 +8,14 @@
 #include <vector>
 
 #include "compose/color_transfer.h"
-#include "view/camera.h"
 #include "render/render.h"
 #include "shade/base_colour.h"
+#include "strokes/fall_lines.h"
 #include "strokes/skeletal_strokes.h"
 #include "strokes/trees.h"
 #include "terrain/surface.h"
 #include "terrain/terrain.h"
+#include "view/camera.h"
 
 namespace panomap {
 
@@ -45,6 +46,13 @@ struct Config {
   int width = 1920, height = 1300;
   uint64_t seed = 1;
 };
+
+// The config at its output size: every pixel key, given at the reference width, scaled once
+// to c.width (at least 1 px where a key is a size; notes A11), and the shared seed, aerial
+// perspective and haze handed to the stages that use them.
+Config at_output_size(Config c);
+// The fall-line caps per class (paper §5: 50 px for forest, 70 px for rock and snow).
+FallLineOptions fall_line_options(const Config& c);
 
 // One documented key.
 struct KeyDoc {

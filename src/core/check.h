@@ -32,11 +32,11 @@ template <typename A, typename B>
 
 }  // namespace panomap
 
-#define PANOMAP_CHECK_OP(a, op, b)                                                            \
-  do {                                                                                         \
-    const auto& panomap_a_ = (a);                                                              \
-    const auto& panomap_b_ = (b);                                                              \
-    if (!(panomap_a_ op panomap_b_))                                                           \
+#define PANOMAP_CHECK_OP(a, op, b)                                                              \
+  do {                                                                                          \
+    const auto& panomap_a_ = (a);                                                               \
+    const auto& panomap_b_ = (b);                                                               \
+    if (!(panomap_a_ op panomap_b_))                                                            \
       ::panomap::check_compare_failed(#a, #op, #b, panomap_a_, panomap_b_, __FILE__, __LINE__); \
   } while (false)
 #define PANOMAP_CHECK_EQ(a, b) PANOMAP_CHECK_OP(a, ==, b)

@@ -103,12 +103,12 @@ Vec3 lowered_reflection(Vec3 d, Vec3 n, double lower) {
   return normalize(n * float(std::cos(th)) + tang * float(std::sin(th)));
 }
 
-GBuffer empty_gbuffer(int W, int H, double focal_px) {
+GBuffer empty_gbuffer(int W, int H, double focal_px, bool normals) {
   GBuffer g;
   g.width = W;
   g.height = H;
   g.luminance = Image<float>(W, H, 0);
-  g.normal = Image<Vec3>(W, H);
+  if (normals) g.normal = Image<Vec3>(W, H);
   g.gradient = Image<Vec2>(W, H);
   g.distance = Image<float>(W, H, std::numeric_limits<float>::infinity());
   g.elevation = Image<float>(W, H, 0);
@@ -121,8 +121,8 @@ GBuffer empty_gbuffer(int W, int H, double focal_px) {
 
 // One primary hit: every channel of pixel i. Returns false where the pixel faces away from
 // the light (in shade without a shadow ray).
-bool record_hit(const Surface& s, const Camera& cam, Vec3 eye, Vec3 L, Vec3 d, float t,
-                Vec2 grid, size_t i, GBuffer& g) {
+bool record_hit(const Surface& s, const Camera& cam, Vec3 eye, Vec3 L, Vec3 d, float t, Vec2 grid,
+                size_t i, GBuffer& g) {
   const Vec3 p = eye + d * t;
   const Interp c = cell_of(s, grid.x, grid.y);
   const Vec3 n = normalize(bilerp<Vec3>(s, c, [&](size_t v) { return s.normal[v]; }));
@@ -133,7 +133,7 @@ bool record_hit(const Surface& s, const Camera& cam, Vec3 eye, Vec3 L, Vec3 d, f
   g.flags[i] = s.state(ni, nj) == CellState::filled ? kFilled : 0;
   g.distance[i] = t;
   g.elevation[i] = bilerp<float>(s, c, [&](size_t v) { return s.elevation[v]; });
-  g.normal[i] = n;
+  if (!g.normal.empty()) g.normal[i] = n;
   g.facing[i] = -dot(d, n);
   // Projected negative gradient through the camera Jacobian at the hit (notes §1.2).
   // g's horizontal length is the slope; below 1e-4 the downhill direction is noise.
@@ -278,7 +278,7 @@ GBuffer render(const TerrainScene& scene, const Surface& s, const Camera& cam, c
                const RenderOptions& o, uint64_t seed) {
   PANOMAP_CHECK_EQ(scene.grid_width(), s.width);
   PANOMAP_CHECK_EQ(scene.grid_height(), s.height);
-  GBuffer g = empty_gbuffer(cam.width, cam.height, cam.focal_px);
+  GBuffer g = empty_gbuffer(cam.width, cam.height, cam.focal_px, o.normal_channel);
   Image<Vec2> grid_hit(cam.width, cam.height);  // transient: where each pixel met the grid
   const Vec3 L = to_f(light.direction());
   primary_pass(scene, s, cam, L, g, grid_hit);
@@ -298,8 +298,7 @@ double shade_fraction(const Image<uint8_t>& flags) {
   return terrain ? double(shade) / double(terrain) : 0;
 }
 
-std::vector<SurfaceHit> probe_hits(const TerrainScene& scene, const Surface& s,
-                                   const Camera& cam) {
+std::vector<SurfaceHit> probe_hits(const TerrainScene& scene, const Surface& s, const Camera& cam) {
   std::vector<SurfaceHit> hits;
   const Vec3 eye = to_f(cam.eye);
   for (int y = 0; y < cam.height; ++y)

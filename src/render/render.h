@@ -19,6 +19,7 @@ struct RenderOptions {
   double ambient = 0.35;                // shade luminance = ambient * AO (notes A7)
   double reflection_lowering_deg = 12;  // water: angle to the normal increased by this
   double sky_luminance = 0.85;          // what a reflection ray that escapes sees
+  bool normal_channel = true;           // keep the normals (only layer files read them)
 };
 
 // Primary rays in 4x4 packets, shadow rays, AO per DEM vertex in shade, lowered reflections

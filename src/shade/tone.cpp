@@ -12,8 +12,8 @@ namespace {
 constexpr int kBins = 4096;
 constexpr int kSets = kClassCount * 2;  // (class, light/shade)
 
-int set_of(const GBuffer& g, size_t i) {
-  return int(g.classes[i]) * 2 + (g.in_shade(i) ? 1 : 0);
+int set_of(const GBuffer& g, const Image<Class>& classes, size_t i) {
+  return int(classes[i]) * 2 + (g.in_shade(i) ? 1 : 0);
 }
 
 }  // namespace
@@ -21,7 +21,7 @@ int set_of(const GBuffer& g, size_t i) {
 // Streaming over the image (no per-set index lists): range, histogram, cuts; then every pixel
 // outside a boundary bin gets its tone from its bin, and only the members of the (at most two
 // per set) boundary bins are sorted by (luminance, distance, index).
-ToneResult tone(const GBuffer& g) {
+ToneResult tone(const GBuffer& g, const Image<Class>& classes) {
   ToneResult r;
   r.tone = Image<uint8_t>(g.width, g.height, kNoTone);
   const size_t N = g.flags.size();
@@ -30,7 +30,7 @@ ToneResult tone(const GBuffer& g) {
   hi.fill(-1e30f);
   for (size_t i = 0; i < N; ++i) {
     if (!g.is_terrain(i)) continue;
-    const int s = set_of(g, i);
+    const int s = set_of(g, classes, i);
     lo[size_t(s)] = std::min(lo[size_t(s)], g.luminance[i]);
     hi[size_t(s)] = std::max(hi[size_t(s)], g.luminance[i]);
   }
@@ -44,7 +44,7 @@ ToneResult tone(const GBuffer& g) {
   std::vector<int64_t> hist(size_t(kSets) * kBins, 0);
   for (size_t i = 0; i < N; ++i)
     if (g.is_terrain(i)) {
-      const int s = set_of(g, i);
+      const int s = set_of(g, classes, i);
       hist[size_t(s) * kBins + size_t(bin_of(s, i))]++;
     }
   // Per set: members brighter than each bin (ranks run from the brightest: rank < n/3 is
@@ -73,7 +73,7 @@ ToneResult tone(const GBuffer& g) {
   std::vector<std::vector<uint32_t>> boundary(hist.size());
   for (size_t i = 0; i < N; ++i) {
     if (!g.is_terrain(i)) continue;
-    const int s = set_of(g, i);
+    const int s = set_of(g, classes, i);
     const size_t k = size_t(s) * kBins + size_t(bin_of(s, i));
     if (split[k])
       boundary[k].push_back(uint32_t(i));
@@ -95,7 +95,7 @@ ToneResult tone(const GBuffer& g) {
   });
   std::array<std::array<int64_t, 3>, kSets> counts{};
   for (size_t i = 0; i < N; ++i)
-    if (g.is_terrain(i)) counts[size_t(set_of(g, i))][r.tone[i]]++;
+    if (g.is_terrain(i)) counts[size_t(set_of(g, classes, i))][r.tone[i]]++;
   for (int s = 0; s < kSets; ++s) {
     auto& st = r.stats.sets[size_t(s / 2)][size_t(s % 2)];
     for (int t = 0; t < 3; ++t)

@@ -27,6 +27,7 @@ struct ToneResult {
 // smooth second key, the ray distance (nearer first), then by pixel index: a flat DEM gets
 // clean contours, never noise or stripes (notes A8). A 4096-bin histogram finds the two
 // boundary bins; only their members are sorted.
-ToneResult tone(const GBuffer& g);
+// classes: the smoothed classes (the G-buffer holds the raw ones).
+ToneResult tone(const GBuffer& g, const Image<Class>& classes);
 
 }  // namespace panomap

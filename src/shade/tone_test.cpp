@@ -16,7 +16,7 @@ TEST(Tone, EachToneHoldsAThirdOfItsSet) {
     if (i % 7 == 0) g.flags[i] |= kShade;
     if (i % 11 == 0) g.flags[i] = kSky;
   }
-  ToneResult r = tone(g);
+  ToneResult r = tone(g, g.classes);
   for (Class c : {Class::rock, Class::grass})
     for (int sh = 0; sh < 2; ++sh) {
       const ToneSetStats& st = r.stats.sets[size_t(c)][size_t(sh)];
@@ -45,7 +45,7 @@ TEST(Tone, EqualLuminancesSplitIntoContiguousRegions) {
   GBuffer g = blank_gbuffer(200, 150);
   for (int y = 0; y < 150; ++y)
     for (int x = 0; x < 200; ++x) g.distance(x, y) = 5000.0f - 10.0f * y + 0.001f * x;
-  ToneResult r = tone(g);
+  ToneResult r = tone(g, g.classes);
   // Each row is one tone, and tones change at most twice going down: three bands.
   int changes = 0;
   for (int y = 0; y < 150; ++y) {

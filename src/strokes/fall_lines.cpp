@@ -12,13 +12,12 @@
 
 namespace panomap {
 
-FallField fall_field(const GBuffer& g, const Image<Class>& classes, int radius) {
+FallField fall_field(Image<Vec2> gradient, const GBuffer& g, const Image<Class>& classes,
+                     int radius) {
   FallField f;
   const int W = g.width, H = g.height;
   f.width = W;
   f.height = H;
-  f.classes = &classes;
-  f.gbuffer = &g;
   f.label = Image<uint8_t>(W, H, 0);
   tbb::parallel_for(0, H, [&](int y) {
     for (int x = 0; x < W; ++x) {
@@ -39,7 +38,7 @@ FallField fall_field(const GBuffer& g, const Image<Class>& classes, int radius) 
   // renormalised; two passes approximate a Gaussian. Each line is cut into runs of one
   // class away from silhouettes, where a prefix sum gives each box in O(1); pixels next to a
   // depth jump sum their box explicitly with the distance test.
-  Image<Vec2> cur = g.gradient;
+  Image<Vec2> cur = std::move(gradient);
   const float jump = g.jump_per_px;
   auto box_line = [&](const Vec2* in, const uint8_t* lab, const float* dist, Vec2* out, int n,
                       std::vector<Vec2>& prefix) {
@@ -125,7 +124,7 @@ namespace {
 
 // Class- and depth-masked bilinear sample of the field (notes A1): only neighbours of the
 // path's class on the surface of the current pixel contribute.
-bool sample(const FallField& f, uint8_t cls, size_t home, Vec2 q, Vec2& out) {
+bool sample(const FallField& f, const GBuffer& g, uint8_t cls, size_t home, Vec2 q, Vec2& out) {
   const float fx = q.x - 0.5f, fy = q.y - 0.5f;
   const int x0 = int(std::floor(fx)), y0 = int(std::floor(fy));
   const float ax = fx - float(x0), ay = fy - float(y0);
@@ -138,7 +137,7 @@ bool sample(const FallField& f, uint8_t cls, size_t home, Vec2 q, Vec2& out) {
     const size_t j = size_t(y) * size_t(f.width) + size_t(x);
     const uint8_t lab = f.label[j];
     if ((lab & 0x7f) != cls) continue;
-    if (((lab & FallField::kEdge) | home_edge) && !f.gbuffer->continuous(home, j, 2)) continue;
+    if (((lab & FallField::kEdge) | home_edge) && !g.continuous(home, j, 2)) continue;
     const Vec2 d = f.direction(j);
     if (d.x == 0 && d.y == 0) continue;
     const float w = ((k & 1) ? ax : 1 - ax) * ((k >> 1) ? ay : 1 - ay);
@@ -154,7 +153,7 @@ bool sample(const FallField& f, uint8_t cls, size_t home, Vec2 q, Vec2& out) {
 
 }  // namespace
 
-bool advance(const FallField& f, Class cls_, Vec2& pos, int& px, int& py) {
+bool advance(const FallField& f, const GBuffer& g, Class cls_, Vec2& pos, int& px, int& py) {
   const size_t home = size_t(py) * size_t(f.width) + size_t(px);
   const uint8_t cls = uint8_t(cls_);
   // RK4 on the unit field with an L-infinity step: the dominant axis advances exactly one
@@ -162,11 +161,11 @@ bool advance(const FallField& f, Class cls_, Vec2& pos, int& px, int& py) {
   // drifting into each other, which keeps pruned paths long at generic angles; and every
   // step lands in an 8-neighbour, so a path is a chain with no repeated pixel.
   Vec2 k1, k2, k3, k4;
-  if (!sample(f, cls, home, pos, k1)) return false;
+  if (!sample(f, g, cls, home, pos, k1)) return false;
   const float h = 1.0f / std::max(std::abs(k1.x), std::abs(k1.y));
-  if (!sample(f, cls, home, pos + k1 * (0.5f * h), k2)) return false;
-  if (!sample(f, cls, home, pos + k2 * (0.5f * h), k3)) return false;
-  if (!sample(f, cls, home, pos + k3 * h, k4)) return false;
+  if (!sample(f, g, cls, home, pos + k1 * (0.5f * h), k2)) return false;
+  if (!sample(f, g, cls, home, pos + k2 * (0.5f * h), k3)) return false;
+  if (!sample(f, g, cls, home, pos + k3 * h, k4)) return false;
   const Vec2 v = (k1 + k2 * 2 + k3 * 2 + k4) * (1.0f / 6);
   const float m = std::max(std::abs(v.x), std::abs(v.y));
   if (length(v) < 0.3f || m <= 0) return false;  // pit or saddle: the field folds back
@@ -177,15 +176,14 @@ bool advance(const FallField& f, Class cls_, Vec2& pos, int& px, int& py) {
   const size_t j = size_t(ny) * size_t(f.width) + size_t(nx);
   const uint8_t lab = f.label[j];
   if ((lab & 0x7f) != cls) return false;
-  if (((lab | f.label[home]) & FallField::kEdge) && !f.gbuffer->continuous(home, j, 1.5f))
-    return false;
+  if (((lab | f.label[home]) & FallField::kEdge) && !g.continuous(home, j, 1.5f)) return false;
   px = nx;
   py = ny;
   return true;
 }
 
-FallLines fall_lines(const FallField& f, const FallLineOptions& o) {
-  const GBuffer& g = *f.gbuffer;
+FallLines fall_lines(const FallField& f, Image<float> elevation, const GBuffer& g,
+                     const FallLineOptions& o) {
   const int W = f.width, H = f.height;
   FallLines out;
   out.width = W;
@@ -212,8 +210,8 @@ FallLines fall_lines(const FallField& f, const FallLineOptions& o) {
         for (int y = r.begin(); y < r.end(); ++y)
           for (size_t i = size_t(y) * size_t(W), e = i + size_t(W); i < e; ++i) {
             auto& [l, h] = acc[f.label[i] & 0x7f];
-            l = std::min(l, g.elevation[i]);
-            h = std::max(h, g.elevation[i]);
+            l = std::min(l, elevation[i]);
+            h = std::max(h, elevation[i]);
           }
         return acc;
       },
@@ -242,7 +240,7 @@ FallLines fall_lines(const FallField& f, const FallLineOptions& o) {
     const int nb = std::max(1, o.elevation_buckets);
     const float sc = hi[ci] > lo[ci] ? float(nb) / (hi[ci] - lo[ci]) : 0.0f;
     auto bucket = [&](uint32_t i) {
-      return nb - 1 - std::min(nb - 1, int((g.elevation[i] - lo[ci]) * sc));
+      return nb - 1 - std::min(nb - 1, int((elevation[i] - lo[ci]) * sc));
     };
     // Stable counting sort of the band's pixels into elevation buckets, highest first.
     std::vector<uint32_t> count(size_t(nb) + 1, 0);
@@ -263,7 +261,7 @@ FallLines fall_lines(const FallField& f, const FallLineOptions& o) {
       uint32_t n = 1, exit = kNone;
       int px = int(p % uint32_t(W)), py = int(p / uint32_t(W));
       Vec2 pos{float(px) + 0.5f, float(py) + 0.5f};
-      while (int(n) < cap && advance(f, cls, pos, px, py)) {
+      while (int(n) < cap && advance(f, g, cls, pos, px, py)) {
         const uint32_t q = uint32_t(py) * uint32_t(W) + uint32_t(px);
         if (py < y0 || py >= y1) {  // leaves the band: join across the seam later
           exit = q;
@@ -353,18 +351,19 @@ FallLines fall_lines(const FallField& f, const FallLineOptions& o) {
   return out;
 }
 
-std::vector<Vec2> path_positions(const FallField& f, std::span<const uint32_t> path) {
+std::vector<Vec2> path_positions(const FallField& f, const GBuffer& g,
+                                 std::span<const uint32_t> path) {
   std::vector<Vec2> pos;
   if (path.empty()) return pos;
   const uint32_t W = uint32_t(f.width);
   int px = int(path[0] % W), py = int(path[0] / W);
-  const Class cls = (*f.classes)[path[0]];
+  const Class cls = f.class_at(path[0]);
   Vec2 p{float(px) + 0.5f, float(py) + 0.5f};
   pos.push_back(p);
   for (size_t k = 1; k < path.size(); ++k) {
     Vec2 q = p;
     int qx = px, qy = py;
-    if (advance(f, cls, q, qx, qy) && uint32_t(qy) * W + uint32_t(qx) == path[k]) {
+    if (advance(f, g, cls, q, qx, qy) && uint32_t(qy) * W + uint32_t(qx) == path[k]) {
       p = q;
       px = qx;
       py = qy;

@@ -20,13 +20,15 @@ struct FallField {
   // depth discontinuity: only there does sampling need the distance test (the hot path).
   Image<uint8_t> label;
   static constexpr uint8_t kEdge = 0x80;
-  const Image<Class>* classes = nullptr;
-  const GBuffer* gbuffer = nullptr;
+  Class class_at(size_t i) const { return Class(label[i] & ~kEdge); }
   Vec2 direction(size_t i) const {
     return {float(dir[i][0]) * (1.0f / 32767), float(dir[i][1]) * (1.0f / 32767)};
   }
 };
-FallField fall_field(const GBuffer& g, const Image<Class>& classes, int smoothing_radius);
+// Consumes the G-buffer's gradient channel (smoothed into the field); reads its distances and
+// sky flags and the (smoothed) classes.
+FallField fall_field(Image<Vec2> gradient, const GBuffer& g, const Image<Class>& classes,
+                     int smoothing_radius);
 
 struct FallLineOptions {
   std::array<int, kClassCount> max_length{};  // path length cap per class, pixels; 0 = none
@@ -60,14 +62,19 @@ struct FallLines {
 // For parallelism each class is traced in horizontal bands; a path that leaves its band is
 // joined to the path that starts where it would have stepped, when that pixel starts one and
 // the joined length fits the cap (so seams cut few paths, and coverage stays exact).
-FallLines fall_lines(const FallField& field, const FallLineOptions& options);
+// Consumes the G-buffer's elevation channel (the upstream order); g supplies the depth
+// continuity across edges.
+FallLines fall_lines(const FallField& field, Image<float> elevation, const GBuffer& g,
+                     const FallLineOptions& options);
 
 // One RK4 step on the masked field from `pos`, scaled so the dominant axis moves one pixel;
 // returns false where the path must end (image edge, class or surface change, stall).
-bool advance(const FallField& field, Class cls, Vec2& pos, int& px, int& py);
+// g supplies the depth continuity where the field marks an edge.
+bool advance(const FallField& field, const GBuffer& g, Class cls, Vec2& pos, int& px, int& py);
 
 // The continuous positions along a path (re-traced from its origin; same steps as tracing).
-std::vector<Vec2> path_positions(const FallField& field, std::span<const uint32_t> path);
+std::vector<Vec2> path_positions(const FallField& field, const GBuffer& g,
+                                 std::span<const uint32_t> path);
 
 // Per-pixel path id (0 = none), for the fall_lines_id layer.
 Image<uint32_t> path_ids(const FallLines& lines);

@@ -50,13 +50,13 @@ FallLineOptions caps(int len) {
 
 TEST(FallLines, RadialOnAConeFromAbove) {
   GBuffer g = cone_gbuffer(240, 240);
-  FallField f = fall_field(g, g.classes, 0);
-  FallLines lines = fall_lines(f, caps(60));
+  FallField f = fall_field(g.gradient, g, g.classes, 0);
+  FallLines lines = fall_lines(f, g.elevation, g, caps(60));
   double sum = 0;
   int n = 0;
   for (size_t k = 0; k < lines.count(); ++k) {
     if (lines.length(k) < 10) continue;
-    std::vector<Vec2> p = path_positions(f, lines.path(k));
+    std::vector<Vec2> p = path_positions(f, g, lines.path(k));
     Vec2 dir = p.back() - p.front();
     Vec2 mid = (p.front() + p.back()) * 0.5f - Vec2{120, 120};
     if (length(mid) < 5) continue;
@@ -71,10 +71,10 @@ TEST(FallLines, RadialOnAConeFromAbove) {
 TEST(FallLines, DisjointCoveringSortedConnected) {
   GBuffer g = wavy_gbuffer(230, 170);
   for (int x = 0; x < 230; ++x) g.flags(x, 0) = kSky;  // some sky, not covered
-  FallField f = fall_field(g, g.classes, 2);
+  FallField f = fall_field(g.gradient, g, g.classes, 2);
   FallLineOptions o = caps(50);
   o.band_rows = 40;  // five bands, four seams to join across
-  FallLines lines = fall_lines(f, o);
+  FallLines lines = fall_lines(f, g.elevation, g, o);
   Image<int> cover(230, 170, 0);
   for (size_t k = 0; k < lines.count(); ++k) {
     auto p = lines.path(k);
@@ -100,15 +100,15 @@ TEST(FallLines, DisjointCoveringSortedConnected) {
 // prune upstream-first, first arrival keeps a pixel.
 TEST(FallLines, MatchesAPlainReferenceOn200x200) {
   GBuffer g = wavy_gbuffer(200, 200);
-  FallField f = fall_field(g, g.classes, 1);
+  FallField f = fall_field(g.gradient, g, g.classes, 1);
   const int L = 40;
-  FallLines lines = fall_lines(f, caps(L));
+  FallLines lines = fall_lines(f, g.elevation, g, caps(L));
   std::vector<std::vector<uint32_t>> raw(g.flags.size());
   for (uint32_t p = 0; p < raw.size(); ++p) {
     int x = int(p % 200), y = int(p / 200);
     Vec2 pos{x + 0.5f, y + 0.5f};
     raw[p].push_back(p);
-    while (int(raw[p].size()) < L && advance(f, g.classes[p], pos, x, y))
+    while (int(raw[p].size()) < L && advance(f, g, g.classes[p], pos, x, y))
       raw[p].push_back(uint32_t(y * 200 + x));
   }
   std::set<std::vector<uint32_t>> reference;
@@ -147,17 +147,17 @@ TEST(FallLines, MatchesAPlainReferenceOn200x200) {
 
 TEST(FallLines, SameForOneAndTwoThreads) {
   GBuffer g = wavy_gbuffer(180, 140);
-  FallField f = fall_field(g, g.classes, 2);
+  FallField f = fall_field(g.gradient, g, g.classes, 2);
   FallLineOptions o = caps(50);
   o.band_rows = 32;
   FallLines a, b;
   {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-    a = fall_lines(f, o);
+    a = fall_lines(f, g.elevation, g, o);
   }
   {
     tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
-    b = fall_lines(f, o);
+    b = fall_lines(f, g.elevation, g, o);
   }
   EXPECT_EQ(a.pixels, b.pixels);
   EXPECT_EQ(a.offset, b.offset);
@@ -169,10 +169,10 @@ TEST(FallLines, SeamsCutFewPaths) {
   GBuffer g = blank_gbuffer(120, 300);
   for (int y = 0; y < 300; ++y)
     for (int x = 0; x < 120; ++x) g.elevation(x, y) = -float(y);
-  FallField f = fall_field(g, g.classes, 0);
+  FallField f = fall_field(g.gradient, g, g.classes, 0);
   FallLineOptions one = caps(200), many = caps(200);
   many.band_rows = 50;
-  FallLines a = fall_lines(f, one), b = fall_lines(f, many);
+  FallLines a = fall_lines(f, g.elevation, g, one), b = fall_lines(f, g.elevation, g, many);
   EXPECT_EQ(b.count(), a.count());
   EXPECT_EQ(b.pixels, a.pixels);
 }

@@ -14,162 +14,134 @@
 namespace panomap {
 namespace {
 
-// Accumulates one stroke's alpha as a max (so a stroke never double-blends itself), then
-// composites it over the layer in one go.
-struct Scratch {
-  Image<uint8_t> alpha;
-  std::vector<uint32_t> touched;
-  void put(int x, int y, float a) {
-    if (!alpha.contains(x, y) || a <= 0) return;
-    uint8_t& d = alpha(x, y);
-    uint8_t v = to_u8(a);
-    if (d == 0 && v > 0) touched.push_back(uint32_t(alpha.index(x, y)));
-    d = std::max(d, v);
+// The occupancy footprint of a stroke point: a disc of diameter fw around pos (one pixel
+// when fw <= 1). fn(x, y) is called for its pixels until it returns false.
+struct Disc {
+  const Image<uint32_t>& occupancy;
+  float fw, fr;
+  int fri;
+  template <typename Fn>
+  bool each(Vec2 pos, Fn&& fn) const {
+    const int cx = int(std::floor(pos.x)), cy = int(std::floor(pos.y));
+    for (int y = cy - fri; y <= cy + fri; ++y)
+      for (int x = cx - fri; x <= cx + fri; ++x) {
+        if (!occupancy.contains(x, y)) continue;
+        bool in;
+        if (fw <= 1) {
+          in = x == cx && y == cy;
+        } else {
+          const float dx = float(x) + 0.5f - pos.x, dy = float(y) + 0.5f - pos.y;
+          in = dx * dx + dy * dy <= fr * fr;
+        }
+        if (in && !fn(x, y)) return false;
+      }
+    return true;
   }
-  void flush(Image<Rgba8>& layer, Rgb col) {
-    for (uint32_t i : touched) {
-      paint_over(layer[i], col, alpha[i] / 255.0f);
-      alpha[i] = 0;
-    }
-    touched.clear();
+  bool free(Vec2 pos) const {
+    return each(pos, [&](int x, int y) { return occupancy(x, y) == 0; });
   }
 };
 
+// Visible runs shorter than min_run are specks: dropped, so their footprints stay free.
+void drop_specks(std::vector<uint8_t>& drawn, double min_run) {
+  for (size_t i = 0; i < drawn.size();) {
+    if (!drawn[i]) {
+      ++i;
+      continue;
+    }
+    size_t j = i;
+    while (j < drawn.size() && drawn[j]) ++j;
+    if (double(j - i) < min_run) std::fill(drawn.begin() + long(i), drawn.begin() + long(j), 0);
+    i = j;
+  }
+}
+
+std::vector<std::pair<uint32_t, uint32_t>> runs_of(const std::vector<uint8_t>& drawn) {
+  std::vector<std::pair<uint32_t, uint32_t>> runs;
+  for (uint32_t i = 0; i < drawn.size(); ++i)
+    if (drawn[i] && (runs.empty() || runs.back().second != i))
+      runs.push_back({i, i + 1});
+    else if (drawn[i])
+      runs.back().second = i + 1;
+  return runs;
+}
+
 }  // namespace
 
-StrokeLayer skeletal_strokes(Class cls, const FallLines& lines, const FallField& field,
-                             const Image<uint8_t>& tone, const Image<float>& depth01,
-                             const std::vector<Brush>& brushes, const Palette& colors,
-                             const StrokeOptions& o) {
-  const int W = lines.width, H = lines.height;
-  const GBuffer& g = *field.gbuffer;
-  StrokeLayer out;
-  out.layer = Image<Rgba8>(W, H);
-  Image<uint32_t> occupancy(W, H, 0);  // stroke id owning each footprint pixel, 0 = free
-  Scratch scratch{Image<uint8_t>(W, H, 0), {}};
+bool Stroke::drawn(size_t i) const {
+  for (auto [a, b] : runs)
+    if (i >= a && i < b) return true;
+  return false;
+}
+
+StrokeSet skeletal_strokes(Class cls, const FallLines& lines, const FallField& field,
+                           const GBuffer& g, const Image<uint8_t>& tone,
+                           const Image<float>& depth01, size_t brush_count, const Palette& colors,
+                           const StrokeOptions& o) {
+  StrokeSet out;
+  if (brush_count == 0 || o.widths_px.empty()) return out;
+  Image<uint32_t> occupancy(lines.width, lines.height, 0);  // owning stroke id, 0 = free
   std::vector<uint8_t> drawn;
   for (size_t k = 0; k < lines.count(); ++k) {
     auto path = lines.path(k);
-    if ((*field.classes)[path[0]] != cls || brushes.empty() || o.widths_px.empty()) continue;
+    if (field.class_at(path[0]) != cls) continue;
     const uint32_t id = uint32_t(k + 1);
-    std::vector<Vec2> pos = path_positions(field, path);
+    std::vector<Vec2> pos = path_positions(field, g, path);
     const double w = std::max(
         1.0, o.widths_px[std::min(o.widths_px.size() - 1,
                                   size_t(hash_float(o.seed, id, 1) * float(o.widths_px.size())))]);
     const double fw = std::max(1.0, w - o.overlap_px);
-    const float fr = float(fw / 2);
-    const int fri = int(std::ceil(fr));
+    const Disc disc{occupancy, float(fw), float(fw / 2), int(std::ceil(float(fw / 2)))};
     // Occupancy: test the footprint at each point against earlier strokes (a stroke never
-    // blocks itself), drop visible runs shorter than min_run (specks), then mark what is
-    // kept, so the footprints of dropped specks stay free for later strokes.
+    // blocks itself), drop the specks, then mark what is kept.
     drawn.assign(pos.size(), 0);
-    auto for_disc = [&](size_t i, auto&& fn) {
-      const int cx = int(std::floor(pos[i].x)), cy = int(std::floor(pos[i].y));
-      for (int y = cy - fri; y <= cy + fri; ++y)
-        for (int x = cx - fri; x <= cx + fri; ++x) {
-          if (!occupancy.contains(x, y)) continue;
-          bool in;
-          if (fw <= 1) {
-            in = x == cx && y == cy;
-          } else {
-            const float dx = float(x) + 0.5f - pos[i].x, dy = float(y) + 0.5f - pos[i].y;
-            in = dx * dx + dy * dy <= fr * fr;
-          }
-          if (in && !fn(x, y)) return false;
-        }
-      return true;
-    };
-    for (size_t i = 0; i < pos.size(); ++i)
-      drawn[i] = for_disc(i, [&](int x, int y) { return occupancy(x, y) == 0; });
+    for (size_t i = 0; i < pos.size(); ++i) drawn[i] = disc.free(pos[i]);
     // The extension down the fall line goes on only while its footprints are free (it is
     // brushwork beyond the pruned path, never a reason to test the whole cap length).
     if (int(pos.size()) < o.extend_to_px && !pos.empty() && drawn.back()) {
       Vec2 p = pos.back();
       int px = int(std::floor(p.x)), py = int(std::floor(p.y));
-      while (int(pos.size()) < o.extend_to_px && advance(field, cls, p, px, py)) {
+      while (int(pos.size()) < o.extend_to_px && advance(field, g, cls, p, px, py) &&
+             disc.free(p)) {
         pos.push_back(p);
-        const bool free =
-            for_disc(pos.size() - 1, [&](int x, int y) { return occupancy(x, y) == 0; });
-        if (!free) {
-          pos.pop_back();
-          break;
-        }
         drawn.push_back(1);
       }
     }
-    for (size_t i = 0; i < pos.size();) {
-      if (!drawn[i]) {
-        ++i;
-        continue;
-      }
-      size_t j = i;
-      while (j < pos.size() && drawn[j]) ++j;
-      if (double(j - i) < o.min_run_px)
-        std::fill(drawn.begin() + long(i), drawn.begin() + long(j), 0);
-      i = j;
-    }
+    drop_specks(drawn, o.min_run_px);
     for (size_t i = 0; i < pos.size(); ++i) {
       if (!drawn[i]) continue;
-      for_disc(i, [&](int x, int y) {
+      disc.each(pos[i], [&](int x, int y) {
         occupancy(x, y) = id;
         return true;
       });
-      out.footprints.push_back({pos[i].x, pos[i].y, fw <= 1 ? 0.0f : fr, id});
+      out.footprints.push_back({pos[i].x, pos[i].y, fw <= 1 ? 0.0f : disc.fr, id});
     }
     if (std::find(drawn.begin(), drawn.end(), 1) == drawn.end()) continue;
-    ++out.count;
-
-    // Skeletal stroke: brush u runs along the whole path's arc length, v across its width.
-    std::vector<float> arc(pos.size(), 0);
-    for (size_t i = 1; i < pos.size(); ++i) arc[i] = arc[i - 1] + length(pos[i] - pos[i - 1]);
-    const float total = std::max(1.0f, arc.back() + 1.0f);
-    const Brush& b = brushes[std::min(brushes.size() - 1,
-                                      size_t(hash_float(o.seed, id, 2) * float(brushes.size())))];
     const uint32_t origin = path[0];
     const float d01 = depth01[origin];
     const bool shade = g.in_shade(origin);
     const int tn = tone[origin] == kNoTone ? int(kMedium) : int(tone[origin]);
-    const Rgb col = aerial(mix(colors.at(shade, tn, d01), colors.next_darker(shade, tn, d01),
-                               float(o.darken_max) * hash_float(o.seed, id, 3)),
-                           d01, o.aerial, o.haze);
-    const float hw = float(w / 2);
-    for (size_t i = 0; i < pos.size(); ++i) {
-      if (!drawn[i]) continue;
-      const Vec2 a = pos[i];
-      const Vec2 nb =
-          i + 1 < pos.size() ? pos[i + 1] : (i > 0 ? a + (a - pos[i - 1]) : a + Vec2{0, 1});
-      const Vec2 seg = nb - a;
-      const float sl = std::max(1e-3f, length(seg));
-      const Vec2 t = seg * (1.0f / sl), n{-t.y, t.x};
-      // Cover from half a step behind to half a step ahead, so runs are continuous.
-      for (float s = -0.5f * sl; s < 0.5f * sl; s += 0.5f) {
-        const Vec2 c = a + t * s;
-        const float u = (arc[i] + s + 0.5f) / total;
-        for (float off = -hw; off <= hw; off += 0.5f) {
-          const float v = (off + hw) / float(w);
-          const float alpha = b.alpha_at(u, v) * float(o.opacity);
-          const Vec2 p = c + n * off;
-          scratch.put(int(std::floor(p.x)), int(std::floor(p.y)), alpha);
-        }
-      }
-    }
-    scratch.flush(out.layer, col);
+    Stroke st;
+    st.id = id;
+    st.cls = cls;
+    st.runs = runs_of(drawn);
+    st.path = std::move(pos);
+    st.width = float(w);
+    st.opacity = float(o.opacity);
+    st.brush =
+        uint16_t(std::min(brush_count - 1, size_t(hash_float(o.seed, id, 2) * float(brush_count))));
+    st.colour = aerial(mix(colors.at(shade, tn, d01), colors.next_darker(shade, tn, d01),
+                           float(o.darken_max) * hash_float(o.seed, id, 3)),
+                       d01, o.aerial, o.haze);
+    out.strokes.push_back(std::move(st));
   }
-  int64_t cls_px = 0, covered = 0;
-  for (size_t i = 0; i < out.layer.size(); ++i)
-    if (g.is_terrain(i) && (*field.classes)[i] == cls) {
-      ++cls_px;
-      if (out.layer[i].a >= 64) ++covered;
-    }
-  out.coverage = cls_px ? double(covered) / double(cls_px) : 0;
   return out;
 }
 
-StrokeLayer water_strokes(const GBuffer& g, const Image<Class>& classes, const Image<Rgba8>& sky,
-                          const WaterOptions& o) {
+StrokeSet water_strokes(const GBuffer& g, const Image<Class>& classes, const Image<Rgba8>& sky,
+                        const WaterOptions& o) {
   const int W = g.width, H = g.height;
-  StrokeLayer out;
-  out.layer = Image<Rgba8>(W, H);
+  StrokeSet out;
   // The sky's darkest and lightest colours (2nd and 98th luminance percentiles).
   std::vector<std::pair<float, Rgb>> sk;
   for (size_t i = 0; i < sky.size(); i += 97)
@@ -204,9 +176,7 @@ StrokeLayer water_strokes(const GBuffer& g, const Image<Class>& classes, const I
   };
   const float lo = percentile(water_px * 2 / 100), hi = percentile(water_px * 98 / 100);
   const int spacing = std::max(2, int(std::lround(o.row_spacing_px)));
-  const float hw = float(std::max(1.0, o.width_px)) / 2;
-  const int reach = int(std::ceil(hw));
-  // A stroke covers each of its pixels once, so it is painted straight into the layer.
+  // Rows of strokes, each a run along the row of a random length, then a random gap.
   for (int row = 0; row * spacing < H; ++row) {
     const int y = row * spacing + int(hash_float(o.seed, uint64_t(row), 7) * float(spacing));
     if (y >= H) break;
@@ -224,35 +194,19 @@ StrokeLayer water_strokes(const GBuffer& g, const Image<Class>& classes, const I
       const int xm = std::min(W - 1, (x + xe) / 2);
       const size_t ci = g.flags.index(xm, y);
       const float lum = hi > lo ? clamp01((g.luminance[ci] - lo) / (hi - lo)) : 0.5f;
-      const Rgb col = mix(dark, light, lum);
-      const float taper = std::max(1.0f, len * 0.25f);
-      for (int dy = -reach; dy <= reach; ++dy) {
-        const int yy = y + dy;
-        if (yy < 0 || yy >= H) continue;
-        const float across = 1.0f - std::min(1.0f, std::abs(float(dy)) / (hw + 0.5f));
-        for (int xx = x; xx < xe; ++xx) {
-          const size_t j = g.flags.index(xx, yy);
-          if (!is_water(j)) continue;  // clipped to the water
-          const float s = float(xx - x) + 0.5f;
-          const float a_end = std::min({1.0f, s / taper, (float(xe - x) - s) / taper});
-          const uint8_t a = to_u8(float(o.opacity) * a_end * across);
-          if (a > 0) paint_over(out.layer[j], col, float(a) / 255.0f);
-        }
-      }
-      ++out.count;
+      Stroke st;
+      st.id = uint32_t(id);
+      st.cls = Class::water;
+      st.path = {{float(x), float(y) + 0.5f}, {float(xe), float(y) + 0.5f}};  // the row's centre
+      st.runs = {{0u, 2u}};
+      st.width = float(std::max(1.0, o.width_px));
+      st.opacity = float(o.opacity);
+      st.taper_px = std::max(1.0f, len * 0.25f);
+      st.colour = mix(dark, light, lum);
+      out.strokes.push_back(std::move(st));
       x = xe + gap;
     }
   }
-  const int64_t covered = tbb::parallel_reduce(
-      tbb::blocked_range<int>(0, H), int64_t{0},
-      [&](const tbb::blocked_range<int>& rows, int64_t n) {
-        for (int y = rows.begin(); y < rows.end(); ++y)
-          for (size_t i = g.flags.index(0, y), e = i + size_t(W); i < e; ++i)
-            n += is_water(i) && out.layer[i].a >= 64;
-        return n;
-      },
-      std::plus<>());
-  out.coverage = water_px ? double(covered) / double(water_px) : 0;
   return out;
 }
 

@@ -4,8 +4,8 @@
 #include <vector>
 
 #include "shade/palette.h"
-#include "strokes/brush.h"
 #include "strokes/fall_lines.h"
+#include "strokes/records.h"
 
 namespace panomap {
 
@@ -24,29 +24,17 @@ struct StrokeOptions {
   uint64_t seed = 1;
 };
 
-// An accepted occupancy footprint: a disc of radius r around (x, y), owned by stroke `id`.
-struct Footprint {
-  float x, y, r;
-  uint32_t id;
-};
-
-struct StrokeLayer {
-  Image<Rgba8> layer;
-  std::vector<Footprint> footprints;
-  int64_t count = 0;    // strokes with at least one visible run
-  double coverage = 0;  // share of the class's pixels under a stroke
-};
-
 // Paths are processed longest first. At each path point the occupancy footprint, a disc of
 // diameter max(1, width - overlap), is tested: where it is free it is marked and that part of
 // the brush is drawn; where it is occupied the stroke skips the point and keeps testing to
 // the path's end (notes §1.7 reading (b)). The brush is resampled to the whole path's length
-// and the stroke's width and bent along the path. Colour from the path origin's tone, light
-// or shade and distance.
-StrokeLayer skeletal_strokes(Class cls, const FallLines& lines, const FallField& field,
-                             const Image<uint8_t>& tone, const Image<float>& depth01,
-                             const std::vector<Brush>& brushes, const Palette& colors,
-                             const StrokeOptions& options);
+// and the stroke's width and bent along the path (paint_strokes). Colour from the path
+// origin's tone, light or shade (g) and distance; brush, width and darkening keyed to the id.
+// No strokes without brushes (brush_count 0).
+StrokeSet skeletal_strokes(Class cls, const FallLines& lines, const FallField& field,
+                           const GBuffer& g, const Image<uint8_t>& tone,
+                           const Image<float>& depth01, size_t brush_count, const Palette& colors,
+                           const StrokeOptions& options);
 
 struct WaterOptions {
   double row_spacing_px = 10;  // at the reference width
@@ -57,10 +45,10 @@ struct WaterOptions {
   uint64_t seed = 1;
 };
 
-// Water (§4.3 "Water"): horizontal strokes of varying length over the water pixels, clipped
-// to the water; colour between the sky's darkest and lightest colours by the water's
-// normalised base luminance.
-StrokeLayer water_strokes(const GBuffer& g, const Image<Class>& classes, const Image<Rgba8>& sky,
-                          const WaterOptions& options);
+// Water (§4.3 "Water"): horizontal strokes of varying length over the water pixels (painted
+// clipped to the water by paint_water); colour between the sky's darkest and lightest colours
+// by the water's normalised base luminance.
+StrokeSet water_strokes(const GBuffer& g, const Image<Class>& classes, const Image<Rgba8>& sky,
+                        const WaterOptions& options);
 
 }  // namespace panomap

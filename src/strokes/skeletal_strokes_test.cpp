@@ -1,4 +1,5 @@
 #include "strokes/skeletal_strokes.h"
+#include "strokes/painters.h"
 
 #include <gtest/gtest.h>
 
@@ -52,10 +53,10 @@ Slope slope(double angle_deg) {
       s.g.gradient(x, y) = {std::cos(a), std::sin(a)};
       s.g.elevation(x, y) = -(std::cos(a) * x + std::sin(a) * y);
     }
-  s.field = fall_field(s.g, s.g.classes, 0);
+  s.field = fall_field(s.g.gradient, s.g, s.g.classes, 0);
   FallLineOptions o;
   o.max_length[size_t(Class::rock)] = 70;
-  s.lines = fall_lines(s.field, o);
+  s.lines = fall_lines(s.field, s.g.elevation, s.g, o);
   return s;
 }
 
@@ -66,9 +67,9 @@ TEST(SkeletalStrokes, FootprintsNeverOverlap) {
   StrokeOptions o;
   Image<uint8_t> tone(200, 160, kMedium);
   Image<float> d01(200, 160, 0.0f);
-  StrokeLayer l =
-      skeletal_strokes(Class::rock, s.lines, s.field, tone, d01, {solid_brush()}, Palette{}, o);
-  ASSERT_GT(l.count, 20);
+  const StrokeSet l =
+      skeletal_strokes(Class::rock, s.lines, s.field, s.g, tone, d01, 1, Palette{}, o);
+  ASSERT_GT(l.strokes.size(), 20u);
   std::map<uint32_t, uint32_t> owner;  // pixel -> stroke
   for (const Footprint& f : l.footprints) {
     const int cx = int(std::floor(f.x)), cy = int(std::floor(f.y)), ri = int(std::ceil(f.r));
@@ -83,7 +84,36 @@ TEST(SkeletalStrokes, FootprintsNeverOverlap) {
         ASSERT_TRUE(fresh || it->second == f.id) << "pixel " << x << "," << y << " in two strokes";
       }
   }
-  EXPECT_GT(l.coverage, 0.8);
+  const Image<Rgba8> layer = paint_strokes(l.strokes, {solid_brush()}, 200, 160);
+  EXPECT_GT(coverage(layer, class_mask(s.g.flags, s.g.classes, Class::rock)), 0.8);
+}
+
+// The records are what the painter draws: every visible run lies on the path, runs are in
+// order and disjoint, and every path point of a visible run has its footprint.
+TEST(SkeletalStrokes, RecordsHoldTheirVisibleRuns) {
+  Slope s = slope(40);
+  StrokeOptions o;
+  Image<uint8_t> tone(200, 160, kMedium);
+  Image<float> d01(200, 160, 0.0f);
+  const StrokeSet l =
+      skeletal_strokes(Class::rock, s.lines, s.field, s.g, tone, d01, 3, Palette{}, o);
+  ASSERT_FALSE(l.strokes.empty());
+  size_t drawn_points = 0;
+  for (const Stroke& st : l.strokes) {
+    ASSERT_FALSE(st.runs.empty()) << "a record without a visible run";
+    EXPECT_LT(st.brush, 3);
+    EXPECT_GE(st.width, 3.0f);
+    for (size_t r = 0; r < st.runs.size(); ++r) {
+      EXPECT_LT(st.runs[r].first, st.runs[r].second);
+      EXPECT_LE(st.runs[r].second, st.path.size());
+      if (r > 0) {
+        EXPECT_LT(st.runs[r - 1].second, st.runs[r].first) << "runs touch or overlap";
+      }
+      EXPECT_GE(double(st.runs[r].second - st.runs[r].first), o.min_run_px);
+      drawn_points += st.runs[r].second - st.runs[r].first;
+    }
+  }
+  EXPECT_EQ(drawn_points, l.footprints.size());
 }
 
 // A brush that is dense along its spine and fades across, so a stroke's direction shows.
@@ -104,9 +134,9 @@ TEST(SkeletalStrokes, FollowTheFallLines) {
     StrokeOptions o;
     o.widths_px = {5};
     o.overlap_px = 0;
-    StrokeLayer l =
-        skeletal_strokes(Class::rock, s.lines, s.field, tone, d01, {ridge_brush()}, Palette{}, o);
-    double err = std::abs(orientation(l.layer) - angle);
+    const StrokeSet l =
+        skeletal_strokes(Class::rock, s.lines, s.field, s.g, tone, d01, 1, Palette{}, o);
+    double err = std::abs(orientation(paint_strokes(l.strokes, {ridge_brush()}, 200, 160)) - angle);
     err = std::min(err, 180 - err);
     EXPECT_LT(err, 5.0) << angle;
     // And geometrically: consecutive footprints of one stroke step along the fall line.
@@ -140,13 +170,18 @@ TEST(WaterStrokes, HorizontalAndClippedToTheWater) {
   o.min_length_px = 10;
   o.max_length_px = 40;
   o.width_px = 2;
-  StrokeLayer l = water_strokes(g, g.classes, sky, o);
-  ASSERT_GT(l.count, 30);
-  for (size_t i = 0; i < l.layer.size(); ++i)
-    if (l.layer[i].a > 0) {
+  const StrokeSet l = water_strokes(g, g.classes, sky, o);
+  ASSERT_GT(l.strokes.size(), 30u);
+  for (const Stroke& st : l.strokes) {
+    ASSERT_EQ(st.path.size(), 2u);
+    EXPECT_EQ(st.path[0].y, st.path[1].y) << "water strokes are horizontal";
+  }
+  const Image<Rgba8> layer = paint_water(l.strokes, class_mask(g.flags, g.classes, Class::water));
+  for (size_t i = 0; i < layer.size(); ++i)
+    if (layer[i].a > 0) {
       ASSERT_EQ(g.classes[i], Class::water);
     }
-  double o_deg = orientation(l.layer);
+  double o_deg = orientation(layer);
   EXPECT_LT(std::min(o_deg, 180 - o_deg), 2.0);
 }
 

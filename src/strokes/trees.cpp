@@ -1,7 +1,5 @@
 #include "strokes/trees.h"
 
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -53,67 +51,37 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
   return seeds;
 }
 
-Image<Rgba8> paint_trees(const std::vector<TreeSeed>& seeds, const Image<float>& depth01,
-                         const std::array<std::vector<Brush>, kClassCount>& brushes,
-                         const std::array<Palette, kClassCount>& colors, const TreeOptions& o,
-                         int W, int H) {
-  Image<Rgba8> layer(W, H);
-  // Back to front: far trees first, so near ones overlap them.
+std::vector<Tree> tree_records(const std::vector<TreeSeed>& seeds, const Image<float>& depth01,
+                               const std::array<size_t, kClassCount>& brush_counts,
+                               const std::array<Palette, kClassCount>& colors,
+                               const TreeOptions& o) {
+  // Back to front: far trees first, so near ones overlap them (texel occlusion, principle 3).
   std::vector<uint32_t> order(seeds.size());
   std::iota(order.begin(), order.end(), 0u);
   std::stable_sort(order.begin(), order.end(),
                    [&](uint32_t a, uint32_t b) { return seeds[a].distance > seeds[b].distance; });
-  struct Stamp {
-    const Brush* brush;
-    Rgb col;
-    float x0, y0, bw, bh;
-    int ix0, iy0, ix1, iy1;
-  };
-  std::vector<Stamp> stamps;
-  stamps.reserve(order.size());
+  std::vector<Tree> trees;
+  trees.reserve(order.size());
   for (uint32_t k : order) {
     const TreeSeed& t = seeds[k];
-    const auto& set = brushes[size_t(t.cls)];
-    if (set.empty()) continue;
-    const Brush& b =
-        set[std::min(set.size() - 1, size_t(hash_float(o.seed, t.index, 1) * float(set.size())))];
-    const float d01 = depth01[layer.index(int(t.x), int(t.y))];
+    const size_t n = brush_counts[size_t(t.cls)];
+    if (n == 0) continue;
+    const float d01 = depth01[depth01.index(int(t.x), int(t.y))];
     const Palette& pal = colors[size_t(t.cls)];
-    const Rgb base = pal.at(t.shade, t.tone, d01);
-    const Rgb col = aerial(mix(base, pal.next_darker(t.shade, t.tone, d01),
-                               float(o.darken_max) * hash_float(o.seed, t.index, 2)),
-                           d01, o.aerial, o.haze);
-    const float bw = std::max(1.0f, float(o.brush_width_px) * t.scale);
-    const float bh = bw * b.aspect();
-    // Anchored bottom-centre on the seed.
-    const float x0 = t.x - bw / 2, y0 = t.y - bh;
-    const int ix0 = std::max(0, int(std::floor(x0))), iy0 = std::max(0, int(std::floor(y0)));
-    const int ix1 = std::min(W, int(std::ceil(x0 + bw))), iy1 = std::min(H, int(std::ceil(t.y)));
-    if (ix0 < ix1 && iy0 < iy1) stamps.push_back({&b, col, x0, y0, bw, bh, ix0, iy0, ix1, iy1});
+    Tree tree;
+    tree.id = t.index;
+    tree.x = t.x;
+    tree.y = t.y;
+    tree.width = std::max(1.0f, float(o.brush_width_px) * t.scale);
+    tree.distance = t.distance;
+    tree.cls = t.cls;
+    tree.brush = uint16_t(std::min(n - 1, size_t(hash_float(o.seed, t.index, 1) * float(n))));
+    tree.colour = aerial(mix(pal.at(t.shade, t.tone, d01), pal.next_darker(t.shade, t.tone, d01),
+                             float(o.darken_max) * hash_float(o.seed, t.index, 2)),
+                         d01, o.aerial, o.haze);
+    trees.push_back(tree);
   }
-  // Rows in bands, painted in parallel: each band composites, in the same back-to-front
-  // order, every tree that reaches into it, so each pixel gets exactly the serial result.
-  constexpr int kBand = 32;
-  const int bands = (H + kBand - 1) / kBand;
-  std::vector<std::vector<uint32_t>> in_band(size_t(std::max(0, bands)));
-  for (uint32_t k = 0; k < stamps.size(); ++k)
-    for (int band = stamps[k].iy0 / kBand; band <= (stamps[k].iy1 - 1) / kBand; ++band)
-      in_band[size_t(band)].push_back(k);
-  tbb::parallel_for(0, bands, [&](int band) {
-    const int by0 = band * kBand, by1 = std::min(H, by0 + kBand);
-    for (uint32_t k : in_band[size_t(band)]) {
-      const Stamp& st = stamps[k];
-      for (int y = std::max(by0, st.iy0); y < std::min(by1, st.iy1); ++y)
-        for (int x = st.ix0; x < st.ix1; ++x) {
-          const float u = (float(x) + 0.5f - st.x0) / st.bw, v = (float(y) + 0.5f - st.y0) / st.bh;
-          if (u < 0 || u > 1 || v < 0 || v > 1) continue;
-          const float a = st.brush->alpha_at(u, v);
-          if (a <= 0.004f) continue;
-          paint_over(layer(x, y), st.col * st.brush->tone_at(u, v), a);
-        }
-    }
-  });
-  return layer;
+  return trees;
 }
 
 double density_cv(const std::vector<uint32_t>& trees, const GBuffer& g, const Image<Class>& classes,
@@ -179,6 +147,15 @@ std::vector<uint32_t> jittered_tree_pixels(const GBuffer& g, const Image<Class>&
       if (g.is_terrain(p) && is_forest(classes[p])) out.push_back(uint32_t(p));
     }
   return out;
+}
+
+ForestStats forest_stats(const std::vector<TreeSeed>& seeds, const GBuffer& g,
+                         const Image<Class>& classes, double focal_px, uint64_t seed) {
+  std::vector<uint32_t> px;
+  px.reserve(seeds.size());
+  for (const auto& t : seeds) px.push_back(uint32_t(g.flags.index(int(t.x), int(t.y))));
+  return {density_cv(px, g, classes, focal_px),
+          density_cv(jittered_tree_pixels(g, classes, seeds.size(), seed), g, classes, focal_px)};
 }
 
 }  // namespace panomap

@@ -5,8 +5,8 @@
 
 #include "render/gbuffer.h"
 #include "shade/palette.h"
-#include "strokes/brush.h"
 #include "strokes/fall_lines.h"
+#include "strokes/records.h"
 
 namespace panomap {
 
@@ -53,18 +53,27 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
                                  const Image<Class>& classes, const Image<uint8_t>& tone,
                                  const Image<float>& depth01, const TreeOptions& options);
 
-// Paints the tree brushes back to front (texel occlusion, principle 3), anchored bottom-centre,
-// upright; one brush picked at random per tree; colour from the class's 12 tree colours.
-Image<Rgba8> paint_trees(const std::vector<TreeSeed>& seeds, const Image<float>& depth01,
-                         const std::array<std::vector<Brush>, kClassCount>& brushes,
-                         const std::array<Palette, kClassCount>& colors, const TreeOptions& options,
-                         int width, int height);
+// The trees to paint, back to front: per seed one of its class's brush_counts brushes and a
+// colour from the class's 12 tree colours (darkened at random, faded by aerial perspective),
+// each keyed to the seed's id. Seeds of a class without brushes are left out.
+std::vector<Tree> tree_records(const std::vector<TreeSeed>& seeds, const Image<float>& depth01,
+                               const std::array<size_t, kClassCount>& brush_counts,
+                               const std::array<Palette, kClassCount>& colors,
+                               const TreeOptions& options);
 
 // Coefficient of variation of trees per square metre of rendered surface across the deciles
 // of dot(-ray, n) over forest pixels (issue: density_cv; notes A15).
 // A pixel's rendered surface area is t^2 / (focal^2 * facing).
 double density_cv(const std::vector<uint32_t>& tree_pixels, const GBuffer& g,
                   const Image<Class>& classes, double focal_px);
+// The forest's evenness on the surface (Fig. 15): density_cv of the seeds, and of image-space
+// jittered samples of the same count (seeded by `seed`) for comparison.
+struct ForestStats {
+  double density_cv = 0, jittered_density_cv = 0;
+};
+ForestStats forest_stats(const std::vector<TreeSeed>& seeds, const GBuffer& g,
+                         const Image<Class>& classes, double focal_px, uint64_t seed);
+
 // Image-space stratified jittered sampling of the forest with about `count` trees, the
 // paper's Fig. 15 comparison.
 std::vector<uint32_t> jittered_tree_pixels(const GBuffer& g, const Image<Class>& classes,

@@ -1,4 +1,5 @@
 #include "strokes/trees.h"
+#include "strokes/painters.h"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
@@ -28,8 +29,8 @@ Forest forest(int w, int h) {
     }
   FallLineOptions o;
   o.max_length[size_t(Class::evergreen)] = o.max_length[size_t(Class::deciduous)] = 50;
-  FallField field = fall_field(f.g, f.g.classes, 0);
-  f.lines = fall_lines(field, o);
+  FallField field = fall_field(f.g.gradient, f.g, f.g.classes, 0);
+  f.lines = fall_lines(field, f.g.elevation, f.g, o);
   f.tone = Image<uint8_t>(w, h, kMedium);
   f.depth01 = Image<float>(w, h, 0.0f);
   for (int y = 0; y < h; ++y)
@@ -88,12 +89,14 @@ TEST(TreeSeeds, SameTreesLayerForOneAndTwoThreads) {
   {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
     auto s = tree_seeds(f.lines, f.g, f.g.classes, f.tone, f.depth01, o);
-    a = paint_trees(s, f.depth01, brushes, colors, o, 160, 120);
+    a = paint_trees(tree_records(s, f.depth01, {0, 0, 0, 0, 1, 2, 0}, colors, o), brushes, 160,
+                    120);
   }
   {
     tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
     auto s = tree_seeds(f.lines, f.g, f.g.classes, f.tone, f.depth01, o);
-    c = paint_trees(s, f.depth01, brushes, colors, o, 160, 120);
+    c = paint_trees(tree_records(s, f.depth01, {0, 0, 0, 0, 1, 2, 0}, colors, o), brushes, 160,
+                    120);
   }
   EXPECT_EQ(a, c);
 }
@@ -123,7 +126,8 @@ TEST(TreeSeeds, FarTreesFadeIntoTheHaze) {
   seeds[0].distance = 1;
   seeds[1].distance = 2;
   seeds[1].index = 1;
-  const Image<Rgba8> l = paint_trees(seeds, f.depth01, brushes, colors, o, 160, 120);
+  const Image<Rgba8> l = paint_trees(
+      tree_records(seeds, f.depth01, {0, 0, 0, 0, 1, 1, 0}, colors, o), brushes, 160, 120);
   const Rgba8 near = l(80, 117), far = l(80, 6);
   EXPECT_EQ(near.a, 255);
   EXPECT_LT(near.r, 10);

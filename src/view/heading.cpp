@@ -48,8 +48,7 @@ double choose_heading(const Terrain& t, const SurfaceOptions& surface, const Cam
     const double top = co.sky_band * height;
     for (const Vec3& p : pts) {
       double x, y;
-      if (!cam.project(to_d(p), x, y) || x < 0 || x >= width || y < top || y >= height)
-        continue;
+      if (!cam.project(to_d(p), x, y) || x < 0 || x >= width || y < top || y >= height) continue;
       hit[size_t(int((y - top) / (height - top) * kGy) * kGx + int(x / width * kGx))] = 1;
     }
     const double fill = double(std::count(hit.begin(), hit.end(), 1)) / double(hit.size());

@@ -1,4 +1,4 @@
-#include "compose/image_io.h"
+#include "io/image_io.h"
 
 #include <OpenImageIO/imageio.h>
 #include <unistd.h>

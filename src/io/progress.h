@@ -1,0 +1,35 @@
+// Progress of a render: on a terminal one bar over the stages with an ETA from each stage's
+// typical share of a poster render; otherwise a plain log line per stage; nothing when quiet.
+// It also keeps each stage's time for the --stats report.
+#pragma once
+#include <chrono>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace panomap {
+
+class Progress {
+ public:
+  explicit Progress(bool quiet);
+  ~Progress();
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
+  // Marks the end of stage `name`: its time is the time since the previous mark.
+  void stage(const std::string& name);
+  double total() const;
+  const std::vector<std::pair<std::string, double>>& stages() const { return stages_; }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  bool quiet_, tty_;
+  bool drawn_ = false;
+  double done_ = 0;
+  Clock::time_point start_, last_;
+  std::vector<std::pair<std::string, double>> stages_;
+};
+
+// Peak resident memory of this process so far, MB.
+double peak_rss_mb();
+
+}  // namespace panomap

@@ -1,0 +1,130 @@
+#include "io/report.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <string>
+
+namespace panomap {
+namespace {
+
+// 6 significant digits, as the report has always carried (a whole number as an integer, as
+// %g writes it); not finite -> null.
+Json num(double v) {
+  if (!std::isfinite(v)) return nullptr;
+  const std::string s = fmt::format("{:.6g}", v);
+  if (s.find_first_of(".e") == std::string::npos) return std::stoll(s);
+  return std::stod(s);
+}
+
+Json vec3(Vec3d v) {
+  return Json::array({num(v.x), num(v.y), num(v.z)});
+}
+
+}  // namespace
+
+std::array<double, kClassCount> class_shares(const Terrain& t) {
+  std::array<double, kClassCount> n{};
+  double total = 0;
+  for (size_t i = 0; i < t.classes.size(); ++i)
+    if (t.state[i] != CellState::outside) {
+      n[size_t(t.classes[i])] += 1;
+      total += 1;
+    }
+  for (double& v : n) v = total > 0 ? v / total : 0;
+  return n;
+}
+
+Json view_report(const Terrain& t, const Camera& c, const Light& light, double shade_fraction) {
+  Json j;
+  j["input"] = {{"width", t.source_width},
+                {"height", t.source_height},
+                {"crs", t.source_crs_name},
+                {"metres_per_pixel", num(std::sqrt(t.dx * t.dy))},
+                {"grid_width", t.height.width()},
+                {"grid_height", t.height.height()},
+                {"elevation_min_m", num(t.min_height)},
+                {"elevation_max_m", num(t.max_height)},
+                {"nodata_fraction", num(t.nodata_fraction)}};
+  const auto shares = class_shares(t);
+  Json classes = Json::object(), codes = Json::object();
+  for (int k = 1; k < kClassCount; ++k)
+    classes[std::string(kClassNames[size_t(k)])] = num(shares[size_t(k)]);
+  for (int k = 0; k < kClassCount; ++k) codes[std::string(kClassNames[size_t(k)])] = k;
+  j["classes"] = classes;
+  j["class_codes"] = codes;
+  j["camera"] = {{"heading_deg", num(c.heading_deg)},
+                 {"tilt_deg", num(c.tilt_deg)},
+                 {"fov_deg", num(c.fov_deg)},
+                 {"distance_m", num(c.distance_m)},
+                 {"eye", vec3(c.eye)},
+                 {"target", vec3(c.target)}};
+  j["light"] = {{"azimuth_deg", num(light.azimuth_deg)},
+                {"altitude_deg", num(light.altitude_deg)},
+                {"shade_fraction", num(shade_fraction)}};
+  return j;
+}
+
+Json tone_report(const ToneStats& stats) {
+  Json j = Json::object();
+  for (int k = 1; k < kClassCount; ++k) {
+    Json cls = Json::object();
+    for (int sh = 0; sh < 2; ++sh) {
+      const auto& st = stats.sets[size_t(k)][size_t(sh)];
+      Json fractions = Json::array();
+      for (double f : st.fractions) fractions.push_back(num(f));
+      cls[sh ? "shade" : "light"] = {{"count", st.count}, {"fractions", fractions}};
+    }
+    j[std::string(kClassNames[size_t(k)])] = cls;
+  }
+  return j;
+}
+
+Json fall_line_report(const FallLines& lines) {
+  size_t total = 0;
+  for (size_t k = 0; k < lines.count(); ++k) total += lines.length(k);
+  return {{"count", int64_t(lines.count())},
+          {"mean_length_px", num(lines.count() ? double(total) / double(lines.count()) : 0.0)}};
+}
+
+Json forest_report(size_t trees, const ForestStats& f) {
+  return {{"count", int64_t(trees)},
+          {"density_cv", num(f.density_cv)},
+          {"jittered_density_cv", num(f.jittered_density_cv)}};
+}
+
+Json stroke_report(size_t count, double coverage) {
+  return {{"count", int64_t(count)}, {"coverage", num(coverage)}};
+}
+
+Json timing_report(const std::vector<std::pair<std::string, double>>& stages, double total) {
+  Json j = Json::object();
+  for (const auto& [name, sec] : stages) j[name] = num(sec);
+  j["total"] = num(total);
+  return j;
+}
+
+std::string info_text(const Terrain& t, const Camera& c, const Light& light, double probe_shade) {
+  std::string txt;
+  txt += fmt::format("raster          {} x {} cells\n", t.source_width, t.source_height);
+  txt += fmt::format("crs             {}\n", t.source_crs_name);
+  txt += fmt::format("prepared grid   {} x {} cells, {:.2f} x {:.2f} m per cell ({})\n",
+                     t.height.width(), t.height.height(), t.dx, t.dy,
+                     t.georef.has_crs ? t.georef.crs_name : "no CRS");
+  txt += fmt::format("elevation       {:.1f} .. {:.1f} m\n", t.min_height, t.max_height);
+  txt += fmt::format("nodata          {:.2f} %\n", 100 * t.nodata_fraction);
+  const auto shares = class_shares(t);
+  txt += "classes        ";
+  for (int k = 1; k < kClassCount; ++k)
+    txt += fmt::format(" {} {:.1f} %", kClassNames[size_t(k)], 100.0 * shares[size_t(k)]);
+  txt += "\n";
+  txt += fmt::format(
+      "camera          heading {:.1f} deg, tilt {:.1f} deg, fov {:.2f} deg, distance {:.0f} m\n",
+      c.heading_deg, c.tilt_deg, c.fov_deg, c.distance_m);
+  txt += fmt::format(
+      "light           azimuth {:.1f} deg, altitude {:.1f} deg, shade {:.1f} % (probe)\n",
+      light.azimuth_deg, light.altitude_deg, 100 * probe_shade);
+  return txt;
+}
+
+}  // namespace panomap

@@ -1,0 +1,37 @@
+// The --stats report and the `info` summary, built as data (nlohmann::ordered_json, keys in
+// the order docs/stats.schema.json lists them). Numbers keep 6 significant digits.
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "shade/tone.h"
+#include "strokes/fall_lines.h"
+#include "strokes/trees.h"
+#include "terrain/terrain.h"
+#include "view/camera.h"
+#include "view/light.h"
+
+namespace panomap {
+
+using Json = nlohmann::ordered_json;
+
+// input, classes, class_codes, camera and light: what `info` and `render` both report.
+Json view_report(const Terrain& terrain, const Camera& camera, const Light& light,
+                 double shade_fraction);
+// Per class, in light and in shade: pixels and the light/medium/dark shares.
+Json tone_report(const ToneStats& stats);
+Json fall_line_report(const FallLines& lines);
+Json forest_report(size_t trees, const ForestStats& stats);
+// count and coverage of one stroke layer
+Json stroke_report(size_t count, double coverage);
+Json timing_report(const std::vector<std::pair<std::string, double>>& stages, double total);
+
+// The human summary `panomap info` prints.
+std::string info_text(const Terrain& terrain, const Camera& camera, const Light& light,
+                      double probe_shade);
+
+// Share of the valid (not left-out) DEM cells in each class.
+std::array<double, kClassCount> class_shares(const Terrain& terrain);
+
+}  // namespace panomap

@@ -1,0 +1,181 @@
+#include "strokes/painters.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+#include "render/gbuffer.h"
+
+namespace panomap {
+namespace {
+
+// Accumulates one stroke's alpha as a max, then composites it over the layer in one go.
+struct Scratch {
+  Image<uint8_t> alpha;
+  std::vector<uint32_t> touched;
+  void put(int x, int y, float a) {
+    if (!alpha.contains(x, y) || a <= 0) return;
+    uint8_t& d = alpha(x, y);
+    uint8_t v = to_u8(a);
+    if (d == 0 && v > 0) touched.push_back(uint32_t(alpha.index(x, y)));
+    d = std::max(d, v);
+  }
+  void flush(Image<Rgba8>& layer, Rgb col) {
+    for (uint32_t i : touched) {
+      paint_over(layer[i], col, alpha[i] / 255.0f);
+      alpha[i] = 0;
+    }
+    touched.clear();
+  }
+};
+
+void paint_skeletal(const Stroke& st, const Brush& b, std::vector<uint8_t>& drawn,
+                    Scratch& scratch) {
+  const std::vector<Vec2>& pos = st.path;
+  drawn.assign(pos.size(), 0);
+  for (auto [first, last] : st.runs) std::fill(drawn.begin() + first, drawn.begin() + last, 1);
+  std::vector<float> arc(pos.size(), 0);
+  for (size_t i = 1; i < pos.size(); ++i) arc[i] = arc[i - 1] + length(pos[i] - pos[i - 1]);
+  const float total = std::max(1.0f, arc.back() + 1.0f);
+  const float w = st.width, hw = w / 2;
+  for (size_t i = 0; i < pos.size(); ++i) {
+    if (!drawn[i]) continue;
+    const Vec2 a = pos[i];
+    const Vec2 nb =
+        i + 1 < pos.size() ? pos[i + 1] : (i > 0 ? a + (a - pos[i - 1]) : a + Vec2{0, 1});
+    const Vec2 seg = nb - a;
+    const float sl = std::max(1e-3f, length(seg));
+    const Vec2 t = seg * (1.0f / sl), n{-t.y, t.x};
+    // Cover from half a step behind to half a step ahead, so runs are continuous.
+    for (float s = -0.5f * sl; s < 0.5f * sl; s += 0.5f) {
+      const Vec2 c = a + t * s;
+      const float u = (arc[i] + s + 0.5f) / total;
+      for (float off = -hw; off <= hw; off += 0.5f) {
+        const float v = (off + hw) / w;
+        const float alpha = b.alpha_at(u, v) * st.opacity;
+        const Vec2 p = c + n * off;
+        scratch.put(int(std::floor(p.x)), int(std::floor(p.y)), alpha);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+Image<Rgba8> paint_strokes(const std::vector<Stroke>& strokes, const std::vector<Brush>& brushes,
+                           int W, int H) {
+  Image<Rgba8> layer(W, H);
+  Scratch scratch{Image<uint8_t>(W, H, 0), {}};
+  std::vector<uint8_t> drawn;
+  for (const Stroke& st : strokes) {
+    if (st.path.empty() || st.brush >= brushes.size()) continue;
+    paint_skeletal(st, brushes[st.brush], drawn, scratch);
+    scratch.flush(layer, st.colour);
+  }
+  return layer;
+}
+
+Image<Rgba8> paint_water(const std::vector<Stroke>& strokes, const Image<uint8_t>& water) {
+  const int W = water.width(), H = water.height();
+  Image<Rgba8> layer(W, H);
+  // A stroke covers each of its pixels once, so it is painted straight into the layer.
+  for (const Stroke& st : strokes) {
+    const int x = int(st.path.front().x), xe = int(st.path.back().x);
+    const int y = int(std::floor(st.path.front().y));
+    const float hw = st.width / 2;
+    const int reach = int(std::ceil(hw));
+    for (int dy = -reach; dy <= reach; ++dy) {
+      const int yy = y + dy;
+      if (yy < 0 || yy >= H) continue;
+      const float across = 1.0f - std::min(1.0f, std::abs(float(dy)) / (hw + 0.5f));
+      for (int xx = x; xx < xe; ++xx) {
+        const size_t j = water.index(xx, yy);
+        if (!water[j]) continue;  // clipped to the water
+        const float s = float(xx - x) + 0.5f;
+        const float a_end = std::min({1.0f, s / st.taper_px, (float(xe - x) - s) / st.taper_px});
+        const uint8_t a = to_u8(st.opacity * a_end * across);
+        if (a > 0) paint_over(layer[j], st.colour, float(a) / 255.0f);
+      }
+    }
+  }
+  return layer;
+}
+
+Image<Rgba8> paint_trees(const std::vector<Tree>& trees,
+                         const std::array<std::vector<Brush>, kClassCount>& brushes, int W, int H) {
+  Image<Rgba8> layer(W, H);
+  struct Stamp {
+    const Brush* brush;
+    Rgb col;
+    float x0, y0, bw, bh;
+    int ix0, iy0, ix1, iy1;
+  };
+  std::vector<Stamp> stamps;
+  stamps.reserve(trees.size());
+  for (const Tree& t : trees) {
+    const auto& set = brushes[size_t(t.cls)];
+    if (t.brush >= set.size()) continue;
+    const Brush& b = set[t.brush];
+    const float bw = t.width, bh = bw * b.aspect();
+    const float x0 = t.x - bw / 2, y0 = t.y - bh;  // anchored bottom-centre on the seed
+    const int ix0 = std::max(0, int(std::floor(x0))), iy0 = std::max(0, int(std::floor(y0)));
+    const int ix1 = std::min(W, int(std::ceil(x0 + bw))), iy1 = std::min(H, int(std::ceil(t.y)));
+    if (ix0 < ix1 && iy0 < iy1)
+      stamps.push_back({&b, t.colour, x0, y0, bw, bh, ix0, iy0, ix1, iy1});
+  }
+  constexpr int kBand = 32;
+  const int bands = (H + kBand - 1) / kBand;
+  std::vector<std::vector<uint32_t>> in_band(size_t(std::max(0, bands)));
+  for (uint32_t k = 0; k < stamps.size(); ++k)
+    for (int band = stamps[k].iy0 / kBand; band <= (stamps[k].iy1 - 1) / kBand; ++band)
+      in_band[size_t(band)].push_back(k);
+  tbb::parallel_for(0, bands, [&](int band) {
+    const int by0 = band * kBand, by1 = std::min(H, by0 + kBand);
+    for (uint32_t k : in_band[size_t(band)]) {
+      const Stamp& st = stamps[k];
+      for (int y = std::max(by0, st.iy0); y < std::min(by1, st.iy1); ++y)
+        for (int x = st.ix0; x < st.ix1; ++x) {
+          const float u = (float(x) + 0.5f - st.x0) / st.bw, v = (float(y) + 0.5f - st.y0) / st.bh;
+          if (u < 0 || u > 1 || v < 0 || v > 1) continue;
+          const float a = st.brush->alpha_at(u, v);
+          if (a <= 0.004f) continue;
+          paint_over(layer(x, y), st.col * st.brush->tone_at(u, v), a);
+        }
+    }
+  });
+  return layer;
+}
+
+Image<uint8_t> class_mask(const Image<uint8_t>& gflags, const Image<Class>& classes, Class cls) {
+  Image<uint8_t> m(gflags.width(), gflags.height());
+  tbb::parallel_for(0, m.height(), [&](int y) {
+    for (size_t i = m.index(0, y), e = i + size_t(m.width()); i < e; ++i)
+      m[i] = !(gflags[i] & kSky) && classes[i] == cls;
+  });
+  return m;
+}
+
+double coverage(const Image<Rgba8>& layer, const Image<uint8_t>& mask) {
+  using Counts = std::pair<int64_t, int64_t>;
+  const Counts n = tbb::parallel_reduce(
+      tbb::blocked_range<int>(0, mask.height()), Counts{0, 0},
+      [&](const tbb::blocked_range<int>& rows, Counts c) {
+        for (int y = rows.begin(); y < rows.end(); ++y)
+          for (size_t i = mask.index(0, y), e = i + size_t(mask.width()); i < e; ++i)
+            if (mask[i]) {
+              ++c.first;
+              c.second += layer[i].a >= 64;
+            }
+        return c;
+      },
+      [](Counts a, Counts b) {
+        return Counts{a.first + b.first, a.second + b.second};
+      });
+  return n.first ? double(n.second) / double(n.first) : 0;
+}
+
+}  // namespace panomap

@@ -1,0 +1,53 @@
+// Strokes as data (paper §4.3): what the stroke stages decide, before any pixel is painted.
+// The painters (painters.h) turn these records into the raster layers; vector output, tiles
+// and animation read the same records. Every random choice is keyed to the record's id.
+#pragma once
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "core/color.h"
+#include "core/vec.h"
+#include "terrain/classes.h"
+
+namespace panomap {
+
+// One rock, snow or water stroke.
+struct Stroke {
+  uint32_t id = 0;  // rock/snow: the fall line's id (1-based); water: y * width + x of its start
+  Class cls = Class::none;
+  std::vector<Vec2> path;  // centre line, pixels (pixel centres at +0.5)
+  // Visible runs [first, last) of path points, in order: occupancy and the dropped specks
+  // leave the rest of the path undrawn, but the brush still spans the whole path.
+  std::vector<std::pair<uint32_t, uint32_t>> runs;
+  float width = 1;     // across the path, pixels
+  float opacity = 1;   // times the brush's alpha
+  float taper_px = 0;  // water: fade at each end, pixels; 0 = the brush's own shape
+  uint16_t brush = 0;  // index into the class's brushes (unused for water)
+  Rgb colour{};
+  bool drawn(size_t i) const;  // whether path point i lies in a visible run
+};
+
+// An accepted occupancy footprint: a disc of radius r around (x, y), owned by stroke `id`.
+struct Footprint {
+  float x, y, r;
+  uint32_t id;
+};
+
+struct StrokeSet {
+  std::vector<Stroke> strokes;        // in painting order
+  std::vector<Footprint> footprints;  // rock and snow only
+};
+
+// One tree (Algorithm 2's seed, with its brush and colour chosen).
+struct Tree {
+  uint32_t id = 0;     // placement order of its seed
+  float x = 0, y = 0;  // where the brush stands, bottom-centre (the seed pixel's centre)
+  float width = 1;     // brush width, pixels; its height follows the brush's aspect
+  float distance = 0;  // ray distance, metres
+  Class cls = Class::none;
+  uint16_t brush = 0;  // index into the class's brushes
+  Rgb colour{};
+};
+
+}  // namespace panomap
