@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <memory>
 
 #include "app/config.h"
@@ -61,13 +62,15 @@ void BM_BaseShading(benchmark::State& state) {
 }
 BENCHMARK(BM_BaseShading)->Unit(benchmark::kMillisecond)->Apply(panomap::bench::median_of_3);
 
+// The CLI's parameters: the caps at the poster's width and the automatic field smoothing.
 void BM_FallLines(benchmark::State& state) {
   Poster& p = poster();
-  FallLineOptions o;
-  for (Class c : {Class::rock, Class::snow}) o.max_length[size_t(c)] = 70;
-  for (Class c : {Class::evergreen, Class::deciduous}) o.max_length[size_t(c)] = 50;
+  Config c = p.config;
+  c.width = p.camera.width;
+  const FallLineOptions o = fall_line_options(at_output_size(c));
+  const int radius = one_cell_px(p.camera, std::sqrt(p.terrain.dx * p.terrain.dy));
   for (auto _ : state) {
-    FallField f = fall_field(p.g.gradient, p.g, p.g.classes, 5);
+    FallField f = fall_field(p.g.gradient, p.g, p.g.classes, radius);
     FallLines l = fall_lines(f, p.g.elevation, p.g, o);
     benchmark::DoNotOptimize(l.pixels.data());
   }

@@ -176,13 +176,6 @@ Prepared prepare(const RenderRequest& rq, Progress& progress) {
   return s;
 }
 
-// One DEM cell in image pixels at the terrain centre: the staircase size of the class raster
-// and the scale of the direction field's noise; the automatic smoothing radii (notes §5.1).
-int one_cell_px(const Camera& camera, const Terrain& t) {
-  const double magnification = camera.focal_px * std::sqrt(t.dx * t.dy) / camera.distance_m;
-  return std::clamp(int(std::lround(magnification)), 1, 8);
-}
-
 // Base colours with their silhouettes (paper §4.2, principle 4).
 Image<Rgba8> base_layer(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
                         const Image<float>& depth01, const BaseOptions& o) {
@@ -239,7 +232,7 @@ Report render_painting(const RenderRequest& rq) {
       render(*s.scene, s.surface, s.camera, s.light.light, with_normals(c.render, layers), c.seed);
   s.scene.reset();  // free the BVH before the stroke stages
   progress.stage("gbuffer");
-  const int auto_radius = one_cell_px(s.camera, s.terrain);
+  const int auto_radius = one_cell_px(s.camera, std::sqrt(s.terrain.dx * s.terrain.dy));
   const Image<Class> classes =
       smooth_class_boundaries(g, or_auto(c.smoothing_radius_px, auto_radius));
   progress.stage("smoothing");

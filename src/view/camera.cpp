@@ -110,4 +110,9 @@ Camera make_camera(const std::vector<Vec3>& points, int width, int height, const
   return c;
 }
 
+int one_cell_px(const Camera& camera, double cell_m) {
+  const double magnification = camera.focal_px * cell_m / camera.distance_m;
+  return std::clamp(int(std::lround(magnification)), 1, 8);
+}
+
 }  // namespace panomap

@@ -59,4 +59,9 @@ Camera make_camera(const Surface& surface, int width, int height, const CameraOp
 Camera make_camera(const std::vector<Vec3>& points, int width, int height,
                    const CameraOptions& options);
 
+// One DEM cell of cell_m metres in image pixels at the terrain centre (1 to 8): the staircase
+// size of the class raster and the scale of the direction field's noise, so the automatic
+// smoothing radii (notes §5.1).
+int one_cell_px(const Camera& camera, double cell_m);
+
 }  // namespace panomap
