@@ -24,7 +24,7 @@ struct RenderRequest {
   bool quiet = false;
 };
 
-// Everything `info` prints and `--stats` records, as ordered JSON text fragments.
+// What `info` prints (text) and `--stats` records (the JSON document, io/report.h).
 struct Report {
   std::string json;  // the --stats document
   std::string text;  // the human summary (info)

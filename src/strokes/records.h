@@ -25,7 +25,6 @@ struct Stroke {
   float taper_px = 0;  // water: fade at each end, pixels; 0 = the brush's own shape
   uint16_t brush = 0;  // index into the class's brushes (unused for water)
   Rgb colour{};
-  bool drawn(size_t i) const;  // whether path point i lies in a visible run
 };
 
 // An accepted occupancy footprint: a disc of radius r around (x, y), owned by stroke `id`.

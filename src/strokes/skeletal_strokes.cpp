@@ -68,12 +68,6 @@ std::vector<std::pair<uint32_t, uint32_t>> runs_of(const std::vector<uint8_t>& d
 
 }  // namespace
 
-bool Stroke::drawn(size_t i) const {
-  for (auto [a, b] : runs)
-    if (i >= a && i < b) return true;
-  return false;
-}
-
 StrokeSet skeletal_strokes(Class cls, const FallLines& lines, const FallField& field,
                            const GBuffer& g, const Image<uint8_t>& tone,
                            const Image<float>& depth01, size_t brush_count, const Palette& colors,
