@@ -187,6 +187,56 @@ Image<Rgba8> base_layer(const GBuffer& g, const Image<Class>& classes, const Ima
   return base;
 }
 
+// The paint layers (paper §4.4), bottom to top.
+struct PaintLayers {
+  Image<Rgba8> sky, base, water, rock, snow, trees;
+  std::vector<Image<Rgba8>*> in_order() { return {&sky, &base, &water, &rock, &snow, &trees}; }
+  std::vector<PaintLayer> named() const {
+    return {{"sky", &sky},   {"base", &base}, {"water", &water},
+            {"rock", &rock}, {"snow", &snow}, {"trees", &trees}};
+  }
+};
+
+// The layers composited. Without layer files nobody needs the sky layer on its own, so the
+// painting is composed over it in place (no fresh poster-sized image).
+Image<Rgba8> compose(PaintLayers& paint, bool keep_layers) {
+  const std::vector<Image<Rgba8>*> all = paint.in_order();
+  if (keep_layers) return composite({all.begin(), all.end()});
+  Image<Rgba8> out = std::move(paint.sky);
+  composite_over(out, {all.begin() + 1, all.end()});
+  return out;
+}
+
+// One stroke class's layer, with what the report says of it.
+struct StrokeLayer {
+  Image<Rgba8> layer;
+  size_t count = 0;     // strokes with a visible run
+  double coverage = 0;  // share of the class's pixels under a stroke
+};
+
+// Cliff or snow strokes (§4.3): records along the fall lines, then painted.
+StrokeLayer cliff_or_snow(Class k, const FallLines& lines, const FallField& field, const GBuffer& g,
+                          const Image<Class>& classes, const ToneResult& tones,
+                          const Image<float>& depth01, const Brushes& brushes, const Config& c) {
+  const std::vector<Brush>& b = brushes[size_t(k)];
+  const StrokeSet set =
+      skeletal_strokes(k, lines, field, g, tones.tone, depth01, b.size(),
+                       c.stroke_colors[size_t(k)], k == Class::rock ? c.rock : c.snow);
+  StrokeLayer out{paint_strokes(set.strokes, b, g.width, g.height), set.strokes.size(), 0};
+  out.coverage = coverage(out.layer, class_mask(g.flags, classes, k));
+  return out;
+}
+
+// Water strokes (§4.3), clipped to the water.
+StrokeLayer water_layer(const GBuffer& g, const Image<Class>& classes, const Image<Rgba8>& sky,
+                        const WaterOptions& o) {
+  const StrokeSet set = water_strokes(g, classes, sky, o);
+  const Image<uint8_t> mask = class_mask(g.flags, classes, Class::water);
+  StrokeLayer out{paint_water(set.strokes, mask), set.strokes.size(), 0};
+  out.coverage = coverage(out.layer, mask);
+  return out;
+}
+
 // Reinhard transfer (§5): statistics of the composite against the target; the same
 // per-colour map goes to every layer, so the layer files still composite to `final`.
 void transfer_colours(const std::vector<Image<Rgba8>*>& layers, const std::string& target,
@@ -226,7 +276,6 @@ Report render_painting(const RenderRequest& rq) {
   Prepared s = prepare(rq, progress);
   guard_memory(rq, int64_t(s.terrain.height.size()));
   const Config c = at_output_size(rq.config);  // pixel keys converted once (notes A11)
-  const int W = c.width, H = c.height;
   const bool layers = !rq.layers_dir.empty();
   GBuffer g =
       render(*s.scene, s.surface, s.camera, s.light.light, with_normals(c.render, layers), c.seed);
@@ -238,8 +287,9 @@ Report render_painting(const RenderRequest& rq) {
   progress.stage("smoothing");
   const ToneResult tones = tone(g, classes);
   const Image<float> depth01 = normalised_distance(g);
-  Image<Rgba8> base = base_layer(g, classes, tones.tone, depth01, c.base);
-  Image<Rgba8> sky_layer = sky(s.camera, c.base.sky, horizon_row(g));
+  PaintLayers paint;
+  paint.base = base_layer(g, classes, tones.tone, depth01, c.base);
+  paint.sky = sky(s.camera, c.base.sky, horizon_row(g));
   progress.stage("base");
   if (layers)
     write_gbuffer_layers(rq.layers_dir, g, std::move(g.normal), classes, tones.tone, depth01);
@@ -249,62 +299,43 @@ Report render_painting(const RenderRequest& rq) {
   progress.stage("fall_lines");
   const Brushes brushes = load_style_brushes(c);
   const std::vector<TreeSeed> seeds = tree_seeds(lines, g, classes, tones.tone, depth01, c.trees);
-  Image<Rgba8> trees = paint_trees(
-      tree_records(seeds, depth01, brush_counts(brushes), c.stroke_colors, c.trees), brushes, W, H);
+  paint.trees =
+      paint_trees(tree_records(seeds, depth01, brush_counts(brushes), c.stroke_colors, c.trees),
+                  brushes, g.width, g.height);
   const ForestStats forest = forest_stats(seeds, g, classes, s.camera.focal_px, c.seed);
   progress.stage("trees");
-  StrokeSet rock, snow;  // own layers and occupancy: they run side by side
+  StrokeLayer rock, snow;  // own layers and occupancy: they run side by side
   tbb::parallel_invoke(
       [&] {
-        rock = skeletal_strokes(Class::rock, lines, field, g, tones.tone, depth01,
-                                brushes[size_t(Class::rock)].size(),
-                                c.stroke_colors[size_t(Class::rock)], c.rock);
+        rock = cliff_or_snow(Class::rock, lines, field, g, classes, tones, depth01, brushes, c);
       },
       [&] {
-        snow = skeletal_strokes(Class::snow, lines, field, g, tones.tone, depth01,
-                                brushes[size_t(Class::snow)].size(),
-                                c.stroke_colors[size_t(Class::snow)], c.snow);
+        snow = cliff_or_snow(Class::snow, lines, field, g, classes, tones, depth01, brushes, c);
       });
-  Image<Rgba8> rock_layer = paint_strokes(rock.strokes, brushes[size_t(Class::rock)], W, H);
-  Image<Rgba8> snow_layer = paint_strokes(snow.strokes, brushes[size_t(Class::snow)], W, H);
+  paint.rock = std::move(rock.layer);
+  paint.snow = std::move(snow.layer);
   progress.stage("strokes");
-  const StrokeSet water = water_strokes(g, classes, sky_layer, c.water);
-  const Image<uint8_t> water_mask = class_mask(g.flags, classes, Class::water);
-  Image<Rgba8> water_layer = paint_water(water.strokes, water_mask);
+  StrokeLayer water = water_layer(g, classes, paint.sky, c.water);
+  paint.water = std::move(water.layer);
   progress.stage("water");
-  const std::vector<Image<Rgba8>*> paint = {&sky_layer,  &base,       &water_layer,
-                                            &rock_layer, &snow_layer, &trees};
   const std::string target = !rq.color_target.empty() ? rq.color_target : c.transfer_target;
   if (!target.empty()) {
-    transfer_colours(paint, target, c.transfer_space);
+    transfer_colours(paint.in_order(), target, c.transfer_space);
     progress.stage("color_transfer");
   }
-  // Without layer files nobody needs the sky layer on its own: compose over it in place.
-  Image<Rgba8> final_img = layers ? composite({paint.begin(), paint.end()}) : std::move(sky_layer);
-  if (!layers) composite_over(final_img, {paint.begin() + 1, paint.end()});
+  const Image<Rgba8> final_img = compose(paint, layers);
   progress.stage("compose");
   if (!rq.output.empty()) write_rgba(rq.output, final_img, false);
-  if (layers)
-    write_paint_layers(rq.layers_dir,
-                       {{"sky", &sky_layer},
-                        {"base", &base},
-                        {"water", &water_layer},
-                        {"rock", &rock_layer},
-                        {"snow", &snow_layer},
-                        {"trees", &trees}},
-                       final_img, lines, seeds, c.seed);
+  if (layers) write_paint_layers(rq.layers_dir, paint.named(), final_img, lines, seeds, c.seed);
   progress.stage("write");
   Json j = view_report(s.terrain, s.camera, s.light.light, shade_fraction(g.flags));
-  j["image"] = {{"width", W}, {"height", H}};
+  j["image"] = {{"width", c.width}, {"height", c.height}};
   j["tones"] = tone_report(tones.stats);
   j["fall_lines"] = fall_line_report(lines);
   j["trees"] = forest_report(seeds.size(), forest);
-  j["strokes"] = {
-      {"rock", stroke_report(rock.strokes.size(),
-                             coverage(rock_layer, class_mask(g.flags, classes, Class::rock)))},
-      {"snow", stroke_report(snow.strokes.size(),
-                             coverage(snow_layer, class_mask(g.flags, classes, Class::snow)))},
-      {"water", stroke_report(water.strokes.size(), coverage(water_layer, water_mask))}};
+  j["strokes"] = {{"rock", stroke_report(rock.count, rock.coverage)},
+                  {"snow", stroke_report(snow.count, snow.coverage)},
+                  {"water", stroke_report(water.count, water.coverage)}};
   return finish_report(std::move(j), rq, c.seed, progress);
 }
 

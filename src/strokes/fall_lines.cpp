@@ -182,30 +182,19 @@ bool advance(const FallField& f, const GBuffer& g, Class cls_, Vec2& pos, int& p
   return true;
 }
 
-FallLines fall_lines(const FallField& f, Image<float> elevation, const GBuffer& g,
-                     const FallLineOptions& o) {
-  const int W = f.width, H = f.height;
-  FallLines out;
-  out.width = W;
-  out.height = H;
-  constexpr uint32_t kNone = 0xffffffffu;
-  Image<uint8_t> claimed(W, H, 0);
+namespace {
 
-  std::vector<Class> classes;
-  for (int c = 1; c < kClassCount; ++c)
-    if (o.max_length[size_t(c)] > 0) classes.push_back(Class(c));
-  // Bands of about band_rows x 2642 pixels: the elevation order jumps around inside a band,
-  // so keeping its pixel count fixed keeps the tracing cache-friendly at any width.
-  const int band_rows = std::max(16, int(int64_t(o.band_rows) * 2642 / std::max(W, 2642)));
-  const int bands = std::max(1, (H + band_rows - 1) / band_rows);
+constexpr uint32_t kNone = 0xffffffffu;
 
-  // Elevation range per class, for its buckets (one parallel pass; min/max are exact, so
-  // the reduction order does not matter).
-  using Range = std::array<std::pair<float, float>, kClassCount>;
+// Elevation range per class label, for its buckets (one parallel pass; min/max are exact, so
+// the reduction order does not matter).
+using Range = std::array<std::pair<float, float>, kClassCount>;
+Range class_ranges(const FallField& f, const Image<float>& elevation) {
+  const int W = f.width;
   Range empty;
   empty.fill({1e30f, -1e30f});
-  const Range range = tbb::parallel_reduce(
-      tbb::blocked_range<int>(0, H), empty,
+  return tbb::parallel_reduce(
+      tbb::blocked_range<int>(0, f.height), empty,
       [&](const tbb::blocked_range<int>& r, Range acc) {
         for (int y = r.begin(); y < r.end(); ++y)
           for (size_t i = size_t(y) * size_t(W), e = i + size_t(W); i < e; ++i) {
@@ -220,72 +209,77 @@ FallLines fall_lines(const FallField& f, Image<float> elevation, const GBuffer& 
           a[k] = {std::min(a[k].first, b[k].first), std::max(a[k].second, b[k].second)};
         return a;
       });
-  std::vector<float> lo(classes.size()), hi(classes.size());
-  for (size_t ci = 0; ci < classes.size(); ++ci) {
-    lo[ci] = range[size_t(classes[ci])].first;
-    hi[ci] = range[size_t(classes[ci])].second;
-  }
+}
 
-  struct Task {  // one class in one band
-    std::vector<uint32_t> pixels, start, len, exit;
+// The paths of one class traced in rows [y0, y1): pixels of path k are
+// pixels[start[k] .. start[k] + len[k]); exit[k] is where it would step out of the band.
+struct Task {
+  std::vector<uint32_t> pixels, start, len, exit;
+};
+
+// Upstream first: a stable counting sort of the band's pixels of the class into elevation
+// buckets, highest first; each unclaimed pixel starts a path that claims pixels downhill.
+Task trace_band(const FallField& f, const GBuffer& g, const Image<float>& elevation, Class cls,
+                std::pair<float, float> range, int y0, int y1, const FallLineOptions& o,
+                Image<uint8_t>& claimed) {
+  const int W = f.width;
+  const uint8_t code = uint8_t(cls);
+  const int cap = o.max_length[size_t(cls)];
+  const int nb = std::max(1, o.elevation_buckets);
+  const auto [lo, hi] = range;
+  const float sc = hi > lo ? float(nb) / (hi - lo) : 0.0f;
+  auto bucket = [&](uint32_t i) {
+    return nb - 1 - std::min(nb - 1, int((elevation[i] - lo) * sc));
   };
-  std::vector<Task> tasks(classes.size() * size_t(bands));
-  tbb::parallel_for(size_t(0), tasks.size(), [&](size_t ti) {
-    const size_t ci = ti / size_t(bands);
-    const int band = int(ti % size_t(bands));
-    const Class cls = classes[ci];
-    const uint8_t code = uint8_t(cls);
-    const int cap = o.max_length[size_t(cls)];
-    const int y0 = band * band_rows, y1 = std::min(H, y0 + band_rows);
-    const int nb = std::max(1, o.elevation_buckets);
-    const float sc = hi[ci] > lo[ci] ? float(nb) / (hi[ci] - lo[ci]) : 0.0f;
-    auto bucket = [&](uint32_t i) {
-      return nb - 1 - std::min(nb - 1, int((elevation[i] - lo[ci]) * sc));
-    };
-    // Stable counting sort of the band's pixels into elevation buckets, highest first.
-    std::vector<uint32_t> count(size_t(nb) + 1, 0);
-    const size_t first = size_t(y0) * size_t(W), last = size_t(y1) * size_t(W);
-    for (size_t i = first; i < last; ++i)
-      if ((f.label[i] & 0x7f) == code) count[size_t(bucket(uint32_t(i))) + 1]++;
-    for (int b = 0; b < nb; ++b) count[size_t(b) + 1] += count[size_t(b)];
-    std::vector<uint32_t> order(count[size_t(nb)]);
-    for (size_t i = first; i < last; ++i)
-      if ((f.label[i] & 0x7f) == code) order[count[size_t(bucket(uint32_t(i)))]++] = uint32_t(i);
+  std::vector<uint32_t> count(size_t(nb) + 1, 0);
+  const size_t first = size_t(y0) * size_t(W), last = size_t(y1) * size_t(W);
+  for (size_t i = first; i < last; ++i)
+    if ((f.label[i] & 0x7f) == code) count[size_t(bucket(uint32_t(i))) + 1]++;
+  for (int b = 0; b < nb; ++b) count[size_t(b) + 1] += count[size_t(b)];
+  std::vector<uint32_t> order(count[size_t(nb)]);
+  for (size_t i = first; i < last; ++i)
+    if ((f.label[i] & 0x7f) == code) order[count[size_t(bucket(uint32_t(i)))]++] = uint32_t(i);
 
-    Task& t = tasks[ti];
-    for (uint32_t p : order) {
-      if (claimed[p]) continue;
-      claimed[p] = 1;
-      t.start.push_back(uint32_t(t.pixels.size()));
-      t.pixels.push_back(p);
-      uint32_t n = 1, exit = kNone;
-      int px = int(p % uint32_t(W)), py = int(p / uint32_t(W));
-      Vec2 pos{float(px) + 0.5f, float(py) + 0.5f};
-      while (int(n) < cap && advance(f, g, cls, pos, px, py)) {
-        const uint32_t q = uint32_t(py) * uint32_t(W) + uint32_t(px);
-        if (py < y0 || py >= y1) {  // leaves the band: join across the seam later
-          exit = q;
-          break;
-        }
-        if (claimed[q]) break;
-        claimed[q] = 1;
-        t.pixels.push_back(q);
-        ++n;
+  Task t;
+  for (uint32_t p : order) {
+    if (claimed[p]) continue;
+    claimed[p] = 1;
+    t.start.push_back(uint32_t(t.pixels.size()));
+    t.pixels.push_back(p);
+    uint32_t n = 1, exit = kNone;
+    int px = int(p % uint32_t(W)), py = int(p / uint32_t(W));
+    Vec2 pos{float(px) + 0.5f, float(py) + 0.5f};
+    while (int(n) < cap && advance(f, g, cls, pos, px, py)) {
+      const uint32_t q = uint32_t(py) * uint32_t(W) + uint32_t(px);
+      if (py < y0 || py >= y1) {  // leaves the band: join across the seam later
+        exit = q;
+        break;
       }
-      t.len.push_back(n);
-      t.exit.push_back(exit);
+      if (claimed[q]) break;
+      claimed[q] = 1;
+      t.pixels.push_back(q);
+      ++n;
     }
-  });
+    t.len.push_back(n);
+    t.exit.push_back(exit);
+  }
+  return t;
+}
 
-  // Seam joining, in a fixed order (class, band, path). A path is a chain of task paths.
-  struct Ref {
-    uint32_t task, path;
-  };
-  struct Chain {
-    std::vector<Ref> parts;
-    uint32_t len = 0, exit = kNone;
-    bool consumed = false;
-  };
+// A path is a chain of task paths, joined across band seams.
+struct Ref {
+  uint32_t task, path;
+};
+struct Chain {
+  std::vector<Ref> parts;
+  uint32_t len = 0, exit = kNone;
+  bool consumed = false;
+};
+
+// Seam joining, in a fixed order (class, band, path): a path that left its band is joined to
+// the path that starts where it would have stepped, when the joined length fits the cap.
+std::vector<Chain> join_seams(const std::vector<Task>& tasks, const std::vector<Class>& classes,
+                              int bands, int band_rows, int W, int H, const FallLineOptions& o) {
   std::vector<size_t> base(tasks.size() + 1, 0);
   for (size_t ti = 0; ti < tasks.size(); ++ti) base[ti + 1] = base[ti] + tasks[ti].len.size();
   std::vector<Chain> chains(base.back());
@@ -322,8 +316,13 @@ FallLines fall_lines(const FallField& f, Image<float> elevation, const GBuffer& 
         }
       }
   }
+  return chains;
+}
 
-  // Counting sort by length, longest first; ties keep (class, band, path) order.
+// The chains as one flat pixel list, by a counting sort on length: longest first, ties in
+// (class, band, path) order.
+void longest_first(const std::vector<Chain>& chains, const std::vector<Task>& tasks,
+                   FallLines& out) {
   size_t max_len = 0, total = 0, paths = 0;
   for (const Chain& c : chains)
     if (!c.consumed) {
@@ -348,6 +347,32 @@ FallLines fall_lines(const FallField& f, Image<float> elevation, const GBuffer& 
     }
     out.offset.push_back(uint32_t(out.pixels.size()));
   }
+}
+
+}  // namespace
+
+FallLines fall_lines(const FallField& f, Image<float> elevation, const GBuffer& g,
+                     const FallLineOptions& o) {
+  const int W = f.width, H = f.height;
+  FallLines out;
+  out.width = W;
+  out.height = H;
+  Image<uint8_t> claimed(W, H, 0);
+  std::vector<Class> classes;
+  for (int c = 1; c < kClassCount; ++c)
+    if (o.max_length[size_t(c)] > 0) classes.push_back(Class(c));
+  // Bands of about band_rows x 2642 pixels: the elevation order jumps around inside a band,
+  // so keeping its pixel count fixed keeps the tracing cache-friendly at any width.
+  const int band_rows = std::max(16, int(int64_t(o.band_rows) * 2642 / std::max(W, 2642)));
+  const int bands = std::max(1, (H + band_rows - 1) / band_rows);
+  const Range range = class_ranges(f, elevation);
+  std::vector<Task> tasks(classes.size() * size_t(bands));
+  tbb::parallel_for(size_t(0), tasks.size(), [&](size_t ti) {
+    const Class cls = classes[ti / size_t(bands)];
+    const int y0 = int(ti % size_t(bands)) * band_rows, y1 = std::min(H, y0 + band_rows);
+    tasks[ti] = trace_band(f, g, elevation, cls, range[size_t(cls)], y0, y1, o, claimed);
+  });
+  longest_first(join_seams(tasks, classes, bands, band_rows, W, H, o), tasks, out);
   return out;
 }
 
