@@ -135,8 +135,9 @@ Grid pixel_size_grid(GDALDataset* src, GDALDataset* coverage, Terrain& t, const 
     int ow = std::max(3, int(std::lround(t.source_width / f)));
     int oh = std::max(3, int(std::lround(t.source_height / f)));
     grid.work = warp_to_memory(src,
-                               {"-of", "MEM", "-ot", "Float32", "-r", "average", "-ts",
-                                std::to_string(ow), std::to_string(oh), "-dstnodata", "nan"},
+                               {"-of", "MEM", "-ot", "Float32", "-r", "average", "-to",
+                                "SRC_METHOD=NO_GEOTRANSFORM", "-to", "DST_METHOD=NO_GEOTRANSFORM",
+                                "-ts", std::to_string(ow), std::to_string(oh), "-dstnodata", "nan"},
                                path);
     grid.heights = grid.work.get();
     t.dx *= double(t.source_width) / ow;

@@ -109,6 +109,22 @@ TEST(LoadDem, PlainHeightmapNeedsPixelSize) {
   EXPECT_EQ(t.height.width(), 8);
 }
 
+// --dem-max on a heightmap with no georeference averages it down like any other raster.
+TEST(LoadDem, PlainHeightmapDownsamples) {
+  TiffSpec s;
+  s.georef = false;
+  s.width = s.height = 40;
+  s.values.clear();
+  for (int i = 0; i < 1600; ++i) s.values.push_back(float(100 + i % 40));
+  DemOptions o;
+  o.pixel_size_m = 25;
+  o.dem_max = 10;
+  const Terrain t = load_dem(write_tiff("plain40.tif", s), o);
+  EXPECT_EQ(t.height.width(), 10);
+  EXPECT_NEAR(t.dx, 100, 1e-9);
+  EXPECT_NEAR(t.min_height, 101.5, 1.0);  // means of 4 x 4 cells of the ramp
+}
+
 TEST(LoadDem, ConstantDemIsValid) {
   TiffSpec s;
   s.values.assign(64, 1234.0f);
