@@ -11,7 +11,7 @@
 #include "compose/composite.h"
 #include "render/render.h"
 #include "render/scene.h"
-#include "shade/base_colour.h"
+#include "shade/base_color.h"
 #include "shade/tone.h"
 #include "strokes/fall_lines.h"
 
@@ -56,7 +56,7 @@ void BM_BaseShading(benchmark::State& state) {
   for (auto _ : state) {
     ToneResult t = tone(p.g, p.g.classes);
     Image<float> d = normalised_distance(p.g);
-    Image<Rgba8> b = base_colour(p.g, p.g.classes, t.tone, d, p.config.base);
+    Image<Rgba8> b = base_color(p.g, p.g.classes, t.tone, d, p.config.base);
     benchmark::DoNotOptimize(b.data());
   }
 }

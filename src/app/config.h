@@ -9,7 +9,7 @@
 
 #include "compose/color_transfer.h"
 #include "render/render.h"
-#include "shade/base_colour.h"
+#include "shade/base_color.h"
 #include "strokes/fall_lines.h"
 #include "strokes/skeletal_strokes.h"
 #include "strokes/trees.h"

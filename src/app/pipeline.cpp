@@ -19,7 +19,7 @@
 #include "io/report.h"
 #include "render/render.h"
 #include "render/scene.h"
-#include "shade/base_colour.h"
+#include "shade/base_color.h"
 #include "shade/boundary_smoothing.h"
 #include "shade/tone.h"
 #include "strokes/fall_lines.h"
@@ -179,7 +179,7 @@ Prepared prepare(const RenderRequest& rq, Progress& progress) {
 // Base colours with their silhouettes (paper §4.2, principle 4).
 Image<Rgba8> base_layer(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
                         const Image<float>& depth01, const BaseOptions& o) {
-  Image<Rgba8> base = base_colour(g, classes, tone, depth01, o);
+  Image<Rgba8> base = base_color(g, classes, tone, depth01, o);
   if (o.silhouette.mode == SilhouetteMode::none) return base;
   tint(base, silhouettes(g, o.silhouette, o.silhouette.width_px),
        o.silhouette.mode == SilhouetteMode::halo ? o.sky.horizon : o.silhouette.line_color,
@@ -239,7 +239,7 @@ StrokeLayer water_layer(const GBuffer& g, const Image<Class>& classes, const Ima
 
 // Reinhard transfer (§5): statistics of the composite against the target; the same
 // per-colour map goes to every layer, so the layer files still composite to `final`.
-void transfer_colours(const std::vector<Image<Rgba8>*>& layers, const std::string& target,
+void transfer_colors(const std::vector<Image<Rgba8>*>& layers, const std::string& target,
                       TransferSpace space) {
   const Image<Rgba8> target_img = read_rgba(target);
   const Image<Rgba8> plain = composite({layers.begin(), layers.end()});
@@ -320,7 +320,7 @@ Report render_painting(const RenderRequest& rq) {
   progress.stage("water");
   const std::string target = !rq.color_target.empty() ? rq.color_target : c.transfer_target;
   if (!target.empty()) {
-    transfer_colours(paint.in_order(), target, c.transfer_space);
+    transfer_colors(paint.in_order(), target, c.transfer_space);
     progress.stage("color_transfer");
   }
   const Image<Rgba8> final_img = compose(paint, layers);

@@ -23,7 +23,7 @@ Image<uint8_t> luminance8(const Image<float>& l) {
 }
 
 // A class map in legible colours, for the class layer.
-Image<Rgba8> class_colours(const Image<Class>& c) {
+Image<Rgba8> class_colors(const Image<Class>& c) {
   static const Rgb k[kClassCount] = {
       {0, 0, 0},          {0.2f, 0.4f, 0.8f},    {0.95f, 0.95f, 1},  {0.55f, 0.45f, 0.4f},
       {0.1f, 0.4f, 0.2f}, {0.45f, 0.65f, 0.25f}, {0.8f, 0.8f, 0.45f}};
@@ -82,7 +82,7 @@ void write_gbuffer_layers(const std::string& dir, const GBuffer& g, Image<Vec3> 
   }
   write_gray8(in(dir, "depth.png"), depth8);
   write_float(in(dir, "depth.tif"), depth);
-  write_rgba(in(dir, "class.png"), class_colours(classes), false);
+  write_rgba(in(dir, "class.png"), class_colors(classes), false);
   write_gray8(in(dir, "class.tif"), cls8);
   write_gray8(in(dir, "shade.png"), shade_img);
   write_gray8(in(dir, "tone.png"), tone_img);

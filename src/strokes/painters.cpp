@@ -74,7 +74,7 @@ Image<Rgba8> paint_strokes(const std::vector<Stroke>& strokes, const std::vector
   for (const Stroke& st : strokes) {
     if (st.path.empty() || st.brush >= brushes.size()) continue;
     paint_skeletal(st, brushes[st.brush], drawn, scratch);
-    scratch.flush(layer, st.colour);
+    scratch.flush(layer, st.color);
   }
   return layer;
 }
@@ -98,7 +98,7 @@ Image<Rgba8> paint_water(const std::vector<Stroke>& strokes, const Image<uint8_t
         const float s = float(xx - x) + 0.5f;
         const float a_end = std::min({1.0f, s / st.taper_px, (float(xe - x) - s) / st.taper_px});
         const uint8_t a = to_u8(st.opacity * a_end * across);
-        if (a > 0) paint_over(layer[j], st.colour, float(a) / 255.0f);
+        if (a > 0) paint_over(layer[j], st.color, float(a) / 255.0f);
       }
     }
   }
@@ -125,7 +125,7 @@ Image<Rgba8> paint_trees(const std::vector<Tree>& trees,
     const int ix0 = std::max(0, int(std::floor(x0))), iy0 = std::max(0, int(std::floor(y0)));
     const int ix1 = std::min(W, int(std::ceil(x0 + bw))), iy1 = std::min(H, int(std::ceil(t.y)));
     if (ix0 < ix1 && iy0 < iy1)
-      stamps.push_back({&b, t.colour, x0, y0, bw, bh, ix0, iy0, ix1, iy1});
+      stamps.push_back({&b, t.color, x0, y0, bw, bh, ix0, iy0, ix1, iy1});
   }
   constexpr int kBand = 32;
   const int bands = (H + kBand - 1) / kBand;

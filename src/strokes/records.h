@@ -24,7 +24,7 @@ struct Stroke {
   float opacity = 1;   // times the brush's alpha
   float taper_px = 0;  // water: fade at each end, pixels; 0 = the brush's own shape
   uint16_t brush = 0;  // index into the class's brushes (unused for water)
-  Rgb colour{};
+  Rgb color{};
 };
 
 // An accepted occupancy footprint: a disc of radius r around (x, y), owned by stroke `id`.
@@ -46,7 +46,7 @@ struct Tree {
   float distance = 0;  // ray distance, metres
   Class cls = Class::none;
   uint16_t brush = 0;  // index into the class's brushes
-  Rgb colour{};
+  Rgb color{};
 };
 
 }  // namespace panomap

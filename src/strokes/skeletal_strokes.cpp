@@ -124,7 +124,7 @@ StrokeSet skeletal_strokes(Class cls, const FallLines& lines, const FallField& f
     st.opacity = float(o.opacity);
     st.brush =
         uint16_t(std::min(brush_count - 1, size_t(hash_float(o.seed, id, 2) * float(brush_count))));
-    st.colour = aerial(mix(colors.at(shade, tn, d01), colors.next_darker(shade, tn, d01),
+    st.color = aerial(mix(colors.at(shade, tn, d01), colors.next_darker(shade, tn, d01),
                            float(o.darken_max) * hash_float(o.seed, id, 3)),
                        d01, o.aerial, o.haze);
     out.strokes.push_back(std::move(st));
@@ -196,7 +196,7 @@ StrokeSet water_strokes(const GBuffer& g, const Image<Class>& classes, const Ima
       st.width = float(std::max(1.0, o.width_px));
       st.opacity = float(o.opacity);
       st.taper_px = std::max(1.0f, len * 0.25f);
-      st.colour = mix(dark, light, lum);
+      st.color = mix(dark, light, lum);
       out.strokes.push_back(std::move(st));
       x = xe + gap;
     }

@@ -1,4 +1,4 @@
-#include "shade/base_colour.h"
+#include "shade/base_color.h"
 
 #include <gtest/gtest.h>
 
@@ -20,7 +20,7 @@ Palette two_tone() {
 }
 }  // namespace
 
-TEST(BaseColour, LookupAndDistanceBlendAtBothEnds) {
+TEST(BaseColor, LookupAndDistanceBlendAtBothEnds) {
   Palette p = two_tone();
   EXPECT_EQ(p.at(false, kLight, 0), (Rgb{1, 0, 0}));
   EXPECT_EQ(p.at(false, kLight, 1), (Rgb{0, 0, 1}));
@@ -43,12 +43,12 @@ TEST(BaseColour, LookupAndDistanceBlendAtBothEnds) {
   o.aerial.desaturation = 0;
   o.colors[size_t(Class::rock)] = p;
   Image<uint8_t> tone(10, 1, kLight);
-  Image<Rgba8> base = base_colour(g, g.classes, tone, d01, o);
+  Image<Rgba8> base = base_color(g, g.classes, tone, d01, o);
   EXPECT_EQ(base(0, 0), (Rgba8{255, 0, 0, 255}));
   EXPECT_EQ(base(9, 0), (Rgba8{0, 0, 255, 255}));
 }
 
-TEST(BaseColour, AerialPerspectiveMonotoneInDistance) {
+TEST(BaseColor, AerialPerspectiveMonotoneInDistance) {
   AerialOptions a;
   const Rgb haze{0.85f, 0.88f, 0.92f};
   const Rgb c{0.3f, 0.5f, 0.1f};
@@ -66,7 +66,7 @@ TEST(BaseColour, AerialPerspectiveMonotoneInDistance) {
   }
 }
 
-TEST(BaseColour, SkyFillsExactlyThePixelsWithNoTerrain) {
+TEST(BaseColor, SkyFillsExactlyThePixelsWithNoTerrain) {
   GBuffer g = blank_gbuffer(50, 40);
   for (int y = 0; y < 12; ++y)
     for (int x = 0; x < 50; ++x) g.flags(x, y) = kSky;
@@ -85,7 +85,7 @@ TEST(BaseColour, SkyFillsExactlyThePixelsWithNoTerrain) {
   Image<uint8_t> tone(50, 40, kMedium);
   for (int y = 0; y < 12; ++y)
     for (int x = 0; x < 50; ++x) tone(x, y) = kNoTone;
-  Image<Rgba8> base = base_colour(g, g.classes, tone, normalised_distance(g), BaseOptions{});
+  Image<Rgba8> base = base_color(g, g.classes, tone, normalised_distance(g), BaseOptions{});
   Image<Rgba8> out = composite({&s, &base});
   for (int y = 0; y < 40; ++y)
     for (int x = 0; x < 50; ++x) {

@@ -38,8 +38,8 @@ struct BaseOptions {
 Image<float> normalised_distance(const GBuffer& g);
 
 // Base colour layer: terrain pixels opaque, sky transparent.
-Image<Rgba8> base_colour(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
-                         const Image<float>& depth01, const BaseOptions& options);
+Image<Rgba8> base_color(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
+                        const Image<float>& depth01, const BaseOptions& options);
 
 // Silhouette strength per pixel in [0, 1] (0 = none): where depth jumps between overlapping
 // ridges, on the far side (halo) or on the near crest (line).

@@ -1,4 +1,4 @@
-#include "shade/base_colour.h"
+#include "shade/base_color.h"
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -88,8 +88,8 @@ Image<float> silhouettes(const GBuffer& g, const SilhouetteOptions& o, double wi
   return s;
 }
 
-Image<Rgba8> base_colour(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
-                         const Image<float>& depth01, const BaseOptions& o) {
+Image<Rgba8> base_color(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
+                        const Image<float>& depth01, const BaseOptions& o) {
   Image<Rgba8> out(g.width, g.height);
   tbb::parallel_for(0, g.height, [&](int y) {
     for (int x = 0; x < g.width; ++x) {
