@@ -240,7 +240,7 @@ StrokeLayer water_layer(const GBuffer& g, const Image<Class>& classes, const Ima
 // Reinhard transfer (§5): statistics of the composite against the target; the same
 // per-colour map goes to every layer, so the layer files still composite to `final`.
 void transfer_colors(const std::vector<Image<Rgba8>*>& layers, const std::string& target,
-                      TransferSpace space) {
+                     TransferSpace space) {
   const Image<Rgba8> target_img = read_rgba(target);
   const Image<Rgba8> plain = composite({layers.begin(), layers.end()});
   const ChannelStats from = channel_stats(to_space(plain, space));

@@ -124,8 +124,7 @@ Image<Rgba8> paint_trees(const std::vector<Tree>& trees,
     const float x0 = t.x - bw / 2, y0 = t.y - bh;  // anchored bottom-centre on the seed
     const int ix0 = std::max(0, int(std::floor(x0))), iy0 = std::max(0, int(std::floor(y0)));
     const int ix1 = std::min(W, int(std::ceil(x0 + bw))), iy1 = std::min(H, int(std::ceil(t.y)));
-    if (ix0 < ix1 && iy0 < iy1)
-      stamps.push_back({&b, t.color, x0, y0, bw, bh, ix0, iy0, ix1, iy1});
+    if (ix0 < ix1 && iy0 < iy1) stamps.push_back({&b, t.color, x0, y0, bw, bh, ix0, iy0, ix1, iy1});
   }
   constexpr int kBand = 32;
   const int bands = (H + kBand - 1) / kBand;

@@ -125,8 +125,8 @@ StrokeSet skeletal_strokes(Class cls, const FallLines& lines, const FallField& f
     st.brush =
         uint16_t(std::min(brush_count - 1, size_t(hash_float(o.seed, id, 2) * float(brush_count))));
     st.color = aerial(mix(colors.at(shade, tn, d01), colors.next_darker(shade, tn, d01),
-                           float(o.darken_max) * hash_float(o.seed, id, 3)),
-                       d01, o.aerial, o.haze);
+                          float(o.darken_max) * hash_float(o.seed, id, 3)),
+                      d01, o.aerial, o.haze);
     out.strokes.push_back(std::move(st));
   }
   return out;

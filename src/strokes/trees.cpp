@@ -77,8 +77,8 @@ std::vector<Tree> tree_records(const std::vector<TreeSeed>& seeds, const Image<f
     tree.cls = t.cls;
     tree.brush = uint16_t(std::min(n - 1, size_t(hash_float(o.seed, t.index, 1) * float(n))));
     tree.color = aerial(mix(pal.at(t.shade, t.tone, d01), pal.next_darker(t.shade, t.tone, d01),
-                             float(o.darken_max) * hash_float(o.seed, t.index, 2)),
-                         d01, o.aerial, o.haze);
+                            float(o.darken_max) * hash_float(o.seed, t.index, 2)),
+                        d01, o.aerial, o.haze);
     trees.push_back(tree);
   }
   return trees;
