@@ -7,9 +7,6 @@
 
 namespace panomap {
 
-// out = top over bottom, per pixel (straight alpha).
-Rgba8 over(Rgba8 top, Rgba8 bottom);
-
 // Composites the layers in order (first = bottom) into an opaque image.
 Image<Rgba8> composite(const std::vector<const Image<Rgba8>*>& layers);
 // The same, over `bottom` in place (no fresh 76 MB image when the layers are not kept).

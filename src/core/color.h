@@ -39,13 +39,27 @@ inline Rgb to_rgb(Rgba8 p) {
   return {p.r / 255.0f, p.g / 255.0f, p.b / 255.0f};
 }
 
-// Paints colour c with coverage a over the straight-alpha pixel d (Porter-Duff over): the
-// one blend every brush, stroke and stamp uses.
+// A straight-alpha colour in float, for blending without 8-bit rounding in between.
+struct RgbaF {
+  Rgb c;
+  float a = 0;
+};
+inline RgbaF to_rgbaf(Rgba8 p) {
+  return {to_rgb(p), p.a / 255.0f};
+}
+
+// Porter-Duff "over" with straight alpha (paper §4.4): the one blend every brush, stroke,
+// stamp and layer composite uses.
+inline RgbaF over(RgbaF top, RgbaF bottom) {
+  const float oa = top.a + bottom.a * (1 - top.a);
+  if (oa <= 0) return {};
+  return {(top.c * top.a + bottom.c * (bottom.a * (1 - top.a))) * (1.0f / oa), oa};
+}
+
+// Paints colour c with coverage a over the 8-bit pixel d.
 inline void paint_over(Rgba8& d, Rgb c, float a) {
-  const float da = d.a / 255.0f;
-  const float oa = a + da * (1 - a);
-  if (oa <= 0) return;
-  d = to_rgba8((c * a + to_rgb(d) * (da * (1 - a))) * (1.0f / oa), oa);
+  const RgbaF o = over({c, a}, to_rgbaf(d));
+  if (o.a > 0) d = to_rgba8(o.c, o.a);
 }
 
 // "#rrggbb" -> Rgb; returns false when the text is not of that form.
