@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <set>
 
 #include "gdal_fixtures.h"
 
@@ -82,6 +83,74 @@ TEST(Config, SceneDocIsUpToDate) {
   std::ifstream f(std::string(PANOMAP_SOURCE_DIR) + "/docs/scene.md");
   std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   EXPECT_EQ(text, scene_markdown()) << "regenerate with: panomap keys --markdown > docs/scene.md";
+}
+
+}  // namespace panomap
+
+namespace panomap {
+namespace {
+
+// Records the names a stage declares.
+struct KeyNames : Keys {
+  std::vector<std::string> names;
+  void real(const std::string& k, double&, double, double, std::string, std::string,
+            std::string) override {
+    names.push_back(k);
+  }
+  void real_auto(const std::string& k, std::optional<double>&, double, double, std::string,
+                 std::string, std::string) override {
+    names.push_back(k);
+  }
+  void integer(const std::string& k, int&, int64_t, int64_t, std::string, std::string, std::string,
+               bool) override {
+    names.push_back(k);
+  }
+  void integer(const std::string& k, uint64_t&, int64_t, int64_t, std::string, std::string,
+               std::string) override {
+    names.push_back(k);
+  }
+  void color(const std::string& k, Rgb&, std::string, std::string) override { names.push_back(k); }
+  void palette(const std::string& k, Palette&, const std::string&) override {
+    for (const char* part : {".lit_near", ".lit_far", ".shade_near", ".shade_far"})
+      names.push_back(k + part);
+  }
+  void paths(const std::string& k, std::vector<std::string>&, std::string, std::string) override {
+    names.push_back(k);
+  }
+  void image_path(const std::string& k, std::string&, std::string, std::string) override {
+    names.push_back(k);
+  }
+  void widths(const std::string& k, std::vector<double>&, std::string, std::string) override {
+    names.push_back(k);
+  }
+  void choice_of(const std::string& k, std::vector<std::string>, std::function<void(size_t)>,
+                 std::function<size_t()>, std::string, std::string) override {
+    names.push_back(k);
+  }
+};
+
+}  // namespace
+
+// Each stage declares its keys beside itself, under its own section; the registry holds
+// exactly those, once each, and a key a stage declares is one a scene file can set.
+TEST(Keys, StagesDeclareTheirOwnKeysAndTheRegistryCollectsThem) {
+  Config c = default_config();
+  KeyNames surface, light, water;
+  declare_keys(surface, c.surface);
+  declare_keys(light, c.light);
+  declare_keys(water, c.water);
+  for (auto [names, prefix] : {std::pair{&surface, "terrain."}, std::pair{&light, "light."},
+                               std::pair{&water, "water."}}) {
+    ASSERT_FALSE(names->names.empty()) << prefix;
+    for (const std::string& k : names->names) EXPECT_EQ(k.rfind(prefix, 0), 0u) << k;
+  }
+  std::set<std::string> documented;
+  for (const KeyDoc& d : documented_keys())
+    EXPECT_TRUE(documented.insert(d.key).second) << d.key << " declared twice";
+  for (const auto* names : {&surface, &light, &water})
+    for (const std::string& k : names->names) EXPECT_TRUE(documented.count(k)) << k;
+  apply_set(c, "water.opacity=0.25");
+  EXPECT_EQ(c.water.opacity, 0.25);
 }
 
 }  // namespace panomap

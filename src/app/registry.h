@@ -17,6 +17,7 @@
 #include "app/config.h"
 #include "core/check.h"
 #include "core/fs.h"
+#include "core/keys.h"
 
 namespace panomap::registry {
 namespace fs = std::filesystem;
@@ -65,7 +66,7 @@ inline std::string num(double v) {
   return fmt::format("{:g}", v);
 }
 
-class Registry {
+class Registry : public Keys {
  public:
   explicit Registry(Config& c) : c_(c) { build(); }
   const Param* find(const std::string& key) const {
@@ -74,7 +75,7 @@ class Registry {
   }
   const std::vector<Param>& all() const { return params_; }
 
- private:
+  // Keys: each binds a key to its field, for files and --set.
   void add(Param p) {
     index_[p.key] = params_.size();
     params_.push_back(std::move(p));
@@ -86,7 +87,7 @@ class Registry {
     bad(o, key, expected, n);
   }
   void real(const std::string& key, double& ref, double lo, double hi, std::string unit,
-            std::string section, std::string meaning) {
+            std::string section, std::string meaning) override {
     std::string expected = fmt::format("a number from {} to {}", num(lo), num(hi));
     add({key, "number", unit, section, meaning,
          [&ref, key, lo, hi, expected](const toml::node& n, const Origin& o) {
@@ -97,7 +98,7 @@ class Registry {
          [&ref] { return num(ref); }});
   }
   void real_auto(const std::string& key, std::optional<double>& ref, double lo, double hi,
-                 std::string unit, std::string section, std::string meaning) {
+                 std::string unit, std::string section, std::string meaning) override {
     std::string expected = fmt::format("\"auto\" or a number from {} to {}", num(lo), num(hi));
     add({key, "number or \"auto\"", unit, section, meaning,
          [&ref, key, lo, hi, expected](const toml::node& n, const Origin& o) {
@@ -114,9 +115,18 @@ class Registry {
          },
          [&ref] { return ref ? num(*ref) : std::string("auto"); }});
   }
+  void integer(const std::string& key, int& ref, int64_t lo, int64_t hi, std::string unit,
+               std::string section, std::string meaning, bool allow_auto = false) override {
+    integer_of(key, ref, lo, hi, std::move(unit), std::move(section), std::move(meaning),
+               allow_auto);
+  }
+  void integer(const std::string& key, uint64_t& ref, int64_t lo, int64_t hi, std::string unit,
+               std::string section, std::string meaning) override {
+    integer_of(key, ref, lo, hi, std::move(unit), std::move(section), std::move(meaning), false);
+  }
   template <typename Int>
-  void integer(const std::string& key, Int& ref, int64_t lo, int64_t hi, std::string unit,
-               std::string section, std::string meaning, bool allow_auto = false) {
+  void integer_of(const std::string& key, Int& ref, int64_t lo, int64_t hi, std::string unit,
+                  std::string section, std::string meaning, bool allow_auto) {
     std::string expected =
         fmt::format("{}a whole number from {} to {}", allow_auto ? "\"auto\" or " : "", lo, hi);
     add({key, allow_auto ? "integer or \"auto\"" : "integer", unit, section, meaning,
@@ -133,7 +143,7 @@ class Registry {
            return allow_auto && int64_t(ref) < 0 ? std::string("auto") : fmt::format("{}", ref);
          }});
   }
-  void color(const std::string& key, Rgb& ref, std::string section, std::string meaning) {
+  void color(const std::string& key, Rgb& ref, std::string section, std::string meaning) override {
     add({key, "colour", "#rrggbb", section, meaning,
          [&ref, key](const toml::node& n, const Origin& o) {
            auto s = n.as_string();
@@ -162,14 +172,14 @@ class Registry {
                               to_hex(p.c[size_t(shade)][2][size_t(far)]));
          }});
   }
-  void palette(const std::string& prefix, Palette& p, const std::string& what) {
+  void palette(const std::string& prefix, Palette& p, const std::string& what) override {
     triple(prefix + ".lit_near", p, 0, 0, what + " in light, foreground: light, medium, dark tone");
     triple(prefix + ".lit_far", p, 0, 1, what + " in light, background");
     triple(prefix + ".shade_near", p, 1, 0, what + " in shade, foreground");
     triple(prefix + ".shade_far", p, 1, 1, what + " in shade, background");
   }
   void paths(const std::string& key, std::vector<std::string>& ref, std::string section,
-             std::string meaning) {
+             std::string meaning) override {
     add({key, "array of paths", "file", section, meaning,
          [&ref, key](const toml::node& n, const Origin& o) {
            auto a = n.as_array();
@@ -196,7 +206,7 @@ class Registry {
          }});
   }
   void image_path(const std::string& key, std::string& ref, std::string section,
-                  std::string meaning) {
+                  std::string meaning) override {
     add({key, "path", "file", section, meaning,
          [&ref, key](const toml::node& n, const Origin& o) {
            auto s = n.as_string();
@@ -215,7 +225,7 @@ class Registry {
          [&ref] { return "\"" + ref + "\""; }});
   }
   void widths(const std::string& key, std::vector<double>& ref, std::string section,
-              std::string meaning) {
+              std::string meaning) override {
     add({key, "array of numbers", "px", section, meaning,
          [&ref, key](const toml::node& n, const Origin& o) {
            auto a = n.as_array();
@@ -235,29 +245,29 @@ class Registry {
            return s + "]";
          }});
   }
-  template <typename E>
-  void choice(const std::string& key, E& ref, std::vector<std::pair<std::string, E>> options,
-              std::string section, std::string meaning) {
+  void choice_of(const std::string& key, std::vector<std::string> options,
+                 std::function<void(size_t)> set, std::function<size_t()> get, std::string section,
+                 std::string meaning) override {
     std::string names;
-    for (auto& [n, v] : options) names += (names.empty() ? "" : ", ") + ("\"" + n + "\"");
+    for (auto& n : options) names += (names.empty() ? "" : ", ") + ("\"" + n + "\"");
     add({key, "one of " + names, "", section, meaning,
-         [&ref, key, options, names](const toml::node& n, const Origin& o) {
+         [key, options, names, set](const toml::node& n, const Origin& o) {
            auto s = n.as_string();
            if (s)
-             for (auto& [name, v] : options)
-               if (name == s->get()) {
-                 ref = v;
+             for (size_t i = 0; i < options.size(); ++i)
+               if (options[i] == s->get()) {
+                 set(i);
                  return;
                }
            bad(o, key, "one of " + names, n);
          },
-         [&ref, options] {
-           for (auto& [name, v] : options)
-             if (v == ref) return "\"" + name + "\"";
-           return std::string("?");
+         [options, get] {
+           const size_t i = get();
+           return i < options.size() ? "\"" + options[i] + "\"" : std::string("?");
          }});
   }
 
+ private:
   void build();
   Config& c_;
   std::vector<Param> params_;

@@ -90,4 +90,12 @@ Image<Rgba8> color_transfer(const Image<Rgba8>& source, const Image<Rgba8>& targ
                         channel_stats(to_space(target, space)), space);
 }
 
+void declare_transfer_keys(Keys& keys, TransferSpace& space, std::string& target) {
+  // colour transfer (§5)
+  keys.choice("transfer.space", space, {{"lab", TransferSpace::lab}, {"rgb", TransferSpace::rgb}},
+              "5", "colour transfer statistics space: l-alpha-beta (Reinhard) or RGB (the paper)");
+  keys.image_path("transfer.target", target, "5",
+                  "target painting for colour transfer (\"\" = none)");
+}
+
 }  // namespace panomap

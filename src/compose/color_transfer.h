@@ -6,6 +6,7 @@
 
 #include "core/color.h"
 #include "core/image.h"
+#include "core/keys.h"
 
 namespace panomap {
 
@@ -27,5 +28,8 @@ Image<Rgba8> apply_transfer(const Image<Rgba8>& img, const ChannelStats& from,
                             const ChannelStats& to, TransferSpace space);
 Image<Rgba8> color_transfer(const Image<Rgba8>& source, const Image<Rgba8>& target,
                             TransferSpace space);
+
+// Scene keys of the colour transfer (transfer.*).
+void declare_transfer_keys(Keys& keys, TransferSpace& space, std::string& target);
 
 }  // namespace panomap

@@ -330,4 +330,17 @@ double probe_shade(const TerrainScene& scene, const std::vector<SurfaceHit>& hit
   return double(shade) / double(hits.size());
 }
 
+void declare_keys(Keys& keys, RenderOptions& o) {
+  // render (§4.1)
+  keys.integer("render.ao_samples", o.ao_samples, 1, 1024, "rays", "4.1",
+               "ambient-occlusion rays per DEM vertex in shade");
+  keys.real("render.ao_distance_m", o.ao_distance_m, 1, 1e7, "m", "4.1",
+            "ambient-occlusion rays stop at this distance");
+  keys.real("render.ambient", o.ambient, 0, 1, "", "4.1", "shade luminance = ambient x AO");
+  keys.real("render.reflection_lowering_deg", o.reflection_lowering_deg, 0, 45, "deg", "4.1",
+            "water: reflection rays lowered by this angle (paper: 10-15)");
+  keys.real("render.sky_luminance", o.sky_luminance, 0, 1, "", "4.1",
+            "luminance of the sky seen in water reflections");
+}
+
 }  // namespace panomap

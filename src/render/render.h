@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/keys.h"
 #include "render/gbuffer.h"
 #include "terrain/surface.h"
 #include "view/camera.h"
@@ -36,5 +37,8 @@ std::vector<SurfaceHit> probe_hits(const TerrainScene& scene, const Surface& sur
 // Share of the hits in shade under `light` (facing away, or a blocked shadow ray).
 double probe_shade(const TerrainScene& scene, const std::vector<SurfaceHit>& hits, Vec3d eye,
                    const Light& light);
+
+// Scene keys of the ray tracer (render.*).
+void declare_keys(Keys& keys, RenderOptions& o);
 
 }  // namespace panomap

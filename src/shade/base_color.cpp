@@ -149,4 +149,31 @@ Image<Rgba8> sky(const Camera& cam, const SkyOptions& o, double horizon) {
   return out;
 }
 
+void declare_keys(Keys& keys, BaseOptions& o) {
+  // base shading (§4.2)
+  for (int k = 1; k < kClassCount; ++k) {
+    std::string n(kClassNames[size_t(k)]);
+    keys.palette("colors." + n, o.colors[size_t(k)], "base colour of " + n);
+  }
+  keys.real("aerial.strength", o.aerial.strength, 0, 1, "", "4.2",
+            "aerial perspective: blend towards the horizon haze at the far end");
+  keys.real("aerial.desaturation", o.aerial.desaturation, 0, 1, "", "4.2",
+            "aerial perspective: loss of saturation at the far end");
+  keys.color("sky.horizon", o.sky.horizon, "4.2", "sky at the horizon, also the haze colour");
+  keys.color("sky.zenith", o.sky.zenith, "4.2", "sky high above the horizon");
+  keys.real("sky.gradient_deg", o.sky.gradient_deg, 1, 90, "deg", "4.2",
+            "elevation at which the sky reaches the zenith colour");
+  keys.image_path("sky.image", o.sky.image, "4.2",
+                  "sky image, fitted to the picture (\"\" = gradient)");
+  keys.choice("silhouette.mode", o.silhouette.mode,
+              {{"halo", SilhouetteMode::halo},
+               {"line", SilhouetteMode::line},
+               {"none", SilhouetteMode::none}},
+              "3.1", "silhouettes between overlapping ridges (principle 4)");
+  keys.real("silhouette.width_px", o.silhouette.width_px, 0.5, 100, "px", "3.1",
+            "halo width at the reference width");
+  keys.real("silhouette.strength", o.silhouette.strength, 0, 1, "", "3.1", "halo or line strength");
+  keys.color("silhouette.line_color", o.silhouette.line_color, "3.1", "colour of silhouette lines");
+}
+
 }  // namespace panomap

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "core/keys.h"
 #include "render/gbuffer.h"
 #include "shade/palette.h"
 #include "view/camera.h"
@@ -52,5 +53,8 @@ Image<Rgba8> sky(const Camera& camera, const SkyOptions& options, double horizon
 
 // The row where the terrain meets the sky: the median over columns of the first terrain row.
 double horizon_row(const GBuffer& g);
+
+// Scene keys of the base shading: colors.*, aerial.*, sky.*, silhouette.*.
+void declare_keys(Keys& keys, BaseOptions& o);
 
 }  // namespace panomap

@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "core/keys.h"
 #include "render/gbuffer.h"
 
 namespace panomap {
@@ -78,5 +79,9 @@ std::vector<Vec2> path_positions(const FallField& field, const GBuffer& g,
 
 // Per-pixel path id (0 = none), for the fall_lines_id layer.
 Image<uint32_t> path_ids(const FallLines& lines);
+
+// Scene keys of the fall lines (fall_lines.*): the caps per class and the field smoothing.
+void declare_fall_line_keys(Keys& keys, int& tree_length_px, int& cliff_length_px,
+                            int& smoothing_px);
 
 }  // namespace panomap

@@ -3,6 +3,7 @@
 #pragma once
 #include <vector>
 
+#include "core/keys.h"
 #include "shade/palette.h"
 #include "strokes/fall_lines.h"
 #include "strokes/records.h"
@@ -50,5 +51,12 @@ struct WaterOptions {
 // by the water's normalised base luminance.
 StrokeSet water_strokes(const GBuffer& g, const Image<Class>& classes, const Image<Rgba8>& sky,
                         const WaterOptions& options);
+
+// Scene keys of the rock or snow strokes (<class>.*, strokes.<class>).
+void declare_keys(Keys& keys, Class cls, StrokeOptions& o, std::vector<std::string>& brushes,
+                  Palette& colors);
+
+// Scene keys of the water strokes (water.*).
+void declare_keys(Keys& keys, WaterOptions& o);
 
 }  // namespace panomap

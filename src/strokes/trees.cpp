@@ -158,4 +158,24 @@ ForestStats forest_stats(const std::vector<TreeSeed>& seeds, const GBuffer& g,
           density_cv(jittered_tree_pixels(g, classes, seeds.size(), seed), g, classes, focal_px)};
 }
 
+void declare_keys(Keys& keys, TreeOptions& o,
+                  std::array<std::vector<std::string>, kClassCount>& brushes,
+                  std::array<Palette, kClassCount>& colors) {
+  // trees (§4.3, Algorithm 2)
+  keys.real("trees.spacing_px", o.spacing_px, 0.5, 500, "px", "4.3",
+            "treeSpacing: stride after a seed on a surface facing the viewer");
+  keys.real("trees.brush_width_px", o.brush_width_px, 0.5, 200, "px", "4.3",
+            "tree brush width in the foreground");
+  keys.real("trees.pad_px", o.pad_px, 0, 100, "px", "5", "padding of the tree shape (paper: 3-4)");
+  keys.real("trees.perspective", o.perspective, 0.05, 1, "", "4.3",
+            "texel-size perspective factor: scale of the farthest trees");
+  keys.real("trees.darken_max", o.darken_max, 0, 1, "", "4.3",
+            "random blend towards the next darker colour (paper: 0-30 %)");
+  for (Class k : {Class::evergreen, Class::deciduous}) {
+    std::string n(class_name(k));
+    keys.paths("trees." + n + "_brushes", brushes[size_t(k)], "4.3", n + " tree brushes");
+    keys.palette("strokes." + n, colors[size_t(k)], n + " tree colours");
+  }
+}
+
 }  // namespace panomap

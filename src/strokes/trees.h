@@ -3,6 +3,7 @@
 #include <array>
 #include <vector>
 
+#include "core/keys.h"
 #include "render/gbuffer.h"
 #include "shade/palette.h"
 #include "strokes/fall_lines.h"
@@ -78,5 +79,10 @@ ForestStats forest_stats(const std::vector<TreeSeed>& seeds, const GBuffer& g,
 // paper's Fig. 15 comparison.
 std::vector<uint32_t> jittered_tree_pixels(const GBuffer& g, const Image<Class>& classes,
                                            size_t count, uint64_t seed);
+
+// Scene keys of the forest (trees.*, and strokes.<forest class> colours).
+void declare_keys(Keys& keys, TreeOptions& o,
+                  std::array<std::vector<std::string>, kClassCount>& brushes,
+                  std::array<Palette, kClassCount>& colors);
 
 }  // namespace panomap

@@ -182,4 +182,34 @@ void classify(Terrain& t, const ClassifyOptions& o) {
   });
 }
 
+void declare_keys(Keys& keys, ClassifyOptions& o) {
+  // classifier
+  keys.real_auto(
+      "classify.snowline_m", o.snowline_m, -500, 9000, "m", "-",
+      "snowline of the automatic classifier; auto = the higher of min + fraction x relief "
+      "and 0.8 x the climatic snowline at the DEM's latitude");
+  keys.real("classify.snowline_fraction", o.snowline_fraction, 0, 1, "", "-",
+            "auto snowline as a share of the relief above the lowest point");
+  keys.real("classify.snow_aspect_shift_m", o.snow_aspect_shift_m, 0, 2000, "m", "-",
+            "how much lower snow lies on slopes turned away from the sun");
+  keys.real("classify.snow_max_slope_deg", o.snow_max_slope_deg, 0, 90, "deg", "-",
+            "steeper than this no snow holds: rock");
+  keys.real("classify.treeline_below_snow_m", o.treeline_below_snow_m, 0, 5000, "m", "-",
+            "treeline as a height below the snowline");
+  keys.real("classify.rock_slope_deg", o.rock_slope_deg, 0, 90, "deg", "-",
+            "slopes steeper than this are rock (cliffs)");
+  keys.real("classify.cliff_slope_deg", o.cliff_slope_deg, 0, 90, "deg", "-",
+            "over a land cover: cells steeper than this are rock whatever their code; 90 = off");
+  keys.real("classify.grass_slope_deg", o.grass_slope_deg, 0, 90, "deg", "-",
+            "slopes gentler than this below the treeline are grass (valley floors)");
+  keys.real("classify.deciduous_fraction", o.deciduous_fraction, 0, 1, "", "-",
+            "lowest share of the forest belt that is deciduous");
+  keys.real("classify.lake_min_area_m2", o.lake_min_area_m2, 0, 1e12, "m^2", "-",
+            "smallest flat closed depression taken as a lake");
+  keys.real("classify.lake_flat_tolerance_m", o.lake_flat_tolerance_m, 0, 50, "m", "-",
+            "height tolerance within which a lake surface counts as flat");
+  keys.real("classify.sea_level_m", o.sea_level_m, -500, 500, "m", "-",
+            "cells at or below this are sea");
+}
+
 }  // namespace panomap

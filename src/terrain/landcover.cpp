@@ -135,4 +135,17 @@ void extend_landcover(Image<Class>& classes, const Image<CellState>& state, int 
   }
 }
 
+void declare_keys(Keys& keys, LandcoverTable& o) {
+  // land cover
+  keys.choice("landcover.default", o.default_class,
+              {{"auto", std::optional<Class>()},
+               {"water", std::optional(Class::water)},
+               {"snow", std::optional(Class::snow)},
+               {"rock", std::optional(Class::rock)},
+               {"evergreen", std::optional(Class::evergreen)},
+               {"deciduous", std::optional(Class::deciduous)},
+               {"grass", std::optional(Class::grass)}},
+              "4.1", "class for land-cover codes not in landcover.codes (auto = classifier)");
+}
+
 }  // namespace panomap

@@ -197,4 +197,14 @@ Surface build_surface(const Terrain& t, const SurfaceOptions& o) {
   return s;
 }
 
+void declare_keys(Keys& keys, SurfaceOptions& o) {
+  // terrain (§4.1)
+  keys.real("terrain.exaggeration_low", o.exaggeration_low, 0.1, 20, "x", "4.1",
+            "vertical exaggeration at the lowest terrain (paper: 1.5 to 5 typical)");
+  keys.real("terrain.exaggeration_high", o.exaggeration_high, 0.1, 20, "x", "4.1",
+            "vertical exaggeration at the highest terrain; blended linearly as a local scale");
+  keys.real("terrain.curvature", o.curvature_deg, 0, 60, "deg", "4.1",
+            "bend of the base plane at the far edge (y = a x^2, arc length kept); 0 = flat");
+}
+
 }  // namespace panomap

@@ -3,6 +3,7 @@
 #pragma once
 #include <vector>
 
+#include "core/keys.h"
 #include "core/vec.h"
 #include "terrain/terrain.h"
 
@@ -68,5 +69,8 @@ std::vector<Vec3> flat_gradients(const std::vector<float>& elevation, int width,
                                  double dx, double dy);
 // Per-vertex normals: the average of the unit normals of the 8 triangles around each vertex.
 std::vector<Vec3> vertex_normals(const std::vector<Vec3>& position, int width, int height);
+
+// Scene keys of the surface stage (terrain.*).
+void declare_keys(Keys& keys, SurfaceOptions& o);
 
 }  // namespace panomap

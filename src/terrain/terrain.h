@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/image.h"
+#include "core/keys.h"
 #include "terrain/classes.h"
 
 namespace panomap {
@@ -101,5 +102,11 @@ void classify(Terrain& terrain, const ClassifyOptions& options);
 
 // Slope in degrees from central differences on metric heights.
 Image<float> slope_degrees(const Image<float>& height, double dx, double dy);
+
+// Scene keys of the automatic classifier (classify.*).
+void declare_keys(Keys& keys, ClassifyOptions& o);
+
+// Scene keys of the land-cover table (landcover.default; codes go through the registry).
+void declare_keys(Keys& keys, LandcoverTable& o);
 
 }  // namespace panomap

@@ -115,4 +115,24 @@ int one_cell_px(const Camera& camera, double cell_m) {
   return std::clamp(int(std::lround(magnification)), 1, 8);
 }
 
+void declare_keys(Keys& keys, CameraOptions& o, std::optional<double>& heading_deg) {
+  // camera (§4.1, §5 "we view them from a far distance")
+  keys.real_auto("camera.heading_deg", heading_deg, -360, 360, "deg", "4.1",
+                 "compass direction the viewer looks toward (0 = north); auto = of north, east, "
+                 "west and south the one that fills the picture best, high ground in the back");
+  keys.real("camera.tilt_deg", o.tilt_deg, 1, 89, "deg", "4.1", "angle of view below horizontal");
+  keys.real_auto("camera.fov_deg", o.fov_deg, 0.5, 120, "deg", "4.1",
+                 "horizontal field of view; auto = framed so the terrain fills the width");
+  keys.real_auto("camera.distance_m", o.distance_m, 1, 1e8, "m", "5",
+                 "eye to terrain centre; auto = distance_factor x terrain extent (far, as in §5)");
+  keys.real("camera.distance_factor", o.distance_factor, 0.2, 100, "x", "5",
+            "auto distance as a multiple of the terrain's extent");
+  keys.real("camera.sky_band", o.sky_band, 0, 0.9, "", "4.2",
+            "share of the picture height kept for sky above the terrain");
+  keys.real("camera.fill", o.fill, 0, 1, "", "4.1",
+            "0: the whole terrain fits the width; 1: its far band fills the width (sides cropped)");
+  keys.real("camera.crop_foreground", o.crop_foreground, 0, 0.9, "", "4.1",
+            "share of the terrain's picture height that may run off the bottom to fill the width");
+}
+
 }  // namespace panomap

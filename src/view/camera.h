@@ -3,6 +3,7 @@
 #pragma once
 #include <optional>
 
+#include "core/keys.h"
 #include "core/vec.h"
 #include "terrain/surface.h"
 
@@ -63,5 +64,8 @@ Camera make_camera(const std::vector<Vec3>& points, int width, int height,
 // size of the class raster and the scale of the direction field's noise, so the automatic
 // smoothing radii (notes §5.1).
 int one_cell_px(const Camera& camera, double cell_m);
+
+// Scene keys of the camera (camera.*; heading_deg unset = automatic).
+void declare_keys(Keys& keys, CameraOptions& o, std::optional<double>& heading_deg);
 
 }  // namespace panomap

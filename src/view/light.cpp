@@ -74,4 +74,15 @@ LightChoice choose_light(const TerrainScene& scene, const Surface& s, const Came
   return best;
 }
 
+void declare_keys(Keys& keys, LightOptions& o) {
+  // light (principle 7)
+  keys.real_auto(
+      "light.azimuth_deg", o.azimuth_deg, -360, 360, "deg", "3.1",
+      "compass direction the light comes from; auto = front-left, diagonal to the ridges");
+  keys.real_auto("light.altitude_deg", o.altitude_deg, 1, 90, "deg", "3.1",
+                 "light elevation above the horizon; auto = balance light and shade");
+  keys.real("light.target_shade", o.target_shade, 0.02, 0.9, "", "3.1",
+            "share of terrain in shade the automatic light aims at");
+}
+
 }  // namespace panomap

@@ -2,6 +2,7 @@
 #pragma once
 #include <optional>
 
+#include "core/keys.h"
 #include "core/vec.h"
 
 namespace panomap {
@@ -33,5 +34,8 @@ struct LightChoice {
 };
 LightChoice choose_light(const TerrainScene& scene, const Surface& surface, const Camera& camera,
                          const LightOptions& options);
+
+// Scene keys of the light (light.*).
+void declare_keys(Keys& keys, LightOptions& o);
 
 }  // namespace panomap

@@ -1,0 +1,66 @@
+// How a stage declares its parameters, beside itself: each key's name, unit, range, paper
+// section and meaning, bound to a field of the stage's options. The scene-file registry
+// (app/registry.h) implements this and only collects what the stages declare; docs/scene.md
+// is generated from it.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/color.h"
+
+namespace panomap {
+
+struct Palette;
+
+class Keys {
+ public:
+  virtual ~Keys() = default;
+  virtual void real(const std::string& key, double& ref, double lo, double hi, std::string unit,
+                    std::string section, std::string meaning) = 0;
+  // A number, or "auto" (unset).
+  virtual void real_auto(const std::string& key, std::optional<double>& ref, double lo, double hi,
+                         std::string unit, std::string section, std::string meaning) = 0;
+  // A whole number; with allow_auto also "auto", stored as -1.
+  virtual void integer(const std::string& key, int& ref, int64_t lo, int64_t hi, std::string unit,
+                       std::string section, std::string meaning, bool allow_auto = false) = 0;
+  virtual void integer(const std::string& key, uint64_t& ref, int64_t lo, int64_t hi,
+                       std::string unit, std::string section, std::string meaning) = 0;
+  virtual void color(const std::string& key, Rgb& ref, std::string section,
+                     std::string meaning) = 0;
+  // prefix.{lit_near, lit_far, shade_near, shade_far}: three colours each (§4.2).
+  virtual void palette(const std::string& prefix, Palette& ref, const std::string& what) = 0;
+  // Brush images, relative to the file that names them.
+  virtual void paths(const std::string& key, std::vector<std::string>& ref, std::string section,
+                     std::string meaning) = 0;
+  virtual void image_path(const std::string& key, std::string& ref, std::string section,
+                          std::string meaning) = 0;
+  // Stroke widths in pixels at the reference width.
+  virtual void widths(const std::string& key, std::vector<double>& ref, std::string section,
+                      std::string meaning) = 0;
+  // One of `names`; set(i) stores the i-th, get() says which is stored (or names.size()).
+  virtual void choice_of(const std::string& key, std::vector<std::string> names,
+                         std::function<void(size_t)> set, std::function<size_t()> get,
+                         std::string section, std::string meaning) = 0;
+
+  // One of the named values of an enum (or any type with ==).
+  template <typename E>
+  void choice(const std::string& key, E& ref, std::vector<std::pair<std::string, E>> options,
+              std::string section, std::string meaning) {
+    std::vector<std::string> names;
+    for (const auto& o : options) names.push_back(o.first);
+    choice_of(
+        key, names, [&ref, options](size_t i) { ref = options[i].second; },
+        [&ref, options] {
+          for (size_t i = 0; i < options.size(); ++i)
+            if (options[i].second == ref) return i;
+          return options.size();
+        },
+        std::move(section), std::move(meaning));
+  }
+};
+
+}  // namespace panomap
