@@ -171,32 +171,20 @@ void apply_set(Config& c, const std::string& a) {
 }
 
 Config at_output_size(Config c) {
-  const double s = c.width / kReferenceWidth;
-  auto size = [s](double px) { return std::max(1.0, px * s); };
-  auto length = [s](int px) { return std::max(1, int(std::lround(px * s))); };
-  c.base.silhouette.width_px = size(c.base.silhouette.width_px);
+  // Every pixel key, as each stage declares it (size, offset or whole length), once.
+  PixelScaler scaler(c.width / kReferenceWidth);
+  registry::declare_all(scaler, c);
+  c.water.max_length_px = std::max(c.water.min_length_px, c.water.max_length_px);
   for (StrokeOptions* o : {&c.rock, &c.snow}) {
     o->seed = c.seed;
     o->aerial = c.base.aerial;
     o->haze = c.base.sky.horizon;
-    for (auto& w : o->widths_px) w = size(w);
-    o->overlap_px *= s;
-    o->min_run_px = size(o->min_run_px);
-    o->extend_to_px = length(c.cliff_length_px);
+    o->extend_to_px = c.cliff_length_px;  // strokes go on down the fall line to the cap
   }
   c.trees.seed = c.seed;
   c.trees.aerial = c.base.aerial;
   c.trees.haze = c.base.sky.horizon;
-  c.trees.spacing_px = size(c.trees.spacing_px);
-  c.trees.brush_width_px = size(c.trees.brush_width_px);
-  c.trees.pad_px *= s;
   c.water.seed = c.seed;
-  c.water.row_spacing_px = size(c.water.row_spacing_px);
-  c.water.min_length_px = size(c.water.min_length_px);
-  c.water.max_length_px = std::max(c.water.min_length_px, size(c.water.max_length_px));
-  c.water.width_px = size(c.water.width_px);
-  c.tree_length_px = length(c.tree_length_px);
-  c.cliff_length_px = length(c.cliff_length_px);
   return c;
 }
 

@@ -93,6 +93,14 @@ namespace {
 // Records the names a stage declares.
 struct KeyNames : Keys {
   std::vector<std::string> names;
+  void pixels(const std::string& k, double&, double, double, PixelScale, std::string,
+              std::string) override {
+    names.push_back(k);
+  }
+  void pixel_length(const std::string& k, int&, int64_t, int64_t, std::string,
+                    std::string) override {
+    names.push_back(k);
+  }
   void real(const std::string& k, double&, double, double, std::string, std::string,
             std::string) override {
     names.push_back(k);
@@ -151,6 +159,29 @@ TEST(Keys, StagesDeclareTheirOwnKeysAndTheRegistryCollectsThem) {
     for (const std::string& k : names->names) EXPECT_TRUE(documented.count(k)) << k;
   apply_set(c, "water.opacity=0.25");
   EXPECT_EQ(c.water.opacity, 0.25);
+}
+
+// Pixel keys are converted once, by the rule their stage declares: a size at least 1 px, an
+// offset in proportion, a length in whole pixels; other keys are left alone.
+TEST(Keys, PixelKeysFollowTheOutputWidth) {
+  Config c = default_config();
+  c.width = int(kReferenceWidth / 4);
+  c.trees.spacing_px = 8;
+  c.trees.pad_px = 2;
+  c.base.silhouette.width_px = 2;  // a quarter would be 0.5 px: kept at 1
+  c.cliff_length_px = 70;
+  c.smoothing_radius_px = 3;  // px but not a size at the reference width
+  const Config o = at_output_size(c);
+  EXPECT_DOUBLE_EQ(o.trees.spacing_px, 2);
+  EXPECT_DOUBLE_EQ(o.trees.pad_px, 0.5);
+  EXPECT_DOUBLE_EQ(o.base.silhouette.width_px, 1);
+  EXPECT_EQ(o.cliff_length_px, 18);
+  EXPECT_EQ(o.rock.extend_to_px, 18);
+  EXPECT_EQ(o.smoothing_radius_px, 3);
+  ASSERT_EQ(o.rock.widths_px.size(), c.rock.widths_px.size());
+  for (size_t i = 0; i < c.rock.widths_px.size(); ++i)
+    EXPECT_DOUBLE_EQ(o.rock.widths_px[i], std::max(1.0, c.rock.widths_px[i] / 4));
+  EXPECT_EQ(o.trees.seed, c.seed);
 }
 
 }  // namespace panomap

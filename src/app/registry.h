@@ -66,9 +66,13 @@ inline std::string num(double v) {
   return fmt::format("{:g}", v);
 }
 
+// Every stage's keys, declared on `keys` for the fields of `c`, in the order docs/scene.md
+// lists them.
+void declare_all(Keys& keys, Config& c);
+
 class Registry : public Keys {
  public:
-  explicit Registry(Config& c) : c_(c) { build(); }
+  explicit Registry(Config& c) : c_(c) { declare_all(*this, c_); }
   const Param* find(const std::string& key) const {
     auto it = index_.find(key);
     return it == index_.end() ? nullptr : &params_[it->second];
@@ -76,6 +80,14 @@ class Registry : public Keys {
   const std::vector<Param>& all() const { return params_; }
 
   // Keys: each binds a key to its field, for files and --set.
+  void pixels(const std::string& key, double& ref, double lo, double hi, PixelScale,
+              std::string section, std::string meaning) override {
+    real(key, ref, lo, hi, "px", std::move(section), std::move(meaning));
+  }
+  void pixel_length(const std::string& key, int& ref, int64_t lo, int64_t hi, std::string section,
+                    std::string meaning) override {
+    integer(key, ref, lo, hi, "px", std::move(section), std::move(meaning));
+  }
   void add(Param p) {
     index_[p.key] = params_.size();
     params_.push_back(std::move(p));
@@ -268,7 +280,6 @@ class Registry : public Keys {
   }
 
  private:
-  void build();
   Config& c_;
   std::vector<Param> params_;
   std::map<std::string, size_t> index_;

@@ -170,8 +170,8 @@ void declare_keys(Keys& keys, BaseOptions& o) {
                {"line", SilhouetteMode::line},
                {"none", SilhouetteMode::none}},
               "3.1", "silhouettes between overlapping ridges (principle 4)");
-  keys.real("silhouette.width_px", o.silhouette.width_px, 0.5, 100, "px", "3.1",
-            "halo width at the reference width");
+  keys.pixels("silhouette.width_px", o.silhouette.width_px, 0.5, 100, PixelScale::size, "3.1",
+              "halo width at the reference width");
   keys.real("silhouette.strength", o.silhouette.strength, 0, 1, "", "3.1", "halo or line strength");
   keys.color("silhouette.line_color", o.silhouette.line_color, "3.1", "colour of silhouette lines");
 }

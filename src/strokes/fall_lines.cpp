@@ -412,10 +412,10 @@ Image<uint32_t> path_ids(const FallLines& lines) {
 void declare_fall_line_keys(Keys& keys, int& tree_length_px, int& cliff_length_px,
                             int& smoothing_px) {
   // fall lines (§4.3)
-  keys.integer("fall_lines.tree_length_px", tree_length_px, 1, 1000, "px", "5",
-               "path length cap for the forest classes (paper: 50)");
-  keys.integer("fall_lines.cliff_length_px", cliff_length_px, 1, 1000, "px", "5",
-               "path length cap for rock and snow (paper: 70)");
+  keys.pixel_length("fall_lines.tree_length_px", tree_length_px, 1, 1000, "5",
+                    "path length cap for the forest classes (paper: 50)");
+  keys.pixel_length("fall_lines.cliff_length_px", cliff_length_px, 1, 1000, "5",
+                    "path length cap for rock and snow (paper: 70)");
   keys.integer("fall_lines.smoothing_px", smoothing_px, -1, 64, "px", "4.3",
                "direction-field smoothing radius; auto = one DEM cell in pixels", true);
 }

@@ -209,9 +209,10 @@ void declare_keys(Keys& keys, Class cls, StrokeOptions& o, std::vector<std::stri
   const std::string n(class_name(cls));
   keys.widths(n + ".widths_px", o.widths_px, "5",
               n + " stroke widths, one picked at random (paper: 3-6)");
-  keys.real(n + ".overlap_px", o.overlap_px, 0, 50, "px", "4.3", n + " stroke overlap");
-  keys.real(n + ".min_run_px", o.min_run_px, 0, 100, "px", "4.3",
-            "visible runs shorter than this are dropped");
+  keys.pixels(n + ".overlap_px", o.overlap_px, 0, 50, PixelScale::offset, "4.3",
+              n + " stroke overlap");
+  keys.pixels(n + ".min_run_px", o.min_run_px, 0, 100, PixelScale::size, "4.3",
+              "visible runs shorter than this are dropped");
   keys.real(n + ".darken_max", o.darken_max, 0, 1, "", "4.3",
             "random blend towards the next darker colour (paper: 0-50 %)");
   keys.real(n + ".opacity", o.opacity, 0, 1, "", "4.3", n + " stroke opacity");
@@ -221,11 +222,14 @@ void declare_keys(Keys& keys, Class cls, StrokeOptions& o, std::vector<std::stri
 
 void declare_keys(Keys& keys, WaterOptions& o) {
   // water (§4.3)
-  keys.real("water.row_spacing_px", o.row_spacing_px, 1, 500, "px", "4.3",
-            "distance between rows of water strokes");
-  keys.real("water.min_length_px", o.min_length_px, 1, 5000, "px", "4.3", "shortest water stroke");
-  keys.real("water.max_length_px", o.max_length_px, 1, 5000, "px", "4.3", "longest water stroke");
-  keys.real("water.width_px", o.width_px, 0.5, 100, "px", "4.3", "water stroke width");
+  keys.pixels("water.row_spacing_px", o.row_spacing_px, 1, 500, PixelScale::size, "4.3",
+              "distance between rows of water strokes");
+  keys.pixels("water.min_length_px", o.min_length_px, 1, 5000, PixelScale::size, "4.3",
+              "shortest water stroke");
+  keys.pixels("water.max_length_px", o.max_length_px, 1, 5000, PixelScale::size, "4.3",
+              "longest water stroke");
+  keys.pixels("water.width_px", o.width_px, 0.5, 100, PixelScale::size, "4.3",
+              "water stroke width");
   keys.real("water.opacity", o.opacity, 0, 1, "", "4.3", "water stroke opacity");
 }
 

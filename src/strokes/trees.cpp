@@ -162,11 +162,12 @@ void declare_keys(Keys& keys, TreeOptions& o,
                   std::array<std::vector<std::string>, kClassCount>& brushes,
                   std::array<Palette, kClassCount>& colors) {
   // trees (§4.3, Algorithm 2)
-  keys.real("trees.spacing_px", o.spacing_px, 0.5, 500, "px", "4.3",
-            "treeSpacing: stride after a seed on a surface facing the viewer");
-  keys.real("trees.brush_width_px", o.brush_width_px, 0.5, 200, "px", "4.3",
-            "tree brush width in the foreground");
-  keys.real("trees.pad_px", o.pad_px, 0, 100, "px", "5", "padding of the tree shape (paper: 3-4)");
+  keys.pixels("trees.spacing_px", o.spacing_px, 0.5, 500, PixelScale::size, "4.3",
+              "treeSpacing: stride after a seed on a surface facing the viewer");
+  keys.pixels("trees.brush_width_px", o.brush_width_px, 0.5, 200, PixelScale::size, "4.3",
+              "tree brush width in the foreground");
+  keys.pixels("trees.pad_px", o.pad_px, 0, 100, PixelScale::offset, "5",
+              "padding of the tree shape (paper: 3-4)");
   keys.real("trees.perspective", o.perspective, 0.05, 1, "", "4.3",
             "texel-size perspective factor: scale of the farthest trees");
   keys.real("trees.darken_max", o.darken_max, 0, 1, "", "4.3",
