@@ -111,17 +111,8 @@ RenderRequest make_request(const Flags& f, bool for_render) {
   return rq;
 }
 
-}  // namespace
-
-int run_cli(int argc, char** argv) {
-  auto logger = spdlog::stderr_color_mt("panomap");
-  spdlog::set_default_logger(logger);
-  spdlog::set_pattern("panomap: %v");
-  CLI::App app{"panomap: panorama maps painted from GIS data (Bratkova, Shirley, Thompson)"};
-  app.set_version_flag("--version", std::string("panomap ") + PANOMAP_VERSION + " (commit " +
-                                        PANOMAP_GIT_COMMIT + ")");
-  app.require_subcommand(1);
-  Flags f;
+// `panomap render` and its options.
+CLI::App* add_render(CLI::App& app, Flags& f) {
   CLI::App* render = app.add_subcommand("render", "paint a panorama map");
   add_common(render, f);
   render->add_option("-o,--output", f.output, "output painting (.png 8-bit or .tif 16-bit)");
@@ -133,6 +124,32 @@ int run_cli(int argc, char** argv) {
   render->add_option("--max-memory", f.max_memory,
                      "memory limit in GB (default: what is available)");
   render->add_flag("--preview", f.preview, "a quick 1280x720 painting of the same scene");
+  return render;
+}
+
+// `panomap transfer SOURCE TARGET -o OUT --space lab|rgb`.
+void run_transfer(const std::string& src, const std::string& tgt, const std::string& out,
+                  const std::string& space) {
+  if (space != "lab" && space != "rgb")
+    throw InputError("--space " + space + ": expected lab or rgb");
+  check_output_path(out);
+  Image<Rgba8> s = read_rgba(src), t = read_rgba(tgt);
+  write_rgba(out, color_transfer(s, t, space == "lab" ? TransferSpace::lab : TransferSpace::rgb),
+             false);
+}
+
+}  // namespace
+
+int run_cli(int argc, char** argv) {
+  auto logger = spdlog::stderr_color_mt("panomap");
+  spdlog::set_default_logger(logger);
+  spdlog::set_pattern("panomap: %v");
+  CLI::App app{"panomap: panorama maps painted from GIS data (Bratkova, Shirley, Thompson)"};
+  app.set_version_flag("--version", std::string("panomap ") + PANOMAP_VERSION + " (commit " +
+                                        PANOMAP_GIT_COMMIT + ")");
+  app.require_subcommand(1);
+  Flags f;
+  CLI::App* render = add_render(app, f);
   CLI::App* info = app.add_subcommand("info", "describe a DEM and the view render would choose");
   add_common(info, f);
   std::string src, tgt, out, space = "lab";
@@ -169,13 +186,7 @@ int run_cli(int argc, char** argv) {
       Report r = terrain_info(make_request(f, false));
       std::fputs(r.text.c_str(), stdout);
     } else if (*transfer) {
-      if (space != "lab" && space != "rgb")
-        throw InputError("--space " + space + ": expected lab or rgb");
-      check_output_path(out);
-      Image<Rgba8> s = read_rgba(src), t = read_rgba(tgt);
-      write_rgba(out,
-                 color_transfer(s, t, space == "lab" ? TransferSpace::lab : TransferSpace::rgb),
-                 false);
+      run_transfer(src, tgt, out, space);
     } else if (*keys) {
       if (markdown)
         std::fputs(scene_markdown().c_str(), stdout);

@@ -58,18 +58,10 @@ void dilate_row(uint8_t* m, int W, int reach, uint8_t source, uint8_t mark) {
   }
 }
 
-}  // namespace
-
-Image<Class> smooth_class_boundaries(const GBuffer& g, int radius) {
+// Which pixels may change class (near a class edge) and which boxes may hold another
+// surface (near a depth break, or the skyline): row dilations, then column sweeps.
+Image<uint8_t> change_marks(const GBuffer& g, int reach) {
   const int W = g.width, H = g.height;
-  Image<Class> out = g.classes;
-  if (radius <= 0) return out;
-  const int r = radius, reach = radius + 1;
-
-  // Only pixels within reach of a class edge can change. Where the box also holds a depth
-  // break (a silhouette, or the skyline), neighbours on another surface must not vote, so
-  // those few pixels test every tap; everywhere else the box is one surface and its counts
-  // come from running sums, at a cost per pixel that does not depend on the radius.
   Image<uint8_t> mark(W, H, 0);
   constexpr uint8_t kEdge = 16, kBreak = 32;  // the sources the row dilations spread
   tbb::parallel_for(0, H, [&](int y) {
@@ -117,21 +109,28 @@ Image<Class> smooth_class_boundaries(const GBuffer& g, int radius) {
     std::fill(last_break.begin(), last_break.end(), 1000000);
     for (int y = H - 1; y >= 0; --y) sweep(y, -1);
   });
+  return mark;
+}
 
-  // Tap by tap: large boxes are sampled on a lattice of at most 7 x 7 taps spread over the
-  // box, so the cost stays bounded as the radius (one DEM cell in pixels) grows.
-  const int n = std::min(2 * r + 1, 7);
+// The box vote where the box may hold another surface: tap by tap with the depth test. Large
+// boxes are sampled on a lattice of at most 7 x 7 taps spread over the box, so the cost stays
+// bounded as the radius (one DEM cell in pixels) grows.
+struct TapVote {
+  const GBuffer& g;
   std::vector<int> offs;
-  for (int k = 0; k < n; ++k)
-    offs.push_back(n == 1 ? 0 : int(std::lround(-r + double(k) * 2 * r / (n - 1))));
-  auto vote_by_taps = [&](int x, int y, size_t i) {
+  TapVote(const GBuffer& gb, int r) : g(gb) {
+    const int n = std::min(2 * r + 1, 7);
+    for (int k = 0; k < n; ++k)
+      offs.push_back(n == 1 ? 0 : int(std::lround(-r + double(k) * 2 * r / (n - 1))));
+  }
+  Class operator()(int x, int y, size_t i) const {
     std::array<int, kClassCount> count{};
     for (int dy : offs) {
       const int yy = y + dy;
-      if (yy < 0 || yy >= H) continue;
+      if (yy < 0 || yy >= g.height) continue;
       for (int dx : offs) {
         const int xx = x + dx;
-        if (xx < 0 || xx >= W) continue;
+        if (xx < 0 || xx >= g.width) continue;
         const size_t j = g.classes.index(xx, yy);
         if (!g.is_terrain(j)) continue;
         if (!g.continuous(i, j, float(std::max(std::abs(dx), std::abs(dy))))) continue;
@@ -139,25 +138,41 @@ Image<Class> smooth_class_boundaries(const GBuffer& g, int radius) {
       }
     }
     return majority(count, g.classes[i]);
-  };
+  }
+};
 
-  // Running sums: per column, the class counts of rows y-r..y+r; along the row, the sum of
-  // columns x-r..x+r. Each band of rows starts its own column sums.
-  auto count_row = [&](std::vector<Counts>& column, int y, int sign) {
-    if (y < 0 || y >= H) return;
-    for (int x = 0; x < W; ++x) {
-      const size_t i = g.classes.index(x, y);
-      if (!g.is_terrain(i)) continue;
-      uint16_t& c = column[size_t(x)].n[size_t(g.classes[i])];
-      c = uint16_t(c + sign);
-    }
-  };
+// Per column, the class counts of rows y-r..y+r, moved by one row (sign +1 adds, -1 removes).
+void count_row(const GBuffer& g, std::vector<Counts>& column, int y, int sign) {
+  if (y < 0 || y >= g.height) return;
+  for (int x = 0; x < g.width; ++x) {
+    const size_t i = g.classes.index(x, y);
+    if (!g.is_terrain(i)) continue;
+    uint16_t& c = column[size_t(x)].n[size_t(g.classes[i])];
+    c = uint16_t(c + sign);
+  }
+}
+
+}  // namespace
+
+Image<Class> smooth_class_boundaries(const GBuffer& g, int radius) {
+  const int W = g.width, H = g.height;
+  Image<Class> out = g.classes;
+  if (radius <= 0) return out;
+  const int r = radius;
+  // Only pixels within reach of a class edge can change. Where the box also holds a depth
+  // break (a silhouette, or the skyline), neighbours on another surface must not vote, so
+  // those few pixels test every tap; everywhere else the box is one surface and its counts
+  // come from running sums, at a cost per pixel that does not depend on the radius.
+  const Image<uint8_t> mark = change_marks(g, radius + 1);
+  const TapVote vote_by_taps(g, r);
+  // Running sums: per column over the box's rows, along the row over its columns. Each band
+  // of rows starts its own column sums.
   tbb::parallel_for(tbb::blocked_range<int>(0, H, 64), [&](const tbb::blocked_range<int>& rows) {
     std::vector<Counts> column(static_cast<size_t>(W));
-    for (int y = rows.begin() - r; y < rows.begin() + r; ++y) count_row(column, y, 1);
+    for (int y = rows.begin() - r; y < rows.begin() + r; ++y) count_row(g, column, y, 1);
     for (int y = rows.begin(); y < rows.end(); ++y) {
-      count_row(column, y + r, 1);
-      if (y > rows.begin()) count_row(column, y - r - 1, -1);
+      count_row(g, column, y + r, 1);
+      if (y > rows.begin()) count_row(g, column, y - r - 1, -1);
       const uint8_t* m = &mark(0, y);
       bool any = false;
       for (int x = 0; x < W && !any; ++x) any = m[x] & kNearEdge;

@@ -16,6 +16,20 @@ int set_of(const GBuffer& g, const Image<Class>& classes, size_t i) {
   return int(classes[i]) * 2 + (g.in_shade(i) ? 1 : 0);
 }
 
+// The light/medium/dark share of each set (its count is already in stats).
+void tone_shares(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
+                 ToneStats& stats) {
+  std::array<std::array<int64_t, 3>, kSets> counts{};
+  for (size_t i = 0; i < g.flags.size(); ++i)
+    if (g.is_terrain(i)) counts[size_t(set_of(g, classes, i))][tone[i]]++;
+  for (int s = 0; s < kSets; ++s) {
+    auto& st = stats.sets[size_t(s / 2)][size_t(s % 2)];
+    for (int t = 0; t < 3; ++t)
+      st.fractions[size_t(t)] =
+          st.count ? double(counts[size_t(s)][size_t(t)]) / double(st.count) : 0.0;
+  }
+}
+
 }  // namespace
 
 // Streaming over the image (no per-set index lists): range, histogram, cuts; then every pixel
@@ -93,15 +107,7 @@ ToneResult tone(const GBuffer& g, const Image<Class>& classes) {
     const int s = int(k / kBins);
     for (size_t j = 0; j < m.size(); ++j) r.tone[m[j]] = tone_of_rank(s, start[k] + int64_t(j));
   });
-  std::array<std::array<int64_t, 3>, kSets> counts{};
-  for (size_t i = 0; i < N; ++i)
-    if (g.is_terrain(i)) counts[size_t(set_of(g, classes, i))][r.tone[i]]++;
-  for (int s = 0; s < kSets; ++s) {
-    auto& st = r.stats.sets[size_t(s / 2)][size_t(s % 2)];
-    for (int t = 0; t < 3; ++t)
-      st.fractions[size_t(t)] =
-          st.count ? double(counts[size_t(s)][size_t(t)]) / double(st.count) : 0.0;
-  }
+  tone_shares(g, classes, r.tone, r.stats);
   return r;
 }
 

@@ -63,22 +63,28 @@ DatasetPtr open_raster(const std::string& path, const char* what) {
   return DatasetPtr(ds);
 }
 
-Mosaic mosaic(const std::vector<std::string>& paths, const char* what) {
-  PANOMAP_CHECK(!paths.empty());
-  struct Tile {
-    std::array<double, 6> gt;
-    int w, h;
-  };
-  std::vector<Tile> tiles;
+namespace {
+
+// A tile's window: its geotransform and size.
+struct TileWindow {
+  std::array<double, 6> gt;
+  int w, h;
+};
+
+// Opens every tile and checks they can be mosaicked: each georeferenced, north-up, in the first
+// tile's CRS and with its band count. vrt_nodata: what gaps between the tiles (and tiles
+// without a nodata value of their own) read as, never a silent 0 m: the first tile's nodata
+// value, or SRTM's.
+std::vector<TileWindow> check_tiles(const std::vector<std::string>& paths, const char* what,
+                                    std::string& vrt_nodata) {
+  std::vector<TileWindow> tiles;
   OGRSpatialReference crs;
   int bands = 0;
-  // Gaps between the tiles (and tiles without a nodata value of their own) read as nodata,
-  // never as a silent 0 m: the first tile's nodata value, or SRTM's.
-  std::string vrt_nodata = "-32768";
+  vrt_nodata = "-32768";
   for (size_t k = 0; k < paths.size(); ++k) {
     const DatasetPtr tile = open_raster(paths[k], what);
     const OGRSpatialReference* c = tile->GetSpatialRef();
-    Tile t{{}, tile->GetRasterXSize(), tile->GetRasterYSize()};
+    TileWindow t{{}, tile->GetRasterXSize(), tile->GetRasterYSize()};
     if (!c || c->IsEmpty() || tile->GetGeoTransform(t.gt.data()) != CE_None)
       throw InputError(paths[k] + ": a " + what +
                        " tile has no georeference (CRS and geotransform); tiles are placed by "
@@ -103,6 +109,11 @@ Mosaic mosaic(const std::vector<std::string>& paths, const char* what) {
     }
     tiles.push_back(t);
   }
+  return tiles;
+}
+
+// The tiles as one in-memory VRT at the finest tile resolution.
+DatasetPtr build_vrt(const std::vector<std::string>& paths, const std::string& vrt_nodata) {
   std::vector<std::string> args = {"-resolution", "highest", "-vrtnodata", vrt_nodata};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -118,22 +129,23 @@ Mosaic mosaic(const std::vector<std::string>& paths, const char* what) {
   if (!out)
     throw InputError(paths[0] + " and " + std::to_string(paths.size() - 1) +
                      " more: could not mosaic the tiles (" + last_gdal_error() + ")");
-  Mosaic m;
-  m.raster = DatasetPtr(GDALDataset::FromHandle(out));
+  return DatasetPtr(GDALDataset::FromHandle(out));
+}
 
-  // Coverage: each tile's window on the mosaic's extent, on a grid of at most 16 M cells (tiles
-  // far apart in one CRS make a vast, mostly empty mosaic; load_dem then asks for --crop or
-  // --dem-max before reading it). A coarse cell that a tile touches counts as covered.
-  const int W = m.raster->GetRasterXSize(), H = m.raster->GetRasterYSize();
+// Coverage: each tile's window on the mosaic's extent, on a grid of at most 16 M cells (tiles
+// far apart in one CRS make a vast, mostly empty mosaic; load_dem then asks for --crop or
+// --dem-max before reading it). A coarse cell that a tile touches counts as covered.
+DatasetPtr coverage_of(const std::vector<TileWindow>& tiles, GDALDataset* raster) {
+  const int W = raster->GetRasterXSize(), H = raster->GetRasterYSize();
   std::array<double, 6> vgt{};
-  m.raster->GetGeoTransform(vgt.data());
+  raster->GetGeoTransform(vgt.data());
   const double f = std::max(1.0, std::ceil(std::sqrt(double(W) * double(H) / 16e6)));
   const int cw = int(std::ceil(W / f)), ch = int(std::ceil(H / f));
   std::array<double, 6> cgt = vgt;  // the same extent in cw x ch cells
   cgt[1] = vgt[1] * W / cw;
   cgt[5] = vgt[5] * H / ch;
   std::vector<uint8_t> cover(size_t(cw) * size_t(ch), 0);
-  for (const Tile& t : tiles) {
+  for (const TileWindow& t : tiles) {
     const double ca = (t.gt[0] - cgt[0]) / cgt[1], cb = (t.gt[0] + t.w * t.gt[1] - cgt[0]) / cgt[1];
     const double ra = (t.gt[3] - cgt[3]) / cgt[5], rb = (t.gt[3] + t.h * t.gt[5] - cgt[3]) / cgt[5];
     // A hair inside, so a tile edge on a cell boundary does not claim the next cell.
@@ -145,12 +157,24 @@ Mosaic mosaic(const std::vector<std::string>& paths, const char* what) {
       std::fill_n(cover.begin() + long(size_t(y) * size_t(cw)) + x0, x1 - x0, uint8_t(1));
   }
   GDALDriver* mem = GetGDALDriverManager()->GetDriverByName("MEM");
-  m.coverage = DatasetPtr(mem->Create("", cw, ch, 1, GDT_Byte, nullptr));
-  PANOMAP_CHECK(m.coverage != nullptr);
-  m.coverage->SetGeoTransform(cgt.data());
-  m.coverage->SetSpatialRef(m.raster->GetSpatialRef());
-  PANOMAP_CHECK(m.coverage->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, cw, ch, cover.data(), cw, ch,
-                                                       GDT_Byte, 0, 0) == CE_None);
+  DatasetPtr coverage(mem->Create("", cw, ch, 1, GDT_Byte, nullptr));
+  PANOMAP_CHECK(coverage != nullptr);
+  coverage->SetGeoTransform(cgt.data());
+  coverage->SetSpatialRef(raster->GetSpatialRef());
+  PANOMAP_CHECK(coverage->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, cw, ch, cover.data(), cw, ch,
+                                                     GDT_Byte, 0, 0) == CE_None);
+  return coverage;
+}
+
+}  // namespace
+
+Mosaic mosaic(const std::vector<std::string>& paths, const char* what) {
+  PANOMAP_CHECK(!paths.empty());
+  std::string vrt_nodata;
+  const std::vector<TileWindow> tiles = check_tiles(paths, what, vrt_nodata);
+  Mosaic m;
+  m.raster = build_vrt(paths, vrt_nodata);
+  m.coverage = coverage_of(tiles, m.raster.get());
   return m;
 }
 

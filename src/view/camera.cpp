@@ -26,6 +26,34 @@ Camera make_camera(const Surface& s, int width, int height, const CameraOptions&
   return make_camera(pts, width, height, o);
 }
 
+namespace {
+
+// The far band of the terrain (top 20 % of its image height) is narrower than the near edge;
+// `fill` crops the sides [xmin, xmax] towards it so the terrain reaches both picture edges.
+void narrow_to_far_band(const std::vector<Vec3>& points, const Camera& c, double fill, double ymin,
+                        double ymax, double& xmin, double& xmax) {
+  double fxmin = 1e300, fxmax = -1e300;
+  const double band = ymax - 0.2 * (ymax - ymin);
+  for (const Vec3& pf : points) {
+    const Vec3d d = to_d(pf) - c.eye;
+    const double z = dot(d, c.forward);
+    if (z <= 1) continue;
+    const double X = dot(d, c.right) / z, Y = dot(d, c.up) / z;
+    if (Y < band) continue;
+    fxmin = std::min(fxmin, X);
+    fxmax = std::max(fxmax, X);
+  }
+  if (!(fxmax > fxmin)) return;
+  const double f = std::clamp(fill, 0.0, 1.0);
+  const double mid = (xmin + xmax) / 2, half = (xmax - xmin) / 2;
+  const double fhalf = std::min(half, std::max(fxmax - mid, mid - fxmin));
+  const double h2 = half + (fhalf - half) * f;
+  xmin = mid - h2;
+  xmax = mid + h2;
+}
+
+}  // namespace
+
 Camera make_camera(const std::vector<Vec3>& points, int width, int height, const CameraOptions& o) {
   Camera c;
   c.width = width;
@@ -69,27 +97,7 @@ Camera make_camera(const std::vector<Vec3>& points, int width, int height, const
     throw InputError(
         "camera: the terrain is not in front of the camera; check "
         "camera.distance_m and camera.tilt_deg");
-  // The far band of the terrain (top 20 % of its image height) is narrower than the near
-  // edge; `fill` crops the sides towards it so the terrain reaches both picture edges.
-  double fxmin = 1e300, fxmax = -1e300;
-  const double band = ymax - 0.2 * (ymax - ymin);
-  for_vertices([&](Vec3d p) {
-    Vec3d d = p - c.eye;
-    double z = dot(d, c.forward);
-    if (z <= 1) return;
-    double X = dot(d, c.right) / z, Y = dot(d, c.up) / z;
-    if (Y < band) return;
-    fxmin = std::min(fxmin, X);
-    fxmax = std::max(fxmax, X);
-  });
-  if (fxmax > fxmin) {
-    const double f = std::clamp(o.fill, 0.0, 1.0);
-    const double mid = (xmin + xmax) / 2, half = (xmax - xmin) / 2;
-    const double fhalf = std::min(half, std::max(fxmax - mid, mid - fxmin));
-    const double h2 = half + (fhalf - half) * f;
-    xmin = mid - h2;
-    xmax = mid + h2;
-  }
+  narrow_to_far_band(points, c, o.fill, ymin, ymax, xmin, xmax);
   if (o.fov_deg) {
     c.focal_px = width / 2.0 / std::tan(deg2rad(*o.fov_deg) / 2);
   } else {
