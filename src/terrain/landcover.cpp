@@ -26,14 +26,13 @@ LandcoverTable nlcd_table() {
   return t;
 }
 
-LandcoverResult load_landcover(const std::string& path, const Terrain& terrain,
-                               const LandcoverTable& table) {
-  DatasetPtr src = open_raster(path, "land cover");
-  const int w = terrain.height.width(), h = terrain.height.height();
-  LandcoverResult r;
-  r.classes = Image<Class>(w, h, Class::none);
-  Image<int32_t> codes(w, h, -1);
+namespace {
 
+// The land cover's codes on the DEM's grid (-1 where it has none): nearest neighbour from any
+// CRS, or, for a DEM with no georeference, a raster of exactly its size.
+Image<int32_t> codes_on_grid(GDALDataset* src, const Terrain& terrain, const std::string& path) {
+  const int w = terrain.height.width(), h = terrain.height.height();
+  Image<int32_t> codes(w, h, -1);
   if (!terrain.georef.has_crs) {
     // A plain heightmap: the land cover must be on the same grid.
     if (src->GetRasterXSize() != terrain.source_width ||
@@ -77,7 +76,7 @@ LandcoverResult load_landcover(const std::string& path, const Terrain& terrain,
                                      std::to_string(h)};
     DatasetPtr warped;
     try {
-      warped = warp_to_memory(src.get(), args, path);
+      warped = warp_to_memory(src, args, path);
     } catch (const InputError&) {
       throw InputError(path +
                        ": the land cover does not overlap the DEM (it could not be "
@@ -87,7 +86,18 @@ LandcoverResult load_landcover(const std::string& path, const Terrain& terrain,
                                            0) != CE_None)
       throw InputError(path + ": could not read the land cover (" + last_gdal_error() + ")");
   }
+  return codes;
+}
 
+}  // namespace
+
+LandcoverResult load_landcover(const std::string& path, const Terrain& terrain,
+                               const LandcoverTable& table) {
+  DatasetPtr src = open_raster(path, "land cover");
+  const int w = terrain.height.width(), h = terrain.height.height();
+  LandcoverResult r;
+  r.classes = Image<Class>(w, h, Class::none);
+  const Image<int32_t> codes = codes_on_grid(src.get(), terrain, path);
   int64_t covered = 0, cells = 0;
   for (size_t i = 0; i < codes.size(); ++i) {
     if (terrain.state[i] == CellState::outside) continue;
