@@ -175,16 +175,8 @@ Config at_output_size(Config c) {
   PixelScaler scaler(c.width / kReferenceWidth);
   registry::declare_all(scaler, c);
   c.water.max_length_px = std::max(c.water.min_length_px, c.water.max_length_px);
-  for (StrokeOptions* o : {&c.rock, &c.snow}) {
-    o->seed = c.seed;
-    o->aerial = c.base.aerial;
-    o->haze = c.base.sky.horizon;
-    o->extend_to_px = c.cliff_length_px;  // strokes go on down the fall line to the cap
-  }
-  c.trees.seed = c.seed;
-  c.trees.aerial = c.base.aerial;
-  c.trees.haze = c.base.sky.horizon;
-  c.water.seed = c.seed;
+  // Strokes go on down the fall line to the cap.
+  for (StrokeOptions* o : {&c.rock, &c.snow}) o->extend_to_px = c.cliff_length_px;
   return c;
 }
 

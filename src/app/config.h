@@ -48,8 +48,7 @@ struct Config {
 };
 
 // The config at its output size: every pixel key, given at the reference width, scaled once
-// to c.width (at least 1 px where a key is a size; notes A11), and the shared seed, aerial
-// perspective and haze handed to the stages that use them.
+// to c.width by the rule its stage declares (notes A11).
 Config at_output_size(Config c);
 // The fall-line caps per class (paper §5: 50 px for forest, 70 px for rock and snow).
 FallLineOptions fall_line_options(const Config& c);

@@ -181,7 +181,6 @@ TEST(Keys, PixelKeysFollowTheOutputWidth) {
   ASSERT_EQ(o.rock.widths_px.size(), c.rock.widths_px.size());
   for (size_t i = 0; i < c.rock.widths_px.size(); ++i)
     EXPECT_DOUBLE_EQ(o.rock.widths_px[i], std::max(1.0, c.rock.widths_px[i] / 4));
-  EXPECT_EQ(o.trees.seed, c.seed);
 }
 
 }  // namespace panomap

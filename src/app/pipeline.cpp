@@ -219,9 +219,9 @@ StrokeLayer cliff_or_snow(Class k, const FallLines& lines, const FallField& fiel
                           const Image<Class>& classes, const ToneResult& tones,
                           const Image<float>& depth01, const Brushes& brushes, const Config& c) {
   const std::vector<Brush>& b = brushes[size_t(k)];
-  const StrokeSet set =
-      skeletal_strokes(k, lines, field, g, tones.tone, depth01, b.size(),
-                       c.stroke_colors[size_t(k)], k == Class::rock ? c.rock : c.snow);
+  const StrokeSet set = skeletal_strokes(k, lines, field, g, tones.tone, depth01, b.size(),
+                                         c.stroke_colors[size_t(k)],
+                                         k == Class::rock ? c.rock : c.snow, c.base.haze(), c.seed);
   StrokeLayer out{paint_strokes(set.strokes, b, g.width, g.height), set.strokes.size(), 0};
   out.coverage = coverage(out.layer, class_mask(g.flags, classes, k));
   return out;
@@ -229,8 +229,8 @@ StrokeLayer cliff_or_snow(Class k, const FallLines& lines, const FallField& fiel
 
 // Water strokes (§4.3), clipped to the water.
 StrokeLayer water_layer(const GBuffer& g, const Image<Class>& classes, const Image<Rgba8>& sky,
-                        const WaterOptions& o) {
-  const StrokeSet set = water_strokes(g, classes, sky, o);
+                        const WaterOptions& o, uint64_t seed) {
+  const StrokeSet set = water_strokes(g, classes, sky, o, seed);
   const Image<uint8_t> mask = class_mask(g.flags, classes, Class::water);
   StrokeLayer out{paint_water(set.strokes, mask), set.strokes.size(), 0};
   out.coverage = coverage(out.layer, mask);
@@ -299,9 +299,9 @@ Report render_painting(const RenderRequest& rq) {
   progress.stage("fall_lines");
   const Brushes brushes = load_style_brushes(c);
   const std::vector<TreeSeed> seeds = tree_seeds(lines, g, classes, tones.tone, depth01, c.trees);
-  paint.trees =
-      paint_trees(tree_records(seeds, depth01, brush_counts(brushes), c.stroke_colors, c.trees),
-                  brushes, g.width, g.height);
+  paint.trees = paint_trees(tree_records(seeds, depth01, brush_counts(brushes), c.stroke_colors,
+                                         c.trees, c.base.haze(), c.seed),
+                            brushes, g.width, g.height);
   const ForestStats forest = forest_stats(seeds, g, classes, s.camera.focal_px, c.seed);
   progress.stage("trees");
   StrokeLayer rock, snow;  // own layers and occupancy: they run side by side
@@ -315,7 +315,7 @@ Report render_painting(const RenderRequest& rq) {
   paint.rock = std::move(rock.layer);
   paint.snow = std::move(snow.layer);
   progress.stage("strokes");
-  StrokeLayer water = water_layer(g, classes, paint.sky, c.water);
+  StrokeLayer water = water_layer(g, classes, paint.sky, c.water, c.seed);
   paint.water = std::move(water.layer);
   progress.stage("water");
   const std::string target = !rq.color_target.empty() ? rq.color_target : c.transfer_target;

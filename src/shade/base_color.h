@@ -32,6 +32,7 @@ struct BaseOptions {
   AerialOptions aerial;
   SilhouetteOptions silhouette;
   SkyOptions sky;
+  Haze haze() const { return {aerial, sky.horizon}; }
 };
 
 // Distance normalised over the terrain in view (1st-99th percentile), so near and far

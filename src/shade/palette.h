@@ -53,4 +53,14 @@ inline Rgb aerial(Rgb c, float t, const AerialOptions& a, Rgb haze) {
   return mix(c, haze, float(a.strength) * t);
 }
 
+// The aerial perspective every layer takes, as the base defines it: its strength and the haze
+// colour (the sky's horizon). Trees and strokes are handed it, so they fade like the ground.
+struct Haze {
+  AerialOptions aerial{0, 0};
+  Rgb colour{};
+};
+inline Rgb aerial(Rgb c, float t, const Haze& h) {
+  return aerial(c, t, h.aerial, h.colour);
+}
+
 }  // namespace panomap

@@ -71,7 +71,7 @@ std::vector<std::pair<uint32_t, uint32_t>> runs_of(const std::vector<uint8_t>& d
 StrokeSet skeletal_strokes(Class cls, const FallLines& lines, const FallField& field,
                            const GBuffer& g, const Image<uint8_t>& tone,
                            const Image<float>& depth01, size_t brush_count, const Palette& colors,
-                           const StrokeOptions& o) {
+                           const StrokeOptions& o, const Haze& haze, uint64_t seed) {
   StrokeSet out;
   if (brush_count == 0 || o.widths_px.empty()) return out;
   Image<uint32_t> occupancy(lines.width, lines.height, 0);  // owning stroke id, 0 = free
@@ -83,7 +83,7 @@ StrokeSet skeletal_strokes(Class cls, const FallLines& lines, const FallField& f
     std::vector<Vec2> pos = path_positions(field, g, path);
     const double w = std::max(
         1.0, o.widths_px[std::min(o.widths_px.size() - 1,
-                                  size_t(hash_float(o.seed, id, 1) * float(o.widths_px.size())))]);
+                                  size_t(hash_float(seed, id, 1) * float(o.widths_px.size())))]);
     const double fw = std::max(1.0, w - o.overlap_px);
     const Disc disc{occupancy, float(fw), float(fw / 2), int(std::ceil(float(fw / 2)))};
     // Occupancy: test the footprint at each point against earlier strokes (a stroke never
@@ -123,17 +123,17 @@ StrokeSet skeletal_strokes(Class cls, const FallLines& lines, const FallField& f
     st.width = float(w);
     st.opacity = float(o.opacity);
     st.brush =
-        uint16_t(std::min(brush_count - 1, size_t(hash_float(o.seed, id, 2) * float(brush_count))));
+        uint16_t(std::min(brush_count - 1, size_t(hash_float(seed, id, 2) * float(brush_count))));
     st.color = aerial(mix(colors.at(shade, tn, d01), colors.next_darker(shade, tn, d01),
-                          float(o.darken_max) * hash_float(o.seed, id, 3)),
-                      d01, o.aerial, o.haze);
+                          float(o.darken_max) * hash_float(seed, id, 3)),
+                      d01, haze);
     out.strokes.push_back(std::move(st));
   }
   return out;
 }
 
 StrokeSet water_strokes(const GBuffer& g, const Image<Class>& classes, const Image<Rgba8>& sky,
-                        const WaterOptions& o) {
+                        const WaterOptions& o, uint64_t seed) {
   const int W = g.width, H = g.height;
   StrokeSet out;
   // The sky's darkest and lightest colours (2nd and 98th luminance percentiles).
@@ -172,7 +172,7 @@ StrokeSet water_strokes(const GBuffer& g, const Image<Class>& classes, const Ima
   const int spacing = std::max(2, int(std::lround(o.row_spacing_px)));
   // Rows of strokes, each a run along the row of a random length, then a random gap.
   for (int row = 0; row * spacing < H; ++row) {
-    const int y = row * spacing + int(hash_float(o.seed, uint64_t(row), 7) * float(spacing));
+    const int y = row * spacing + int(hash_float(seed, uint64_t(row), 7) * float(spacing));
     if (y >= H) break;
     int x = 0;
     while (x < W) {
@@ -182,8 +182,8 @@ StrokeSet water_strokes(const GBuffer& g, const Image<Class>& classes, const Ima
       }
       const uint64_t id = uint64_t(y) * uint64_t(W) + uint64_t(x);
       const float len =
-          float(o.min_length_px + (o.max_length_px - o.min_length_px) * hash_float(o.seed, id, 8));
-      const int gap = int(std::lround(len * (0.2 + 0.8 * hash_float(o.seed, id, 9))));
+          float(o.min_length_px + (o.max_length_px - o.min_length_px) * hash_float(seed, id, 8));
+      const int gap = int(std::lround(len * (0.2 + 0.8 * hash_float(seed, id, 9))));
       const int xe = std::min(W, x + std::max(2, int(len)));
       const int xm = std::min(W - 1, (x + xe) / 2);
       const size_t ci = g.flags.index(xm, y);

@@ -20,9 +20,6 @@ struct StrokeOptions {
   // same fall line to this length (0 = the pruned length), still subject to occupancy, so
   // strokes read as long brushwork instead of stopping at every merge.
   int extend_to_px = 0;
-  AerialOptions aerial{0, 0};  // as the base colours' (the caller passes those)
-  Rgb haze{};
-  uint64_t seed = 1;
 };
 
 // Paths are processed longest first. At each path point the occupancy footprint, a disc of
@@ -35,7 +32,7 @@ struct StrokeOptions {
 StrokeSet skeletal_strokes(Class cls, const FallLines& lines, const FallField& field,
                            const GBuffer& g, const Image<uint8_t>& tone,
                            const Image<float>& depth01, size_t brush_count, const Palette& colors,
-                           const StrokeOptions& options);
+                           const StrokeOptions& options, const Haze& haze, uint64_t seed);
 
 struct WaterOptions {
   double row_spacing_px = 10;  // at the reference width
@@ -43,14 +40,13 @@ struct WaterOptions {
   double max_length_px = 160;
   double width_px = 4;
   double opacity = 0.7;
-  uint64_t seed = 1;
 };
 
 // Water (§4.3 "Water"): horizontal strokes of varying length over the water pixels (painted
 // clipped to the water by paint_water); colour between the sky's darkest and lightest colours
 // by the water's normalised base luminance.
 StrokeSet water_strokes(const GBuffer& g, const Image<Class>& classes, const Image<Rgba8>& sky,
-                        const WaterOptions& options);
+                        const WaterOptions& options, uint64_t seed);
 
 // Scene keys of the rock or snow strokes (<class>.*, strokes.<class>).
 void declare_keys(Keys& keys, Class cls, StrokeOptions& o, std::vector<std::string>& brushes,

@@ -68,7 +68,7 @@ TEST(SkeletalStrokes, FootprintsNeverOverlap) {
   Image<uint8_t> tone(200, 160, kMedium);
   Image<float> d01(200, 160, 0.0f);
   const StrokeSet l =
-      skeletal_strokes(Class::rock, s.lines, s.field, s.g, tone, d01, 1, Palette{}, o);
+      skeletal_strokes(Class::rock, s.lines, s.field, s.g, tone, d01, 1, Palette{}, o, Haze{}, 1);
   ASSERT_GT(l.strokes.size(), 20u);
   std::map<uint32_t, uint32_t> owner;  // pixel -> stroke
   for (const Footprint& f : l.footprints) {
@@ -96,7 +96,7 @@ TEST(SkeletalStrokes, RecordsHoldTheirVisibleRuns) {
   Image<uint8_t> tone(200, 160, kMedium);
   Image<float> d01(200, 160, 0.0f);
   const StrokeSet l =
-      skeletal_strokes(Class::rock, s.lines, s.field, s.g, tone, d01, 3, Palette{}, o);
+      skeletal_strokes(Class::rock, s.lines, s.field, s.g, tone, d01, 3, Palette{}, o, Haze{}, 1);
   ASSERT_FALSE(l.strokes.empty());
   size_t drawn_points = 0;
   for (const Stroke& st : l.strokes) {
@@ -135,7 +135,7 @@ TEST(SkeletalStrokes, FollowTheFallLines) {
     o.widths_px = {5};
     o.overlap_px = 0;
     const StrokeSet l =
-        skeletal_strokes(Class::rock, s.lines, s.field, s.g, tone, d01, 1, Palette{}, o);
+        skeletal_strokes(Class::rock, s.lines, s.field, s.g, tone, d01, 1, Palette{}, o, Haze{}, 1);
     double err = std::abs(orientation(paint_strokes(l.strokes, {ridge_brush()}, 200, 160)) - angle);
     err = std::min(err, 180 - err);
     EXPECT_LT(err, 5.0) << angle;
@@ -170,7 +170,7 @@ TEST(WaterStrokes, HorizontalAndClippedToTheWater) {
   o.min_length_px = 10;
   o.max_length_px = 40;
   o.width_px = 2;
-  const StrokeSet l = water_strokes(g, g.classes, sky, o);
+  const StrokeSet l = water_strokes(g, g.classes, sky, o, 1);
   ASSERT_GT(l.strokes.size(), 30u);
   for (const Stroke& st : l.strokes) {
     ASSERT_EQ(st.path.size(), 2u);

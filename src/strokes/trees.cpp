@@ -53,8 +53,8 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
 
 std::vector<Tree> tree_records(const std::vector<TreeSeed>& seeds, const Image<float>& depth01,
                                const std::array<size_t, kClassCount>& brush_counts,
-                               const std::array<Palette, kClassCount>& colors,
-                               const TreeOptions& o) {
+                               const std::array<Palette, kClassCount>& colors, const TreeOptions& o,
+                               const Haze& haze, uint64_t seed) {
   // Back to front: far trees first, so near ones overlap them (texel occlusion, principle 3).
   std::vector<uint32_t> order(seeds.size());
   std::iota(order.begin(), order.end(), 0u);
@@ -75,10 +75,10 @@ std::vector<Tree> tree_records(const std::vector<TreeSeed>& seeds, const Image<f
     tree.width = std::max(1.0f, float(o.brush_width_px) * t.scale);
     tree.distance = t.distance;
     tree.cls = t.cls;
-    tree.brush = uint16_t(std::min(n - 1, size_t(hash_float(o.seed, t.index, 1) * float(n))));
+    tree.brush = uint16_t(std::min(n - 1, size_t(hash_float(seed, t.index, 1) * float(n))));
     tree.color = aerial(mix(pal.at(t.shade, t.tone, d01), pal.next_darker(t.shade, t.tone, d01),
-                            float(o.darken_max) * hash_float(o.seed, t.index, 2)),
-                        d01, o.aerial, o.haze);
+                            float(o.darken_max) * hash_float(seed, t.index, 2)),
+                        d01, haze);
     trees.push_back(tree);
   }
   return trees;

@@ -12,14 +12,11 @@
 namespace panomap {
 
 struct TreeOptions {
-  double spacing_px = 8;       // treeSpacing: stride along a path on a surface facing the viewer
-  double brush_width_px = 7;   // tree brush width at the near end
-  double pad_px = 3;           // paper §5: "pad the shape by 3 pixels" to control spacing
-  double perspective = 0.6;    // scale of the farthest trees (principle 1: not true perspective)
-  double darken_max = 0.3;     // random blend towards the next darker colour, 0..this
-  AerialOptions aerial{0, 0};  // as the base colours' (the caller passes those)
-  Rgb haze{};
-  uint64_t seed = 1;
+  double spacing_px = 8;      // treeSpacing: stride along a path on a surface facing the viewer
+  double brush_width_px = 7;  // tree brush width at the near end
+  double pad_px = 3;          // paper §5: "pad the shape by 3 pixels" to control spacing
+  double perspective = 0.6;   // scale of the farthest trees (principle 1: not true perspective)
+  double darken_max = 0.3;    // random blend towards the next darker colour, 0..this
 };
 
 struct TreeSeed {
@@ -60,7 +57,7 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
 std::vector<Tree> tree_records(const std::vector<TreeSeed>& seeds, const Image<float>& depth01,
                                const std::array<size_t, kClassCount>& brush_counts,
                                const std::array<Palette, kClassCount>& colors,
-                               const TreeOptions& options);
+                               const TreeOptions& options, const Haze& haze, uint64_t seed);
 
 // Coefficient of variation of trees per square metre of rendered surface across the deciles
 // of dot(-ray, n) over forest pixels (issue: density_cv; notes A15).

@@ -89,14 +89,14 @@ TEST(TreeSeeds, SameTreesLayerForOneAndTwoThreads) {
   {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
     auto s = tree_seeds(f.lines, f.g, f.g.classes, f.tone, f.depth01, o);
-    a = paint_trees(tree_records(s, f.depth01, {0, 0, 0, 0, 1, 2, 0}, colors, o), brushes, 160,
-                    120);
+    a = paint_trees(tree_records(s, f.depth01, {0, 0, 0, 0, 1, 2, 0}, colors, o, Haze{}, 1),
+                    brushes, 160, 120);
   }
   {
     tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
     auto s = tree_seeds(f.lines, f.g, f.g.classes, f.tone, f.depth01, o);
-    c = paint_trees(tree_records(s, f.depth01, {0, 0, 0, 0, 1, 2, 0}, colors, o), brushes, 160,
-                    120);
+    c = paint_trees(tree_records(s, f.depth01, {0, 0, 0, 0, 1, 2, 0}, colors, o, Haze{}, 1),
+                    brushes, 160, 120);
   }
   EXPECT_EQ(a, c);
 }
@@ -107,8 +107,7 @@ TEST(TreeSeeds, FarTreesFadeIntoTheHaze) {
   Forest f = forest(160, 120);
   TreeOptions o;
   o.darken_max = 0;
-  o.aerial = {1.0, 0.0};
-  o.haze = Rgb{1, 0, 0};
+  const Haze haze{{1.0, 0.0}, Rgb{1, 0, 0}};
   std::array<std::vector<Brush>, kClassCount> brushes;
   Brush b;
   b.alpha = Image<float>(4, 8, 1.0f);
@@ -127,7 +126,7 @@ TEST(TreeSeeds, FarTreesFadeIntoTheHaze) {
   seeds[1].distance = 2;
   seeds[1].index = 1;
   const Image<Rgba8> l = paint_trees(
-      tree_records(seeds, f.depth01, {0, 0, 0, 0, 1, 1, 0}, colors, o), brushes, 160, 120);
+      tree_records(seeds, f.depth01, {0, 0, 0, 0, 1, 1, 0}, colors, o, haze, 1), brushes, 160, 120);
   const Rgba8 near = l(80, 117), far = l(80, 6);
   EXPECT_EQ(near.a, 255);
   EXPECT_LT(near.r, 10);
