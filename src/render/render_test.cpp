@@ -216,4 +216,24 @@ TEST(TerrainScene, TilesReportGridCoordinatesAndLetRaysThroughOutsideCells) {
   }
 }
 
+// The scene owns what it reads: it still answers, outside cells included, after the Surface
+// it was built from is gone (under ASan a dangling reference would fail here).
+TEST(TerrainScene, OutlivesTheSurfaceItWasBuiltFrom) {
+  Terrain t = synthetic_terrain(60, 60, 10, [](double, double) { return 500.0; });
+  for (int y = 0; y < 60; ++y)
+    for (int x = 40; x < 60; ++x) t.state(x, y) = CellState::outside;
+  std::unique_ptr<TerrainScene> scene;
+  Vec3 inside, outside;
+  {
+    const Surface s = build_surface(t, flat_options());
+    scene = std::make_unique<TerrainScene>(s);
+    inside = s.position[size_t(30) * 60 + 10];
+    outside = s.position[size_t(30) * 60 + 50];
+  }
+  EXPECT_GE(scene->intersect(inside + Vec3{0, 0, 50}, Vec3{0, 0, -1}).t, 0);
+  EXPECT_LT(scene->intersect(outside + Vec3{0, 0, 50}, Vec3{0, 0, -1}).t, 0);
+  EXPECT_EQ(scene->grid_width(), 60);
+  EXPECT_NO_THROW(scene->check_device("the test"));
+}
+
 }  // namespace panomap
