@@ -15,6 +15,7 @@
 #include "cli_util.h"
 #include "compose/composite.h"
 #include "io/image_io.h"
+#include "io/layers.h"
 
 namespace panomap {
 namespace fs = std::filesystem;
@@ -130,6 +131,13 @@ TEST(Cli, LayerFilesCompositeToFinal) {
                         "facing.tif", "tree_seeds.csv", "gbuffer.exr"})
     EXPECT_TRUE(fs::exists(dir + "/" + n)) << n;
   EXPECT_EQ(slurp(dir + "/tree_seeds.csv").rfind("x,y,distance,facing,class,size\n", 0), 0u);
+  // Every file --layers writes is one the clash check knows of.
+  const auto& names = layer_file_names();
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string n = e.path().filename().string();
+    if (n == "out.png") continue;
+    EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
+  }
 }
 
 // Golden image of a small synthetic terrain. Tolerance: Embree and the compiler may move a

@@ -22,6 +22,8 @@ struct TiffSpec {
   std::array<double, 6> gt{500000, 30, 0, 5200000, 0, -30};
   int epsg = 32610;
   GDALDataType type = GDT_Float32;
+  double scale = 1, offset = 0;  // the band's: heights = stored * scale + offset
+  std::string unit;              // the band's unit type; "" = none
 };
 
 inline std::string temp_dir() {
@@ -48,6 +50,9 @@ inline std::string write_tiff(const std::string& name, const TiffSpec& s) {
     ds->SetSpatialRef(&srs);
   }
   if (s.nodata) ds->GetRasterBand(1)->SetNoDataValue(*s.nodata);
+  if (s.scale != 1) ds->GetRasterBand(1)->SetScale(s.scale);
+  if (s.offset != 0) ds->GetRasterBand(1)->SetOffset(s.offset);
+  if (!s.unit.empty()) ds->GetRasterBand(1)->SetUnitType(s.unit.c_str());
   CPLErr e = ds->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, s.width, s.height, v.data(), s.width,
                                             s.height, GDT_Float32, 0, 0);
   (void)e;

@@ -5,8 +5,12 @@
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
+#include <charconv>
 #include <cstdio>
 #include <iostream>
+#include <limits>
+#include <optional>
+#include <string_view>
 
 #include "app/pipeline.h"
 #include "compose/color_transfer.h"
@@ -16,15 +20,25 @@
 namespace panomap {
 namespace {
 
+// A whole number, all of `text`, in [lo, hi]; nullopt otherwise (overflow included).
+template <typename Int>
+std::optional<Int> whole(std::string_view text, Int lo, Int hi) {
+  Int v{};
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || end != text.data() + text.size() || v < lo || v > hi) return {};
+  return v;
+}
+
 void parse_size(const std::string& s, Config& c) {
-  int w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
-      w < 16 || h < 16 || w > 30000 || h > 30000)
+  const size_t x = s.find_first_of("xX");
+  const auto w = whole<int>(std::string_view(s).substr(0, x), 16, 30000);
+  const auto h = x == std::string::npos ? std::nullopt
+                                        : whole<int>(std::string_view(s).substr(x + 1), 16, 30000);
+  if (!w || !h)
     throw InputError("--size " + s +
                      ": expected WIDTHxHEIGHT with each side from 16 to 30000, e.g. 1920x1080");
-  c.width = w;
-  c.height = h;
+  c.width = *w;
+  c.height = *h;
 }
 
 std::array<double, 4> parse_crop(const std::string& s) {
@@ -41,7 +55,7 @@ struct Flags {
   std::string landcover, style = "berann", scene, size, crop, crop_crs = "lonlat", output, layers,
                          stats, color_target;
   std::vector<std::string> sets;
-  int64_t seed = -1;
+  std::string seed;  // parsed strictly: an unsigned 64-bit whole number
   int threads = 0, dem_max = 0;
   double pixel_size = 0, max_memory = 0;
   bool quiet = false, preview = false;
@@ -80,7 +94,13 @@ RenderRequest make_request(const Flags& f, bool for_render) {
     rq.dem_options.dem_max = 1000;  // about the picture's own resolution
   }
   if (!f.size.empty()) parse_size(f.size, c);
-  if (f.seed >= 0) c.seed = uint64_t(f.seed);
+  if (!f.seed.empty()) {
+    const auto seed = whole<uint64_t>(f.seed, 0, std::numeric_limits<uint64_t>::max());
+    if (!seed)
+      throw InputError("--seed " + f.seed + ": expected a whole number from 0 to " +
+                       std::to_string(std::numeric_limits<uint64_t>::max()));
+    c.seed = *seed;
+  }
   rq.config = c;
   if (f.pixel_size != 0) rq.dem_options.pixel_size_m = f.pixel_size;
   if (!f.crop.empty()) {

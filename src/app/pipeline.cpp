@@ -100,6 +100,11 @@ void guard_memory(const RenderRequest& rq, int64_t dem_cells) {
   const double limit = rq.max_memory_gb > 0 ? rq.max_memory_gb * 1e9 : available_memory_bytes();
   const double est = estimate_memory(dem_cells, c.width, c.height);
   if (est <= limit) return;
+  if (rq.max_memory_gb > 0)
+    throw InputError(fmt::format(
+        "--max-memory {:g}: the render would need about {:.2g} GB; raise --max-memory or lower "
+        "--size (or --dem-max)",
+        rq.max_memory_gb, est / 1e9));
   if (dem_cells == 0)
     throw InputError(
         fmt::format("--size {}x{}: the render would need about {:.1f} GB, more than the {:.1f} GB "
@@ -111,12 +116,48 @@ void guard_memory(const RenderRequest& rq, int64_t dem_cells) {
       est / 1e9, limit / 1e9));
 }
 
+// A file's identity: its resolved path (symlinks followed); GDAL's virtual paths as given.
+std::string resolved(const std::string& path) {
+  if (path.rfind("/vsi", 0) == 0) return path;
+  std::error_code ec;
+  const std::filesystem::path p = std::filesystem::weakly_canonical(path, ec);
+  return ec ? path : p.string();
+}
+
+// No input is ever overwritten, and no two outputs are one file: each output is checked, by
+// resolved path, against every input and every other output.
+void check_no_clash(const RenderRequest& rq) {
+  std::vector<std::pair<std::string, std::string>> inputs, outputs;  // (what, path)
+  for (const auto& d : rq.dem) inputs.push_back({"the input DEM", d});
+  if (!rq.landcover.empty()) inputs.push_back({"the --landcover file", rq.landcover});
+  if (!rq.color_target.empty()) inputs.push_back({"the --color-target image", rq.color_target});
+  if (!rq.output.empty()) outputs.push_back({"-o", rq.output});
+  if (!rq.stats_path.empty()) outputs.push_back({"--stats", rq.stats_path});
+  if (!rq.layers_dir.empty())
+    for (const std::string& n : layer_file_names())
+      outputs.push_back({"--layers", (std::filesystem::path(rq.layers_dir) / n).string()});
+  for (size_t k = 0; k < outputs.size(); ++k) {
+    const auto& [flag, out] = outputs[k];
+    for (const auto& [what, in] : inputs)
+      if (resolved(out) == resolved(in))
+        throw InputError(
+            fmt::format("{} {}: that is {}, which is never overwritten; choose "
+                        "another output name",
+                        flag, out, what));
+    for (size_t j = 0; j < k; ++j)
+      if (resolved(out) == resolved(outputs[j].second))
+        throw InputError(fmt::format("{} {} and {} {} name the same file; give each its own",
+                                     outputs[j].first, outputs[j].second, flag, out));
+  }
+}
+
 // Every output can be written, before the expensive work starts.
 void check_outputs(const RenderRequest& rq) {
   if (!rq.output.empty()) check_output_path(rq.output);
   if (!rq.layers_dir.empty() && !is_dir(rq.layers_dir))
     throw InputError("--layers " + rq.layers_dir + ": folder does not exist");
   if (!rq.stats_path.empty()) check_output_path(rq.stats_path);
+  check_no_clash(rq);
 }
 
 // Terrain through light: the part `info` and `render` share.

@@ -12,6 +12,9 @@
 
 namespace panomap {
 
+// Every file name --layers writes (so outputs can be checked against the inputs first).
+const std::vector<std::string>& layer_file_names();
+
 // luminance, normal, gradient, depth, class, shade, tone, facing, and all of them as one
 // multichannel gbuffer.exr. The normal channel is consumed (nothing after needs it).
 void write_gbuffer_layers(const std::string& dir, const GBuffer& g, Image<Vec3> normal,

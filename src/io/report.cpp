@@ -111,6 +111,7 @@ std::string info_text(const Terrain& t, const Camera& c, const Light& light, dou
   txt += fmt::format("prepared grid   {} x {} cells, {:.2f} x {:.2f} m per cell ({})\n",
                      t.height.width(), t.height.height(), t.dx, t.dy,
                      t.georef.has_crs ? t.georef.crs_name : "no CRS");
+  txt += fmt::format("heights         {}\n", t.height_units);
   txt += fmt::format("elevation       {:.1f} .. {:.1f} m\n", t.min_height, t.max_height);
   txt += fmt::format("nodata          {:.2f} %\n", 100 * t.nodata_fraction);
   const auto shares = class_shares(t);

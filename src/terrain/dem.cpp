@@ -21,10 +21,49 @@ namespace {
 constexpr double kMaxAbsHeight = 12000;  // metres; beyond this a value is not an elevation
 constexpr double kEarthRadius = 6371008.8;
 
-bool is_feet(std::string unit) {
+// Stored values to metres: the band's scale and offset (GDAL's value = raw * scale + offset),
+// then its unit type.
+struct HeightScale {
+  double scale = 1, offset = 0, unit = 1;
+  bool affine = false;  // scale or offset other than 1 and 0
+  double metres(double raw) const { return affine ? (raw * scale + offset) * unit : raw * unit; }
+};
+
+// Metres per unit of a band's unit type; 0 where the unit is not a length panomap knows.
+double unit_in_metres(std::string unit) {
   std::transform(unit.begin(), unit.end(), unit.begin(), ::tolower);
-  return unit == "ft" || unit == "foot" || unit == "feet" || unit == "us survey foot" ||
-         unit == "us_survey_foot" || unit == "ftus" || unit == "us-ft";
+  if (unit.empty() || unit == "m" || unit == "metre" || unit == "meter" || unit == "metres" ||
+      unit == "meters")
+    return 1;
+  if (unit == "ft" || unit == "foot" || unit == "feet" || unit == "international foot")
+    return 0.3048;
+  if (unit == "us survey foot" || unit == "us_survey_foot" || unit == "ftus" || unit == "us-ft")
+    return 1200.0 / 3937.0;
+  if (unit == "cm" || unit == "centimetre" || unit == "centimeter") return 0.01;
+  if (unit == "dm" || unit == "decimetre" || unit == "decimeter") return 0.1;
+  if (unit == "mm" || unit == "millimetre" || unit == "millimeter") return 0.001;
+  if (unit == "km" || unit == "kilometre" || unit == "kilometer") return 1000;
+  return 0;
+}
+
+HeightScale height_scale(GDALRasterBand* band, const std::string& path, Terrain& t) {
+  HeightScale h;
+  int has_scale = 0, has_offset = 0;
+  const double scale = band->GetScale(&has_scale), offset = band->GetOffset(&has_offset);
+  if (has_scale && std::isfinite(scale) && scale != 0) h.scale = scale;
+  if (has_offset && std::isfinite(offset)) h.offset = offset;
+  h.affine = h.scale != 1 || h.offset != 0;
+  const std::string unit = band->GetUnitType() ? band->GetUnitType() : "";
+  h.unit = unit_in_metres(unit);
+  if (h.unit == 0)
+    throw InputError(fmt::format(
+        "{}: the heights' unit type is '{}'; expected m, ft, US survey foot, cm, dm, mm or km "
+        "(set the band's unit, e.g. gdal_edit.py -units m)",
+        path, unit));
+  t.height_units = unit.empty() ? "m" : unit;
+  if (h.unit != 1) t.height_units += fmt::format(" (x {:g} to metres)", h.unit);
+  if (h.affine) t.height_units += fmt::format(", stored x {:g} + {:g}", h.scale, h.offset);
+  return h;
 }
 
 std::string crs_display_name(const OGRSpatialReference* srs) {
@@ -39,22 +78,22 @@ std::string crs_display_name(const OGRSpatialReference* srs) {
 
 // A value that cannot be a height (NaN, infinities, beyond +-12 km once in metres) is an
 // error naming the cell, unless the raster declares it as nodata.
-void check_height(double v, double vertical_factor, const std::string& path, int x, int y) {
+void check_height(double v, const HeightScale& hs, const std::string& path, int x, int y) {
   if (!std::isfinite(v))
     throw InputError(
         fmt::format("{}: height {} at cell ({}, {}) is not a number; declare "
                     "it as the raster's nodata value or fix the file",
                     path, v, x, y));
-  if (std::abs(v * vertical_factor) > kMaxAbsHeight)
+  if (std::abs(hs.metres(v)) > kMaxAbsHeight)
     throw InputError(fmt::format(
         "{}: height {:g} m at cell ({}, {}) is outside +-{} m; if it marks missing data, "
         "declare it as the raster's nodata value",
-        path, v * vertical_factor, x, y, kMaxAbsHeight));
+        path, hs.metres(v), x, y, kMaxAbsHeight));
 }
 
 // Reads the source band row by row: its nodata share, and refuses values that cannot be
 // heights (NaN, infinities, beyond +-12 km) before any resampling mixes them in.
-double scan_source(GDALRasterBand* band, double vertical_factor, const std::string& path) {
+double scan_source(GDALRasterBand* band, const HeightScale& hs, const std::string& path) {
   int has_nodata = 0;
   const double nodata = band->GetNoDataValue(&has_nodata);
   const int w = band->GetXSize(), h = band->GetYSize();
@@ -70,7 +109,7 @@ double scan_source(GDALRasterBand* band, double vertical_factor, const std::stri
         ++missing;
         continue;
       }
-      check_height(v, vertical_factor, path, x, y);
+      check_height(v, hs, path, x, y);
     }
   }
   if (missing == int64_t(w) * h) throw InputError(path + ": every cell of the DEM is nodata");
@@ -334,7 +373,7 @@ struct Heights {
   int64_t n_valid = 0;
 };
 
-Heights read_heights(const Grid& grid, const GDALDataset* src, double vertical_factor,
+Heights read_heights(const Grid& grid, const GDALDataset* src, const HeightScale& hs,
                      const DemOptions& options, const std::string& path) {
   const int w = grid.heights->GetRasterXSize(), h = grid.heights->GetRasterYSize();
   if (int64_t(w) * h > options.max_cells)
@@ -367,8 +406,8 @@ Heights read_heights(const Grid& grid, const GDALDataset* src, double vertical_f
         r.valid(x, y) = 0;
         continue;
       }
-      check_height(v, vertical_factor, path, x, y);
-      r.z(x, y) = float(v * vertical_factor);
+      check_height(v, hs, path, x, y);
+      r.z(x, y) = float(hs.metres(v));
       ++r.n_valid;
     }
   if (r.n_valid == 0) throw InputError(path + ": every cell of the DEM is nodata");
@@ -443,13 +482,13 @@ Terrain load_dem(const std::vector<std::string>& paths, const DemOptions& option
   const bool georeferenced = has_gt && srs && !srs->IsEmpty();
   t.source_crs_name = crs_display_name(georeferenced ? srs : nullptr);
   GDALRasterBand* band = src->GetRasterBand(1);
-  const double vertical_factor = is_feet(band->GetUnitType()) ? 0.3048 : 1.0;
+  const HeightScale vertical = height_scale(band, path, t);
   const bool scanned = source_cells <= options.max_cells;
-  if (scanned) t.nodata_fraction = scan_source(band, vertical_factor, path);
+  if (scanned) t.nodata_fraction = scan_source(band, vertical, path);
 
   const Grid grid = georeferenced ? metric_grid(src, in.coverage.get(), gt, srs, t, options, path)
                                   : pixel_size_grid(src, in.coverage.get(), t, options, path);
-  const Heights hs = read_heights(grid, src, vertical_factor, options, path);
+  const Heights hs = read_heights(grid, src, vertical, options, path);
   if (!scanned) t.nodata_fraction = 1.0 - double(hs.n_valid) / double(hs.z.size());
   crop_and_fill(hs, grid.gt, t, path);
   double lo = 1e30, hi = -1e30;

@@ -109,6 +109,38 @@ TEST(LoadDem, PlainHeightmapNeedsPixelSize) {
   EXPECT_EQ(t.height.width(), 8);
 }
 
+// What the band says about its values is applied: scale and offset (stored x 0.5 + 1000),
+// and the unit type (cm, km, US survey feet); an unknown unit is refused, naming it.
+TEST(LoadDem, BandScaleOffsetAndUnitsAreApplied) {
+  TiffSpec s;
+  s.type = GDT_Int16;
+  s.values.assign(64, 400.0f);
+  s.values[0] = 600;
+  s.scale = 0.5;
+  s.offset = 1000;
+  Terrain t = load_dem(write_tiff("scaled.tif", s), DemOptions{});
+  EXPECT_FLOAT_EQ(t.min_height, 1200);
+  EXPECT_FLOAT_EQ(t.max_height, 1300);
+  EXPECT_NE(t.height_units.find("0.5"), std::string::npos) << t.height_units;
+  for (auto [unit, factor] :
+       {std::pair{"cm", 0.01}, {"km", 1000.0}, {"US survey foot", 1200.0 / 3937}}) {
+    TiffSpec u;
+    u.values.assign(64, 2.0f);
+    u.values[0] = 4;
+    u.unit = unit;
+    const Terrain tu = load_dem(write_tiff("unit.tif", u), DemOptions{});
+    EXPECT_NEAR(tu.max_height, 4 * factor, 1e-6 * factor) << unit;
+  }
+  TiffSpec odd;
+  odd.unit = "furlong";
+  try {
+    load_dem(write_tiff("odd.tif", odd), DemOptions{});
+    FAIL() << "an unknown unit must be refused";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("furlong"), std::string::npos) << e.what();
+  }
+}
+
 // --dem-max on a heightmap with no georeference averages it down like any other raster.
 TEST(LoadDem, PlainHeightmapDownsamples) {
   TiffSpec s;

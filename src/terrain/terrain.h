@@ -40,6 +40,7 @@ struct Terrain {
   int source_width = 0, source_height = 0;
   double nodata_fraction = 0;  // share of source cells that were nodata
   std::string source_crs_name;
+  std::string height_units = "m";         // what the band's unit, scale and offset said (info)
   double min_height = 0, max_height = 0;  // over cells that are not outside
 };
 

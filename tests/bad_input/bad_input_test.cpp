@@ -25,6 +25,8 @@ TEST(BadInput, OneLineExitTwoNoOutputFile) {
     s.values[20] = v;
     return s;
   };
+  TiffSpec furlong;
+  furlong.unit = "furlong";
   TiffSpec far;
   far.epsg = 32645;
   far.values.assign(64, 42.0f);
@@ -73,6 +75,9 @@ TEST(BadInput, OneLineExitTwoNoOutputFile) {
       {"unknown flag", kZion + " --frobnicate", "frobnicate"},
       {"negative threads", kZion + " --threads -2", "--threads"},
       {"bad crop", kZion + " --crop 1,2,3", "--crop"},
+      {"negative seed", kZion + " --seed -7", "--seed -7"},
+      {"seed over 64 bits", kZion + " --seed 1180591620717411303424", "--seed"},
+      {"unknown height unit", write_tiff("furlong.tif", furlong), "furlong"},
       {"tiles in two CRSs", kZion + " " + write_tiff("utm.tif", TiffSpec{}), "utm.tif"},
       {"missing tile", kZion + " " + temp_dir() + "/no_tile.tif", "no_tile.tif"},
   };
@@ -87,6 +92,18 @@ TEST(BadInput, OneLineExitTwoNoOutputFile) {
     EXPECT_NE(r.err[0].find(c.mention), std::string::npos) << r.err[0];
     EXPECT_TRUE(fs::is_empty(out_dir)) << "left a file behind";
   }
+  // Flags that set the size themselves (no --size appended).
+  for (auto [name, args, mention] :
+       {std::tuple{"size that wraps 32 bits", std::string(" --size 4294967616x200"),
+                   std::string("--size 4294967616x200")},
+        std::tuple{"own memory limit", std::string(" --size 8000x6000 --max-memory 0.001"),
+                   std::string("--max-memory 0.001")}}) {
+    SCOPED_TRACE(name);
+    CliRun r = run("render " + kZion + args + " --quiet -o " + out_dir + "/painting.png");
+    EXPECT_EQ(r.code, 2);
+    ASSERT_EQ(r.err.size(), 1u);
+    EXPECT_NE(r.err[0].find(mention), std::string::npos) << r.err[0];
+  }
   // Output paths.
   for (auto [name, out, mention] :
        {std::tuple{"missing output folder", temp_dir() + "/no/such/dir/p.png",
@@ -100,6 +117,44 @@ TEST(BadInput, OneLineExitTwoNoOutputFile) {
     EXPECT_NE(r.err[0].find(mention), std::string::npos) << r.err[0];
   }
   EXPECT_TRUE(fs::is_empty(out_dir));
+}
+
+// No input is ever overwritten: -o, --stats and --layers files naming an input (directly or
+// through a symlink) or each other are refused, and the inputs stay byte for byte.
+TEST(BadInput, NoInputIsEverOverwritten) {
+  const std::string dir = fresh_dir("clash");
+  const std::string dem = dir + "/dem.tif", lc = dir + "/lc.tif";
+  fs::copy_file(kZion, dem);
+  fs::copy_file(repo_data("zion_nlcd2011.tif"), lc);
+  fs::create_symlink(dem, dir + "/link.png");
+  const std::string layers = fresh_dir("clash_layers");
+  fs::copy_file(kZion, layers + "/depth.tif");
+  const std::string before = slurp(dem), before_lc = slurp(lc);
+  for (auto [name, args, mention] :
+       {std::tuple{"-o is the DEM", dem + " -o " + dem, std::string("input DEM")},
+        std::tuple{"-o links to the DEM", dem + " -o " + dir + "/link.png",
+                   std::string("link.png")},
+        std::tuple{"-o is the land cover", dem + " --landcover " + lc + " -o " + lc,
+                   std::string("--landcover")},
+        std::tuple{"--stats is the DEM", dem + " --stats " + dem + " -o " + dir + "/p.png",
+                   std::string("--stats")},
+        std::tuple{"--stats and -o one file",
+                   dem + " --stats " + dir + "/same.png -o " + dir + "/same.png",
+                   std::string("same file")},
+        std::tuple{"a layer file is the DEM",
+                   layers + "/depth.tif --layers " + layers + " -o " + dir + "/p.png",
+                   std::string("depth.tif")}}) {
+    SCOPED_TRACE(name);
+    const CliRun r = run("render " + args + kSmall);
+    EXPECT_EQ(r.code, 2);
+    ASSERT_EQ(r.err.size(), 1u) << (r.err.empty() ? "" : r.err[0]);
+    EXPECT_NE(r.err[0].find(mention), std::string::npos) << r.err[0];
+    EXPECT_EQ(slurp(dem), before);
+    EXPECT_EQ(slurp(lc), before_lc);
+    EXPECT_FALSE(fs::exists(dir + "/p.png"));
+    EXPECT_FALSE(fs::exists(dir + "/same.png"));
+  }
+  EXPECT_EQ(slurp(layers + "/depth.tif"), slurp(kZion));
 }
 
 }  // namespace panomap
