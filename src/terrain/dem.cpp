@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string_view>
 
 #include "core/check.h"
 #include "core/vec.h"
@@ -213,14 +214,30 @@ void find_centre(const double gt[6], const OGRSpatialReference* srs, Terrain& t)
   }
 }
 
-// Where the raster goes: its own CRS, or for lat/lon a local transverse Mercator on its own
-// datum (square metric cells, the least distortion for an area of a few degrees); the cell
-// size in metres (about the source's cell area) and the extent in metres.
+// Where the raster goes: its own CRS, or a local transverse Mercator on its own datum (square
+// metric cells, the least distortion for an area of a few degrees) for lat/lon and for
+// Mercator, whose CRS metres are 1/cos(latitude) ground metres (Web Mercator DEMs from tile
+// services); the cell size in ground metres (about the source's cell area) and the extent.
 struct Target {
   OGRSpatialReference srs;
   double res_m = 0, linear = 1, ext_x = 0, ext_y = 0;
   bool geographic = false;
+  bool local_tm = false;  // reprojected to the local transverse Mercator (in metres)
 };
+
+bool is_mercator(const OGRSpatialReference* srs) {
+  const char* proj = srs->GetAttrValue("PROJECTION");
+  return proj && std::string_view(proj).rfind("Mercator", 0) == 0;  // not Transverse_Mercator
+}
+
+void set_local_tm(Target& g, const OGRSpatialReference* srs, const Terrain& t) {
+  g.srs.Clear();
+  g.srs.CopyGeogCSFrom(srs);
+  g.srs.SetProjCS("local transverse Mercator (panomap)");
+  g.srs.SetTM(t.georef.center_lat, t.georef.center_lon, 1.0, 0, 0);
+  g.srs.SetLinearUnits(SRS_UL_METER, 1.0);
+  g.local_tm = true;
+}
 
 Target target_grid(const double gt[6], const OGRSpatialReference* srs, const Terrain& t) {
   Target g;
@@ -228,11 +245,7 @@ Target target_grid(const double gt[6], const OGRSpatialReference* srs, const Ter
   g.geographic = srs->IsGeographic();
   const double cell_x = std::hypot(gt[1], gt[4]), cell_y = std::hypot(gt[2], gt[5]);
   if (g.geographic) {
-    g.srs.Clear();
-    g.srs.CopyGeogCSFrom(srs);
-    g.srs.SetProjCS("local transverse Mercator (panomap)");
-    g.srs.SetTM(t.georef.center_lat, t.georef.center_lon, 1.0, 0, 0);
-    g.srs.SetLinearUnits(SRS_UL_METER, 1.0);
+    set_local_tm(g, srs, t);
     const double ddx = cell_x * kPi / 180 * kEarthRadius * std::cos(deg2rad(t.georef.center_lat));
     const double ddy = cell_y * kPi / 180 * kEarthRadius;
     g.res_m = std::sqrt(ddx * ddy);
@@ -240,12 +253,15 @@ Target target_grid(const double gt[6], const OGRSpatialReference* srs, const Ter
     g.ext_x =
         t.source_width * cell_x * kPi / 180 * kEarthRadius * std::cos(deg2rad(t.georef.center_lat));
     g.ext_y = t.source_height * cell_y * kPi / 180 * kEarthRadius;
-  } else {
-    g.linear = srs->GetLinearUnits();
-    g.res_m = std::sqrt(cell_x * cell_y) * g.linear;
-    g.ext_x = t.source_width * cell_x * g.linear;
-    g.ext_y = t.source_height * cell_y * g.linear;
+    return g;
   }
+  g.linear = srs->GetLinearUnits();
+  // Ground metres per CRS unit at the centre: Mercator stretches both axes by 1/cos(lat).
+  const double ground = is_mercator(srs) ? std::cos(deg2rad(t.georef.center_lat)) : 1.0;
+  if (ground != 1.0) set_local_tm(g, srs, t);
+  g.res_m = std::sqrt(cell_x * cell_y) * g.linear * ground;
+  g.ext_x = t.source_width * cell_x * g.linear * ground;
+  g.ext_y = t.source_height * cell_y * g.linear * ground;
   return g;
 }
 
@@ -315,7 +331,7 @@ Grid metric_grid(GDALDataset* src, GDALDataset* coverage, const double gt[6],
       "-multi",
       "-wo",
       fmt::format("NUM_THREADS={}", tbb::this_task_arena::max_concurrency())};
-  bool warp = gt[2] != 0 || gt[4] != 0 || target.geographic;
+  bool warp = gt[2] != 0 || gt[4] != 0 || target.local_tm;
   const double max_res =
       options.dem_max > 0 ? std::max(target.ext_x, target.ext_y) / options.dem_max : 0;
   if (options.dem_max > 0 && max_res > target.res_m * 1.0001) {
@@ -338,7 +354,7 @@ Grid metric_grid(GDALDataset* src, GDALDataset* coverage, const double gt[6],
   grid.heights = src;
   grid.coverage = coverage;
   const std::string target_wkt = wkt_of(target.srs);
-  const double unit = target.geographic ? 1.0 : target.linear;
+  const double unit = target.local_tm ? 1.0 : target.linear;
   if (warp) {
     const double res_units = target.res_m / unit;
     args.insert(args.end(), {"-t_srs", target_wkt, "-tr", fmt::format("{:.10g}", res_units),
@@ -482,6 +498,14 @@ Terrain load_dem(const std::vector<std::string>& paths, const DemOptions& option
   const bool georeferenced = has_gt && srs && !srs->IsEmpty();
   t.source_crs_name = crs_display_name(georeferenced ? srs : nullptr);
   GDALRasterBand* band = src->GetRasterBand(1);
+  // A photo or a scanned map is not a DEM: its values are colours.
+  if (band->GetColorTable() ||
+      (src->GetRasterCount() >= 3 && band->GetRasterDataType() == GDT_Byte))
+    throw InputError(fmt::format(
+        "{}: a colour image ({} band{} of 8-bit{}), not an elevation raster; give a DEM "
+        "(GeoTIFF, .hgt, .dem, ...) of heights",
+        path, src->GetRasterCount(), src->GetRasterCount() == 1 ? "" : "s",
+        band->GetColorTable() ? " with a palette" : ""));
   const HeightScale vertical = height_scale(band, path, t);
   const bool scanned = source_cells <= options.max_cells;
   if (scanned) t.nodata_fraction = scan_source(band, vertical, path);

@@ -141,6 +141,21 @@ TEST(LoadDem, BandScaleOffsetAndUnitsAreApplied) {
   }
 }
 
+// Web Mercator (EPSG:3857) metres are 1/cos(latitude) ground metres: at 46.5 N a 131 m cell
+// is about 90 m on the ground, and the relief must not be flattened by taking it as 131 m.
+TEST(LoadDem, WebMercatorCellsAreMeasuredOnTheGround) {
+  TiffSpec s;
+  s.width = s.height = 64;
+  s.epsg = 3857;
+  s.gt = {-13580000, 131, 0, 5861000, 0, -131};
+  const Terrain t = load_dem(write_tiff("webmerc.tif", s), DemOptions{});
+  EXPECT_NEAR(t.dx, 131 * std::cos(46.5 * M_PI / 180), 1.5);
+  EXPECT_NEAR(t.dy, t.dx, 1e-6 * t.dx);
+  EXPECT_NEAR(t.georef.center_lat, 46.5, 0.2);
+  // A projected CRS without that distortion (UTM) keeps its cells as they are.
+  EXPECT_DOUBLE_EQ(load_dem(write_tiff("utm.tif", TiffSpec{}), DemOptions{}).dx, 30);
+}
+
 // --dem-max on a heightmap with no georeference averages it down like any other raster.
 TEST(LoadDem, PlainHeightmapDownsamples) {
   TiffSpec s;

@@ -80,6 +80,7 @@ std::vector<TileWindow> check_tiles(const std::vector<std::string>& paths, const
   std::vector<TileWindow> tiles;
   OGRSpatialReference crs;
   int bands = 0;
+  GDALDataType type = GDT_Unknown;
   vrt_nodata = "-32768";
   for (size_t k = 0; k < paths.size(); ++k) {
     const DatasetPtr tile = open_raster(paths[k], what);
@@ -92,9 +93,11 @@ std::vector<TileWindow> check_tiles(const std::vector<std::string>& paths, const
     if (t.gt[2] != 0 || t.gt[4] != 0)
       throw InputError(paths[k] + ": a rotated " + what +
                        " tile; mosaic tiles must be north-up (gdalwarp it first)");
+    const GDALDataType tile_type = tile->GetRasterBand(1)->GetRasterDataType();
     if (k == 0) {
       crs = *c;
       bands = tile->GetRasterCount();
+      type = tile_type;
       int has_nodata = 0;
       const double nd = tile->GetRasterBand(1)->GetNoDataValue(&has_nodata);
       if (has_nodata) vrt_nodata = fmt::format("{}", nd);
@@ -102,6 +105,13 @@ std::vector<TileWindow> check_tiles(const std::vector<std::string>& paths, const
       throw InputError(paths[k] + ": its CRS (" + std::string(c->GetName()) + ") differs from " +
                        paths[0] + "'s (" + crs.GetName() +
                        "); reproject the tiles to one CRS first (gdalwarp -t_srs)");
+    } else if (tile_type != type) {
+      // GDAL's VRT would leave the tile out without a word.
+      throw InputError(fmt::format(
+          "{}: its values are {} and {}'s are {}; tiles must share a sample type (gdal_translate "
+          "-ot {} it first)",
+          paths[k], GDALGetDataTypeName(tile_type), paths[0], GDALGetDataTypeName(type),
+          GDALGetDataTypeName(type)));
     } else if (tile->GetRasterCount() != bands) {
       throw InputError(paths[k] + ": it has " + std::to_string(tile->GetRasterCount()) +
                        " bands and " + paths[0] + " has " + std::to_string(bands) +

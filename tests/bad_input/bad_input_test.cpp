@@ -7,6 +7,29 @@
 namespace panomap {
 using namespace test;
 
+namespace {
+// A 3-band 8-bit image, as a photo or a screenshot of a map would be.
+std::string rgb_photo() {
+  gdal_init();
+  const std::string path = temp_dir() + "/photo.tif";
+  GDALDataset* ds = GetGDALDriverManager()->GetDriverByName("GTiff")->Create(path.c_str(), 32, 32,
+                                                                             3, GDT_Byte, nullptr);
+  double gt[6] = {500000, 30, 0, 5200000, 0, -30};
+  ds->SetGeoTransform(gt);
+  OGRSpatialReference srs;
+  srs.importFromEPSG(32610);
+  ds->SetSpatialRef(&srs);
+  std::vector<uint8_t> px(32 * 32, 128);
+  for (int b = 1; b <= 3; ++b) {
+    const CPLErr e =
+        ds->GetRasterBand(b)->RasterIO(GF_Write, 0, 0, 32, 32, px.data(), 32, 32, GDT_Byte, 0, 0);
+    EXPECT_EQ(e, CE_None);
+  }
+  GDALClose(ds);
+  return path;
+}
+}  // namespace
+
 TEST(BadInput, OneLineExitTwoNoOutputFile) {
   TiffSpec plain;
   plain.georef = false;
@@ -25,6 +48,9 @@ TEST(BadInput, OneLineExitTwoNoOutputFile) {
     s.values[20] = v;
     return s;
   };
+  TiffSpec u16a, f32b;  // side by side, UInt16 then Float32
+  u16a.type = GDT_UInt16;
+  f32b.gt[0] += 8 * 30;
   TiffSpec furlong;
   furlong.unit = "furlong";
   TiffSpec far;
@@ -78,6 +104,9 @@ TEST(BadInput, OneLineExitTwoNoOutputFile) {
       {"negative seed", kZion + " --seed -7", "--seed -7"},
       {"seed over 64 bits", kZion + " --seed 1180591620717411303424", "--seed"},
       {"unknown height unit", write_tiff("furlong.tif", furlong), "furlong"},
+      {"RGB photo as a DEM", rgb_photo(), "colour image"},
+      {"tiles of two sample types",
+       write_tiff("u16a.tif", u16a) + " " + write_tiff("f32b.tif", f32b), "f32b.tif"},
       {"tiles in two CRSs", kZion + " " + write_tiff("utm.tif", TiffSpec{}), "utm.tif"},
       {"missing tile", kZion + " " + temp_dir() + "/no_tile.tif", "no_tile.tif"},
   };
