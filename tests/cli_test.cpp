@@ -1,6 +1,6 @@
-// The command line end to end: bad input (one line, exit 2, no output file), the --stats
-// schema, determinism across thread counts, layer files that composite to `final`, and a
-// golden image.
+// The command line end to end: undeclared sentinels and --nodata, bad input (one line, exit 2, no
+// output file), the --stats schema, determinism across thread counts, layer files that composite to
+// `final`, and a golden image.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -30,8 +30,9 @@ TEST(Cli, HelpAndVersionExitZero) {
 }
 
 TEST(Cli, FlatDemPaintsAndRotatedGeotransformIsWarped) {
-  TiffSpec flat;
-  flat.values.assign(64, 1500.0f);
+  TiffSpec flat;  // the smallest DEM the CLI paints: 16 x 16
+  flat.width = flat.height = 16;
+  flat.values.assign(256, 1500.0f);
   const std::string dir = fresh_dir("flat");
   CliRun r = run("render " + write_tiff("flat.tif", flat) + kSmall + " -o " + dir + "/flat.png");
   EXPECT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
@@ -66,6 +67,26 @@ TEST(Cli, TilesPaintLikeTheWholeRaster) {
   CliRun b = run("render " + kZion + kSmall + " -o " + dir + "/whole.png");
   ASSERT_EQ(b.code, 0);
   EXPECT_EQ(slurp(dir + "/tiles.png"), slurp(dir + "/whole.png"));
+}
+
+// An undeclared -9999 block paints with one warning naming the value and --nodata; with
+// --nodata -9999 there is no warning and the same picture; the DEM is never written.
+TEST(Cli, UndeclaredSentinelWarnsOnceAndNodataFlagAgrees) {
+  TiffSpec s = golden_terrain();
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 30; ++x) s.values[size_t(y * 96 + x)] = -9999;
+  const std::string dem = write_tiff("sentinel.tif", s), dir = fresh_dir("sentinel");
+  const std::string before = slurp(dem);
+  CliRun a = run("render " + dem + kSmall + " -o " + dir + "/a.png");
+  EXPECT_EQ(a.code, 0);
+  ASSERT_EQ(a.err.size(), 1u);
+  EXPECT_NE(a.err[0].find("-9999"), std::string::npos) << a.err[0];
+  EXPECT_NE(a.err[0].find("--nodata"), std::string::npos) << a.err[0];
+  CliRun b = run("render " + dem + kSmall + " --nodata -9999 -o " + dir + "/b.png");
+  EXPECT_EQ(b.code, 0);
+  EXPECT_TRUE(b.err.empty()) << b.err[0];
+  EXPECT_EQ(slurp(dir + "/a.png"), slurp(dir + "/b.png"));
+  EXPECT_EQ(slurp(dem), before);
 }
 
 TEST(Cli, UnknownLandcoverCodesWarnAndPaint) {

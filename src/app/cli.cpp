@@ -5,7 +5,9 @@
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
+#include <fmt/format.h>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <limits>
@@ -27,6 +29,35 @@ std::optional<Int> whole(std::string_view text, Int lo, Int hi) {
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
   if (ec != std::errc() || end != text.data() + text.size() || v < lo || v > hi) return {};
   return v;
+}
+
+// A finite number, all of `text`, in [lo, hi]; nullopt otherwise (NaN, inf, "1e999").
+std::optional<double> real(std::string_view text, double lo, double hi) {
+  double v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v) || v < lo ||
+      v > hi)
+    return {};
+  return v;
+}
+
+// A whole-number flag: the value, or an error naming the flag, the value and the range.
+template <typename Int>
+Int whole_flag(const char* flag, const std::string& text, Int lo, Int hi) {
+  const auto v = whole<Int>(text, lo, hi);
+  if (!v)
+    throw InputError(
+        fmt::format("{} {}: expected a whole number from {} to {}", flag, text, lo, hi));
+  return *v;
+}
+
+// A number flag that must be positive and finite, at most `hi`.
+double positive_flag(const char* flag, const std::string& text, double hi, const char* unit) {
+  const auto v = real(text, 0, hi);
+  if (!v || *v <= 0)
+    throw InputError(
+        fmt::format("{} {}: expected a positive number of {}, at most {:g}", flag, text, unit, hi));
+  return *v;
 }
 
 void parse_size(const std::string& s, Config& c) {
@@ -55,9 +86,8 @@ struct Flags {
   std::string landcover, style = "berann", scene, size, crop, crop_crs = "lonlat", output, layers,
                          stats, color_target;
   std::vector<std::string> sets;
-  std::string seed;  // parsed strictly: an unsigned 64-bit whole number
-  int threads = 0, dem_max = 0;
-  double pixel_size = 0, max_memory = 0;
+  // Numbers are kept as text and parsed strictly (whole, finite, in range, no overflow).
+  std::string seed, threads, dem_max, pixel_size, max_memory, nodata;
   bool quiet = false, preview = false;
 };
 
@@ -77,6 +107,8 @@ void add_common(CLI::App* cmd, Flags& f) {
   cmd->add_option("--crop-crs", f.crop_crs, "lonlat (default) or native: the CRS of --crop");
   cmd->add_option("--dem-max", f.dem_max, "downsample the DEM so its longer side is at most N");
   cmd->add_option("--threads", f.threads, "threads (default: all cores)");
+  cmd->add_option("--nodata", f.nodata,
+                  "the DEM's nodata value, where the file declares none or the wrong one");
   cmd->add_flag("--quiet", f.quiet, "no progress output");
 }
 
@@ -84,6 +116,7 @@ RenderRequest make_request(const Flags& f, bool for_render) {
   RenderRequest rq;
   rq.dem = f.dem;
   rq.landcover = f.landcover;
+  rq.dem_options.min_side = 16;
   Config c;
   apply_file(c, resolve_style(f.style));
   if (!f.scene.empty()) apply_file(c, f.scene);
@@ -102,31 +135,35 @@ RenderRequest make_request(const Flags& f, bool for_render) {
     c.seed = *seed;
   }
   rq.config = c;
-  if (f.pixel_size != 0) rq.dem_options.pixel_size_m = f.pixel_size;
+  if (!f.pixel_size.empty())
+    rq.dem_options.pixel_size_m = positive_flag("--pixel-size", f.pixel_size, 1e6, "metres");
+  if (!f.nodata.empty()) {
+    // NaN is a nodata value like any other; a number must be finite.
+    const bool nan = f.nodata == "nan" || f.nodata == "NaN";
+    const auto v = nan ? std::optional<double>(std::numeric_limits<double>::quiet_NaN())
+                       : real(f.nodata, -std::numeric_limits<double>::max(),
+                              std::numeric_limits<double>::max());
+    if (!v) throw InputError("--nodata " + f.nodata + ": expected a number (or nan)");
+    rq.dem_options.nodata = *v;
+  }
   if (!f.crop.empty()) {
     rq.dem_options.crop = parse_crop(f.crop);
     if (f.crop_crs != "lonlat" && f.crop_crs != "native")
       throw InputError("--crop-crs " + f.crop_crs + ": expected lonlat or native");
     rq.dem_options.crop_lonlat = f.crop_crs == "lonlat";
   }
-  if (f.dem_max < 0)
-    throw InputError("--dem-max " + std::to_string(f.dem_max) + ": expected a positive number");
-  if (f.dem_max > 0) {
-    if (f.dem_max < 3)
-      throw InputError("--dem-max " + std::to_string(f.dem_max) + ": expected at least 3");
-    rq.dem_options.dem_max = f.dem_max;
-  }
-  if (f.threads < 0)
-    throw InputError("--threads " + std::to_string(f.threads) + ": expected 0 (all) or more");
-  rq.threads = f.threads;
+  if (!f.dem_max.empty())
+    rq.dem_options.dem_max = whole_flag("--dem-max", f.dem_max, 16, 1'000'000);
+  // 0 is all cores; more than 1024 threads is a typo, not a machine.
+  if (!f.threads.empty()) rq.threads = whole_flag("--threads", f.threads, 0, 1024);
   rq.quiet = f.quiet;
   if (for_render) {
     rq.output = f.output;
     rq.layers_dir = f.layers;
     rq.stats_path = f.stats;
     rq.color_target = f.color_target;
-    if (f.max_memory < 0) throw InputError("--max-memory: expected a positive number of GB");
-    rq.max_memory_gb = f.max_memory;
+    if (!f.max_memory.empty())
+      rq.max_memory_gb = positive_flag("--max-memory", f.max_memory, 1e6, "GB");
   }
   return rq;
 }

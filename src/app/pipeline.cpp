@@ -171,7 +171,9 @@ struct Prepared {
 
 Terrain load_terrain(const RenderRequest& rq, Progress& progress) {
   const Config& c = rq.config;
-  Terrain t = load_dem(rq.dem, rq.dem_options);
+  DemOptions dem_options = rq.dem_options;
+  dem_options.sea = c.classify.sea;  // the DEM reader and the classifier agree on the sea
+  Terrain t = load_dem(rq.dem, dem_options);
   progress.stage("dem");
   if (!rq.landcover.empty()) {
     LandcoverResult lc = load_landcover(rq.landcover, t, c.landcover);

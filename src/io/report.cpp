@@ -45,7 +45,12 @@ Json view_report(const Terrain& t, const Camera& c, const Light& light, double s
                 {"grid_height", t.height.height()},
                 {"elevation_min_m", num(t.min_height)},
                 {"elevation_max_m", num(t.max_height)},
-                {"nodata_fraction", num(t.nodata_fraction)}};
+                {"nodata_fraction", num(t.nodata_fraction)},
+                {"nodata",
+                 {{"value", t.nodata_value},
+                  {"sea", num(t.sea_fraction)},
+                  {"void", num(t.void_fraction)},
+                  {"frame", num(t.frame_fraction)}}}};
   const auto shares = class_shares(t);
   Json classes = Json::object(), codes = Json::object();
   for (int k = 1; k < kClassCount; ++k)
@@ -113,7 +118,11 @@ std::string info_text(const Terrain& t, const Camera& c, const Light& light, dou
                      t.georef.has_crs ? t.georef.crs_name : "no CRS");
   txt += fmt::format("heights         {}\n", t.height_units);
   txt += fmt::format("elevation       {:.1f} .. {:.1f} m\n", t.min_height, t.max_height);
-  txt += fmt::format("nodata          {:.2f} %\n", 100 * t.nodata_fraction);
+  txt += fmt::format(
+      "nodata          {:.2f} % ({}): sea {:.2f} %, voids filled {:.2f} %, frame "
+      "left out {:.2f} % of the grid\n",
+      100 * t.nodata_fraction, t.nodata_value, 100 * t.sea_fraction, 100 * t.void_fraction,
+      100 * t.frame_fraction);
   const auto shares = class_shares(t);
   txt += "classes        ";
   for (int k = 1; k < kClassCount; ++k)

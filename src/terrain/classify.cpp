@@ -9,6 +9,7 @@
 #include <cmath>
 #include <vector>
 
+#include "core/components.h"
 #include "core/vec.h"
 #include "terrain/terrain.h"
 
@@ -107,6 +108,42 @@ void mark_lakes(const Terrain& t, const ClassifyOptions& o, Image<uint8_t>& wate
     }
 }
 
+// The sea among the cells at or below sea level: a region of them (8-connected) that reaches
+// the raster's edge, the frame or the nodata sea, and mostly lies within the flat tolerance
+// below sea level. A DEM wholly below sea level (the Dead Sea rift, Death Valley) or an inland
+// depression is land; its flat closed floors can still be lakes (mark_lakes).
+void mark_sea(const Terrain& t, const SeaRule& sea, Image<uint8_t>& water) {
+  const Image<float>& z = t.height;
+  const int w = z.width(), h = z.height();
+  Image<uint8_t> low(w, h, 0);
+  for (size_t i = 0; i < z.size(); ++i)
+    low[i] =
+        t.state[i] != CellState::outside && t.state[i] != CellState::sea && z[i] <= sea.level_m;
+  const Components c = connected_components(low);
+  std::vector<uint8_t> reaches(size_t(c.count), 0);
+  std::vector<int64_t> cells(size_t(c.count), 0), near_level(size_t(c.count), 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const int l = c.label(x, y);
+      if (l < 0) continue;
+      ++cells[size_t(l)];
+      near_level[size_t(l)] += z(x, y) >= sea.level_m - sea.flat_tolerance_m;
+      bool edge = x == 0 || y == 0 || x == w - 1 || y == h - 1;
+      for (int dy = -1; dy <= 1 && !edge; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          if (t.state(x + dx, y + dy) == CellState::outside ||
+              t.state(x + dx, y + dy) == CellState::sea)
+            edge = true;
+      if (edge) reaches[size_t(l)] = 1;
+    }
+  for (size_t i = 0; i < z.size(); ++i) {
+    const int l = c.label[i];
+    if (t.state[i] == CellState::sea ||
+        (l >= 0 && reaches[size_t(l)] && 2 * near_level[size_t(l)] >= cells[size_t(l)]))
+      water[i] = 1;
+  }
+}
+
 }  // namespace
 
 double climatic_snowline(double lat) {
@@ -138,6 +175,7 @@ void classify(Terrain& t, const ClassifyOptions& o) {
   const Image<float> slope = slope_degrees(zs, t.dx, t.dy);
   Image<uint8_t> water(w, h, 0);
   mark_lakes(t, o, water);
+  mark_sea(t, o.sea, water);
 
   const double relief = t.max_height - t.min_height;
   const double snowline = o.snowline_m.value_or(std::max(
@@ -150,12 +188,16 @@ void classify(Terrain& t, const ClassifyOptions& o) {
     for (int x = 0; x < w; ++x) {
       if (t.state(x, y) == CellState::outside) continue;
       const float hz = z(x, y), s = slope(x, y);
+      if (t.state(x, y) == CellState::sea) {  // the sea is water, whatever the land cover says
+        t.classes(x, y) = Class::water;
+        continue;
+      }
       if (Class& lc = t.classes(x, y); lc != Class::none) {
         if (lc != Class::water && s >= o.cliff_slope_deg) lc = Class::rock;
         continue;
       }
       Class c;
-      if (water(x, y) || hz <= o.sea_level_m) {
+      if (water(x, y)) {
         c = Class::water;
       } else {
         // Downhill direction in plan; poleward-facing slopes get less sun and hold snow lower.
@@ -208,8 +250,14 @@ void declare_keys(Keys& keys, ClassifyOptions& o) {
             "smallest flat closed depression taken as a lake");
   keys.real("classify.lake_flat_tolerance_m", o.lake_flat_tolerance_m, 0, 50, "m", "-",
             "height tolerance within which a lake surface counts as flat");
-  keys.real("classify.sea_level_m", o.sea_level_m, -500, 500, "m", "-",
-            "cells at or below this are sea");
+  keys.real("classify.sea_level_m", o.sea.level_m, -500, 500, "m", "-",
+            "sea level: flat water at or below it that reaches the edge or a coast is the sea");
+  keys.real("classify.sea_rim_tolerance_m", o.sea.rim_tolerance_m, 0, 500, "m", "-",
+            "a nodata region is sea when its rim lies within this of sea level (a coast)");
+  keys.real("classify.sea_rim_share", o.sea.rim_share, 0, 1, "", "-",
+            "the share of a nodata region's rim that must lie at sea level for it to be sea");
+  keys.real("classify.sea_flat_tolerance_m", o.sea.flat_tolerance_m, 0, 100, "m", "-",
+            "cells this far below sea level still count as the flat sea (deeper: a depression)");
 }
 
 }  // namespace panomap

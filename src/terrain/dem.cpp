@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string_view>
 
 #include "core/check.h"
@@ -81,29 +82,78 @@ void check_height(double v, const HeightScale& hs, const std::string& path, int 
         path, hs.metres(v), x, y, kMaxAbsHeight));
 }
 
-// Reads the source band row by row: its nodata share, and refuses values that cannot be
-// heights (NaN, infinities, beyond +-12 km) before any resampling mixes them in.
-double scan_source(GDALRasterBand* band, const HeightScale& hs, const std::string& path) {
+// Values that mark missing data in common products when a file forgets to declare it.
+constexpr double kSentinels[] = {
+    -9999, -32767, -32768, 32767, -3.4028234663852886e38, 3.4028234663852886e38};
+
+// What a row-by-row read of the source band found: its nodata share, the first value that
+// cannot be a height, and how often each undeclared sentinel occurs (0 only along the edge).
+struct SourceScan {
+  int64_t missing = 0, cells = 0;
+  std::optional<std::pair<int, int>> bad;  // the first cell that cannot be a height
+  double bad_value = 0;
+  std::array<int64_t, std::size(kSentinels)> sentinel{};
+  int64_t zeros = 0, edge_zeros = 0, edge_cells = 0;
+};
+
+SourceScan scan_source(GDALRasterBand* band, const HeightScale& hs, const std::string& path) {
   int has_nodata = 0;
   const double nodata = band->GetNoDataValue(&has_nodata);
   const int w = band->GetXSize(), h = band->GetYSize();
   std::vector<double> row(static_cast<size_t>(w), 0.0);
-  int64_t missing = 0;
+  SourceScan sc;
+  sc.cells = int64_t(w) * h;
   for (int y = 0; y < h; ++y) {
     if (band->RasterIO(GF_Read, 0, y, w, 1, row.data(), w, 1, GDT_Float64, 0, 0) != CE_None)
       throw InputError(path + ": could not read the heights (" + last_gdal_error() +
                        "); the file may be truncated or corrupt");
     for (int x = 0; x < w; ++x) {
-      double v = row[size_t(x)];
+      const double v = row[size_t(x)];
       if (has_nodata && (v == nodata || (std::isnan(nodata) && std::isnan(v)))) {
-        ++missing;
+        ++sc.missing;
         continue;
       }
-      check_height(v, hs, path, x, y);
+      if (has_nodata) {
+        if (!sc.bad && (!std::isfinite(v) || std::abs(hs.metres(v)) > kMaxAbsHeight)) {
+          sc.bad = {x, y};
+          sc.bad_value = v;
+        }
+        continue;
+      }
+      const bool edge = x == 0 || y == 0 || x == w - 1 || y == h - 1;
+      sc.edge_cells += edge;
+      if (v == 0) {
+        ++sc.zeros;
+        sc.edge_zeros += edge;
+      }
+      bool sentinel = false;
+      for (size_t k = 0; k < std::size(kSentinels); ++k)
+        if (v == kSentinels[k] || float(v) == float(kSentinels[k])) {
+          ++sc.sentinel[k];
+          sentinel = true;
+        }
+      if (!sentinel && !sc.bad && (!std::isfinite(v) || std::abs(hs.metres(v)) > kMaxAbsHeight)) {
+        sc.bad = {x, y};
+        sc.bad_value = v;
+      }
     }
   }
-  if (missing == int64_t(w) * h) throw InputError(path + ": every cell of the DEM is nodata");
-  return double(missing) / (double(w) * h);
+  if (sc.missing == sc.cells) throw InputError(path + ": every cell of the DEM is nodata");
+  return sc;
+}
+
+// An undeclared nodata value: the most frequent sentinel, or 0 when a constant block of it
+// lines the raster's edge (a quarter of the edge and 1 % of the cells: padding, or a sea
+// stored as 0, which the nodata rim then calls sea).
+std::optional<double> undeclared_nodata(const SourceScan& sc) {
+  size_t best = 0;
+  for (size_t k = 1; k < std::size(kSentinels); ++k)
+    if (sc.sentinel[k] > sc.sentinel[best]) best = k;
+  if (sc.sentinel[best] > 0) return kSentinels[best];
+  if (sc.edge_cells > 0 && sc.edge_zeros * 4 >= sc.edge_cells && sc.zeros * 100 >= sc.cells &&
+      sc.zeros < sc.cells)
+    return 0.0;
+  return {};
 }
 
 // The input: one raster, or tiles mosaicked into one (with where the tiles lie).
@@ -117,6 +167,10 @@ Source open_source(const std::vector<std::string>& paths) {
   Source s;
   if (paths.size() == 1) {
     s.raster = open_raster(paths[0], "DEM");
+    double gt[6];
+    const OGRSpatialReference* srs = s.raster->GetSpatialRef();
+    if (s.raster->GetGeoTransform(gt) == CE_None && srs && !srs->IsEmpty())
+      s.coverage = footprint(s.raster.get());
   } else {
     Mosaic m = mosaic(paths, "DEM");
     s.raster = std::move(m.raster);
@@ -130,7 +184,7 @@ Source open_source(const std::vector<std::string>& paths) {
 // The heights in metres on the grid, with which cells hold data.
 struct Heights {
   Image<float> z;
-  Image<uint8_t> valid, covered;  // covered: 0 in gaps between mosaic tiles
+  Image<uint8_t> valid, covered;  // covered: 0 in gaps between tiles, 2 off the footprint
   int64_t n_valid = 0;
 };
 
@@ -178,39 +232,51 @@ Heights read_heights(const Grid& grid, const GDALDataset* src, const HeightScale
   return r;
 }
 
-// Crops to the bounding box of the valid cells, so nodata margins never enter the picture;
-// classifies the nodata left (frame or void; gaps between tiles are outside) and fills it.
-void crop_and_fill(const Heights& hs, const std::array<double, 6>& gt, Terrain& t,
-                   const std::string& path) {
+// Decides what each nodata region is (sea, void or frame) on the whole grid, then crops to the
+// bounding box of the valid cells and the sea, so frame margins never enter the picture, and
+// fills what is left.
+void crop_and_fill(const Heights& hs, const std::array<double, 6>& gt, const DemOptions& options,
+                   int min_side, Terrain& t, const std::string& path) {
   const int w = hs.z.width(), h = hs.z.height();
+  const Image<CellState> state = classify_nodata(hs.valid, hs.covered, hs.z, options.sea);
   int x0 = w, x1 = -1, y0 = h, y1 = -1;
+  int64_t n_sea = 0, n_void = 0, n_frame = 0;
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      if (hs.valid(x, y)) {
+    for (int x = 0; x < w; ++x) {
+      const CellState s = state(x, y);
+      n_sea += s == CellState::sea;
+      n_void += s == CellState::filled;
+      n_frame += s == CellState::outside;
+      if (s == CellState::valid || s == CellState::sea) {
         x0 = std::min(x0, x);
         x1 = std::max(x1, x);
         y0 = std::min(y0, y);
         y1 = std::max(y1, y);
       }
+    }
+  const double cells = double(w) * double(h);
+  t.sea_fraction = double(n_sea) / cells;
+  t.void_fraction = double(n_void) / cells;
+  t.frame_fraction = double(n_frame) / cells;
   const int cw = x1 - x0 + 1, ch = y1 - y0 + 1;
-  if (cw < 3 || ch < 3)
-    throw InputError(
-        fmt::format("{}: the valid cells span only {}x{}; at least 3x3 are needed", path, cw, ch));
+  if (cw < min_side || ch < min_side)
+    throw InputError(fmt::format(
+        "{}: the valid cells span only {}x{}; at least {} on each side are needed to paint "
+        "a terrain",
+        path, cw, ch, min_side));
   Image<float> zc(cw, ch);
   Image<uint8_t> vc(cw, ch);
+  t.state = Image<CellState>(cw, ch);
   for (int y = 0; y < ch; ++y)
     for (int x = 0; x < cw; ++x) {
       zc(x, y) = hs.z(x + x0, y + y0);
       vc(x, y) = hs.valid(x + x0, y + y0);
+      t.state(x, y) = state(x + x0, y + y0);
     }
   t.georef.geotransform = gt;
   t.georef.geotransform[0] += x0 * gt[1] + y0 * gt[2];
   t.georef.geotransform[3] += x0 * gt[4] + y0 * gt[5];
-  t.state = classify_nodata(vc);
-  for (int y = 0; y < ch; ++y)
-    for (int x = 0; x < cw; ++x)
-      if (hs.covered(x + x0, y + y0) == 0) t.state(x, y) = CellState::outside;
-  fill_nodata(zc, vc, t.state);
+  fill_nodata(zc, vc, t.state, options.sea.level_m);
   t.height = std::move(zc);
   t.classes = Image<Class>(cw, ch, Class::none);
 }
@@ -229,9 +295,11 @@ Terrain load_dem(const std::vector<std::string>& paths, const DemOptions& option
   t.source_width = src->GetRasterXSize();
   t.source_height = src->GetRasterYSize();
   const int64_t source_cells = int64_t(t.source_width) * t.source_height;
-  if (t.source_width < 3 || t.source_height < 3)
-    throw InputError(fmt::format("{}: the DEM is {}x{} cells; at least 3x3 are needed", path,
-                                 t.source_width, t.source_height));
+  const int min_side = std::max(3, options.min_side);
+  if (t.source_width < min_side || t.source_height < min_side)
+    throw InputError(fmt::format(
+        "{}: the DEM is {}x{} cells; at least {} on each side are needed to paint a terrain", path,
+        t.source_width, t.source_height, min_side));
   if (source_cells > options.max_cells && options.dem_max <= 0)
     throw InputError(fmt::format(
         "{}: the DEM is {}x{} cells, more than the {} this run allows; use --dem-max N to "
@@ -252,14 +320,45 @@ Terrain load_dem(const std::vector<std::string>& paths, const DemOptions& option
         path, src->GetRasterCount(), src->GetRasterCount() == 1 ? "" : "s",
         band->GetColorTable() ? " with a palette" : ""));
   const HeightScale vertical = height_scale(band, path, t);
+  // --nodata overrides what the file declares; an undeclared sentinel is taken as nodata with
+  // one warning. Either way through an in-memory VRT: the file is never written.
+  DatasetPtr renodata;
+  auto set_nodata = [&](double v, const char* origin) {
+    t.nodata_value = fmt::format("{:g} ({})", v, origin);
+    renodata = with_nodata(src, v, path);
+    src = renodata.get();
+    band = src->GetRasterBand(1);
+  };
+  {
+    int declared = 0;
+    const double v = band->GetNoDataValue(&declared);
+    if (declared) t.nodata_value = fmt::format("{:g} (declared)", v);
+  }
+  if (options.nodata) set_nodata(*options.nodata, "--nodata");
   const bool scanned = source_cells <= options.max_cells;
-  if (scanned) t.nodata_fraction = scan_source(band, vertical, path);
+  if (scanned) {
+    SourceScan sc = scan_source(band, vertical, path);
+    int declared = 0;
+    band->GetNoDataValue(&declared);
+    if (const auto v = declared ? std::nullopt : undeclared_nodata(sc)) {
+      spdlog::warn(
+          "{}: the raster declares no nodata value and {} taken as nodata (give --nodata VALUE "
+          "if another value marks missing data)",
+          path,
+          *v == 0 ? fmt::format("a block of 0 lines its edge; 0 is")
+                  : fmt::format("holds {:g}; it is", *v));
+      set_nodata(*v, "undeclared sentinel");
+      sc = scan_source(band, vertical, path);
+    }
+    if (sc.bad) check_height(sc.bad_value, vertical, path, sc.bad->first, sc.bad->second);
+    t.nodata_fraction = double(sc.missing) / double(sc.cells);
+  }
 
   const Grid grid = georeferenced ? metric_grid(src, in.coverage.get(), gt, srs, t, options, path)
                                   : pixel_size_grid(src, in.coverage.get(), t, options, path);
   const Heights hs = read_heights(grid, src, vertical, options, path);
   if (!scanned) t.nodata_fraction = 1.0 - double(hs.n_valid) / double(hs.z.size());
-  crop_and_fill(hs, grid.gt, t, path);
+  crop_and_fill(hs, grid.gt, options, min_side, t, path);
   double lo = 1e30, hi = -1e30;
   for (size_t i = 0; i < t.height.size(); ++i)
     if (t.state[i] != CellState::outside) {
@@ -269,8 +368,11 @@ Terrain load_dem(const std::vector<std::string>& paths, const DemOptions& option
   t.min_height = lo;
   t.max_height = hi;
   if (t.nodata_fraction > 0)
-    spdlog::info("{}: {:.2f}% of the cells were nodata; interior voids filled, edges left out",
-                 path, 100 * t.nodata_fraction);
+    spdlog::info(
+        "{}: {:.2f}% of the cells were nodata: sea {:.2f}%, voids filled {:.2f}%, frame left "
+        "out {:.2f}%",
+        path, 100 * t.nodata_fraction, 100 * t.sea_fraction, 100 * t.void_fraction,
+        100 * t.frame_fraction);
   return t;
 }
 

@@ -103,6 +103,46 @@ Target target_grid(const double gt[6], const OGRSpatialReference* srs, const Ter
   return g;
 }
 
+// --crop must overlap the DEM by more than a cell; otherwise one line naming --crop and the
+// DEM's extent in the crop's CRS (lon/lat or the raster's own), so the user sees the fix.
+void check_crop(const DemOptions& options, const double gt[6], const OGRSpatialReference* srs,
+                const Terrain& t, const std::string& path) {
+  const auto& c = *options.crop;
+  double lo_x = 1e300, lo_y = 1e300, hi_x = -1e300, hi_y = -1e300;
+  for (auto [i, j] : {std::pair{0, 0},
+                      {t.source_width, 0},
+                      {0, t.source_height},
+                      {t.source_width, t.source_height}}) {
+    const double x = gt[0] + gt[1] * i + gt[2] * j, y = gt[3] + gt[4] * i + gt[5] * j;
+    lo_x = std::min(lo_x, x), hi_x = std::max(hi_x, x);
+    lo_y = std::min(lo_y, y), hi_y = std::max(hi_y, y);
+  }
+  const double cell = std::min(std::hypot(gt[1], gt[4]), std::hypot(gt[2], gt[5]));
+  double ex[4] = {lo_x, lo_y, hi_x, hi_y};
+  double cell_c = cell;  // a cell in the crop's units
+  std::string crs = "its own CRS, " + crs_display_name(srs) + ",";
+  if (options.crop_lonlat && !srs->IsGeographic()) {
+    OGRSpatialReference wgs84, s(*srs);
+    wgs84.SetWellKnownGeogCS("WGS84");
+    wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+    s.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+    std::unique_ptr<OGRCoordinateTransformation> ct(OGRCreateCoordinateTransformation(&s, &wgs84));
+    if (!ct || !ct->TransformBounds(lo_x, lo_y, hi_x, hi_y, &ex[0], &ex[1], &ex[2], &ex[3], 21))
+      return;  // GDAL's warp will say what is wrong
+    cell_c = cell * srs->GetLinearUnits() / 111320.0;
+  }
+  if (options.crop_lonlat) crs = "lon/lat";
+  const double ix = std::min(c[2], ex[2]) - std::max(c[0], ex[0]);
+  const double iy = std::min(c[3], ex[3]) - std::max(c[1], ex[1]);
+  if (ix > cell_c && iy > cell_c) return;
+  throw InputError(fmt::format(
+      "--crop {:.10g},{:.10g},{:.10g},{:.10g}: {} the DEM {}, whose extent in {} is "
+      "{:.10g},{:.10g},{:.10g},{:.10g}{}",
+      c[0], c[1], c[2], c[3], ix > 0 && iy > 0 ? "overlaps less than a cell of" : "lies outside",
+      path, crs, ex[0], ex[1], ex[2], ex[3],
+      options.crop_lonlat ? " (use --crop-crs native for the DEM's own coordinates)" : ""));
+}
+
 // --crop as gdalwarp's target extent, in lon/lat or the raster's own CRS.
 void add_crop(std::vector<std::string>& args, const DemOptions& options,
               const OGRSpatialReference* srs) {
@@ -224,6 +264,7 @@ Grid metric_grid(GDALDataset* src, GDALDataset* coverage, const double gt[6],
     args.insert(args.end(), {"-r", "bilinear"});
   }
   if (options.crop) {
+    check_crop(options, gt, srs, t, path);
     add_crop(args, options, srs);
     warp = true;
   }

@@ -188,6 +188,12 @@ Mosaic mosaic(const std::vector<std::string>& paths, const char* what) {
   return m;
 }
 
+DatasetPtr footprint(GDALDataset* raster) {
+  TileWindow whole{{}, raster->GetRasterXSize(), raster->GetRasterYSize()};
+  PANOMAP_CHECK(raster->GetGeoTransform(whole.gt.data()) == CE_None);
+  return coverage_of({whole}, raster);
+}
+
 DatasetPtr warp_to_memory(GDALDataset* src, const std::vector<std::string>& args,
                           const std::string& path) {
   std::vector<char*> argv;
@@ -202,6 +208,23 @@ DatasetPtr warp_to_memory(GDALDataset* src, const std::vector<std::string>& args
   GDALDatasetH out = GDALWarp("", nullptr, 1, &src_h, opts, &usage_error);
   GDALWarpAppOptionsFree(opts);
   if (!out) throw InputError(path + ": could not warp the raster (" + last_gdal_error() + ")");
+  return DatasetPtr(GDALDataset::FromHandle(out));
+}
+
+DatasetPtr with_nodata(GDALDataset* src, double nodata, const std::string& path) {
+  std::vector<std::string> args = {
+      "-of", "VRT",       "-b",
+      "1",   "-a_nodata", std::isnan(nodata) ? "nan" : fmt::format("{:.17g}", nodata)};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  GDALTranslateOptions* opts = GDALTranslateOptionsNew(argv.data(), nullptr);
+  PANOMAP_CHECK(opts);
+  int usage_error = 0;
+  CPLErrorReset();
+  GDALDatasetH out = GDALTranslate("", GDALDataset::ToHandle(src), opts, &usage_error);
+  GDALTranslateOptionsFree(opts);
+  if (!out) throw InputError(path + ": could not set its nodata value (" + last_gdal_error() + ")");
   return DatasetPtr(GDALDataset::FromHandle(out));
 }
 

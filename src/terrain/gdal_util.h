@@ -34,10 +34,18 @@ struct Mosaic {
 };
 Mosaic mosaic(const std::vector<std::string>& paths, const char* what);
 
+// One raster's coverage as mosaic() gives it (1 on the raster), so that after a warp the cells
+// off the raster's footprint (the warp's margin) are known from its own nodata.
+DatasetPtr footprint(GDALDataset* raster);
+
 // Runs GDALWarp with gdalwarp-style arguments into a MEM dataset; throws InputError with
 // GDAL's reason on failure.
 DatasetPtr warp_to_memory(GDALDataset* src, const std::vector<std::string>& args,
                           const std::string& path);
+
+// The raster as it is, but with `nodata` as its first band's nodata value (an in-memory VRT:
+// the file itself is never touched). For --nodata and undeclared sentinels.
+DatasetPtr with_nodata(GDALDataset* src, double nodata, const std::string& path);
 
 std::string last_gdal_error();
 

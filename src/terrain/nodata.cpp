@@ -11,14 +11,16 @@
 #include <vector>
 
 #include "core/check.h"
+#include "core/components.h"
 #include "terrain/gdal_util.h"
 
 namespace panomap {
 
-// Nodata outside the convex hull of the valid cells is the raster's frame (ragged quadrangle
-// edges, the margins of a warp): it is left out of the picture. Nodata inside the hull is a
-// void, even where it touches the edge (SRTM voids on high peaks do), and is filled.
-Image<CellState> classify_nodata(const Image<uint8_t>& valid) {
+namespace {
+
+// The extent of the valid cells' convex hull along each row: [lo, hi] in cell x (lo > hi where
+// the hull misses the row).
+std::vector<std::pair<double, double>> hull_rows(const Image<uint8_t>& valid) {
   const int w = valid.width(), h = valid.height();
   // Boundary points: the leftmost and rightmost valid cell of each row.
   std::vector<std::pair<double, double>> pts;
@@ -52,10 +54,9 @@ Image<CellState> classify_nodata(const Image<uint8_t>& valid) {
     hull[k++] = pts[i - 1];
   }
   hull.resize(k > 0 ? k - 1 : 0);
-  Image<CellState> state(w, h, CellState::valid);
+  std::vector<std::pair<double, double>> rows(size_t(h), {1e300, -1e300});
   for (int y = 0; y < h; ++y) {
-    // The hull's extent along this row.
-    double lo = 1e300, hi = -1e300;
+    auto& [lo, hi] = rows[size_t(y)];
     for (size_t i = 0; i < hull.size(); ++i) {
       auto a = hull[i], b = hull[(i + 1) % hull.size()];
       if ((a.second - y) * (b.second - y) > 0) continue;
@@ -68,15 +69,75 @@ Image<CellState> classify_nodata(const Image<uint8_t>& valid) {
         hi = std::max(hi, x);
       }
     }
+  }
+  return rows;
+}
+
+// Which nodata regions the sea is: those whose rim (the valid cells touching them) lies mostly
+// within the tolerance of sea level. A coast borders the sea; a void on a mountain, or the
+// margin of a warp around a mountain DEM, is bordered by high ground.
+std::vector<uint8_t> sea_regions(const Components& nd, const Image<uint8_t>& valid,
+                                 const Image<float>& z, const SeaRule& sea) {
+  std::vector<int64_t> rim(size_t(nd.count), 0), low(size_t(nd.count), 0);
+  const int w = valid.width(), h = valid.height();
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (!valid(x, y)) continue;
+      int seen[8], n = 0;  // the distinct regions this cell borders
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (!valid.contains(x + dx, y + dy)) continue;
+          const int l = nd.label(x + dx, y + dy);
+          if (l < 0 || std::find(seen, seen + n, l) != seen + n) continue;
+          seen[n++] = l;
+          ++rim[size_t(l)];
+          low[size_t(l)] += std::abs(z(x, y) - sea.level_m) <= sea.rim_tolerance_m;
+        }
+    }
+  std::vector<uint8_t> is_sea(size_t(nd.count), 0);
+  for (size_t l = 0; l < is_sea.size(); ++l)
+    is_sea[l] = rim[l] > 0 && double(low[l]) >= sea.rim_share * double(rim[l]);
+  return is_sea;
+}
+
+}  // namespace
+
+Image<CellState> classify_nodata(const Image<uint8_t>& valid, const Image<uint8_t>& covered,
+                                 const Image<float>& z, const SeaRule& sea) {
+  const int w = valid.width(), h = valid.height();
+  // The warp's margin, off the raster's footprint (covered 2), is the frame: no region of it.
+  Image<uint8_t> missing(w, h);
+  for (size_t i = 0; i < valid.size(); ++i) missing[i] = !valid[i] && covered[i] != 2;
+  const Components nd = connected_components(missing);
+  const std::vector<uint8_t> is_sea = sea_regions(nd, valid, z, sea);
+  const auto rows = hull_rows(valid);
+  Image<CellState> state(w, h, CellState::valid);
+  for (int y = 0; y < h; ++y) {
+    const auto [lo, hi] = rows[size_t(y)];
     for (int x = 0; x < w; ++x) {
       if (valid(x, y)) continue;
-      state(x, y) = (x >= lo - 0.01 && x <= hi + 0.01) ? CellState::filled : CellState::outside;
+      if (covered(x, y) == 2)
+        state(x, y) = CellState::outside;  // the warp's margin
+      else if (is_sea[size_t(nd.label(x, y))])
+        state(x, y) = CellState::sea;
+      else if (!covered(x, y))
+        state(x, y) = CellState::outside;  // a gap between tiles, inland
+      else
+        state(x, y) = (x >= lo - 0.01 && x <= hi + 0.01) ? CellState::filled : CellState::outside;
     }
   }
   return state;
 }
 
-void fill_nodata(Image<float>& zc, const Image<uint8_t>& vc, const Image<CellState>& state) {
+void fill_nodata(Image<float>& zc, const Image<uint8_t>& valid, const Image<CellState>& state,
+                 double sea_level_m) {
+  // The sea is known: flat at sea level, and a void beside it fills towards it.
+  Image<uint8_t> vc = valid;
+  for (size_t i = 0; i < vc.size(); ++i)
+    if (state[i] == CellState::sea) {
+      vc[i] = 1;
+      zc[i] = float(sea_level_m);
+    }
   // Fill every nodata cell (voids and the excluded margin, whose heights only shape normals at
   // the edge) with GDAL's inverse-distance fill plus smoothing. Its cost grows with the search
   // distance, and only the margin's first few rings matter, so it searches kFillReach cells

@@ -7,13 +7,18 @@
 
 namespace panomap {
 
-// Nodata outside the convex hull of the valid cells is the frame (outside); inside it, a void
-// (filled), even on the raster's edge.
-Image<CellState> classify_nodata(const Image<uint8_t>& valid);
+// What each nodata region is (issue "Coasts and islands"). A region whose rim lies mostly at
+// sea level is the sea. Otherwise, outside the convex hull of the valid cells (or in a gap
+// between tiles, `covered` 0; or off the raster's footprint, `covered` 2) it is the frame,
+// left out; inside, a void, filled, even where it touches the raster's edge (SRTM voids on
+// high peaks do).
+Image<CellState> classify_nodata(const Image<uint8_t>& valid, const Image<uint8_t>& covered,
+                                 const Image<float>& z, const SeaRule& sea);
 
-// Every cell where `valid` is 0 gets a height: GDAL's inverse-distance fill with smoothing
-// near the data (the voids, and the frame's first rings, which shape the edge normals); frame
-// cells beyond that take the lowest height.
-void fill_nodata(Image<float>& z, const Image<uint8_t>& valid, const Image<CellState>& state);
+// Every cell where `valid` is 0 gets a height: the sea its level; the rest GDAL's
+// inverse-distance fill with smoothing near the data (the voids, and the frame's first rings,
+// which shape the edge normals); frame cells beyond that take the lowest height.
+void fill_nodata(Image<float>& z, const Image<uint8_t>& valid, const Image<CellState>& state,
+                 double sea_level_m);
 
 }  // namespace panomap

@@ -19,6 +19,18 @@ enum class CellState : uint8_t {
   outside = 0,  // nodata connected to the raster edge: left out of the picture
   valid = 1,    // measured
   filled = 2,   // an interior void, filled smoothly
+  sea = 3,      // nodata bordered by a coast: water at sea level
+};
+
+// The sea, as the DEM reader and the classifier decide it (issues "Coasts and islands" and
+// "What real rasters carry"): a nodata region is sea when at least `rim_share` of the valid
+// cells around it lie within `rim_tolerance_m` of `level_m`; cells at or below sea level are
+// sea when they reach the edge or a coast and mostly lie within `flat_tolerance_m` below it.
+struct SeaRule {
+  double level_m = 0;
+  double rim_tolerance_m = 25;
+  double rim_share = 0.5;
+  double flat_tolerance_m = 2;
 };
 
 struct Georef {
@@ -39,6 +51,10 @@ struct Terrain {
   // Facts about the source, for `info` and --stats.
   int source_width = 0, source_height = 0;
   double nodata_fraction = 0;  // share of source cells that were nodata
+  // Shares of the prepared grid (before the crop to the data) that are sea, voids (filled) and
+  // the frame (left out).
+  double sea_fraction = 0, void_fraction = 0, frame_fraction = 0;
+  std::string nodata_value = "none";  // and where it came from: declared, --nodata, sentinel
   std::string source_crs_name;
   std::string height_units = "m";         // what the band's unit, scale and offset said (info)
   double min_height = 0, max_height = 0;  // over cells that are not outside
@@ -46,10 +62,15 @@ struct Terrain {
 
 struct DemOptions {
   std::optional<double> pixel_size_m;         // --pixel-size, for rasters with no georeference
+  std::optional<double> nodata;               // --nodata: overrides what the raster declares
   std::optional<std::array<double, 4>> crop;  // minx, miny, maxx, maxy
   bool crop_lonlat = true;                    // crop in lon/lat (else in the DEM's CRS)
   int dem_max = 0;                 // downsample so the longer side is at most this (0: off)
   int64_t max_cells = 64'000'000;  // refuse larger grids before allocating
+  // Fewest cells on a side, of the raster and of its valid data: a strip of a few cells
+  // paints no visible terrain (the CLI asks for 16; 3 is what the surface needs).
+  int min_side = 3;
+  SeaRule sea;  // which nodata regions are the sea (the classifier's, classify.sea_*)
 };
 
 // Reads any raster GDAL can read, makes it metric, north-up and void-free.
@@ -90,7 +111,7 @@ struct ClassifyOptions {
   double deciduous_fraction = 0.35;  // lowest share of the forest belt is deciduous
   double lake_min_area_m2 = 200'000;
   double lake_flat_tolerance_m = 0.5;
-  double sea_level_m = 0;
+  SeaRule sea;
 };
 // Permanent snowline in metres at a latitude (the classifier's floor for its relief-derived
 // snowline, so low hills do not turn to snow and rock).

@@ -31,7 +31,13 @@ std::string rgb_photo() {
 }  // namespace
 
 TEST(BadInput, OneLineExitTwoNoOutputFile) {
-  TiffSpec plain;
+  // 16 x 16 rasters: the smallest the CLI paints, so each case meets its own error first.
+  const TiffSpec sq = [] {
+    TiffSpec s;
+    s.width = s.height = 16;
+    return s;
+  }();
+  TiffSpec plain = sq;
   plain.georef = false;
   TiffSpec one;
   one.width = one.height = 1;
@@ -39,23 +45,26 @@ TEST(BadInput, OneLineExitTwoNoOutputFile) {
   TiffSpec thin;
   thin.width = 2;
   thin.height = 40;
-  TiffSpec nodata;
+  TiffSpec nodata = sq;
   nodata.nodata = -1;
-  nodata.values.assign(64, -1.0f);
-  auto with = [](float v) {
-    TiffSpec s;
-    s.values.assign(64, 500.0f);
+  nodata.values.assign(256, -1.0f);
+  auto with = [&](float v) {
+    TiffSpec s = sq;
+    s.values.assign(256, 500.0f);
     s.values[20] = v;
     return s;
   };
-  TiffSpec u16a, f32b;  // side by side, UInt16 then Float32
+  TiffSpec u16a = sq, f32b = sq;  // side by side, UInt16 then Float32
   u16a.type = GDT_UInt16;
-  f32b.gt[0] += 8 * 30;
-  TiffSpec furlong;
+  f32b.gt[0] += 16 * 30;
+  TiffSpec furlong = sq;
   furlong.unit = "furlong";
-  TiffSpec far;
+  TiffSpec far = sq;
   far.epsg = 32645;
-  far.values.assign(64, 42.0f);
+  far.values.assign(256, 42.0f);
+  TiffSpec strip;  // 10000 x 3: no visible terrain
+  strip.width = 10000;
+  strip.height = 3;
   const std::string syntax = write_text_file("syntax.toml", "[camera\n");
   const std::string unknown = write_text_file("unknown.toml", "[camera]\nzoom = 3\n");
   const std::string wrong = write_text_file("wrong.toml", "[render]\nao_samples = \"lots\"\n");
@@ -79,6 +88,7 @@ TEST(BadInput, OneLineExitTwoNoOutputFile) {
       {"150000x150000 header", huge_header(), "--dem-max"},
       {"1x1 raster", write_tiff("one.tif", one), "one.tif"},
       {"2xN raster", write_tiff("thin.tif", thin), "thin.tif"},
+      {"10000x3 strip", write_tiff("strip.tif", strip), "10000x3"},
       {"all nodata", write_tiff("allnd.tif", nodata), "nodata"},
       {"NaN heights", write_tiff("nan.tif", with(std::nanf(""))), "nan.tif"},
       {"+inf heights", write_tiff("pinf.tif", with(INFINITY)), "inf"},
@@ -99,15 +109,27 @@ TEST(BadInput, OneLineExitTwoNoOutputFile) {
       {"unknown --set key", kZion + " --set camera.zoom=2", "camera.zoom"},
       {"out-of-range --set", kZion + " --set camera.tilt_deg=120", "camera.tilt_deg"},
       {"unknown flag", kZion + " --frobnicate", "frobnicate"},
-      {"negative threads", kZion + " --threads -2", "--threads"},
+      {"negative threads", kZion + " --threads -2", "--threads -2"},
+      {"fractional threads", kZion + " --threads 2.5", "--threads 2.5"},
+      {"a million threads", kZion + " --threads 1000000", "--threads 1000000"},
+      {"--dem-max over int", kZion + " --dem-max 99999999999", "--dem-max 99999999999"},
+      {"--dem-max below 16", kZion + " --dem-max 4", "--dem-max 4"},
+      {"NaN --pixel-size", kZion + " --pixel-size nan", "--pixel-size nan"},
+      {"infinite --pixel-size", kZion + " --pixel-size inf", "--pixel-size inf"},
+      {"NaN --max-memory", kZion + " --max-memory nan", "--max-memory nan"},
+      {"bad --nodata", kZion + " --nodata lots", "--nodata lots"},
       {"bad crop", kZion + " --crop 1,2,3", "--crop"},
+      {"--crop outside the DEM", kZion + " --crop 10,10,11,11", "extent in lon/lat is -113.2"},
+      {"--crop under a cell", kZion + " --crop -113,37.3,-112.99999,37.30001", "less than a cell"},
+      {"--crop in the wrong CRS", kZion + " --crop 320000,4130000,330000,4140000",
+       "--crop-crs native"},
       {"negative seed", kZion + " --seed -7", "--seed -7"},
       {"seed over 64 bits", kZion + " --seed 1180591620717411303424", "--seed"},
       {"unknown height unit", write_tiff("furlong.tif", furlong), "furlong"},
       {"RGB photo as a DEM", rgb_photo(), "colour image"},
       {"tiles of two sample types",
        write_tiff("u16a.tif", u16a) + " " + write_tiff("f32b.tif", f32b), "f32b.tif"},
-      {"tiles in two CRSs", kZion + " " + write_tiff("utm.tif", TiffSpec{}), "utm.tif"},
+      {"tiles in two CRSs", kZion + " " + write_tiff("utm.tif", sq), "utm.tif"},
       {"missing tile", kZion + " " + temp_dir() + "/no_tile.tif", "no_tile.tif"},
   };
   const std::string out_dir = fresh_dir("bad_out");

@@ -1,0 +1,166 @@
+// What nodata is (issues "What real rasters carry" and "Coasts and islands"): undeclared
+// sentinels, --nodata, the sea decided by a nodata region's rim, voids filled, the classifier's
+// sea against inland depressions.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+
+#include "gdal_fixtures.h"
+#include "synthetic.h"
+#include "terrain/terrain.h"
+
+namespace panomap {
+using namespace test;
+
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+// An n x n raster of `z(x, y)` (cells), `missing` cells holding `fill`.
+TiffSpec raster(int n, const std::function<float(int, int)>& z,
+                const std::function<bool(int, int)>& missing, float fill) {
+  TiffSpec s;
+  s.width = s.height = n;
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) s.values.push_back(missing(x, y) ? fill : z(x, y));
+  return s;
+}
+
+// A cone island 300 m high (27 degree slopes) whose coast lies 20 cells from its centre; beyond
+// it nodata.
+float island(int x, int y) {
+  return float(300 - 15 * std::hypot(x - 32.0, y - 32.0));
+}
+bool off_island(int x, int y) {
+  return island(x, y) < 0;
+}
+
+double share(const Terrain& t, CellState s) {
+  int64_t n = 0;
+  for (size_t i = 0; i < t.state.size(); ++i) n += t.state[i] == s;
+  return double(n) / double(t.state.size());
+}
+
+double water_share(const Terrain& t, const std::function<bool(int, int)>& where) {
+  int64_t n = 0, w = 0;
+  for (int y = 0; y < t.height.height(); ++y)
+    for (int x = 0; x < t.height.width(); ++x)
+      if (where(x, y)) {
+        ++n;
+        w += t.classes(x, y) == Class::water;
+      }
+  return n ? double(w) / double(n) : 0;
+}
+
+}  // namespace
+
+// An undeclared -9999 block is nodata (a frame corner and a void), not a 10 km pit.
+TEST(Nodata, UndeclaredSentinelIsNodata) {
+  for (float sentinel : {-9999.0f, -32768.0f, -3.4028234663852886e38f}) {
+    SCOPED_TRACE(sentinel);
+    const TiffSpec s = raster(
+        40, [](int x, int) { return float(1500 + 10 * x); },
+        [](int x, int y) { return x + y < 6 || (x > 18 && x < 24 && y > 18 && y < 24); }, sentinel);
+    const Terrain t = load_dem(write_tiff("sentinel.tif", s), DemOptions{});
+    EXPECT_GT(t.min_height, 1400);
+    EXPECT_EQ(t.state(0, 0), CellState::outside);
+    EXPECT_EQ(t.state(20, 20), CellState::filled);
+    EXPECT_NEAR(t.height(20, 20), 1700, 30);
+  }
+}
+
+// A constant 0 block lining a mountain DEM's edge is padding: left out, not a wall to sea level.
+TEST(Nodata, ZeroPaddingAlongTheEdgeIsNodata) {
+  const TiffSpec s = raster(
+      40, [](int x, int y) { return float(1500 + 10 * x + 5 * y); },
+      [](int x, int) { return x < 8; }, 0.0f);
+  const Terrain t = load_dem(write_tiff("zero_pad.tif", s), DemOptions{});
+  EXPECT_GT(t.min_height, 1500);
+  EXPECT_EQ(t.height.width(), 32) << "the padding is cropped off";
+}
+
+// --nodata names the value when the file declares none (or the wrong one).
+TEST(Nodata, NodataOptionOverridesTheFile) {
+  TiffSpec s = raster(
+      40, [](int x, int) { return float(1500 + 10 * x); },
+      [](int x, int y) { return x > 18 && x < 24 && y > 18 && y < 24; }, 123.0f);
+  s.nodata = -1;  // declared, but wrong
+  const std::string path = write_tiff("wrong_nodata.tif", s);
+  EXPECT_LT(load_dem(path, DemOptions{}).min_height, 200);
+  DemOptions o;
+  o.nodata = 123;
+  const Terrain t = load_dem(path, o);
+  EXPECT_GT(t.min_height, 1400);
+  EXPECT_EQ(t.state(20, 20), CellState::filled);
+}
+
+// An island whose sea is nodata: the sea, at sea level and water; nearly all of the nodata.
+TEST(Nodata, IslandSeaIsWater) {
+  for (float fill : {kNaN, -9999.0f}) {
+    SCOPED_TRACE(fill);
+    TiffSpec s = raster(64, island, off_island, fill);
+    s.nodata = double(fill);
+    Terrain t = load_dem(write_tiff("island.tif", s), DemOptions{});
+    EXPECT_EQ(t.height.width(), 64) << "the sea reaches the raster's edges";
+    EXPECT_NEAR(t.sea_fraction, 1 - M_PI * 20 * 20 / (64.0 * 64), 0.03);
+    classify(t, ClassifyOptions{});
+    EXPECT_GE(water_share(t, off_island), 0.95);
+    EXPECT_EQ(t.height(0, 0), 0.0f);
+    EXPECT_LT(water_share(t, [](int x, int y) { return island(x, y) > 50; }), 0.01);
+  }
+}
+
+// A mountain with a void on its edge: filled as terrain, not sea.
+TEST(Nodata, MountainEdgeVoidIsFilled) {
+  TiffSpec s = raster(
+      40, [](int x, int y) { return float(2000 + 20 * x - 10 * y); },
+      [](int x, int y) { return y > 33 && x > 10 && x < 20; }, kNaN);
+  s.nodata = double(kNaN);
+  Terrain t = load_dem(write_tiff("edge_void.tif", s), DemOptions{});
+  EXPECT_EQ(t.sea_fraction, 0);
+  EXPECT_EQ(t.state(15, 39), CellState::filled);
+  EXPECT_GT(t.height(15, 39), 1900);
+  classify(t, ClassifyOptions{});
+  EXPECT_NE(t.classes(15, 39), Class::water);
+}
+
+// A coastal strip whose sea is a declared nodata value loads exactly as one whose sea is NaN.
+TEST(Nodata, DeclaredNodataSeaEqualsNaNSea) {
+  auto coast = [](int x, int) { return float(8 * (x - 12)); };
+  auto sea = [](int x, int) { return x < 12; };
+  TiffSpec a = raster(40, coast, sea, -32768.0f), b = raster(40, coast, sea, kNaN);
+  a.nodata = -32768;
+  b.nodata = double(kNaN);
+  Terrain ta = load_dem(write_tiff("coast_nd.tif", a), DemOptions{});
+  Terrain tb = load_dem(write_tiff("coast_nan.tif", b), DemOptions{});
+  ASSERT_EQ(ta.height.size(), tb.height.size());
+  EXPECT_TRUE(
+      std::equal(ta.height.pixels().begin(), ta.height.pixels().end(), tb.height.pixels().begin()));
+  EXPECT_TRUE(
+      std::equal(ta.state.pixels().begin(), ta.state.pixels().end(), tb.state.pixels().begin()));
+  EXPECT_EQ(ta.state(0, 20), CellState::sea);
+}
+
+// The classifier's sea reaches the edge and is flat at sea level; a DEM wholly below sea level
+// (a rift valley) is land, and so is an inland depression.
+TEST(Nodata, BelowSeaLevelIsNotAlwaysTheSea) {
+  Terrain rift = synthetic_terrain(
+      80, 80, 90, [](double x, double y) { return -400 + 0.02 * std::abs(x) + 0.005 * y; },
+      Class::none);
+  classify(rift, ClassifyOptions{});
+  EXPECT_LT(water_share(rift, [](int, int) { return true; }), 0.05);
+  Terrain coast = synthetic_terrain(
+      80, 80, 90, [](double x, double) { return x < 0 ? 0.0 : x * 0.1; }, Class::none);
+  classify(coast, ClassifyOptions{});
+  EXPECT_GT(water_share(coast, [](int x, int) { return x < 38; }), 0.99);
+  EXPECT_LT(water_share(coast, [](int x, int) { return x > 42; }), 0.01);
+  Terrain bowl = synthetic_terrain(
+      80, 80, 90, [](double x, double y) { return std::hypot(x, y) * 0.05 - 80; }, Class::none);
+  classify(bowl, ClassifyOptions{});
+  EXPECT_LT(water_share(bowl, [](int, int) { return true; }), 0.05);
+}
+
+}  // namespace panomap
