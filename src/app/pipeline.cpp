@@ -21,6 +21,7 @@
 #include "render/scene.h"
 #include "shade/base_color.h"
 #include "shade/boundary_smoothing.h"
+#include "shade/shore.h"
 #include "shade/tone.h"
 #include "strokes/fall_lines.h"
 #include "strokes/painters.h"
@@ -219,10 +220,13 @@ Prepared prepare(const RenderRequest& rq, Progress& progress) {
   return s;
 }
 
-// Base colours with their silhouettes (paper §4.2, principle 4).
+// Base colours with their shore lines (issue "Coasts and islands") and silhouettes (paper
+// §4.2, principle 4).
 Image<Rgba8> base_layer(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
                         const Image<float>& depth01, const BaseOptions& o) {
   Image<Rgba8> base = base_color(g, classes, tone, depth01, o);
+  if (o.coast.strength > 0)
+    tint(base, shore_line(g, classes, o.coast.width_px), o.coast.color, float(o.coast.strength));
   if (o.silhouette.mode == SilhouetteMode::none) return base;
   tint(base, silhouettes(g, o.silhouette, o.silhouette.width_px),
        o.silhouette.mode == SilhouetteMode::halo ? o.sky.horizon : o.silhouette.line_color,

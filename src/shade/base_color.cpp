@@ -174,6 +174,7 @@ void declare_keys(Keys& keys, BaseOptions& o) {
               "halo width at the reference width");
   keys.real("silhouette.strength", o.silhouette.strength, 0, 1, "", "3.1", "halo or line strength");
   keys.color("silhouette.line_color", o.silhouette.line_color, "3.1", "colour of silhouette lines");
+  declare_keys(keys, o.coast);
 }
 
 }  // namespace panomap

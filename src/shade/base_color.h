@@ -8,6 +8,7 @@
 #include "core/keys.h"
 #include "render/gbuffer.h"
 #include "shade/palette.h"
+#include "shade/shore.h"
 #include "view/camera.h"
 
 namespace panomap {
@@ -32,6 +33,7 @@ struct BaseOptions {
   AerialOptions aerial;
   SilhouetteOptions silhouette;
   SkyOptions sky;
+  ShoreOptions coast;
   Haze haze() const { return {aerial, sky.horizon}; }
 };
 

@@ -38,12 +38,6 @@ bool off_island(int x, int y) {
   return island(x, y) < 0;
 }
 
-double share(const Terrain& t, CellState s) {
-  int64_t n = 0;
-  for (size_t i = 0; i < t.state.size(); ++i) n += t.state[i] == s;
-  return double(n) / double(t.state.size());
-}
-
 double water_share(const Terrain& t, const std::function<bool(int, int)>& where) {
   int64_t n = 0, w = 0;
   for (int y = 0; y < t.height.height(); ++y)
@@ -142,6 +136,31 @@ TEST(Nodata, DeclaredNodataSeaEqualsNaNSea) {
   EXPECT_TRUE(
       std::equal(ta.state.pixels().begin(), ta.state.pixels().end(), tb.state.pixels().begin()));
   EXPECT_EQ(ta.state(0, 20), CellState::sea);
+}
+
+// SRTM ships no all-ocean tile: in a mosaic of coastal tiles the missing tile is a gap whose
+// rim is the coast, so it is the sea; a gap among mountain tiles stays left out.
+TEST(Nodata, MissingOceanTileInAMosaicIsSea) {
+  for (float base : {0.0f, 1500.0f}) {
+    SCOPED_TRACE(base);
+    // Heights rise from `base` at the missing south-east tile's corner (cell 20, 20).
+    auto tile = [&](const std::string& name, int col, int row) {
+      TiffSpec s;
+      s.width = s.height = 20;
+      s.gt = {500000.0 + 30 * col, 30, 0, 5200000.0 - 30 * row, 0, -30};
+      for (int y = 0; y < 20; ++y)
+        for (int x = 0; x < 20; ++x) {
+          const double d = std::max(20.0 - (x + col), 20.0 - (y + row));
+          s.values.push_back(base + float(std::max(0.0, d) * 4));
+        }
+      return write_tiff(name + std::to_string(int(base)) + ".tif", s);
+    };
+    const Terrain t =
+        load_dem(std::vector<std::string>{tile("nw", 0, 0), tile("ne", 20, 0), tile("sw", 0, 20)},
+                 DemOptions{});
+    ASSERT_EQ(t.height.width(), 40);
+    EXPECT_EQ(t.state(30, 30), base == 0 ? CellState::sea : CellState::outside);
+  }
 }
 
 // The classifier's sea reaches the edge and is flat at sea level; a DEM wholly below sea level

@@ -133,6 +133,7 @@ TEST(BadInput, OneLineExitTwoNoOutputFile) {
       {"missing tile", kZion + " " + temp_dir() + "/no_tile.tif", "no_tile.tif"},
   };
   const std::string out_dir = fresh_dir("bad_out");
+  const std::string zion_before = slurp(kZion);
   for (const BadCase& c : cases) {
     SCOPED_TRACE(c.name);
     const std::string out = out_dir + "/painting.png";
@@ -142,6 +143,7 @@ TEST(BadInput, OneLineExitTwoNoOutputFile) {
     ASSERT_EQ(r.err.size(), 1u) << (r.err.empty() ? "" : r.err[0] + " / " + r.err.back());
     EXPECT_NE(r.err[0].find(c.mention), std::string::npos) << r.err[0];
     EXPECT_TRUE(fs::is_empty(out_dir)) << "left a file behind";
+    EXPECT_EQ(slurp(kZion), zion_before) << "an input changed";
   }
   // Flags that set the size themselves (no --size appended).
   for (auto [name, args, mention] :
