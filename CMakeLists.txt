@@ -113,6 +113,11 @@ endif()
 add_executable(make_brushes EXCLUDE_FROM_ALL tools/make_brushes.cpp)
 target_link_libraries(make_brushes PRIVATE PkgConfig::OIIO)
 
+# The issues' figures (frame fill, horizon dE, far/near contrast, texture) from a --layers folder;
+# tools/figures.sh runs it over the bundled DEMs.
+add_executable(panomap_figures tools/figures.cpp)
+target_link_libraries(panomap_figures PRIVATE PkgConfig::OIIO panomap_warnings)
+
 # Install layout (the Debian package): bin/panomap, share/panomap/{styles,brushes,data},
 # share/doc/panomap.
 install(TARGETS panomap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include <OpenImageIO/imageio.h>
 #include <gdal_utils.h>
 
 #include <nlohmann/json.hpp>
@@ -87,6 +88,26 @@ TEST(Cli, UndeclaredSentinelWarnsOnceAndNodataFlagAgrees) {
   EXPECT_TRUE(b.err.empty()) << b.err[0];
   EXPECT_EQ(slurp(dir + "/a.png"), slurp(dir + "/b.png"));
   EXPECT_EQ(slurp(dem), before);
+}
+
+// --print sets the pixel size from paper at --dpi, and the file carries the resolution.
+TEST(Cli, PrintSizeAndResolution) {
+  const std::string dir = fresh_dir("print");
+  ASSERT_EQ(run("render " + kZion + " --print 2x1.5in --dpi 100 --quiet -o " + dir + "/p.png").code,
+            0);
+  auto in = OIIO::ImageInput::open(dir + "/p.png");
+  ASSERT_TRUE(in);
+  EXPECT_EQ(in->spec().width, 200);
+  EXPECT_EQ(in->spec().height, 150);
+  EXPECT_NEAR(in->spec().get_float_attribute("XResolution"), 100, 0.5);
+  ASSERT_EQ(
+      run("render " + kZion + " --print 50.8x38.1mm --dpi 100 --quiet -o " + dir + "/q.tif").code,
+      0);
+  auto tif = OIIO::ImageInput::open(dir + "/q.tif");
+  ASSERT_TRUE(tif);
+  EXPECT_EQ(tif->spec().width, 200);
+  EXPECT_NEAR(tif->spec().get_float_attribute("XResolution"), 100, 0.01);
+  EXPECT_EQ(tif->spec().get_string_attribute("ResolutionUnit"), "in");
 }
 
 TEST(Cli, UnknownLandcoverCodesWarnAndPaint) {

@@ -72,6 +72,31 @@ void parse_size(const std::string& s, Config& c) {
   c.height = *h;
 }
 
+// --print WxH with a unit (cm, mm or in), at `dpi`: the picture's size in pixels.
+void parse_print(const std::string& s, double dpi, Config& c) {
+  const std::string_view v(s);
+  const size_t x = v.find_first_of("xX");
+  std::string_view unit;
+  for (const std::string_view u : {"cm", "mm", "in"})
+    if (v.size() > u.size() && v.substr(v.size() - u.size()) == u) unit = u;
+  const auto w =
+      x == std::string::npos || unit.empty() ? std::nullopt : real(v.substr(0, x), 0, 1e5);
+  const auto h = x == std::string::npos || unit.empty()
+                     ? std::nullopt
+                     : real(v.substr(x + 1, v.size() - x - 1 - unit.size()), 0, 1e5);
+  const double per_inch = unit == "cm" ? 2.54 : unit == "mm" ? 25.4 : 1.0;
+  const long pw = w ? std::lround(*w / per_inch * dpi) : 0,
+             ph = h ? std::lround(*h / per_inch * dpi) : 0;
+  if (!w || !h || *w <= 0 || *h <= 0)
+    throw InputError("--print " + s +
+                     ": expected WIDTHxHEIGHT and a unit, e.g. 50x35cm, 500x350mm or 20x14in");
+  if (pw < 16 || ph < 16 || pw > 30000 || ph > 30000)
+    throw InputError(fmt::format(
+        "--print {} at --dpi {:g} is {}x{} pixels; each side must be 16 to 30000", s, dpi, pw, ph));
+  c.width = int(pw);
+  c.height = int(ph);
+}
+
 std::array<double, 4> parse_crop(const std::string& s) {
   std::array<double, 4> v{};
   char extra = 0;
@@ -87,7 +112,7 @@ struct Flags {
                          stats, color_target;
   std::vector<std::string> sets;
   // Numbers are kept as text and parsed strictly (whole, finite, in range, no overflow).
-  std::string seed, threads, dem_max, pixel_size, max_memory, nodata;
+  std::string seed, threads, dem_max, pixel_size, max_memory, nodata, print, dpi;
   bool quiet = false, preview = false;
 };
 
@@ -127,6 +152,14 @@ RenderRequest make_request(const Flags& f, bool for_render) {
     rq.dem_options.dem_max = 1000;  // about the picture's own resolution
   }
   if (!f.size.empty()) parse_size(f.size, c);
+  // --print sets the size from paper at --dpi (300 unless given); --dpi alone only tags it.
+  const double dpi = f.dpi.empty() ? 0 : positive_flag("--dpi", f.dpi, 10000, "dots per inch");
+  if (!f.print.empty()) {
+    if (!f.size.empty())
+      throw InputError("--print " + f.print + ": give --print or --size, not both");
+    parse_print(f.print, dpi > 0 ? dpi : 300, c);
+  }
+  rq.dpi = !f.print.empty() && dpi == 0 ? 300 : dpi;
   if (!f.seed.empty()) {
     const auto seed = whole<uint64_t>(f.seed, 0, std::numeric_limits<uint64_t>::max());
     if (!seed)
@@ -181,6 +214,11 @@ CLI::App* add_render(CLI::App& app, Flags& f) {
   render->add_option("--max-memory", f.max_memory,
                      "memory limit in GB (default: what is available)");
   render->add_flag("--preview", f.preview, "a quick 1280x720 painting of the same scene");
+  render->add_option(
+      "--print", f.print,
+      "paper size WIDTHxHEIGHT in cm, mm or in (e.g. 50x35cm): sets --size at --dpi");
+  render->add_option("--dpi", f.dpi,
+                     "print resolution (default 300 with --print), written into the file");
   return render;
 }
 

@@ -27,6 +27,7 @@
 #include "strokes/painters.h"
 #include "strokes/skeletal_strokes.h"
 #include "strokes/trees.h"
+#include "view/framing.h"
 #include "view/heading.h"
 #include "view/light.h"
 
@@ -200,6 +201,29 @@ Terrain load_terrain(const RenderRequest& rq, Progress& progress) {
   return t;
 }
 
+// The view (§4.1): by default cropped so the terrain fills the frame; camera.fill < 1 or a set
+// camera.fov_deg keep the framing from the terrain's outline alone.
+Camera frame(const TerrainScene& scene, const Surface& surface, int width, int height,
+             const CameraOptions& o) {
+  if (o.fill < 1 || o.fov_deg) return make_camera(surface, width, height, o);
+  CameraOptions whole = o;  // all the terrain in view, with room around it
+  whole.fill = 0;
+  whole.crop_foreground = 0;
+  whole.sky_band = std::max(o.sky_band, 0.25);
+  const Camera all = make_camera(surface, width, height, whole);
+  // The highest summit should stay well inside the picture.
+  std::optional<std::pair<double, double>> summit;
+  size_t top = 0;
+  for (size_t i = 0; i < surface.elevation.size(); ++i)
+    if (surface.state[i] != CellState::outside && surface.elevation[i] > surface.elevation[top])
+      top = i;
+  if (double x = 0, y = 0; all.project(to_d(surface.position[top]), x, y)) summit = {{x, y}};
+  const auto filled = fill_frame(
+      all, [&](const Camera& c, double x, double y) { return terrain_at(scene, c, x, y); },
+      o.sky_band, summit);
+  return filled ? *filled : make_camera(surface, width, height, o);
+}
+
 Prepared prepare(const RenderRequest& rq, Progress& progress) {
   const Config& c = rq.config;
   Prepared s;
@@ -212,9 +236,10 @@ Prepared prepare(const RenderRequest& rq, Progress& progress) {
   so.heading_deg = co.heading_deg;
   s.surface = build_surface(s.terrain, so);
   progress.stage("surface");
-  s.camera = make_camera(s.surface, c.width, c.height, co);
   s.scene = std::make_unique<TerrainScene>(s.surface);
   progress.stage("bvh");
+  s.camera = frame(*s.scene, s.surface, c.width, c.height, co);
+  progress.stage("framing");
   s.light = choose_light(*s.scene, s.surface, s.camera, c.light);
   progress.stage("light");
   return s;
@@ -336,7 +361,8 @@ Report render_painting(const RenderRequest& rq) {
   const Image<float> depth01 = normalised_distance(g);
   PaintLayers paint;
   paint.base = base_layer(g, classes, tones.tone, depth01, c.base);
-  paint.sky = sky(s.camera, c.base.sky, horizon_row(g));
+  const double horizon = horizon_row(skyline(g));
+  paint.sky = sky(s.camera, c.base.sky, horizon, beyond_terrain(g, horizon));
   progress.stage("base");
   if (layers)
     write_gbuffer_layers(rq.layers_dir, g, std::move(g.normal), classes, tones.tone, depth01);
@@ -372,7 +398,7 @@ Report render_painting(const RenderRequest& rq) {
   }
   const Image<Rgba8> final_img = compose(paint, layers);
   progress.stage("compose");
-  if (!rq.output.empty()) write_rgba(rq.output, final_img, false);
+  if (!rq.output.empty()) write_rgba(rq.output, final_img, false, rq.dpi);
   if (layers) write_paint_layers(rq.layers_dir, paint.named(), final_img, lines, seeds, c.seed);
   progress.stage("write");
   Json j = view_report(s.terrain, s.camera, s.light.light, shade_fraction(g.flags));

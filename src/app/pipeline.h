@@ -21,6 +21,7 @@ struct RenderRequest {
   std::string color_target;  // --color-target (overrides transfer.target)
   int threads = 0;           // 0 = all cores
   double max_memory_gb = 0;  // 0 = what the machine has
+  double dpi = 0;            // --dpi / --print: the painting's resolution, written into it
   bool quiet = false;
 };
 

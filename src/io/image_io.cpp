@@ -10,6 +10,7 @@
 
 #include "core/check.h"
 #include "core/fs.h"
+#include "terrain/gdal_util.h"
 
 namespace panomap {
 namespace fs = std::filesystem;
@@ -46,7 +47,7 @@ void atomic_write(const std::string& path, Fn&& write) {
 }
 
 void write_oiio(const std::string& path, int w, int h, int nch, OIIO::TypeDesc type,
-                const void* data, OIIO::TypeDesc file_type) {
+                const void* data, OIIO::TypeDesc file_type, double dpi = 0) {
   atomic_write(path, [&](const std::string& tmp) {
     auto out = OIIO::ImageOutput::create(path);  // format from the real name's extension
     if (!out) throw InputError(path + ": unsupported output format; use .png or .tif");
@@ -63,6 +64,11 @@ void write_oiio(const std::string& path, int w, int h, int nch, OIIO::TypeDesc t
       spec.attribute("png:filter", 0x20);
     }
     if (ext == ".tif" || ext == ".tiff") spec.attribute("compression", "lzw");
+    if (dpi > 0) {  // PNG pHYs (OIIO converts to pixels per metre), TIFF X/YResolution
+      spec.attribute("XResolution", float(dpi));
+      spec.attribute("YResolution", float(dpi));
+      spec.attribute("ResolutionUnit", "inch");
+    }
     if (!out->open(tmp, spec) || !out->write_image(type, data) || !out->close())
       throw InputError(path + ": could not write the image (" + out->geterror() + ")");
   });
@@ -85,7 +91,7 @@ void check_output_path(const std::string& path) {
     throw InputError(path + ": the output folder " + dir.string() + " does not exist");
 }
 
-void write_rgba(const std::string& path, const Image<Rgba8>& img, bool with_alpha) {
+void write_rgba(const std::string& path, const Image<Rgba8>& img, bool with_alpha, double dpi) {
   const std::string ext = lower_ext(path);
   const bool tiff = ext == ".tif" || ext == ".tiff";
   if (ext != ".png" && !tiff)
@@ -99,12 +105,12 @@ void write_rgba(const std::string& path, const Image<Rgba8>& img, bool with_alph
       for (int c = 0; c < nch; ++c) px[i * size_t(nch) + size_t(c)] = uint16_t(v[c] * 257);
     }
     write_oiio(path, img.width(), img.height(), nch, OIIO::TypeDesc::UINT16, px.data(),
-               OIIO::TypeDesc::UINT16);
+               OIIO::TypeDesc::UINT16, dpi);
     return;
   }
   if (with_alpha) {
     write_oiio(path, img.width(), img.height(), 4, OIIO::TypeDesc::UINT8, img.data(),
-               OIIO::TypeDesc::UINT8);
+               OIIO::TypeDesc::UINT8, dpi);
   } else {
     std::vector<uint8_t> px(img.size() * 3);
     for (size_t i = 0; i < img.size(); ++i) {
@@ -113,7 +119,7 @@ void write_rgba(const std::string& path, const Image<Rgba8>& img, bool with_alph
       px[3 * i + 2] = img[i].b;
     }
     write_oiio(path, img.width(), img.height(), 3, OIIO::TypeDesc::UINT8, px.data(),
-               OIIO::TypeDesc::UINT8);
+               OIIO::TypeDesc::UINT8, dpi);
   }
 }
 
@@ -125,9 +131,30 @@ void write_float(const std::string& path, const Image<float>& img) {
   write_oiio(path, img.width(), img.height(), 1, OIIO::TypeDesc::FLOAT, img.data(),
              OIIO::TypeDesc::FLOAT);
 }
+// Through GDAL, which tags the second sample as an extra sample (OIIO leaves the TIFF's
+// photometric channels and ExtraSamples disagreeing, and every GDAL reader warns).
 void write_float2(const std::string& path, const Image<Vec2>& img) {
-  write_oiio(path, img.width(), img.height(), 2, OIIO::TypeDesc::FLOAT, img.data(),
-             OIIO::TypeDesc::FLOAT);
+  atomic_write(path, [&](const std::string& tmp) {
+    gdal_init();
+    GDALDriver* gtiff = GetGDALDriverManager()->GetDriverByName("GTiff");
+    char** opts = CSLSetNameValue(nullptr, "COMPRESS", "LZW");
+    opts = CSLSetNameValue(opts, "PHOTOMETRIC", "MINISBLACK");
+    GDALDataset* ds = gtiff->Create(tmp.c_str(), img.width(), img.height(), 2, GDT_Float32, opts);
+    CSLDestroy(opts);
+    if (!ds) throw InputError(path + ": could not write the image (" + last_gdal_error() + ")");
+    CPLErr err = CE_None;
+    for (int b = 0; b < 2 && err == CE_None; ++b) {
+      GDALRasterBand* band = ds->GetRasterBand(b + 1);
+      band->SetDescription(b == 0 ? "gradient.X" : "gradient.Y");
+      err = band->RasterIO(GF_Write, 0, 0, img.width(), img.height(),
+                           reinterpret_cast<float*>(const_cast<Vec2*>(img.data())) + b, img.width(),
+                           img.height(), GDT_Float32, sizeof(Vec2),
+                           GSpacing(sizeof(Vec2)) * img.width());
+    }
+    GDALClose(GDALDataset::ToHandle(ds));
+    if (err != CE_None)
+      throw InputError(path + ": could not write the image (" + last_gdal_error() + ")");
+  });
 }
 void write_uint32(const std::string& path, const Image<uint32_t>& img) {
   write_oiio(path, img.width(), img.height(), 1, OIIO::TypeDesc::UINT32, img.data(),

@@ -316,6 +316,10 @@ std::vector<SurfaceHit> probe_hits(const TerrainScene& scene, const Surface& s, 
   return hits;
 }
 
+bool terrain_at(const TerrainScene& scene, const Camera& camera, double x, double y) {
+  return scene.intersect(to_f(camera.eye), to_f(camera.ray(x, y))).t > 0;
+}
+
 double probe_shade(const TerrainScene& scene, const std::vector<SurfaceHit>& hits, Vec3d eye_d,
                    const Light& light) {
   if (hits.empty()) return 0.0;

@@ -34,6 +34,10 @@ struct SurfaceHit {
 };
 std::vector<SurfaceHit> probe_hits(const TerrainScene& scene, const Surface& surface,
                                    const Camera& camera);
+// Whether the primary ray through pixel position (x, y) of `camera` hits the terrain (the
+// framing's probe).
+bool terrain_at(const TerrainScene& scene, const Camera& camera, double x, double y);
+
 // Share of the hits in shade under `light` (facing away, or a blocked shadow ray).
 double probe_shade(const TerrainScene& scene, const std::vector<SurfaceHit>& hits, Vec3d eye,
                    const Light& light);

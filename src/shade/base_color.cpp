@@ -103,19 +103,47 @@ Image<Rgba8> base_color(const GBuffer& g, const Image<Class>& classes, const Ima
   return out;
 }
 
-double horizon_row(const GBuffer& g) {
-  std::vector<int> first;
-  for (int x = 0; x < g.width; ++x) {
-    int y = 0;
-    while (y < g.height && !g.is_terrain(g.flags.index(x, y))) ++y;
-    first.push_back(y);
-  }
-  if (first.empty()) return g.height;
+std::vector<int> skyline(const GBuffer& g) {
+  std::vector<int> first(size_t(g.width), g.height);
+  for (int x = 0; x < g.width; ++x)
+    for (int y = 0; y < g.height; ++y)
+      if (g.is_terrain(g.flags.index(x, y))) {
+        first[size_t(x)] = y;
+        break;
+      }
+  return first;
+}
+
+double horizon_row(const std::vector<int>& skyline) {
+  if (skyline.empty()) return 0;
+  std::vector<int> first = skyline;
   std::nth_element(first.begin(), first.begin() + long(first.size() / 2), first.end());
   return first[first.size() / 2];
 }
 
-Image<Rgba8> sky(const Camera& cam, const SkyOptions& o, double horizon) {
+Image<uint8_t> beyond_terrain(const GBuffer& g, double horizon) {
+  const int W = g.width, H = g.height;
+  Image<uint8_t> out(W, H, 0);
+  const int y0 = std::clamp(int(std::ceil(horizon)), 0, H);
+  std::vector<std::pair<int, int>> stack;
+  auto push = [&](int x, int y) {
+    if (x < 0 || x >= W || y < y0 || y >= H || out(x, y) || g.is_terrain(g.flags.index(x, y)))
+      return;
+    out(x, y) = 1;
+    stack.emplace_back(x, y);
+  };
+  for (int y = y0; y < H; ++y) push(0, y), push(W - 1, y);
+  for (int x = 0; x < W; ++x) push(x, H - 1);
+  while (!stack.empty()) {
+    const auto [x, y] = stack.back();
+    stack.pop_back();
+    push(x - 1, y), push(x + 1, y), push(x, y - 1), push(x, y + 1);
+  }
+  return out;
+}
+
+Image<Rgba8> sky(const Camera& cam, const SkyOptions& o, double horizon,
+                 const Image<uint8_t>& beyond) {
   Image<Rgba8> out(cam.width, cam.height);
   if (!o.image.empty()) {
     OIIO::ImageBuf src(o.image);
@@ -141,10 +169,16 @@ Image<Rgba8> sky(const Camera& cam, const SkyOptions& o, double horizon) {
   // The gradient spans from the horizon row up to gradient_deg/25 of that height (so a
   // larger angle stretches it), with a soft haze band right above the terrain.
   const double span = std::max(1.0, horizon) * std::clamp(o.gradient_deg / 25.0, 0.2, 4.0);
+  auto gradient = [&](double d) {  // d: rows above the horizon
+    const float t = float(std::pow(std::clamp(d / span, 0.0, 1.0), 0.8));
+    return to_rgba8(mix(o.horizon, o.zenith, t), 1.0f);
+  };
+  const Rgba8 paper = to_rgba8(o.paper, 1.0f);
   tbb::parallel_for(0, cam.height, [&](int y) {
-    const float t = float(std::pow(std::clamp((horizon - (y + 0.5)) / span, 0.0, 1.0), 0.8));
-    const Rgba8 c = to_rgba8(mix(o.horizon, o.zenith, t), 1.0f);
-    for (int x = 0; x < cam.width; ++x) out(x, y) = c;
+    const Rgba8 c = gradient(horizon - (y + 0.5));
+    const Rgba8 mirrored = gradient((y + 0.5) - horizon);
+    for (int x = 0; x < cam.width; ++x)
+      out(x, y) = !beyond(x, y) ? c : o.outside == Outside::paper ? paper : mirrored;
   });
   return out;
 }
@@ -159,12 +193,19 @@ void declare_keys(Keys& keys, BaseOptions& o) {
             "aerial perspective: blend towards the horizon haze at the far end");
   keys.real("aerial.desaturation", o.aerial.desaturation, 0, 1, "", "4.2",
             "aerial perspective: loss of saturation at the far end");
+  keys.real("aerial.horizon_start", o.aerial.horizon_start, 0, 1, "", "4.2",
+            "horizon haze: normalised distance (0 near, 1 far) where it begins");
+  keys.real("aerial.horizon_strength", o.aerial.horizon_strength, 0, 1, "", "4.2",
+            "horizon haze: blend towards sky.horizon at the far end (0 = none)");
   keys.color("sky.horizon", o.sky.horizon, "4.2", "sky at the horizon, also the haze colour");
   keys.color("sky.zenith", o.sky.zenith, "4.2", "sky high above the horizon");
   keys.real("sky.gradient_deg", o.sky.gradient_deg, 1, 90, "deg", "4.2",
             "elevation at which the sky reaches the zenith colour");
   keys.image_path("sky.image", o.sky.image, "4.2",
                   "sky image, fitted to the picture (\"\" = gradient)");
+  keys.choice("sky.outside", o.sky.outside, {{"paper", Outside::paper}, {"sky", Outside::sky}}, "-",
+              "beyond the terrain below its skyline (whole-terrain views): paper or sky");
+  keys.color("sky.paper", o.sky.paper, "-", "the paper colour beyond the terrain");
   keys.choice("silhouette.mode", o.silhouette.mode,
               {{"halo", SilhouetteMode::halo},
                {"line", SilhouetteMode::line},

@@ -4,6 +4,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/keys.h"
 #include "render/gbuffer.h"
@@ -21,9 +22,15 @@ struct SilhouetteOptions {
   Rgb line_color{0.25f, 0.22f, 0.2f};
 };
 
+// What lies beyond the terrain below its skyline (only a whole-terrain view, camera.fill < 1,
+// shows any): the paper of a printed map, or the sky continued (never a flat grey).
+enum class Outside { paper, sky };
+
 struct SkyOptions {
   Rgb horizon{0.86f, 0.89f, 0.92f};  // also the aerial-perspective haze colour
   Rgb zenith{0.42f, 0.58f, 0.80f};
+  Outside outside = Outside::paper;
+  Rgb paper{0.953f, 0.937f, 0.894f};
   double gradient_deg = 25;  // elevation above the horizon where zenith is reached
   std::string image;         // optional sky image, fitted to the picture
 };
@@ -52,10 +59,19 @@ Image<float> silhouettes(const GBuffer& g, const SilhouetteOptions& options, dou
 // Sky layer, opaque everywhere: a gradient from the horizon colour at `horizon_row` (the top
 // of the terrain in the picture) to the zenith colour at the top edge, or the user's image
 // resized to cover the picture. The view looks down, so rows, not ray elevations, carry it.
-Image<Rgba8> sky(const Camera& camera, const SkyOptions& options, double horizon_row);
+// Where `beyond` is set it is `options.outside`: paper, or the gradient mirrored.
+Image<Rgba8> sky(const Camera& camera, const SkyOptions& options, double horizon_row,
+                 const Image<uint8_t>& beyond);
+
+// The picture beyond the terrain, not sky: pixels with no terrain below the horizon row that
+// reach the left, right or bottom edge that way (a notch in the skyline stays sky).
+Image<uint8_t> beyond_terrain(const GBuffer& g, double horizon_row);
+
+// Each column's first terrain row (the picture's height where it shows no terrain).
+std::vector<int> skyline(const GBuffer& g);
 
 // The row where the terrain meets the sky: the median over columns of the first terrain row.
-double horizon_row(const GBuffer& g);
+double horizon_row(const std::vector<int>& skyline);
 
 // Scene keys of the base shading: colors.*, aerial.*, sky.*, silhouette.*.
 void declare_keys(Keys& keys, BaseOptions& o);

@@ -41,6 +41,7 @@ TEST(BaseColor, LookupAndDistanceBlendAtBothEnds) {
   BaseOptions o;
   o.aerial.strength = 0;
   o.aerial.desaturation = 0;
+  o.aerial.horizon_strength = 0;
   o.colors[size_t(Class::rock)] = p;
   Image<uint8_t> tone(10, 1, kLight);
   Image<Rgba8> base = base_color(g, g.classes, tone, d01, o);
@@ -66,6 +67,25 @@ TEST(BaseColor, AerialPerspectiveMonotoneInDistance) {
   }
 }
 
+// The horizon haze leaves the near part of the depth range alone and takes the far end most of
+// the way to the haze colour, value and contrast alike: two colours far apart near are close
+// far.
+TEST(BaseColor, HorizonHazeFadesOnlyTheFarEnd) {
+  AerialOptions a, plain;
+  plain.horizon_strength = 0;
+  const Rgb haze{0.85f, 0.88f, 0.92f}, dark{0.1f, 0.2f, 0.05f}, light{0.6f, 0.7f, 0.4f};
+  for (float t : {0.0f, 0.3f, float(a.horizon_start)}) {
+    const Rgb v = aerial(dark, t, a, haze), w = aerial(dark, t, plain, haze);
+    EXPECT_FLOAT_EQ(v.r, w.r);
+    EXPECT_FLOAT_EQ(v.g, w.g);
+  }
+  const Rgb fd = aerial(dark, 1, a, haze), fl = aerial(light, 1, a, haze);
+  const Rgb nd = aerial(dark, 0, a, haze), nl = aerial(light, 0, a, haze);
+  EXPECT_LT(std::abs(luminance(fl) - luminance(fd)),
+            0.3f * std::abs(luminance(nl) - luminance(nd)));
+  EXPECT_LT(std::abs(fd.b - haze.b), 0.3f * std::abs(nd.b - haze.b));
+}
+
 TEST(BaseColor, SkyFillsExactlyThePixelsWithNoTerrain) {
   GBuffer g = blank_gbuffer(50, 40);
   for (int y = 0; y < 12; ++y)
@@ -79,8 +99,8 @@ TEST(BaseColor, SkyFillsExactlyThePixelsWithNoTerrain) {
   cam.focal_px = 40;
   cam.cx = 25;
   cam.cy = 20;
-  Image<Rgba8> s = sky(cam, SkyOptions{}, horizon_row(g));
-  EXPECT_EQ(horizon_row(g), 12);
+  Image<Rgba8> s = sky(cam, SkyOptions{}, horizon_row(skyline(g)), beyond_terrain(g, 12));
+  EXPECT_EQ(horizon_row(skyline(g)), 12);
   EXPECT_NE(s(0, 0), s(0, 11));  // a gradient, zenith at the top
   Image<uint8_t> tone(50, 40, kMedium);
   for (int y = 0; y < 12; ++y)

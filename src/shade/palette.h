@@ -42,15 +42,25 @@ struct Palette {
 // Aerial perspective (§4.2): towards grey and the haze (the sky's horizon colour) with the
 // normalised distance. Base colours, trees and strokes all take it, so a far forest fades
 // like the ground under it.
+// On top of it, the horizon haze (issue "A finished panorama"; design notes §4): over the far
+// part of the depth range the terrain dissolves into the haze, so far ranges flatten into pale
+// blue, value and contrast alike, and the DEM's far edge is no cut against the sky. A
+// smoothstep from `horizon_start` to the far end keeps nearer silhouettes crisp.
 struct AerialOptions {
-  double strength = 0.35;      // blend towards the haze colour at the far end
-  double desaturation = 0.25;  // loss of saturation at the far end
+  double strength = 0.35;          // blend towards the haze colour at the far end
+  double desaturation = 0.25;      // loss of saturation at the far end
+  double horizon_start = 0.6;      // normalised distance where the horizon haze begins
+  double horizon_strength = 0.65;  // its blend towards the haze at the far end
 };
 
 inline Rgb aerial(Rgb c, float t, const AerialOptions& a, Rgb haze) {
   const float grey = luminance(c);
   c = mix(c, Rgb{grey, grey, grey}, float(a.desaturation) * t);
-  return mix(c, haze, float(a.strength) * t);
+  c = mix(c, haze, float(a.strength) * t);
+  const float start = float(a.horizon_start);
+  if (t <= start || a.horizon_strength <= 0) return c;
+  const float u = std::min(1.0f, (t - start) / std::max(1e-6f, 1.0f - start));
+  return mix(c, haze, float(a.horizon_strength) * u * u * (3 - 2 * u));
 }
 
 // The aerial perspective every layer takes, as the base defines it: its strength and the haze

@@ -110,7 +110,7 @@ Image<Rgba8> paint_trees(const std::vector<Tree>& trees,
   Image<Rgba8> layer(W, H);
   struct Stamp {
     const Brush* brush;
-    Rgb col;
+    Rgb col, lift;
     float x0, y0, bw, bh;
     int ix0, iy0, ix1, iy1;
   };
@@ -124,7 +124,8 @@ Image<Rgba8> paint_trees(const std::vector<Tree>& trees,
     const float x0 = t.x - bw / 2, y0 = t.y - bh;  // anchored bottom-centre on the seed
     const int ix0 = std::max(0, int(std::floor(x0))), iy0 = std::max(0, int(std::floor(y0)));
     const int ix1 = std::min(W, int(std::ceil(x0 + bw))), iy1 = std::min(H, int(std::ceil(t.y)));
-    if (ix0 < ix1 && iy0 < iy1) stamps.push_back({&b, t.color, x0, y0, bw, bh, ix0, iy0, ix1, iy1});
+    if (ix0 < ix1 && iy0 < iy1)
+      stamps.push_back({&b, t.color, t.lift, x0, y0, bw, bh, ix0, iy0, ix1, iy1});
   }
   constexpr int kBand = 32;
   const int bands = (H + kBand - 1) / kBand;
@@ -142,7 +143,7 @@ Image<Rgba8> paint_trees(const std::vector<Tree>& trees,
           if (u < 0 || u > 1 || v < 0 || v > 1) continue;
           const float a = st.brush->alpha_at(u, v);
           if (a <= 0.004f) continue;
-          paint_over(layer(x, y), st.col * st.brush->tone_at(u, v), a);
+          paint_over(layer(x, y), st.col * st.brush->tone_at(u, v) + st.lift, a);
         }
     }
   });

@@ -46,7 +46,11 @@ struct Tree {
   float distance = 0;  // ray distance, metres
   Class cls = Class::none;
   uint16_t brush = 0;  // index into the class's brushes
+  // Painted colour = color x the brush's tone + lift. Aerial perspective is affine in the
+  // colour, so splitting off its constant part (the haze a black tree would take) fades the
+  // brush's shading with distance too, not only its colour (§4.2).
   Rgb color{};
+  Rgb lift{};
 };
 
 }  // namespace panomap

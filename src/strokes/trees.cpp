@@ -76,9 +76,11 @@ std::vector<Tree> tree_records(const std::vector<TreeSeed>& seeds, const Image<f
     tree.distance = t.distance;
     tree.cls = t.cls;
     tree.brush = uint16_t(std::min(n - 1, size_t(hash_float(seed, t.index, 1) * float(n))));
+    tree.lift = aerial(Rgb{0, 0, 0}, d01, haze);
     tree.color = aerial(mix(pal.at(t.shade, t.tone, d01), pal.next_darker(t.shade, t.tone, d01),
                             float(o.darken_max) * hash_float(seed, t.index, 2)),
-                        d01, haze);
+                        d01, haze) -
+                 tree.lift;
     trees.push_back(tree);
   }
   return trees;

@@ -134,6 +134,14 @@ TEST(TreeSeeds, FarTreesFadeIntoTheHaze) {
   EXPECT_EQ(far.a, 255);
   EXPECT_GT(far.r, 200);  // depth01 there is 1 - 8/120
   EXPECT_LT(far.b, 40);
+  // A brush's shading fades with it: a half-tone brush is dark near and haze far.
+  b.tone = Image<float>(4, 8, 0.5f);
+  brushes[size_t(Class::evergreen)] = {b};
+  const Image<Rgba8> d = paint_trees(
+      tree_records(seeds, f.depth01, {0, 0, 0, 0, 1, 1, 0}, colors, o, haze, 1), brushes, 160, 120);
+  EXPECT_LT(d(80, 117).b, 140);
+  EXPECT_NEAR(d(80, 6).r, far.r, 12);
+  EXPECT_LT(d(80, 6).b, 40);
 }
 
 TEST(TreeSeeds, DensityCvBeatsJitteredSampling) {

@@ -118,6 +118,8 @@ TEST(BadInput, OneLineExitTwoNoOutputFile) {
       {"infinite --pixel-size", kZion + " --pixel-size inf", "--pixel-size inf"},
       {"NaN --max-memory", kZion + " --max-memory nan", "--max-memory nan"},
       {"bad --nodata", kZion + " --nodata lots", "--nodata lots"},
+      {"--print and --size", kZion + " --print 2x2in", "not both"},
+      {"zero --dpi", kZion + " --dpi 0", "--dpi 0"},
       {"bad crop", kZion + " --crop 1,2,3", "--crop"},
       {"--crop outside the DEM", kZion + " --crop 10,10,11,11", "extent in lon/lat is -113.2"},
       {"--crop under a cell", kZion + " --crop -113,37.3,-112.99999,37.30001", "less than a cell"},
@@ -150,7 +152,11 @@ TEST(BadInput, OneLineExitTwoNoOutputFile) {
        {std::tuple{"size that wraps 32 bits", std::string(" --size 4294967616x200"),
                    std::string("--size 4294967616x200")},
         std::tuple{"own memory limit", std::string(" --size 8000x6000 --max-memory 0.001"),
-                   std::string("--max-memory 0.001")}}) {
+                   std::string("--max-memory 0.001")},
+        std::tuple{"--print past 30000 px", std::string(" --print 300x200cm --dpi 600"),
+                   std::string("70866x47244 pixels")},
+        std::tuple{"--print without a unit", std::string(" --print 50x35"),
+                   std::string("--print 50x35")}}) {
     SCOPED_TRACE(name);
     CliRun r = run("render " + kZion + args + " --quiet -o " + out_dir + "/painting.png");
     EXPECT_EQ(r.code, 2);

@@ -1,0 +1,183 @@
+// The finish and brushwork figures of issues "A finished panorama" and "Brushwork that reads",
+// measured from a render's --layers folder (depth.tif, class.tif, base.png, final.png):
+//
+//   frame_fill        share of the border pixels that show terrain: the bottom row, and the left
+//                     and right columns below the horizon (the median first terrain row), since
+//                     only sky may lie above the terrain
+//   horizon_delta_e   mean CIELAB dE76 between each column's top terrain pixel and the sky 3 px
+//                     above it
+//   far_near_contrast local L* contrast (std in 9x9 windows of terrain pixels), farthest 15 % of
+//                     terrain by depth over the nearest 30 %
+//   texture.CLASS     high-pass L* std (pixel minus its 7x7 mean) over the class's pixels in
+//                     final.png, divided by the same in base.png
+//
+// Usage: panomap_figures LAYERS_DIR   (prints one JSON object)
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct Plane {
+  int w = 0, h = 0, c = 0;
+  std::vector<float> v;
+  float at(int x, int y, int ch = 0) const { return v[(size_t(y) * w + x) * c + ch]; }
+};
+
+Plane read(const std::string& path) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) {
+    std::fprintf(stderr, "panomap_figures: cannot read %s\n", path.c_str());
+    std::exit(2);
+  }
+  const OIIO::ImageSpec& s = in->spec();
+  Plane p{s.width, s.height, s.nchannels, {}};
+  p.v.resize(size_t(p.w) * p.h * p.c);
+  in->read_image(0, 0, 0, p.c, OIIO::TypeDesc::FLOAT, p.v.data());
+  return p;
+}
+
+double srgb_to_linear(double c) {
+  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
+
+// sRGB (0..1) to CIELAB, D65.
+std::array<double, 3> lab(double r, double g, double b) {
+  r = srgb_to_linear(r), g = srgb_to_linear(g), b = srgb_to_linear(b);
+  const double X = (0.4124 * r + 0.3576 * g + 0.1805 * b) / 0.95047;
+  const double Y = 0.2126 * r + 0.7152 * g + 0.0722 * b;
+  const double Z = (0.0193 * r + 0.1192 * g + 0.9505 * b) / 1.08883;
+  auto f = [](double t) {
+    return t > 216.0 / 24389 ? std::cbrt(t) : (24389.0 / 27 * t + 16) / 116;
+  };
+  return {116 * f(Y) - 16, 500 * (f(X) - f(Y)), 200 * (f(Y) - f(Z))};
+}
+
+std::vector<double> lightness(const Plane& p) {
+  std::vector<double> L(size_t(p.w) * p.h);
+  for (int y = 0; y < p.h; ++y)
+    for (int x = 0; x < p.w; ++x)
+      L[size_t(y) * p.w + x] = lab(p.at(x, y, 0), p.at(x, y, 1), p.at(x, y, 2))[0];
+  return L;
+}
+
+// std of (L - its k x k mean) over the pixels where `mask` holds.
+double highpass_std(const std::vector<double>& L, int w, int h, const std::vector<uint8_t>& mask,
+                    int k) {
+  const int r = k / 2;
+  double s = 0, s2 = 0;
+  int64_t n = 0;
+  for (int y = r; y < h - r; ++y)
+    for (int x = r; x < w - r; ++x) {
+      if (!mask[size_t(y) * w + x]) continue;
+      double m = 0;
+      for (int dy = -r; dy <= r; ++dy)
+        for (int dx = -r; dx <= r; ++dx) m += L[size_t(y + dy) * w + x + dx];
+      const double d = L[size_t(y) * w + x] - m / (k * k);
+      s += d, s2 += d * d, ++n;
+    }
+  if (n < 2) return 0;
+  return std::sqrt(std::max(0.0, s2 / n - (s / n) * (s / n)));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: panomap_figures LAYERS_DIR\n");
+    return 2;
+  }
+  const std::string dir = argv[1];
+  const Plane depth = read(dir + "/depth.tif"), cls = read(dir + "/class.tif");
+  const Plane fin = read(dir + "/final.png"), base = read(dir + "/base.png");
+  const int w = depth.w, h = depth.h;
+  auto terrain = [&](int x, int y) { return depth.at(x, y) > 0; };
+
+  // Frame fill.
+  std::vector<int> top(size_t(w), -1);
+  for (int x = 0; x < w; ++x)
+    for (int y = 0; y < h; ++y)
+      if (terrain(x, y)) {
+        top[size_t(x)] = y;
+        break;
+      }
+  std::vector<int> tops;
+  for (int t : top)
+    if (t >= 0) tops.push_back(t);
+  std::sort(tops.begin(), tops.end());
+  const int horizon = tops.empty() ? h : tops[tops.size() / 2];
+  int64_t border = 0, filled = 0;
+  for (int x = 0; x < w; ++x) border += 1, filled += terrain(x, h - 1);
+  for (int y = horizon; y < h - 1; ++y)
+    for (int x : {0, w - 1}) border += 1, filled += terrain(x, y);
+  const double frame_fill = border ? double(filled) / double(border) : 0;
+
+  // Horizon dE.
+  double de = 0;
+  int nde = 0;
+  for (int x = 0; x < w; ++x) {
+    const int t = top[size_t(x)];
+    if (t < 3) continue;
+    const auto a = lab(fin.at(x, t, 0), fin.at(x, t, 1), fin.at(x, t, 2));
+    const auto b = lab(fin.at(x, t - 3, 0), fin.at(x, t - 3, 1), fin.at(x, t - 3, 2));
+    de += std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                    (a[2] - b[2]) * (a[2] - b[2]));
+    ++nde;
+  }
+
+  // Far / near contrast.
+  const std::vector<double> L = lightness(fin);
+  std::vector<float> ds;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (terrain(x, y)) ds.push_back(depth.at(x, y));
+  std::sort(ds.begin(), ds.end());
+  const float near_cut = ds.empty() ? 0 : ds[size_t(0.30 * (ds.size() - 1))];
+  const float far_cut = ds.empty() ? 0 : ds[size_t(0.85 * (ds.size() - 1))];
+  double cn = 0, cf = 0;
+  int64_t nn = 0, nf = 0;
+  for (int y = 4; y < h - 4; ++y)
+    for (int x = 4; x < w - 4; ++x) {
+      if (!terrain(x, y)) continue;
+      const float d = depth.at(x, y);
+      if (d > near_cut && d < far_cut) continue;
+      double s = 0, s2 = 0;
+      int n = 0;
+      for (int dy = -4; dy <= 4; ++dy)
+        for (int dx = -4; dx <= 4; ++dx)
+          if (terrain(x + dx, y + dy)) {
+            const double v = L[size_t(y + dy) * w + x + dx];
+            s += v, s2 += v * v, ++n;
+          }
+      const double sd = std::sqrt(std::max(0.0, s2 / n - (s / n) * (s / n)));
+      if (d <= near_cut)
+        cn += sd, ++nn;
+      else
+        cf += sd, ++nf;
+    }
+  const double contrast = nn && nf && cn > 0 ? (cf / nf) / (cn / nn) : 0;
+
+  // Texture per class.
+  const std::vector<double> Lb = lightness(base);
+  std::printf("{\"frame_fill\": %.3f, \"horizon_delta_e\": %.2f, \"far_near_contrast\": %.3f",
+              frame_fill, nde ? de / nde : 0.0, contrast);
+  const char* names[] = {"none", "water", "snow", "rock", "evergreen", "deciduous", "grass"};
+  for (int k = 1; k < 7; ++k) {
+    std::vector<uint8_t> mask(size_t(w) * h, 0);
+    int64_t n = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        if (terrain(x, y) && int(std::lround(cls.at(x, y) * 255)) == k)
+          mask[size_t(y) * w + x] = 1, ++n;
+    if (n < 1000) continue;
+    const double tb = highpass_std(Lb, w, h, mask, 7), tf = highpass_std(L, w, h, mask, 7);
+    std::printf(", \"texture_%s\": %.3f", names[k], tb > 0 ? tf / tb : 0.0);
+  }
+  std::printf("}\n");
+  return 0;
+}
