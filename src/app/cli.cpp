@@ -79,17 +79,16 @@ void parse_print(const std::string& s, double dpi, Config& c) {
   std::string_view unit;
   for (const std::string_view u : {"cm", "mm", "in"})
     if (v.size() > u.size() && v.substr(v.size() - u.size()) == u) unit = u;
-  const auto w =
-      x == std::string::npos || unit.empty() ? std::nullopt : real(v.substr(0, x), 0, 1e5);
-  const auto h = x == std::string::npos || unit.empty()
-                     ? std::nullopt
-                     : real(v.substr(x + 1, v.size() - x - 1 - unit.size()), 0, 1e5);
-  const double per_inch = unit == "cm" ? 2.54 : unit == "mm" ? 25.4 : 1.0;
-  const long pw = w ? std::lround(*w / per_inch * dpi) : 0,
-             ph = h ? std::lround(*h / per_inch * dpi) : 0;
-  if (!w || !h || *w <= 0 || *h <= 0)
+  double w = 0, h = 0;
+  if (x != std::string::npos && !unit.empty()) {
+    w = real(v.substr(0, x), 0, 1e5).value_or(0);
+    h = real(v.substr(x + 1, v.size() - x - 1 - unit.size()), 0, 1e5).value_or(0);
+  }
+  if (!(w > 0) || !(h > 0))
     throw InputError("--print " + s +
                      ": expected WIDTHxHEIGHT and a unit, e.g. 50x35cm, 500x350mm or 20x14in");
+  const double per_inch = unit == "cm" ? 2.54 : unit == "mm" ? 25.4 : 1.0;
+  const long pw = std::lround(w / per_inch * dpi), ph = std::lround(h / per_inch * dpi);
   if (pw < 16 || ph < 16 || pw > 30000 || ph > 30000)
     throw InputError(fmt::format(
         "--print {} at --dpi {:g} is {}x{} pixels; each side must be 16 to 30000", s, dpi, pw, ph));

@@ -96,7 +96,10 @@ Image<Rgba8> base_color(const GBuffer& g, const Image<Class>& classes, const Ima
       const size_t i = out.index(x, y);
       if (!g.is_terrain(i) || tone[i] == kNoTone) continue;
       const float t = depth01[i];
-      Rgb c = o.colors[size_t(classes[i])].at(g.in_shade(i), tone[i], t);
+      // Water takes one tone: a flat sea's luminance drifts smoothly with the view angle, and
+      // three tone bins would cut it into bands; its strokes carry the variation (§4.3).
+      const int tn = classes[i] == Class::water ? int(kMedium) : int(tone[i]);
+      Rgb c = o.colors[size_t(classes[i])].at(g.in_shade(i), tn, t);
       out[i] = to_rgba8(aerial(c, t, o.aerial, o.sky.horizon), 1.0f);
     }
   });
