@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <OpenImageIO/imageio.h>
@@ -108,6 +109,38 @@ TEST(Cli, PrintSizeAndResolution) {
   EXPECT_EQ(tif->spec().width, 200);
   EXPECT_NEAR(tif->spec().get_float_attribute("XResolution"), 100, 0.01);
   EXPECT_EQ(tif->spec().get_string_attribute("ResolutionUnit"), "in");
+}
+
+// A .tif painting has real 16-bit values: levels between the 8-bit steps (its sky gradient
+// has more distinct levels than the PNG's), and rounded to 8 bits it is the PNG within 1 DN.
+TEST(Cli, TiffIsTrueSixteenBit) {
+  const std::string dir = fresh_dir("tif16");
+  const std::string args = "render " + kZion + " --size 200x400 --set camera.sky_band=0.6 --quiet";
+  ASSERT_EQ(run(args + " -o " + dir + "/p.tif").code, 0);
+  ASSERT_EQ(run(args + " -o " + dir + "/p.png").code, 0);
+  auto in = OIIO::ImageInput::open(dir + "/p.tif");
+  ASSERT_TRUE(in);
+  ASSERT_EQ(in->spec().format, OIIO::TypeDesc::UINT16);
+  std::vector<uint16_t> px(size_t(200) * 400 * 3);
+  ASSERT_TRUE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT16, px.data()));
+  const Image<Rgba8> png = read_rgba(dir + "/p.png");
+  std::set<uint16_t> levels16;
+  std::set<uint8_t> levels8;
+  int64_t off_step = 0;
+  double diff = 0;
+  for (int y = 0; y < 400; ++y)
+    for (int x = 0; x < 200; ++x) {
+      const size_t i = (size_t(y) * 200 + x) * 3;
+      off_step += px[i + 2] % 257 != 0;
+      diff += std::abs(px[i + 2] / 257.0 - png(x, y).b);
+      if (x == 100 && y < 200) {
+        levels16.insert(px[i + 2]);
+        levels8.insert(png(x, y).b);
+      }
+    }
+  EXPECT_GT(off_step, 200 * 400 / 2) << "mostly values between the 8-bit steps";
+  EXPECT_GT(levels16.size(), levels8.size() + 20);
+  EXPECT_LT(diff / (200 * 400), 1.0);
 }
 
 TEST(Cli, UnknownLandcoverCodesWarnAndPaint) {

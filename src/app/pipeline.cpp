@@ -96,11 +96,20 @@ double available_memory_bytes() {
   return 8e9;
 }
 
+// A .tif painting is composed in float and written with 16 bits a channel, unless a colour
+// transfer (which maps 8-bit layers) recolours it.
+bool paints_16_bit(const RenderRequest& rq) {
+  std::string ext = std::filesystem::path(rq.output).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  return (ext == ".tif" || ext == ".tiff") && rq.color_target.empty() &&
+         rq.config.transfer_target.empty();
+}
+
 // Memory guard: an InputError naming --size before anything big is allocated.
 void guard_memory(const RenderRequest& rq, int64_t dem_cells) {
   const Config& c = rq.config;
   const double limit = rq.max_memory_gb > 0 ? rq.max_memory_gb * 1e9 : available_memory_bytes();
-  const double est = estimate_memory(dem_cells, c.width, c.height);
+  const double est = estimate_memory(dem_cells, c.width, c.height, paints_16_bit(rq));
   if (est <= limit) return;
   if (rq.max_memory_gb > 0)
     throw InputError(fmt::format(
@@ -246,17 +255,42 @@ Prepared prepare(const RenderRequest& rq, Progress& progress) {
 }
 
 // Base colours with their shore lines (issue "Coasts and islands") and silhouettes (paper
-// §4.2, principle 4).
-Image<Rgba8> base_layer(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
-                        const Image<float>& depth01, const BaseOptions& o) {
-  Image<Rgba8> base = base_color(g, classes, tone, depth01, o);
+// §4.2, principle 4); `exact` also keeps them unquantised, for the 16-bit painting.
+struct BaseLayer {
+  Image<Rgba8> base;
+  Image<RgbaF> exact;  // empty unless asked for
+};
+BaseLayer base_layer(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
+                     const Image<float>& depth01, const BaseOptions& o, bool exact) {
+  BaseLayer b{base_color(g, classes, tone, depth01, o), {}};
+  if (exact) b.exact = base_color_exact(g, classes, tone, depth01, o);
+  auto apply = [&](const Image<float>& strength, Rgb color, double amount) {
+    tint(b.base, strength, color, float(amount));
+    if (exact) tint(b.exact, strength, color, float(amount));
+  };
   if (o.coast.strength > 0)
-    tint(base, shore_line(g, classes, o.coast.width_px), o.coast.color, float(o.coast.strength));
-  if (o.silhouette.mode == SilhouetteMode::none) return base;
-  tint(base, silhouettes(g, o.silhouette, o.silhouette.width_px),
-       o.silhouette.mode == SilhouetteMode::halo ? o.sky.horizon : o.silhouette.line_color,
-       float(o.silhouette.strength));
-  return base;
+    apply(shore_line(g, classes, o.coast.width_px), o.coast.color, o.coast.strength);
+  if (o.silhouette.mode != SilhouetteMode::none)
+    apply(silhouettes(g, o.silhouette, o.silhouette.width_px),
+          o.silhouette.mode == SilhouetteMode::halo ? o.sky.horizon : o.silhouette.line_color,
+          o.silhouette.strength);
+  return b;
+}
+
+// The exact base over the sky, unquantised where the sky is a gradient (a sky image is 8-bit
+// already): the bottom of the 16-bit painting.
+void under_sky(Image<RgbaF>& exact, const Image<Rgba8>& sky_layer, const SkyOptions& o,
+               double horizon, const Image<uint8_t>& beyond) {
+  const SkyGradient grad = sky_gradient(o, horizon);
+  tbb::parallel_for(0, exact.height(), [&](int y) {
+    for (int x = 0; x < exact.width(); ++x) {
+      RgbaF& p = exact(x, y);
+      if (p.a >= 1) continue;
+      const RgbaF s =
+          o.image.empty() ? RgbaF{grad.at(y, beyond(x, y) != 0), 1.0f} : to_rgbaf(sky_layer(x, y));
+      p = over(p, s);
+    }
+  });
 }
 
 // The paint layers (paper §4.4), bottom to top.
@@ -322,11 +356,12 @@ void transfer_colors(const std::vector<Image<Rgba8>*>& layers, const std::string
 
 }  // namespace
 
-double estimate_memory(int64_t dem_cells, int width, int height) {
+double estimate_memory(int64_t dem_cells, int width, int height, bool exact16) {
   const double px = double(width) * double(height);
   // G-buffer 38 B, transient hit coords 8, classes/tone/depth01 6, 6 layers of 4, fall lines
   // ~6, stroke occupancy 4 + scratch 1, final 4 and encoder copy 3.
-  const double per_px = 38 + 8 + 6 + 24 + 6 + 5 + 7;
+  // The 16-bit TIFF adds the unquantised base (16) and the 16-bit painting (6).
+  const double per_px = 38 + 8 + 6 + 24 + 6 + 5 + 7 + (exact16 ? 22 : 0);
   // Terrain and surface: heights, states, classes, positions, normals, gradients, elevation,
   // Embree's copy and BVH (about 60 B per grid cell).
   const double per_cell = 4 + 1 + 1 + 36 + 4 + 12 + 60;
@@ -360,9 +395,15 @@ Report render_painting(const RenderRequest& rq) {
   const ToneResult tones = tone(g, classes);
   const Image<float> depth01 = normalised_distance(g);
   PaintLayers paint;
-  paint.base = base_layer(g, classes, tones.tone, depth01, c.base);
+  const bool exact16 = paints_16_bit(rq);
+  BaseLayer base = base_layer(g, classes, tones.tone, depth01, c.base, exact16);
+  paint.base = std::move(base.base);
   const double horizon = horizon_row(skyline(g));
-  paint.sky = sky(s.camera, c.base.sky, horizon, beyond_terrain(g, horizon));
+  {
+    const Image<uint8_t> beyond = beyond_terrain(g, horizon);
+    paint.sky = sky(s.camera, c.base.sky, horizon, beyond);
+    if (exact16) under_sky(base.exact, paint.sky, c.base.sky, horizon, beyond);
+  }
   progress.stage("base");
   if (layers)
     write_gbuffer_layers(rq.layers_dir, g, std::move(g.normal), classes, tones.tone, depth01);
@@ -396,9 +437,17 @@ Report render_painting(const RenderRequest& rq) {
     transfer_colors(paint.in_order(), target, c.transfer_space);
     progress.stage("color_transfer");
   }
+  Image<Rgb16> final16;
+  if (exact16) {
+    final16 = composite16(base.exact, {&paint.water, &paint.rock, &paint.snow, &paint.trees});
+    base.exact = {};
+  }
   const Image<Rgba8> final_img = compose(paint, layers);
   progress.stage("compose");
-  if (!rq.output.empty()) write_rgba(rq.output, final_img, false, rq.dpi);
+  if (exact16)
+    write_rgb16(rq.output, final16, rq.dpi);
+  else if (!rq.output.empty())
+    write_rgba(rq.output, final_img, false, rq.dpi);
   if (layers) write_paint_layers(rq.layers_dir, paint.named(), final_img, lines, seeds, c.seed);
   progress.stage("write");
   Json j = view_report(s.terrain, s.camera, s.light.light, shade_fraction(g.flags));

@@ -35,6 +35,6 @@ Report render_painting(const RenderRequest& request);
 Report terrain_info(const RenderRequest& request);
 
 // Estimated peak memory of a render, bytes (the memory guard).
-double estimate_memory(int64_t dem_cells, int width, int height);
+double estimate_memory(int64_t dem_cells, int width, int height, bool exact16 = false);
 
 }  // namespace panomap

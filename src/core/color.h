@@ -48,6 +48,17 @@ inline RgbaF to_rgbaf(Rgba8 p) {
   return {to_rgb(p), p.a / 255.0f};
 }
 
+// 16 bits a channel, opaque: the TIFF painting, with levels between the 8-bit steps.
+struct Rgb16 {
+  uint16_t r = 0, g = 0, b = 0;
+};
+inline uint16_t to_u16(float v) {
+  return uint16_t(clamp01(v) * 65535.0f + 0.5f);
+}
+inline Rgb16 to_rgb16(Rgb c) {
+  return {to_u16(c.r), to_u16(c.g), to_u16(c.b)};
+}
+
 // Porter-Duff "over" with straight alpha (paper §4.4): the one blend every brush, stroke,
 // stamp and layer composite uses.
 inline RgbaF over(RgbaF top, RgbaF bottom) {

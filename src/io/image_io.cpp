@@ -123,6 +123,14 @@ void write_rgba(const std::string& path, const Image<Rgba8>& img, bool with_alph
   }
 }
 
+void write_rgb16(const std::string& path, const Image<Rgb16>& img, double dpi) {
+  const std::string ext = lower_ext(path);
+  if (ext != ".tif" && ext != ".tiff")
+    throw InputError(path + ": 16-bit paintings are written as .tif");
+  write_oiio(path, img.width(), img.height(), 3, OIIO::TypeDesc::UINT16, img.data(),
+             OIIO::TypeDesc::UINT16, dpi);
+}
+
 void write_gray8(const std::string& path, const Image<uint8_t>& img) {
   write_oiio(path, img.width(), img.height(), 1, OIIO::TypeDesc::UINT8, img.data(),
              OIIO::TypeDesc::UINT8);

@@ -18,6 +18,8 @@ void check_output_path(const std::string& path);
 // PNG (8-bit) or TIFF (16-bit container) by extension; RGB or RGBA; dpi > 0 is written as
 // the file's resolution (PNG pHYs, TIFF XResolution/YResolution in inches).
 void write_rgba(const std::string& path, const Image<Rgba8>& img, bool with_alpha, double dpi = 0);
+// A 16-bit RGB TIFF (the painting from composite16).
+void write_rgb16(const std::string& path, const Image<Rgb16>& img, double dpi = 0);
 void write_gray8(const std::string& path, const Image<uint8_t>& img);
 void write_float(const std::string& path, const Image<float>& img);      // 32-bit TIFF
 void write_float2(const std::string& path, const Image<Vec2>& img);      // 2-channel TIFF

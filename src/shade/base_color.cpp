@@ -88,21 +88,39 @@ Image<float> silhouettes(const GBuffer& g, const SilhouetteOptions& o, double wi
   return s;
 }
 
-Image<Rgba8> base_color(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
-                        const Image<float>& depth01, const BaseOptions& o) {
-  Image<Rgba8> out(g.width, g.height);
+namespace {
+// Each terrain pixel's base colour (§4.2), handed to `put(i, colour)`.
+template <typename Put>
+void each_base_colour(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
+                      const Image<float>& depth01, const BaseOptions& o, Put&& put) {
   tbb::parallel_for(0, g.height, [&](int y) {
     for (int x = 0; x < g.width; ++x) {
-      const size_t i = out.index(x, y);
+      const size_t i = g.flags.index(x, y);
       if (!g.is_terrain(i) || tone[i] == kNoTone) continue;
       const float t = depth01[i];
       // Water takes one tone: a flat sea's luminance drifts smoothly with the view angle, and
       // three tone bins would cut it into bands; its strokes carry the variation (§4.3).
       const int tn = classes[i] == Class::water ? int(kMedium) : int(tone[i]);
-      Rgb c = o.colors[size_t(classes[i])].at(g.in_shade(i), tn, t);
-      out[i] = to_rgba8(aerial(c, t, o.aerial, o.sky.horizon), 1.0f);
+      const Rgb c = o.colors[size_t(classes[i])].at(g.in_shade(i), tn, t);
+      put(i, aerial(c, t, o.aerial, o.sky.horizon));
     }
   });
+}
+}  // namespace
+
+Image<Rgba8> base_color(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
+                        const Image<float>& depth01, const BaseOptions& o) {
+  Image<Rgba8> out(g.width, g.height);
+  each_base_colour(g, classes, tone, depth01, o,
+                   [&](size_t i, Rgb c) { out[i] = to_rgba8(c, 1.0f); });
+  return out;
+}
+
+Image<RgbaF> base_color_exact(const GBuffer& g, const Image<Class>& classes,
+                              const Image<uint8_t>& tone, const Image<float>& depth01,
+                              const BaseOptions& o) {
+  Image<RgbaF> out(g.width, g.height);
+  each_base_colour(g, classes, tone, depth01, o, [&](size_t i, Rgb c) { out[i] = {c, 1.0f}; });
   return out;
 }
 
@@ -169,21 +187,32 @@ Image<Rgba8> sky(const Camera& cam, const SkyOptions& o, double horizon,
       }
     return out;
   }
-  // The gradient spans from the horizon row up to gradient_deg/25 of that height (so a
-  // larger angle stretches it), with a soft haze band right above the terrain.
-  const double span = std::max(1.0, horizon) * std::clamp(o.gradient_deg / 25.0, 0.2, 4.0);
-  auto gradient = [&](double d) {  // d: rows above the horizon
-    const float t = float(std::pow(std::clamp(d / span, 0.0, 1.0), 0.8));
-    return to_rgba8(mix(o.horizon, o.zenith, t), 1.0f);
-  };
-  const Rgba8 paper = to_rgba8(o.paper, 1.0f);
+  const SkyGradient grad = sky_gradient(o, horizon);
   tbb::parallel_for(0, cam.height, [&](int y) {
-    const Rgba8 c = gradient(horizon - (y + 0.5));
-    const Rgba8 mirrored = gradient((y + 0.5) - horizon);
-    for (int x = 0; x < cam.width; ++x)
-      out(x, y) = !beyond(x, y) ? c : o.outside == Outside::paper ? paper : mirrored;
+    const Rgba8 c = to_rgba8(grad.at(y, false), 1.0f), off = to_rgba8(grad.at(y, true), 1.0f);
+    for (int x = 0; x < cam.width; ++x) out(x, y) = beyond(x, y) ? off : c;
   });
   return out;
+}
+
+SkyGradient sky_gradient(const SkyOptions& o, double horizon) {
+  // The gradient spans from the horizon row up to gradient_deg/25 of that height (so a
+  // larger angle stretches it); beyond the terrain, paper or the gradient mirrored.
+  SkyGradient s;
+  s.horizon = o.horizon;
+  s.zenith = o.zenith;
+  s.paper = o.paper;
+  s.outside = o.outside;
+  s.horizon_row = horizon;
+  s.span = std::max(1.0, horizon) * std::clamp(o.gradient_deg / 25.0, 0.2, 4.0);
+  return s;
+}
+
+Rgb SkyGradient::at(int y, bool beyond) const {
+  if (beyond && outside == Outside::paper) return paper;
+  const double d = beyond ? (y + 0.5) - horizon_row : horizon_row - (y + 0.5);
+  const float t = float(std::pow(std::clamp(d / span, 0.0, 1.0), 0.8));
+  return mix(horizon, zenith, t);
 }
 
 void declare_keys(Keys& keys, BaseOptions& o) {

@@ -52,6 +52,12 @@ Image<float> normalised_distance(const GBuffer& g);
 Image<Rgba8> base_color(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
                         const Image<float>& depth01, const BaseOptions& options);
 
+// The same base colours unquantised (alpha 0 where base_color leaves a pixel empty), for the
+// 16-bit TIFF painting.
+Image<RgbaF> base_color_exact(const GBuffer& g, const Image<Class>& classes,
+                              const Image<uint8_t>& tone, const Image<float>& depth01,
+                              const BaseOptions& options);
+
 // Silhouette strength per pixel in [0, 1] (0 = none): where depth jumps between overlapping
 // ridges, on the far side (halo) or on the near crest (line).
 Image<float> silhouettes(const GBuffer& g, const SilhouetteOptions& options, double width_px);
@@ -62,6 +68,16 @@ Image<float> silhouettes(const GBuffer& g, const SilhouetteOptions& options, dou
 // Where `beyond` is set it is `options.outside`: paper, or the gradient mirrored.
 Image<Rgba8> sky(const Camera& camera, const SkyOptions& options, double horizon_row,
                  const Image<uint8_t>& beyond);
+
+// The sky's gradient, unquantised: its colour at a row, or the outside colour beyond the
+// terrain. sky() paints it; the 16-bit painting reads it directly.
+struct SkyGradient {
+  Rgb horizon, zenith, paper;
+  Outside outside = Outside::paper;
+  double horizon_row = 0, span = 1;
+  Rgb at(int y, bool beyond) const;
+};
+SkyGradient sky_gradient(const SkyOptions& options, double horizon_row);
 
 // The picture beyond the terrain, not sky: pixels with no terrain below the horizon row that
 // reach the left, right or bottom edge that way (a notch in the skyline stays sky).

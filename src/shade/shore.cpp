@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
+
+#include <tbb/parallel_for.h>
 
 namespace panomap {
 
@@ -13,9 +16,27 @@ Image<float> shore_line(const GBuffer& g, const Image<Class>& classes, double wi
   // Chamfer distance (1, sqrt 2) from water pixels, passed only between neighbours on one
   // surface, capped just beyond the width: two raster passes, O(1) per pixel at any width.
   const float far = float(width_px) + 2;
+  // Distances never pass `far`, so only rows within reach of a water row take part: a map
+  // with a few lakes costs a few bands, not two passes over the poster.
+  const int reach = int(std::ceil(far)) + 1;
+  std::vector<uint8_t> water_row(size_t(H), 0), active(size_t(H), 0);
+  tbb::parallel_for(0, H, [&](int y) {
+    for (int x = 0; x < W && !water_row[size_t(y)]; ++x) {
+      const size_t i = s.index(x, y);
+      water_row[size_t(y)] = g.is_terrain(i) && classes[i] == Class::water;
+    }
+  });
+  for (int y = 0; y < H; ++y)
+    if (water_row[size_t(y)])
+      for (int k = std::max(0, y - reach); k <= std::min(H - 1, y + reach); ++k)
+        active[size_t(k)] = 1;
+  // Chamfer distance (1, sqrt 2) from water pixels, passed only between neighbours on one
+  // surface, capped just beyond the width: two raster passes, O(1) per pixel at any width.
   Image<float> d(W, H, far);
-  for (size_t i = 0; i < d.size(); ++i)
-    if (g.is_terrain(i) && classes[i] == Class::water) d[i] = 0;
+  for (int y = 0; y < H; ++y)
+    if (water_row[size_t(y)])
+      for (int x = 0; x < W; ++x)
+        if (const size_t i = d.index(x, y); g.is_terrain(i) && classes[i] == Class::water) d[i] = 0;
   auto relax = [&](int x, int y, int dx, int dy, float step) {
     const int xx = x + dx, yy = y + dy;
     if (!d.contains(xx, yy)) return;
@@ -24,23 +45,30 @@ Image<float> shore_line(const GBuffer& g, const Image<Class>& classes, double wi
       d[i] = d[j] + step;
   };
   constexpr float kDiag = 1.41421356f;
-  for (int y = 0; y < H; ++y)
+  for (int y = 0; y < H; ++y) {
+    if (!active[size_t(y)]) continue;
     for (int x = 0; x < W; ++x) {
       relax(x, y, -1, 0, 1);
       relax(x, y, -1, -1, kDiag);
       relax(x, y, 0, -1, 1);
       relax(x, y, 1, -1, kDiag);
     }
-  for (int y = H - 1; y >= 0; --y)
+  }
+  for (int y = H - 1; y >= 0; --y) {
+    if (!active[size_t(y)]) continue;
     for (int x = W - 1; x >= 0; --x) {
       relax(x, y, 1, 0, 1);
       relax(x, y, 1, 1, kDiag);
       relax(x, y, 0, 1, 1);
       relax(x, y, -1, 1, kDiag);
     }
+  }
   const float w = float(width_px);
-  for (size_t i = 0; i < s.size(); ++i)
-    if (d[i] > 0 && d[i] <= w) s[i] = 1.0f - (d[i] - 1.0f) / w;
+  tbb::parallel_for(0, H, [&](int y) {
+    if (!active[size_t(y)]) return;
+    for (int x = 0; x < W; ++x)
+      if (const size_t i = s.index(x, y); d[i] > 0 && d[i] <= w) s[i] = 1.0f - (d[i] - 1.0f) / w;
+  });
   return s;
 }
 
