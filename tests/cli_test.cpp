@@ -143,6 +143,60 @@ TEST(Cli, TiffIsTrueSixteenBit) {
   EXPECT_LT(diff / (200 * 400), 1.0);
 }
 
+// The frame is filled on awkward DEMs too: a rotated geotransform, a wide shallow strip and two
+// tiles with a gap between them. Frame fill as tools/figures.cpp measures it: the bottom row and
+// the side columns below the horizon (the median first terrain row) show terrain.
+// nth_element reorders `tops`, so each side's own top is found again.
+TEST(Cli, FrameIsFilledOnAwkwardDems) {
+  gdal_init();
+  TiffSpec rot = golden_terrain();
+  rot.gt = {500000, 190, 60, 5200000, 60, -190};
+  TiffSpec wide = golden_terrain();  // 96 x 24 cells of 200 m
+  wide.height = 24;
+  wide.values.resize(96 * 24);
+  TiffSpec left = golden_terrain(), right = golden_terrain();
+  left.width = right.width = 40;
+  left.values.clear();
+  right.values.clear();
+  for (int y = 0; y < 96; ++y)
+    for (int x = 0; x < 40; ++x) {
+      left.values.push_back(golden_terrain().values[size_t(y * 96 + x)]);
+      right.values.push_back(golden_terrain().values[size_t(y * 96 + x + 56)]);
+    }
+  right.gt[0] += 56 * 200;
+  const std::string gap = write_tiff("gap_l.tif", left) + " " + write_tiff("gap_r.tif", right);
+  for (auto [name, dem] : {std::pair{"rotated", write_tiff("frame_rot.tif", rot)},
+                           std::pair{"wide", write_tiff("frame_wide.tif", wide)},
+                           std::pair{"tiles with a gap", gap}}) {
+    SCOPED_TRACE(name);
+    const std::string dir = fresh_dir("frame");
+    ASSERT_EQ(run("render " + dem + " --size 320x200 --quiet --layers " + dir).code, 0);
+    auto in = OIIO::ImageInput::open(dir + "/depth.tif");
+    ASSERT_TRUE(in);
+    const int w = in->spec().width, h = in->spec().height;
+    std::vector<float> d(size_t(w) * h);
+    ASSERT_TRUE(in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, d.data()));
+    auto terrain = [&](int x, int y) { return d[size_t(y) * w + x] > 0; };
+    std::vector<int> tops;
+    for (int x = 0; x < w; ++x) {
+      int y = 0;
+      while (y < h && !terrain(x, y)) ++y;
+      tops.push_back(y);
+    }
+    std::nth_element(tops.begin(), tops.begin() + w / 2, tops.end());
+    int border = 0, filled = 0;
+    for (int x = 0; x < w; ++x) border += 1, filled += terrain(x, h - 1);
+    const int horizon = tops[size_t(w / 2)];
+    for (int x : {0, w - 1}) {  // a skyline sloping down at a side: from its own top, <= h/10
+      int top = 0;
+      while (top < h && !terrain(x, top)) ++top;
+      for (int y = std::min(std::max(horizon, top), horizon + h / 10); y < h - 1; ++y)
+        border += 1, filled += terrain(x, y);
+    }
+    EXPECT_GE(double(filled) / border, 0.99);
+  }
+}
+
 TEST(Cli, UnknownLandcoverCodesWarnAndPaint) {
   TiffSpec lc;
   lc.gt = {-113.24, 0.004, 0, 37.51, 0, -0.004};

@@ -3,7 +3,8 @@
 //
 //   frame_fill        share of the border pixels that show terrain: the bottom row, and the left
 //                     and right columns below the horizon (the median first terrain row), since
-//                     only sky may lie above the terrain
+//                     only sky may lie above the terrain; where the skyline slopes down at a
+//                     side, below that side's own first terrain row, up to a tenth of the height
 //   horizon_delta_e   mean CIELAB dE76 between each column's top terrain pixel and the sky 3 px
 //                     above it
 //   far_near_contrast local L* contrast (std in 9x9 windows of terrain pixels), farthest 15 % of
@@ -113,8 +114,11 @@ int main(int argc, char** argv) {
   const int horizon = tops.empty() ? h : tops[tops.size() / 2];
   int64_t border = 0, filled = 0;
   for (int x = 0; x < w; ++x) border += 1, filled += terrain(x, h - 1);
-  for (int y = horizon; y < h - 1; ++y)
-    for (int x : {0, w - 1}) border += 1, filled += terrain(x, y);
+  for (int x : {0, w - 1}) {
+    const int from =
+        std::min(std::max(horizon, top[size_t(x)] < 0 ? h : top[size_t(x)]), horizon + h / 10);
+    for (int y = from; y < h - 1; ++y) border += 1, filled += terrain(x, y);
+  }
   const double frame_fill = border ? double(filled) / double(border) : 0;
 
   // Horizon dE.

@@ -178,6 +178,7 @@ struct Prepared {
   Camera camera;
   std::unique_ptr<TerrainScene> scene;
   LightChoice light;
+  bool frame_filled = false;  // cropped to the terrain: nothing lies beyond it in the picture
 };
 
 Terrain load_terrain(const RenderRequest& rq, Progress& progress) {
@@ -210,11 +211,11 @@ Terrain load_terrain(const RenderRequest& rq, Progress& progress) {
   return t;
 }
 
-// The view (§4.1): by default cropped so the terrain fills the frame; camera.fill < 1 or a set
-// camera.fov_deg keep the framing from the terrain's outline alone.
-Camera frame(const TerrainScene& scene, const Surface& surface, int width, int height,
-             const CameraOptions& o) {
-  if (o.fill < 1 || o.fov_deg) return make_camera(surface, width, height, o);
+// The view (§4.1), cropped so the terrain fills the frame; nullopt when camera.fill < 1 or a
+// set camera.fov_deg keep the framing from the outline, or no crop fills the frame.
+std::optional<Camera> frame_filled(const TerrainScene& scene, const Surface& surface, int width,
+                                   int height, const CameraOptions& o) {
+  if (o.fill < 1 || o.fov_deg) return {};
   CameraOptions whole = o;  // all the terrain in view, with room around it
   whole.fill = 0;
   whole.crop_foreground = 0;
@@ -227,10 +228,9 @@ Camera frame(const TerrainScene& scene, const Surface& surface, int width, int h
     if (surface.state[i] != CellState::outside && surface.elevation[i] > surface.elevation[top])
       top = i;
   if (double x = 0, y = 0; all.project(to_d(surface.position[top]), x, y)) summit = {{x, y}};
-  const auto filled = fill_frame(
+  return fill_frame(
       all, [&](const Camera& c, double x, double y) { return terrain_at(scene, c, x, y); },
       o.sky_band, summit);
-  return filled ? *filled : make_camera(surface, width, height, o);
 }
 
 Prepared prepare(const RenderRequest& rq, Progress& progress) {
@@ -247,7 +247,9 @@ Prepared prepare(const RenderRequest& rq, Progress& progress) {
   progress.stage("surface");
   s.scene = std::make_unique<TerrainScene>(s.surface);
   progress.stage("bvh");
-  s.camera = frame(*s.scene, s.surface, c.width, c.height, co);
+  const auto filled = frame_filled(*s.scene, s.surface, c.width, c.height, co);
+  s.frame_filled = filled.has_value();
+  s.camera = filled ? *filled : make_camera(s.surface, c.width, c.height, co);
   progress.stage("framing");
   s.light = choose_light(*s.scene, s.surface, s.camera, c.light);
   progress.stage("light");
@@ -400,7 +402,9 @@ Report render_painting(const RenderRequest& rq) {
   paint.base = std::move(base.base);
   const double horizon = horizon_row(skyline(g));
   {
-    const Image<uint8_t> beyond = beyond_terrain(g, horizon);
+    // In a filled frame whatever shows no terrain is sky (a sloping skyline's wedge too).
+    const Image<uint8_t> beyond =
+        s.frame_filled ? Image<uint8_t>(g.width, g.height, 0) : beyond_terrain(g, horizon);
     paint.sky = sky(s.camera, c.base.sky, horizon, beyond);
     if (exact16) under_sky(base.exact, paint.sky, c.base.sky, horizon, beyond);
   }

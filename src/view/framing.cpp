@@ -48,12 +48,16 @@ struct Crop {
 };
 
 // The crop of width s starting at column x0, placed so the horizon (the median top of its
-// columns) sits `sky_band` of its height below its top; nullopt unless its borders, one probe
-// cell outside, are terrain all along (the margin covers the probe's coarseness).
-std::optional<Crop> place(const Probe& p, int x0, int s, double sky_band, std::vector<int>& tops) {
+// columns, or with `lowest` the lowest: a skyline that slopes, as a rotated outline's far edge
+// does) sits `sky_band` of its height below its top; nullopt unless its borders, one probe cell
+// outside, are terrain all along (the margin covers the probe's coarseness).
+std::optional<Crop> place(const Probe& p, int x0, int s, double sky_band, bool lowest,
+                          std::vector<int>& tops) {
   tops.assign(p.top.begin() + x0, p.top.begin() + x0 + s);
-  std::nth_element(tops.begin(), tops.begin() + long(tops.size() / 2), tops.end());
-  const int horizon = tops[tops.size() / 2];
+  const int horizon = lowest ? *std::max_element(tops.begin(), tops.end()) : [&] {
+    std::nth_element(tops.begin(), tops.begin() + long(tops.size() / 2), tops.end());
+    return tops[tops.size() / 2];
+  }();
   if (horizon >= p.h) return {};
   const double hs = double(s) * p.h / p.w;
   const double y0 = horizon - sky_band * hs;
@@ -101,14 +105,19 @@ std::optional<Camera> fill_frame(const Camera& whole, const TerrainAt& terrain_a
   std::vector<int> tops;
   std::vector<Crop> feasible;
   // The widest crops (down to 90 % of the widest that fits).
+  // A level skyline first; a sloping one (the far edge of a rotated outline) by its lowest
+  // point, so the sides below it are terrain and the slope lies in the sky band.
   int widest = 0;
-  for (int s = p.w - 2; s >= p.w / 10; s -= std::max(1, p.w / 200)) {
-    if (widest > 0 && s < 0.9 * widest) break;
-    for (int x0 = 1; x0 + s < p.w; ++x0)
-      if (const auto c = place(p, x0, s, sky_band, tops)) {
-        widest = std::max(widest, s);
-        feasible.push_back(*c);
-      }
+  for (bool lowest : {false, true}) {
+    if (!feasible.empty()) break;
+    for (int s = p.w - 2; s >= p.w / 10; s -= std::max(1, p.w / 200)) {
+      if (widest > 0 && s < 0.9 * widest) break;
+      for (int x0 = 1; x0 + s < p.w; ++x0)
+        if (const auto c = place(p, x0, s, sky_band, lowest, tops)) {
+          widest = std::max(widest, s);
+          feasible.push_back(*c);
+        }
+    }
   }
   if (feasible.empty()) return {};
   const double sub_x = subject ? subject->first * p.w / whole.width : -1;
