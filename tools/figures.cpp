@@ -9,6 +9,7 @@
 //                     above it
 //   far_near_contrast local L* contrast (std in 9x9 windows of terrain pixels), farthest 15 % of
 //                     terrain by depth over the nearest 30 %
+//   terrain_share     share of the picture's pixels that show terrain
 //   texture.CLASS     high-pass L* std (pixel minus its 7x7 mean) over the class's pixels in
 //                     final.png, divided by the same in base.png
 //
@@ -168,8 +169,10 @@ int main(int argc, char** argv) {
 
   // Texture per class.
   const std::vector<double> Lb = lightness(base);
-  std::printf("{\"frame_fill\": %.3f, \"horizon_delta_e\": %.2f, \"far_near_contrast\": %.3f",
-              frame_fill, nde ? de / nde : 0.0, contrast);
+  std::printf(
+      "{\"frame_fill\": %.3f, \"horizon_delta_e\": %.2f, \"far_near_contrast\": %.3f, "
+      "\"terrain_share\": %.3f",
+      frame_fill, nde ? de / nde : 0.0, contrast, double(ds.size()) / (double(w) * h));
   const char* names[] = {"none", "water", "snow", "rock", "evergreen", "deciduous", "grass"};
   for (int k = 1; k < 7; ++k) {
     std::vector<uint8_t> mask(size_t(w) * h, 0);
