@@ -320,6 +320,7 @@ struct StrokeLayer {
   Image<Rgba8> layer;
   size_t count = 0;     // strokes with a visible run
   double coverage = 0;  // share of the class's pixels under a stroke
+  double mean_visible_length_px = 0;
 };
 
 // Cliff or snow strokes (§4.3): records along the fall lines, then painted.
@@ -330,7 +331,8 @@ StrokeLayer cliff_or_snow(Class k, const FallLines& lines, const FallField& fiel
   const StrokeSet set = skeletal_strokes(k, lines, field, g, tones.tone, depth01, b.size(),
                                          c.stroke_colors[size_t(k)],
                                          k == Class::rock ? c.rock : c.snow, c.base.haze(), c.seed);
-  StrokeLayer out{paint_strokes(set.strokes, b, g.width, g.height), set.strokes.size(), 0};
+  StrokeLayer out{paint_strokes(set.strokes, b, g.width, g.height), set.strokes.size(), 0,
+                  mean_visible_length_px(set.strokes)};
   out.coverage = coverage(out.layer, class_mask(g.flags, classes, k));
   return out;
 }
@@ -340,7 +342,8 @@ StrokeLayer water_layer(const GBuffer& g, const Image<Class>& classes, const Ima
                         const WaterOptions& o, uint64_t seed) {
   const StrokeSet set = water_strokes(g, classes, sky, o, seed);
   const Image<uint8_t> mask = class_mask(g.flags, classes, Class::water);
-  StrokeLayer out{paint_water(set.strokes, mask), set.strokes.size(), 0};
+  StrokeLayer out{paint_water(set.strokes, mask), set.strokes.size(), 0,
+                  mean_visible_length_px(set.strokes)};
   out.coverage = coverage(out.layer, mask);
   return out;
 }
@@ -459,9 +462,10 @@ Report render_painting(const RenderRequest& rq) {
   j["tones"] = tone_report(tones.stats);
   j["fall_lines"] = fall_line_report(lines);
   j["trees"] = forest_report(seeds.size(), forest);
-  j["strokes"] = {{"rock", stroke_report(rock.count, rock.coverage)},
-                  {"snow", stroke_report(snow.count, snow.coverage)},
-                  {"water", stroke_report(water.count, water.coverage)}};
+  j["strokes"] = {
+      {"rock", stroke_report(rock.count, rock.coverage, rock.mean_visible_length_px)},
+      {"snow", stroke_report(snow.count, snow.coverage, snow.mean_visible_length_px)},
+      {"water", stroke_report(water.count, water.coverage, water.mean_visible_length_px)}};
   return finish_report(std::move(j), rq, c.seed, progress);
 }
 

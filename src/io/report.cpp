@@ -98,8 +98,10 @@ Json forest_report(size_t trees, const ForestStats& f) {
           {"jittered_density_cv", num(f.jittered_density_cv)}};
 }
 
-Json stroke_report(size_t count, double coverage) {
-  return {{"count", int64_t(count)}, {"coverage", num(coverage)}};
+Json stroke_report(size_t count, double coverage, double mean_visible_length_px) {
+  return {{"count", int64_t(count)},
+          {"coverage", num(coverage)},
+          {"mean_visible_length_px", num(mean_visible_length_px)}};
 }
 
 Json timing_report(const std::vector<std::pair<std::string, double>>& stages, double total) {

@@ -24,7 +24,7 @@ Json tone_report(const ToneStats& stats);
 Json fall_line_report(const FallLines& lines);
 Json forest_report(size_t trees, const ForestStats& stats);
 // count and coverage of one stroke layer
-Json stroke_report(size_t count, double coverage);
+Json stroke_report(size_t count, double coverage, double mean_visible_length_px);
 Json timing_report(const std::vector<std::pair<std::string, double>>& stages, double total);
 
 // The human summary `panomap info` prints.

@@ -204,6 +204,21 @@ StrokeSet water_strokes(const GBuffer& g, const Image<Class>& classes, const Ima
   return out;
 }
 
+double mean_visible_length_px(const std::vector<Stroke>& strokes) {
+  double total = 0;
+  int64_t n = 0;
+  for (const Stroke& st : strokes) {
+    double len = 0;
+    for (auto [first, last] : st.runs)
+      for (uint32_t k = first + 1; k < last && k < st.path.size(); ++k)
+        len += std::hypot(st.path[k].x - st.path[k - 1].x, st.path[k].y - st.path[k - 1].y);
+    if (st.runs.empty()) continue;
+    total += len;
+    ++n;
+  }
+  return n ? total / double(n) : 0;
+}
+
 void declare_keys(Keys& keys, Class cls, StrokeOptions& o, std::vector<std::string>& brushes,
                   Palette& colors) {
   const std::string n(class_name(cls));

@@ -29,6 +29,11 @@ struct StrokeOptions {
 // and the stroke's width and bent along the path (paint_strokes). Colour from the path
 // origin's tone, light or shade (g) and distance; brush, width and darkening keyed to the id.
 // No strokes without brushes (brush_count 0).
+// The mean length, in pixels along the path, of what each stroke shows: the sum of its visible
+// runs' lengths over the strokes with any (issue "Brushwork that reads": long strokes read as
+// strokes, specks do not). 0 without strokes.
+double mean_visible_length_px(const std::vector<Stroke>& strokes);
+
 StrokeSet skeletal_strokes(Class cls, const FallLines& lines, const FallField& field,
                            const GBuffer& g, const Image<uint8_t>& tone,
                            const Image<float>& depth01, size_t brush_count, const Palette& colors,

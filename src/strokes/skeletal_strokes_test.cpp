@@ -116,6 +116,18 @@ TEST(SkeletalStrokes, RecordsHoldTheirVisibleRuns) {
   EXPECT_EQ(drawn_points, l.footprints.size());
 }
 
+// The visible length counts only the runs, along the path; strokes with no run are left out.
+TEST(SkeletalStrokes, MeanVisibleLengthCountsTheRunsOnly) {
+  Stroke a, b, hidden;
+  for (int k = 0; k < 11; ++k) a.path.push_back({float(k), 0});         // 10 px long
+  for (int k = 0; k < 21; ++k) b.path.push_back({0, float(k) * 1.5f});  // 30 px long
+  a.runs = {{0, 11}};
+  b.runs = {{0, 5}, {10, 21}};  // 4 + 10 steps of 1.5 px
+  hidden.path = a.path;
+  EXPECT_DOUBLE_EQ(mean_visible_length_px({a, b, hidden}), (10 + 21) / 2.0);
+  EXPECT_EQ(mean_visible_length_px({}), 0);
+}
+
 // A brush that is dense along its spine and fades across, so a stroke's direction shows.
 Brush ridge_brush() {
   Brush b;
