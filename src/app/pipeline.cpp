@@ -6,9 +6,11 @@
 #include <tbb/parallel_invoke.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <memory>
+#include <utility>
 
 #include "compose/color_transfer.h"
 #include "compose/composite.h"
@@ -295,6 +297,19 @@ void under_sky(Image<RgbaF>& exact, const Image<Rgba8>& sky_layer, const SkyOpti
   });
 }
 
+// The sky layer (§4.2) from the picture's horizon; with `exact`, the unquantised base is put
+// over the sky too. In a filled frame whatever shows no terrain is sky (a sloping skyline's
+// wedge too); otherwise what lies beyond the terrain is the style's outside (paper or sky).
+Image<Rgba8> sky_layer(const GBuffer& g, const Camera& camera, const SkyOptions& o,
+                       bool frame_filled, Image<RgbaF>* exact) {
+  const double horizon = horizon_row(skyline(g));
+  const Image<uint8_t> beyond =
+      frame_filled ? Image<uint8_t>(g.width, g.height, 0) : beyond_terrain(g, horizon);
+  Image<Rgba8> layer = sky(camera, o, horizon, beyond);
+  if (exact) under_sky(*exact, layer, o, horizon, beyond);
+  return layer;
+}
+
 // The paint layers (paper §4.4), bottom to top.
 struct PaintLayers {
   Image<Rgba8> sky, base, water, rock, snow, trees;
@@ -403,14 +418,7 @@ Report render_painting(const RenderRequest& rq) {
   const bool exact16 = paints_16_bit(rq);
   BaseLayer base = base_layer(g, classes, tones.tone, depth01, c.base, exact16);
   paint.base = std::move(base.base);
-  const double horizon = horizon_row(skyline(g));
-  {
-    // In a filled frame whatever shows no terrain is sky (a sloping skyline's wedge too).
-    const Image<uint8_t> beyond =
-        s.frame_filled ? Image<uint8_t>(g.width, g.height, 0) : beyond_terrain(g, horizon);
-    paint.sky = sky(s.camera, c.base.sky, horizon, beyond);
-    if (exact16) under_sky(base.exact, paint.sky, c.base.sky, horizon, beyond);
-  }
+  paint.sky = sky_layer(g, s.camera, c.base.sky, s.frame_filled, exact16 ? &base.exact : nullptr);
   progress.stage("base");
   if (layers)
     write_gbuffer_layers(rq.layers_dir, g, std::move(g.normal), classes, tones.tone, depth01);
@@ -444,17 +452,14 @@ Report render_painting(const RenderRequest& rq) {
     transfer_colors(paint.in_order(), target, c.transfer_space);
     progress.stage("color_transfer");
   }
-  Image<Rgb16> final16;
-  if (exact16) {
-    final16 = composite16(base.exact, {&paint.water, &paint.rock, &paint.snow, &paint.trees});
-    base.exact = {};
-  }
+  if (exact16)  // the 16-bit painting first, so its float base is freed before the 8-bit one
+    write_rgb16(rq.output,
+                composite16(std::exchange(base.exact, {}),
+                            {&paint.water, &paint.rock, &paint.snow, &paint.trees}),
+                rq.dpi);
   const Image<Rgba8> final_img = compose(paint, layers);
   progress.stage("compose");
-  if (exact16)
-    write_rgb16(rq.output, final16, rq.dpi);
-  else if (!rq.output.empty())
-    write_rgba(rq.output, final_img, false, rq.dpi);
+  if (!exact16 && !rq.output.empty()) write_rgba(rq.output, final_img, false, rq.dpi);
   if (layers) write_paint_layers(rq.layers_dir, paint.named(), final_img, lines, seeds, c.seed);
   progress.stage("write");
   Json j = view_report(s.terrain, s.camera, s.light.light, shade_fraction(g.flags));

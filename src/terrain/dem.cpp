@@ -281,6 +281,39 @@ void crop_and_fill(const Heights& hs, const std::array<double, 6>& gt, const Dem
   t.classes = Image<Class>(cw, ch, Class::none);
 }
 
+// Which value is nodata: --nodata over what the file declares; with neither, an undeclared
+// sentinel, taken with one warning. Either way through an in-memory VRT (`keep` holds it): the
+// file is never written. When `scanned`, the source's nodata share and the first value that
+// cannot be a height are checked here, before any resampling mixes them in.
+GDALDataset* settle_nodata(GDALDataset* src, const HeightScale& vertical, const DemOptions& options,
+                           bool scanned, const std::string& path, Terrain& t, DatasetPtr& keep) {
+  auto set_nodata = [&](double v, const char* origin) {
+    t.nodata_value = fmt::format("{:g} ({})", v, origin);
+    keep = with_nodata(src, v, path);
+    src = keep.get();
+  };
+  int declared = 0;
+  const double v = src->GetRasterBand(1)->GetNoDataValue(&declared);
+  if (declared) t.nodata_value = fmt::format("{:g} (declared)", v);
+  if (options.nodata) set_nodata(*options.nodata, "--nodata");
+  if (!scanned) return src;
+  SourceScan sc = scan_source(src->GetRasterBand(1), vertical, path);
+  src->GetRasterBand(1)->GetNoDataValue(&declared);
+  if (const auto sentinel = declared ? std::nullopt : undeclared_nodata(sc)) {
+    spdlog::warn(
+        "{}: the raster declares no nodata value and {} taken as nodata (give --nodata VALUE if "
+        "another value marks missing data)",
+        path,
+        *sentinel == 0 ? fmt::format("a block of 0 lines its edge; 0 is")
+                       : fmt::format("holds {:g}; it is", *sentinel));
+    set_nodata(*sentinel, "undeclared sentinel");
+    sc = scan_source(src->GetRasterBand(1), vertical, path);
+  }
+  if (sc.bad) check_height(sc.bad_value, vertical, path, sc.bad->first, sc.bad->second);
+  t.nodata_fraction = double(sc.missing) / double(sc.cells);
+  return src;
+}
+
 }  // namespace
 
 Terrain load_dem(const std::string& path, const DemOptions& options) {
@@ -320,39 +353,9 @@ Terrain load_dem(const std::vector<std::string>& paths, const DemOptions& option
         path, src->GetRasterCount(), src->GetRasterCount() == 1 ? "" : "s",
         band->GetColorTable() ? " with a palette" : ""));
   const HeightScale vertical = height_scale(band, path, t);
-  // --nodata overrides what the file declares; an undeclared sentinel is taken as nodata with
-  // one warning. Either way through an in-memory VRT: the file is never written.
-  DatasetPtr renodata;
-  auto set_nodata = [&](double v, const char* origin) {
-    t.nodata_value = fmt::format("{:g} ({})", v, origin);
-    renodata = with_nodata(src, v, path);
-    src = renodata.get();
-    band = src->GetRasterBand(1);
-  };
-  {
-    int declared = 0;
-    const double v = band->GetNoDataValue(&declared);
-    if (declared) t.nodata_value = fmt::format("{:g} (declared)", v);
-  }
-  if (options.nodata) set_nodata(*options.nodata, "--nodata");
+  DatasetPtr renodata;  // the source with its nodata value set, when it needed one
   const bool scanned = source_cells <= options.max_cells;
-  if (scanned) {
-    SourceScan sc = scan_source(band, vertical, path);
-    int declared = 0;
-    band->GetNoDataValue(&declared);
-    if (const auto v = declared ? std::nullopt : undeclared_nodata(sc)) {
-      spdlog::warn(
-          "{}: the raster declares no nodata value and {} taken as nodata (give --nodata VALUE "
-          "if another value marks missing data)",
-          path,
-          *v == 0 ? fmt::format("a block of 0 lines its edge; 0 is")
-                  : fmt::format("holds {:g}; it is", *v));
-      set_nodata(*v, "undeclared sentinel");
-      sc = scan_source(band, vertical, path);
-    }
-    if (sc.bad) check_height(sc.bad_value, vertical, path, sc.bad->first, sc.bad->second);
-    t.nodata_fraction = double(sc.missing) / double(sc.cells);
-  }
+  src = settle_nodata(src, vertical, options, scanned, path, t, renodata);
 
   const Grid grid = georeferenced ? metric_grid(src, in.coverage.get(), gt, srs, t, options, path)
                                   : pixel_size_grid(src, in.coverage.get(), t, options, path);
