@@ -10,6 +10,7 @@
 //   far_near_contrast local L* contrast (std in 9x9 windows of terrain pixels), farthest 15 % of
 //                     terrain by depth over the nearest 30 %
 //   terrain_share     share of the picture's pixels that show terrain
+//   snow_shade_b      mean CIELAB b* of snow pixels in shade in final.png (bluish: below 0)
 //   texture.CLASS     high-pass L* std (pixel minus its 7x7 mean) over the class's pixels in
 //                     final.png, divided by the same in base.png
 //
@@ -97,6 +98,7 @@ int main(int argc, char** argv) {
   const std::string dir = argv[1];
   const Plane depth = read(dir + "/depth.tif"), cls = read(dir + "/class.tif");
   const Plane fin = read(dir + "/final.png"), base = read(dir + "/base.png");
+  const Plane shade = read(dir + "/shade.png");  // 80/255 in shade, 1 in light, 0 sky
   const int w = depth.w, h = depth.h;
   auto terrain = [&](int x, int y) { return depth.at(x, y) > 0; };
 
@@ -185,6 +187,15 @@ int main(int argc, char** argv) {
     const double tb = highpass_std(Lb, w, h, mask, 7), tf = highpass_std(L, w, h, mask, 7);
     std::printf(", \"texture_%s\": %.3f", names[k], tb > 0 ? tf / tb : 0.0);
   }
+  double b_sum = 0;
+  int64_t b_n = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (terrain(x, y) && int(std::lround(cls.at(x, y) * 255)) == 2 && shade.at(x, y) < 0.5f) {
+        b_sum += lab(fin.at(x, y, 0), fin.at(x, y, 1), fin.at(x, y, 2))[2];
+        ++b_n;
+      }
+  if (b_n >= 100) std::printf(", \"snow_shade_b\": %.2f", b_sum / double(b_n));
   std::printf("}\n");
   return 0;
 }
