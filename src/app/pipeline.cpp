@@ -101,10 +101,7 @@ double available_memory_bytes() {
 // A .tif painting is composed in float and written with 16 bits a channel, unless a colour
 // transfer (which maps 8-bit layers) recolours it.
 bool paints_16_bit(const RenderRequest& rq) {
-  std::string ext = std::filesystem::path(rq.output).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-  return (ext == ".tif" || ext == ".tiff") && rq.color_target.empty() &&
-         rq.config.transfer_target.empty();
+  return is_tiff(rq.output) && rq.color_target.empty() && rq.config.transfer_target.empty();
 }
 
 // Memory guard: an InputError naming --size before anything big is allocated.
@@ -290,8 +287,8 @@ void under_sky(Image<RgbaF>& exact, const Image<Rgba8>& sky_layer, const SkyOpti
     for (int x = 0; x < exact.width(); ++x) {
       RgbaF& p = exact(x, y);
       if (p.a >= 1) continue;
-      const RgbaF s =
-          o.image.empty() ? RgbaF{grad.at(y, beyond(x, y) != 0), 1.0f} : to_rgbaf(sky_layer(x, y));
+      const RgbaF s = o.image.empty() ? RgbaF{grad.at(y, !beyond.empty() && beyond(x, y)), 1.0f}
+                                      : to_rgbaf(sky_layer(x, y));
       p = over(p, s);
     }
   });
@@ -303,8 +300,7 @@ void under_sky(Image<RgbaF>& exact, const Image<Rgba8>& sky_layer, const SkyOpti
 Image<Rgba8> sky_layer(const GBuffer& g, const Camera& camera, const SkyOptions& o,
                        bool frame_filled, Image<RgbaF>* exact) {
   const double horizon = horizon_row(skyline(g));
-  const Image<uint8_t> beyond =
-      frame_filled ? Image<uint8_t>(g.width, g.height, 0) : beyond_terrain(g, horizon);
+  const Image<uint8_t> beyond = frame_filled ? Image<uint8_t>() : beyond_terrain(g, horizon);
   Image<Rgba8> layer = sky(camera, o, horizon, beyond);
   if (exact) under_sky(*exact, layer, o, horizon, beyond);
   return layer;

@@ -76,6 +76,11 @@ void write_oiio(const std::string& path, int w, int h, int nch, OIIO::TypeDesc t
 
 }  // namespace
 
+bool is_tiff(const std::string& path) {
+  const std::string ext = lower_ext(path);
+  return ext == ".tif" || ext == ".tiff";
+}
+
 void check_output_path(const std::string& path) {
   if (path.empty()) throw InputError("output path is empty");
   fs::path p(path);
@@ -124,9 +129,7 @@ void write_rgba(const std::string& path, const Image<Rgba8>& img, bool with_alph
 }
 
 void write_rgb16(const std::string& path, const Image<Rgb16>& img, double dpi) {
-  const std::string ext = lower_ext(path);
-  if (ext != ".tif" && ext != ".tiff")
-    throw InputError(path + ": 16-bit paintings are written as .tif");
+  if (!is_tiff(path)) throw InputError(path + ": 16-bit paintings are written as .tif");
   write_oiio(path, img.width(), img.height(), 3, OIIO::TypeDesc::UINT16, img.data(),
              OIIO::TypeDesc::UINT16, dpi);
 }

@@ -15,6 +15,9 @@ namespace panomap {
 // expensive work starts. Throws InputError naming the path.
 void check_output_path(const std::string& path);
 
+// Whether `path` names a TIFF (.tif or .tiff, any case).
+bool is_tiff(const std::string& path);
+
 // PNG (8-bit) or TIFF (16-bit container) by extension; RGB or RGBA; dpi > 0 is written as
 // the file's resolution (PNG pHYs, TIFF XResolution/YResolution in inches).
 void write_rgba(const std::string& path, const Image<Rgba8>& img, bool with_alpha, double dpi = 0);

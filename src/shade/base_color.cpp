@@ -190,7 +190,7 @@ Image<Rgba8> sky(const Camera& cam, const SkyOptions& o, double horizon,
   const SkyGradient grad = sky_gradient(o, horizon);
   tbb::parallel_for(0, cam.height, [&](int y) {
     const Rgba8 c = to_rgba8(grad.at(y, false), 1.0f), off = to_rgba8(grad.at(y, true), 1.0f);
-    for (int x = 0; x < cam.width; ++x) out(x, y) = beyond(x, y) ? off : c;
+    for (int x = 0; x < cam.width; ++x) out(x, y) = !beyond.empty() && beyond(x, y) ? off : c;
   });
   return out;
 }

@@ -65,7 +65,8 @@ Image<float> silhouettes(const GBuffer& g, const SilhouetteOptions& options, dou
 // Sky layer, opaque everywhere: a gradient from the horizon colour at `horizon_row` (the top
 // of the terrain in the picture) to the zenith colour at the top edge, or the user's image
 // resized to cover the picture. The view looks down, so rows, not ray elevations, carry it.
-// Where `beyond` is set it is `options.outside`: paper, or the gradient mirrored.
+// Where `beyond` is set it is `options.outside`: paper, or the gradient mirrored (an empty
+// `beyond`: nothing lies beyond the terrain).
 Image<Rgba8> sky(const Camera& camera, const SkyOptions& options, double horizon_row,
                  const Image<uint8_t>& beyond);
 

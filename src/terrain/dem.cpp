@@ -113,25 +113,21 @@ SourceScan scan_source(GDALRasterBand* band, const HeightScale& hs, const std::s
         ++sc.missing;
         continue;
       }
-      if (has_nodata) {
-        if (!sc.bad && (!std::isfinite(v) || std::abs(hs.metres(v)) > kMaxAbsHeight)) {
-          sc.bad = {x, y};
-          sc.bad_value = v;
-        }
-        continue;
-      }
-      const bool edge = x == 0 || y == 0 || x == w - 1 || y == h - 1;
-      sc.edge_cells += edge;
-      if (v == 0) {
-        ++sc.zeros;
-        sc.edge_zeros += edge;
-      }
+      // Sentinels are looked for only where the file declares no nodata value.
       bool sentinel = false;
-      for (size_t k = 0; k < std::size(kSentinels); ++k)
-        if (v == kSentinels[k] || float(v) == float(kSentinels[k])) {
-          ++sc.sentinel[k];
-          sentinel = true;
+      if (!has_nodata) {
+        const bool edge = x == 0 || y == 0 || x == w - 1 || y == h - 1;
+        sc.edge_cells += edge;
+        if (v == 0) {
+          ++sc.zeros;
+          sc.edge_zeros += edge;
         }
+        for (size_t k = 0; k < std::size(kSentinels); ++k)
+          if (float(v) == float(kSentinels[k])) {
+            ++sc.sentinel[k];
+            sentinel = true;
+          }
+      }
       if (!sentinel && !sc.bad && (!std::isfinite(v) || std::abs(hs.metres(v)) > kMaxAbsHeight)) {
         sc.bad = {x, y};
         sc.bad_value = v;
