@@ -22,6 +22,8 @@ find_package(TBB REQUIRED)
 # (iconvert, oiiotool, ...) and fails when openimageio-tools is not installed.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# Names on the map: Pango shapes the text (HarfBuzz, fontconfig), Cairo draws it.
+pkg_check_modules(PANGOCAIRO REQUIRED IMPORTED_TARGET pangocairo cairo)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
@@ -67,6 +69,7 @@ target_compile_definitions(panomap_lib PUBLIC PANOMAP_VERSION="${PROJECT_VERSION
                            PANOMAP_INSTALL_BINDIR="${CMAKE_INSTALL_BINDIR}"
                            PANOMAP_INSTALL_DATADIR="${CMAKE_INSTALL_DATADIR}/panomap")
 target_link_libraries(panomap_lib PUBLIC GDAL::GDAL embree TBB::tbb PkgConfig::OIIO
+                      PkgConfig::PANGOCAIRO
                       tomlplusplus::tomlplusplus CLI11::CLI11 spdlog::spdlog
                       nlohmann_json::nlohmann_json
                       PRIVATE panomap_warnings panomap_sanitize)
@@ -136,6 +139,8 @@ set(CPACK_DEBIAN_PACKAGE_DESCRIPTION
     "Paints panorama maps in the manner of Heinrich Berann and James Niehues from GIS data\n(Bratkova, Shirley and Thompson, Expressive rendering of mountainous terrain).")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# The label fonts (the libraries come from shlibdeps): Latin, Greek, Cyrillic and CJK.
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "fonts-noto-core, fonts-noto-cjk")
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_PACKAGE_INSTALL_DIRECTORY panomap)
 set(CPACK_STRIP_FILES ON)

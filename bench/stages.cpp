@@ -1,5 +1,6 @@
 // Per-stage benchmarks on the Rainier DEM (1201 x 1201) at 5284 x 3587:
-// BVH + G-buffer (target <= 5 s), base shading (<= 0.5 s), fall lines (<= 3 s), and kernels.
+// BVH + G-buffer (target <= 5 s), base shading (<= 0.5 s), fall lines (<= 3 s), names for 500
+// features (<= 0.3 s), and kernels.
 #include <benchmark/benchmark.h>
 #include <spdlog/spdlog.h>
 
@@ -9,6 +10,8 @@
 #include "app/config.h"
 #include "bench_util.h"
 #include "compose/composite.h"
+#include "core/hash.h"
+#include "labels/labels.h"
 #include "render/render.h"
 #include "render/scene.h"
 #include "shade/base_color.h"
@@ -24,6 +27,7 @@ struct Poster {
   Camera camera;
   Light light;
   GBuffer g;
+  std::unique_ptr<TerrainScene> scene;
   Config config = default_config();
   Poster() {
     spdlog::set_level(spdlog::level::warn);
@@ -31,9 +35,9 @@ struct Poster {
     classify(terrain, config.classify);
     surface = build_surface(terrain, config.surface);
     camera = make_camera(surface, 5284, 3587, config.camera);
-    TerrainScene scene(surface);
-    light = choose_light(scene, surface, camera, config.light).light;
-    g = render(scene, surface, camera, light, config.render, config.seed);
+    scene = std::make_unique<TerrainScene>(surface);
+    light = choose_light(*scene, surface, camera, config.light).light;
+    g = render(*scene, surface, camera, light, config.render, config.seed);
   }
 };
 Poster& poster() {
@@ -76,6 +80,32 @@ void BM_FallLines(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_FallLines)->Unit(benchmark::kMillisecond)->Apply(panomap::bench::median_of_3);
+
+// The labels stage for 500 features spread over the DEM: visibility rays, shaping, placement
+// and the painted layer.
+void BM_Labels500(benchmark::State& state) {
+  Poster& p = poster();
+  Config c = p.config;
+  c.width = p.camera.width;
+  c = at_output_size(c);
+  std::vector<LabelFeature> f(500);
+  for (size_t k = 0; k < f.size(); ++k) {
+    f[k].name = "Summit " + std::to_string(k);
+    f[k].kind = LabelKind(k % 7);
+    f[k].ele_m = 1000 + double(k);
+    f[k].gx = hash_float(1, k, 0) * float(p.surface.width - 1);
+    f[k].gy = hash_float(1, k, 1) * float(p.surface.height - 1);
+  }
+  const double px_per_pt = 300.0 / 72.0 * p.camera.width / kReferenceWidth;
+  for (auto _ : state) {
+    const auto anchors = label_anchors(f, p.surface, *p.scene, p.camera, c.labels.anchors);
+    const LabelResult r =
+        place_names(f, anchors, c.labels, p.camera.width, p.camera.height, px_per_pt);
+    Image<Rgba8> layer = paint_labels(r.records, p.camera.width, p.camera.height);
+    benchmark::DoNotOptimize(layer.data());
+  }
+}
+BENCHMARK(BM_Labels500)->Unit(benchmark::kMillisecond)->Apply(panomap::bench::median_of_3);
 
 void BM_Composite(benchmark::State& state) {
   Image<Rgba8> a(5284, 3587, Rgba8{10, 20, 30, 255}), b(5284, 3587, Rgba8{200, 100, 0, 128});

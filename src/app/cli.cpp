@@ -108,8 +108,8 @@ std::array<double, 4> parse_crop(const std::string& s) {
 struct Flags {
   std::vector<std::string> dem;
   std::string landcover, style = "berann", scene, size, crop, crop_crs = "lonlat", output, layers,
-                         stats, color_target;
-  std::vector<std::string> sets;
+                         stats, color_target, labels_lang;
+  std::vector<std::string> sets, labels;
   // Numbers are kept as text and parsed strictly (whole, finite, in range, no overflow).
   std::string seed, threads, dem_max, pixel_size, max_memory, nodata, print, dpi;
   bool quiet = false, preview = false;
@@ -194,6 +194,10 @@ RenderRequest make_request(const Flags& f, bool for_render) {
     rq.layers_dir = f.layers;
     rq.stats_path = f.stats;
     rq.color_target = f.color_target;
+    rq.labels = f.labels;
+    rq.labels_lang = f.labels_lang;
+    if (!f.labels_lang.empty() && f.labels.empty())
+      throw InputError("--labels-lang " + f.labels_lang + ": give --labels FILE too");
     if (!f.max_memory.empty())
       rq.max_memory_gb = positive_flag("--max-memory", f.max_memory, 1e6, "GB");
   }
@@ -207,6 +211,11 @@ CLI::App* add_render(CLI::App& app, Flags& f) {
   render->add_option("-o,--output", f.output, "output painting (.png 8-bit or .tif 16-bit)");
   render->add_option("--seed", f.seed, "seed of every random choice");
   render->add_option("--layers", f.layers, "folder for the layer files and G-buffer channels");
+  render->add_option("--labels", f.labels,
+                     "names to paint: a vector file (GeoJSON, GeoPackage, shapefile, KML, CSV "
+                     "with lon/lat), or auto for the DEM's prominent summits; repeatable");
+  render->add_option("--labels-lang", f.labels_lang,
+                     "language of the names: prefer the name:LANG field (e.g. en, de)");
   render->add_option("--stats", f.stats, "write a JSON report (docs/stats.schema.json)");
   render->add_option("--color-target", f.color_target,
                      "painting whose colours to transfer (Reinhard)");

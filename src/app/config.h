@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "compose/color_transfer.h"
+#include "labels/labels.h"
 #include "render/render.h"
 #include "shade/base_color.h"
 #include "strokes/fall_lines.h"
@@ -43,6 +44,7 @@ struct Config {
   WaterOptions water;
   TransferSpace transfer_space = TransferSpace::lab;
   std::string transfer_target;
+  LabelOptions labels;
   int width = 1920, height = 1300;
   uint64_t seed = 1;
 };

@@ -135,6 +135,12 @@ struct KeyNames : Keys {
                  std::function<size_t()>, std::string, std::string) override {
     names.push_back(k);
   }
+  void text(const std::string& k, std::string&, std::string, std::string) override {
+    names.push_back(k);
+  }
+  void boolean(const std::string& k, bool&, std::string, std::string) override {
+    names.push_back(k);
+  }
 };
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include "io/layers.h"
 #include "io/progress.h"
 #include "io/report.h"
+#include "labels/labels.h"
 #include "render/render.h"
 #include "render/scene.h"
 #include "shade/base_color.h"
@@ -141,6 +142,8 @@ void check_no_clash(const RenderRequest& rq) {
   for (const auto& d : rq.dem) inputs.push_back({"the input DEM", d});
   if (!rq.landcover.empty()) inputs.push_back({"the --landcover file", rq.landcover});
   if (!rq.color_target.empty()) inputs.push_back({"the --color-target image", rq.color_target});
+  for (const auto& l : rq.labels)
+    if (l != "auto") inputs.push_back({"the --labels file", l});
   if (!rq.output.empty()) outputs.push_back({"-o", rq.output});
   if (!rq.stats_path.empty()) outputs.push_back({"--stats", rq.stats_path});
   if (!rq.layers_dir.empty())
@@ -178,6 +181,7 @@ struct Prepared {
   std::unique_ptr<TerrainScene> scene;
   LightChoice light;
   bool frame_filled = false;  // cropped to the terrain: nothing lies beyond it in the picture
+  std::vector<LabelFeature> features;  // what --labels names
 };
 
 Terrain load_terrain(const RenderRequest& rq, Progress& progress) {
@@ -210,6 +214,23 @@ Terrain load_terrain(const RenderRequest& rq, Progress& progress) {
   return t;
 }
 
+// --labels: the features of each names file, and for "auto" the DEM's prominent summits, those
+// a named peak stands on left out (issue "Names on the map").
+std::vector<LabelFeature> label_features(const RenderRequest& rq, const Terrain& t) {
+  const LabelOptions& o = rq.config.labels;
+  std::vector<LabelFeature> named, automatic;
+  for (const std::string& path : rq.labels) {
+    if (path == "auto") {
+      if (automatic.empty()) automatic = automatic_summits(t, o.automatic, o.style.unit);
+      continue;
+    }
+    std::vector<LabelFeature> f =
+        read_label_features(path, t.georef, t.height.width(), t.height.height(), {rq.labels_lang});
+    named.insert(named.end(), std::make_move_iterator(f.begin()), std::make_move_iterator(f.end()));
+  }
+  return merge_summits(std::move(named), automatic, t.dx, t.dy, o.automatic.merge_m);
+}
+
 // The view (§4.1), cropped so the terrain fills the frame; nullopt when camera.fill < 1 or a
 // set camera.fov_deg keep the framing from the outline, or no crop fills the frame.
 std::optional<Camera> frame_filled(const TerrainScene& scene, const Surface& surface, int width,
@@ -236,6 +257,7 @@ Prepared prepare(const RenderRequest& rq, Progress& progress) {
   const Config& c = rq.config;
   Prepared s;
   s.terrain = load_terrain(rq, progress);
+  s.features = label_features(rq, s.terrain);
   SurfaceOptions so = c.surface;
   CameraOptions co = c.camera;
   co.heading_deg = c.heading_deg
@@ -306,20 +328,29 @@ Image<Rgba8> sky_layer(const GBuffer& g, const Camera& camera, const SkyOptions&
   return layer;
 }
 
-// The paint layers (paper §4.4), bottom to top.
+// The paint layers (paper §4.4), bottom to top, and the names over them.
 struct PaintLayers {
   Image<Rgba8> sky, base, water, rock, snow, trees;
+  Image<Rgba8> labels;  // empty unless names were asked for
+  // The painting's layers, which a colour transfer recolours (the names keep their colours).
   std::vector<Image<Rgba8>*> in_order() { return {&sky, &base, &water, &rock, &snow, &trees}; }
+  std::vector<Image<Rgba8>*> stack() {
+    std::vector<Image<Rgba8>*> all = in_order();
+    if (!labels.empty()) all.push_back(&labels);
+    return all;
+  }
   std::vector<PaintLayer> named() const {
-    return {{"sky", &sky},   {"base", &base}, {"water", &water},
-            {"rock", &rock}, {"snow", &snow}, {"trees", &trees}};
+    std::vector<PaintLayer> n{{"sky", &sky},   {"base", &base}, {"water", &water},
+                              {"rock", &rock}, {"snow", &snow}, {"trees", &trees}};
+    if (!labels.empty()) n.push_back({"labels", &labels});
+    return n;
   }
 };
 
 // The layers composited. Without layer files nobody needs the sky layer on its own, so the
 // painting is composed over it in place (no fresh poster-sized image).
 Image<Rgba8> compose(PaintLayers& paint, bool keep_layers) {
-  const std::vector<Image<Rgba8>*> all = paint.in_order();
+  const std::vector<Image<Rgba8>*> all = paint.stack();
   if (keep_layers) return composite({all.begin(), all.end()});
   Image<Rgba8> out = std::move(paint.sky);
   composite_over(out, {all.begin() + 1, all.end()});
@@ -357,6 +388,58 @@ StrokeLayer water_layer(const GBuffer& g, const Image<Class>& classes, const Ima
                   mean_visible_length_px(set.strokes)};
   out.coverage = coverage(out.layer, mask);
   return out;
+}
+
+// The stroke stages (§4.3), each a layer: fall lines, trees, cliff and snow strokes, water.
+struct Strokes {
+  FallLines lines;
+  std::vector<TreeSeed> seeds;
+  ForestStats forest;
+  Image<Rgba8> trees;
+  StrokeLayer rock, snow, water;
+};
+Strokes stroke_layers(GBuffer& g, const Image<Class>& classes, const ToneResult& tones,
+                      const Image<float>& depth01, const Image<Rgba8>& sky, const Camera& camera,
+                      int auto_radius, const Config& c, Progress& progress) {
+  Strokes st;
+  const FallField field =
+      fall_field(std::move(g.gradient), g, classes, or_auto(c.field_smoothing_px, auto_radius));
+  st.lines = fall_lines(field, std::move(g.elevation), g, fall_line_options(c));
+  progress.stage("fall_lines");
+  const Brushes brushes = load_style_brushes(c);
+  st.seeds = tree_seeds(st.lines, g, classes, tones.tone, depth01, c.trees);
+  st.trees = paint_trees(tree_records(st.seeds, depth01, brush_counts(brushes), c.stroke_colors,
+                                      c.trees, c.base.haze(), c.seed),
+                         brushes, g.width, g.height);
+  st.forest = forest_stats(st.seeds, g, classes, camera.focal_px, c.seed);
+  progress.stage("trees");
+  tbb::parallel_invoke(  // own layers and occupancy: they run side by side
+      [&] {
+        st.rock =
+            cliff_or_snow(Class::rock, st.lines, field, g, classes, tones, depth01, brushes, c);
+      },
+      [&] {
+        st.snow =
+            cliff_or_snow(Class::snow, st.lines, field, g, classes, tones, depth01, brushes, c);
+      });
+  progress.stage("strokes");
+  st.water = water_layer(g, classes, sky, c.water, c.seed);
+  progress.stage("water");
+  return st;
+}
+
+void add_stroke_reports(Json& j, const Strokes& st) {
+  j["fall_lines"] = fall_line_report(st.lines);
+  j["trees"] = forest_report(st.seeds.size(), st.forest);
+  auto one = [](const StrokeLayer& l) {
+    return stroke_report(l.count, l.coverage, l.mean_visible_length_px);
+  };
+  j["strokes"] = {{"rock", one(st.rock)}, {"snow", one(st.snow)}, {"water", one(st.water)}};
+}
+
+// The style's label sizes are points on a poster of the reference width at 300 dpi.
+double px_per_pt(int width) {
+  return 300.0 / 72.0 * width / kReferenceWidth;
 }
 
 // Reinhard transfer (§5): statistics of the composite against the target; the same
@@ -402,6 +485,9 @@ Report render_painting(const RenderRequest& rq) {
   const bool layers = !rq.layers_dir.empty();
   GBuffer g =
       render(*s.scene, s.surface, s.camera, s.light.light, with_normals(c.render, layers), c.seed);
+  // The names' anchors need the scene's rays, so they come before it is freed.
+  const std::vector<LabelAnchor> anchors =
+      label_anchors(s.features, s.surface, *s.scene, s.camera, c.labels.anchors);
   s.scene.reset();  // free the BVH before the stroke stages
   progress.stage("gbuffer");
   const int auto_radius = one_cell_px(s.camera, std::sqrt(s.terrain.dx * s.terrain.dy));
@@ -418,55 +504,37 @@ Report render_painting(const RenderRequest& rq) {
   progress.stage("base");
   if (layers)
     write_gbuffer_layers(rq.layers_dir, g, std::move(g.normal), classes, tones.tone, depth01);
-  const FallField field =
-      fall_field(std::move(g.gradient), g, classes, or_auto(c.field_smoothing_px, auto_radius));
-  const FallLines lines = fall_lines(field, std::move(g.elevation), g, fall_line_options(c));
-  progress.stage("fall_lines");
-  const Brushes brushes = load_style_brushes(c);
-  const std::vector<TreeSeed> seeds = tree_seeds(lines, g, classes, tones.tone, depth01, c.trees);
-  paint.trees = paint_trees(tree_records(seeds, depth01, brush_counts(brushes), c.stroke_colors,
-                                         c.trees, c.base.haze(), c.seed),
-                            brushes, g.width, g.height);
-  const ForestStats forest = forest_stats(seeds, g, classes, s.camera.focal_px, c.seed);
-  progress.stage("trees");
-  StrokeLayer rock, snow;  // own layers and occupancy: they run side by side
-  tbb::parallel_invoke(
-      [&] {
-        rock = cliff_or_snow(Class::rock, lines, field, g, classes, tones, depth01, brushes, c);
-      },
-      [&] {
-        snow = cliff_or_snow(Class::snow, lines, field, g, classes, tones, depth01, brushes, c);
-      });
-  paint.rock = std::move(rock.layer);
-  paint.snow = std::move(snow.layer);
-  progress.stage("strokes");
-  StrokeLayer water = water_layer(g, classes, paint.sky, c.water, c.seed);
-  paint.water = std::move(water.layer);
-  progress.stage("water");
+  Strokes st =
+      stroke_layers(g, classes, tones, depth01, paint.sky, s.camera, auto_radius, c, progress);
+  paint.trees = std::move(st.trees);
+  paint.rock = std::move(st.rock.layer);
+  paint.snow = std::move(st.snow.layer);
+  paint.water = std::move(st.water.layer);
   const std::string target = !rq.color_target.empty() ? rq.color_target : c.transfer_target;
   if (!target.empty()) {
     transfer_colors(paint.in_order(), target, c.transfer_space);
     progress.stage("color_transfer");
   }
-  if (exact16)  // the 16-bit painting first, so its float base is freed before the 8-bit one
-    write_rgb16(rq.output,
-                composite16(std::exchange(base.exact, {}),
-                            {&paint.water, &paint.rock, &paint.snow, &paint.trees}),
-                rq.dpi);
+  const LabelResult names =
+      place_names(s.features, anchors, c.labels, c.width, c.height, px_per_pt(c.width));
+  if (!s.features.empty()) paint.labels = paint_labels(names.records, c.width, c.height);
+  progress.stage("labels");
+  if (exact16) {  // the 16-bit painting first, so its float base is freed before the 8-bit one
+    std::vector<const Image<Rgba8>*> over{&paint.water, &paint.rock, &paint.snow, &paint.trees};
+    if (!paint.labels.empty()) over.push_back(&paint.labels);
+    write_rgb16(rq.output, composite16(std::exchange(base.exact, {}), over), rq.dpi);
+  }
   const Image<Rgba8> final_img = compose(paint, layers);
   progress.stage("compose");
   if (!exact16 && !rq.output.empty()) write_rgba(rq.output, final_img, false, rq.dpi);
-  if (layers) write_paint_layers(rq.layers_dir, paint.named(), final_img, lines, seeds, c.seed);
+  if (layers)
+    write_paint_layers(rq.layers_dir, paint.named(), final_img, st.lines, st.seeds, c.seed);
   progress.stage("write");
   Json j = view_report(s.terrain, s.camera, s.light.light, shade_fraction(g.flags));
   j["image"] = {{"width", c.width}, {"height", c.height}};
   j["tones"] = tone_report(tones.stats);
-  j["fall_lines"] = fall_line_report(lines);
-  j["trees"] = forest_report(seeds.size(), forest);
-  j["strokes"] = {
-      {"rock", stroke_report(rock.count, rock.coverage, rock.mean_visible_length_px)},
-      {"snow", stroke_report(snow.count, snow.coverage, snow.mean_visible_length_px)},
-      {"water", stroke_report(water.count, water.coverage, water.mean_visible_length_px)}};
+  add_stroke_reports(j, st);
+  if (!rq.labels.empty()) j["labels"] = label_report(s.features, anchors, names);
   return finish_report(std::move(j), rq, c.seed, progress);
 }
 

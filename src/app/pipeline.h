@@ -15,13 +15,15 @@ struct RenderRequest {
   std::string landcover;
   Config config = default_config();
   DemOptions dem_options;
-  std::string output;        // .png or .tif; empty = none
-  std::string layers_dir;    // --layers
-  std::string stats_path;    // --stats
-  std::string color_target;  // --color-target (overrides transfer.target)
-  int threads = 0;           // 0 = all cores
-  double max_memory_gb = 0;  // 0 = what the machine has
-  double dpi = 0;            // --dpi / --print: the painting's resolution, written into it
+  std::string output;               // .png or .tif; empty = none
+  std::string layers_dir;           // --layers
+  std::string stats_path;           // --stats
+  std::string color_target;         // --color-target (overrides transfer.target)
+  std::vector<std::string> labels;  // --labels: names files, or "auto" (the DEM's summits)
+  std::string labels_lang;          // --labels-lang: prefer name:<lang>
+  int threads = 0;                  // 0 = all cores
+  double max_memory_gb = 0;         // 0 = what the machine has
+  double dpi = 0;                   // --dpi / --print: the painting's resolution, written into it
   bool quiet = false;
 };
 

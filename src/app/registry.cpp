@@ -28,6 +28,7 @@ void declare_all(Keys& keys, Config& c) {
   declare_keys(keys, c.water);
   declare_keys(keys, c.landcover);
   declare_transfer_keys(keys, c.transfer_space, c.transfer_target);
+  declare_keys(keys, c.labels);
 }
 
 }  // namespace panomap::registry

@@ -279,6 +279,27 @@ class Registry : public Keys {
          }});
   }
 
+  void text(const std::string& key, std::string& ref, std::string section,
+            std::string meaning) override {
+    add({key, "text", "", section, meaning,
+         [&ref, key](const toml::node& n, const Origin& o) {
+           auto s = n.as_string();
+           if (!s) bad(o, key, "a string", n);
+           ref = s->get();
+         },
+         [&ref] { return "\"" + ref + "\""; }});
+  }
+  void boolean(const std::string& key, bool& ref, std::string section,
+               std::string meaning) override {
+    add({key, "boolean", "", section, meaning,
+         [&ref, key](const toml::node& n, const Origin& o) {
+           auto b = n.as_boolean();
+           if (!b) bad(o, key, "true or false", n);
+           ref = b->get();
+         },
+         [&ref] { return std::string(ref ? "true" : "false"); }});
+  }
+
  private:
   Config& c_;
   std::vector<Param> params_;

@@ -53,6 +53,11 @@ class Keys {
   // Stroke widths in pixels at the reference width (each a PixelScale::size).
   virtual void widths(const std::string& key, std::vector<double>& ref, std::string section,
                       std::string meaning) = 0;
+  // Free text (a font family, a language code).
+  virtual void text(const std::string& key, std::string& ref, std::string section,
+                    std::string meaning) = 0;
+  virtual void boolean(const std::string& key, bool& ref, std::string section,
+                       std::string meaning) = 0;
   // One of `names`; set(i) stores the i-th, get() says which is stored (or names.size()).
   virtual void choice_of(const std::string& key, std::vector<std::string> names,
                          std::function<void(size_t)> set, std::function<size_t()> get,
@@ -105,6 +110,8 @@ class PixelScaler : public Keys {
   void image_path(const std::string&, std::string&, std::string, std::string) override {}
   void choice_of(const std::string&, std::vector<std::string>, std::function<void(size_t)>,
                  std::function<size_t()>, std::string, std::string) override {}
+  void text(const std::string&, std::string&, std::string, std::string) override {}
+  void boolean(const std::string&, bool&, std::string, std::string) override {}
 
  private:
   double size(double px) const { return std::max(1.0, px * s_); }

@@ -54,11 +54,11 @@ void write_exr(const std::string& path, const GBuffer& g, const Image<Vec3>& nor
 
 const std::vector<std::string>& layer_file_names() {
   static const std::vector<std::string> names = {
-      "luminance.png",  "luminance.tif",     "normal.png",    "gradient.png", "gradient.tif",
-      "depth.png",      "depth.tif",         "class.png",     "class.tif",    "shade.png",
-      "tone.png",       "facing.tif",        "gbuffer.exr",   "sky.png",      "base.png",
-      "water.png",      "rock.png",          "snow.png",      "trees.png",    "final.png",
-      "fall_lines.png", "fall_lines_id.tif", "tree_seeds.csv"};
+      "luminance.png", "luminance.tif",  "normal.png",        "gradient.png",  "gradient.tif",
+      "depth.png",     "depth.tif",      "class.png",         "class.tif",     "shade.png",
+      "tone.png",      "facing.tif",     "gbuffer.exr",       "sky.png",       "base.png",
+      "water.png",     "rock.png",       "snow.png",          "trees.png",     "labels.png",
+      "final.png",     "fall_lines.png", "fall_lines_id.tif", "tree_seeds.csv"};
   return names;
 }
 

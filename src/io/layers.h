@@ -21,7 +21,8 @@ void write_gbuffer_layers(const std::string& dir, const GBuffer& g, Image<Vec3> 
                           const Image<Class>& classes, const Image<uint8_t>& tone,
                           const Image<float>& depth01);
 
-// The paint layers in painting order, with their names (sky base water rock snow trees).
+// The paint layers in painting order, with their names (sky base water rock snow trees, and
+// labels when names were asked for).
 struct PaintLayer {
   const char* name;
   const Image<Rgba8>* image;

@@ -104,6 +104,32 @@ Json stroke_report(size_t count, double coverage, double mean_visible_length_px)
           {"mean_visible_length_px", num(mean_visible_length_px)}};
 }
 
+Json label_report(const std::vector<LabelFeature>& features,
+                  const std::vector<LabelAnchor>& anchors, const LabelResult& names) {
+  Json out = Json::array();
+  for (size_t i = 0; i < features.size(); ++i) {
+    const LabelFeature& f = features[i];
+    const LabelAnchor& a = anchors[i];
+    const LabelStatus st = names.status[i];
+    const bool on_surface = a.distance_m > 0;
+    Json j = {{"name", f.name},
+              {"kind", kLabelKindNames[size_t(f.kind)]},
+              {"source", f.source},
+              {"anchor_px", on_surface ? Json::array({num(a.px), num(a.py)}) : Json(nullptr)},
+              {"anchor_distance_m", on_surface ? num(a.distance_m) : Json(nullptr)},
+              {"placed", st == LabelStatus::placed},
+              {"reason", kLabelStatusNames[size_t(st)]}};
+    const auto& b = names.box[i];
+    j["box_px"] = st == LabelStatus::placed
+                      ? Json::array({num(b[0]), num(b[1]), num(b[2]), num(b[3])})
+                      : Json(nullptr);
+    if (f.ele_m) j["ele_m"] = num(*f.ele_m);
+    if (f.prominence_m > 0) j["prominence_m"] = num(f.prominence_m);
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
 Json timing_report(const std::vector<std::pair<std::string, double>>& stages, double total) {
   Json j = Json::object();
   for (const auto& [name, sec] : stages) j[name] = num(sec);

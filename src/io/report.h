@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "labels/labels.h"
 #include "shade/tone.h"
 #include "strokes/fall_lines.h"
 #include "strokes/trees.h"
@@ -25,6 +26,9 @@ Json fall_line_report(const FallLines& lines);
 Json forest_report(size_t trees, const ForestStats& stats);
 // count and coverage of one stroke layer
 Json stroke_report(size_t count, double coverage, double mean_visible_length_px);
+// One entry per input feature: where its name went, or why it did not.
+Json label_report(const std::vector<LabelFeature>& features,
+                  const std::vector<LabelAnchor>& anchors, const LabelResult& names);
 Json timing_report(const std::vector<std::pair<std::string, double>>& stages, double total);
 
 // The human summary `panomap info` prints.

@@ -2,6 +2,8 @@
 // the file, key or value, exit status 2, and leaves no output file, not even a partial one.
 #include <gtest/gtest.h>
 
+#include <ogrsf_frmts.h>
+
 #include "cli_util.h"
 
 namespace panomap {
@@ -27,6 +29,30 @@ std::string rgb_photo() {
   }
   GDALClose(ds);
   return path;
+}
+// A point shapefile with a name field but no .prj: its CRS is unknown.
+std::string shapefile_without_crs() {
+  gdal_init();
+  const std::string path = temp_dir() + "/nocrs.shp";
+  GDALDriver* drv = GetGDALDriverManager()->GetDriverByName("ESRI Shapefile");
+  GDALDataset* ds = drv->Create(path.c_str(), 0, 0, 0, GDT_Unknown, nullptr);
+  OGRLayer* layer = ds->CreateLayer("nocrs", nullptr, wkbPoint, nullptr);
+  OGRFieldDefn name("name", OFTString);
+  EXPECT_EQ(layer->CreateField(&name), OGRERR_NONE);
+  OGRFeature f(layer->GetLayerDefn());
+  f.SetField("name", "Zion");
+  OGRPoint p(-113.0, 37.3);
+  f.SetGeometry(&p);
+  EXPECT_EQ(layer->CreateFeature(&f), OGRERR_NONE);
+  GDALClose(ds);
+  return path;
+}
+
+std::string places(const std::string& name, const std::string& properties, double lon, double lat) {
+  return write_text_file(name, R"({"type": "FeatureCollection", "features": [{"type": "Feature",
+      "properties": )" + properties +
+                                   R"(, "geometry": {"type": "Point", "coordinates": [)" +
+                                   std::to_string(lon) + ", " + std::to_string(lat) + "]}}]}");
 }
 }  // namespace
 
@@ -133,6 +159,27 @@ TEST(BadInput, OneLineExitTwoNoOutputFile) {
        write_tiff("u16a.tif", u16a) + " " + write_tiff("f32b.tif", f32b), "f32b.tif"},
       {"tiles in two CRSs", kZion + " " + write_tiff("utm.tif", sq), "utm.tif"},
       {"missing tile", kZion + " " + temp_dir() + "/no_tile.tif", "no_tile.tif"},
+      {"missing names file", kZion + " --labels " + temp_dir() + "/no_places.geojson",
+       "no_places.geojson"},
+      {"names file that is not vector data",
+       kZion + " --labels " + write_text_file("garbage.geojson", "this is not json"),
+       "garbage.geojson"},
+      {"names file with no name field",
+       kZion + " --labels " + places("untitled.geojson", R"({"title": "x"})", -113, 37.3),
+       "no 'name' field"},
+      {"names file with nothing inside the DEM",
+       kZion + " --labels " + places("elsewhere.geojson", R"({"name": "x"})", 0, 0),
+       "none of its 1 features"},
+      {"names file with an unknown kind",
+       kZion + " --labels " +
+           places("glacier.geojson", R"({"name": "x", "kind": "glacier"})", -113, 37.3),
+       "glacier"},
+      {"names file with no CRS", kZion + " --labels " + shapefile_without_crs(), "no CRS"},
+      {"names on a DEM with no CRS",
+       write_tiff("plain_named.tif", plain) + " --pixel-size 30 --labels " +
+           places("ok.geojson", R"({"name": "x"})", -113, 37.3),
+       "the DEM has no CRS"},
+      {"--labels-lang alone", kZion + " --labels-lang de", "--labels-lang"},
   };
   const std::string out_dir = fresh_dir("bad_out");
   const std::string zion_before = slurp(kZion);

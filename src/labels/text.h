@@ -1,0 +1,68 @@
+// Names as records, then painted (issue "Names on the map"): each placed label is plain data
+// (its text, font, size, colours, box, mark and leader), so the raster painter here and the
+// vector writers draw the same thing. Text is shaped by Pango (HarfBuzz underneath) with
+// fonts found through fontconfig, and drawn by Cairo.
+#pragma once
+#include <cairo.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/color.h"
+#include "core/image.h"
+
+namespace panomap {
+
+// One label's text as shaped: lines of `size_px` (the second, if any, `second_size_px`).
+struct LabelText {
+  std::string name;    // first line
+  std::string second;  // second line (the elevation), or ""
+  std::string font;    // fontconfig family, e.g. "Noto Serif"
+  double size_px = 12, second_size_px = 9;
+  bool italic = false, bold = false;
+};
+
+enum class LabelMark { none, triangle, dot, pass };
+
+struct LabelRecord {
+  size_t feature = 0;
+  LabelText text;
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // the text block (its halo included)
+  double ax = 0, ay = 0;                  // anchor
+  LabelMark mark = LabelMark::none;
+  double mark_px = 0;
+  bool leader = false;  // a line from the anchor to the block
+  Rgb color, halo_color, leader_color;
+  double halo_px = 1, halo_opacity = 0.85, leader_px = 1;
+};
+
+// Measures label texts; one per thread (it owns a Pango context).
+class TextShaper {
+ public:
+  TextShaper();
+  ~TextShaper();
+  TextShaper(const TextShaper&) = delete;
+  TextShaper& operator=(const TextShaper&) = delete;
+  struct Extent {
+    double width = 0, height = 0;  // the logical box, px
+    int unknown_glyphs = 0;        // characters no installed font has (drawn as boxes)
+  };
+  Extent measure(const LabelText& text) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Draws the records with Cairo onto `cr`, whose user space is the picture's pixels (a raster,
+// PDF or SVG surface): leaders, then halos, marks and text.
+void draw_labels(cairo_t* cr, const std::vector<LabelRecord>& records);
+
+// The labels layer: the records painted on a transparent picture-sized RGBA image.
+Image<Rgba8> paint_labels(const std::vector<LabelRecord>& records, int width, int height);
+
+// The point on the block nearest the anchor, where its leader ends.
+void leader_end(const LabelRecord& r, double& x, double& y);
+
+}  // namespace panomap
