@@ -1,5 +1,6 @@
 #include "labels/features.h"
 
+#include <cpl_vsi.h>
 #include <fmt/format.h>
 #include <ogr_api.h>
 #include <ogr_geometry.h>
@@ -10,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -40,7 +42,27 @@ std::map<std::string, std::string> feature_fields(OGRFeature& f) {
       for (auto& [k, v] : tags.items())
         if (v.is_string()) out.emplace(lower(k), v.get<std::string>());
   }
+  // OGR's OSM driver keeps the tags it has no column for as hstore text: "k"=>"v","k2"=>"v2".
+  if (auto it = out.find("other_tags"); it != out.end()) {
+    const std::string h = it->second;
+    size_t i = 0;
+    auto quoted = [&](std::string& into) {
+      if ((i = h.find('"', i)) == std::string::npos) return false;
+      into.clear();
+      for (++i; i < h.size() && h[i] != '"'; ++i)
+        into += h[i] == '\\' && i + 1 < h.size() ? h[++i] : h[i];
+      return i++ < h.size();
+    };
+    for (std::string k, v; quoted(k) && quoted(v);) out.emplace(lower(k), v);
+  }
   return out;
+}
+
+// Whether the feature comes from OpenStreetMap (an Overpass or osmtogeojson export, or OGR's
+// OSM driver): there a feature with no tag we name (a road, a shop) is left out.
+bool from_osm(const std::map<std::string, std::string>& fields) {
+  return fields.count("osm_id") || fields.count("@id") || fields.count("other_tags") ||
+         fields.count("tags") || fields.count("osm_type");
 }
 
 std::string field(const std::map<std::string, std::string>& fields, const std::string& key) {
@@ -143,9 +165,9 @@ TransformPtr to_grid(const OGRSpatialReference* layer_srs, bool is_csv, const Ge
   return t;
 }
 
-// One feature's label, from its fields.
-LabelFeature label_of(const std::map<std::string, std::string>& fields, bool line,
-                      const LabelReadOptions& o, const std::string& path) {
+// One feature's label, from its fields; nullopt for an OSM feature of no kind a map names.
+std::optional<LabelFeature> label_of(const std::map<std::string, std::string>& fields, bool line,
+                                     const LabelReadOptions& o, const std::string& path) {
   LabelFeature lf;
   lf.source = path;
   if (!o.lang.empty()) {
@@ -171,8 +193,9 @@ LabelFeature label_of(const std::map<std::string, std::string>& fields, bool lin
                       path, k, lf.name));
   }
   if (!kind) kind = osm_kind(fields);
+  if (!kind && from_osm(fields) && !(lf.ele_m && !line)) return std::nullopt;
   // A named height with no tag is a summit (an export of peaks with name and ele only).
-  if (!kind) kind = line ? LabelKind::river : lf.ele_m ? LabelKind::peak : LabelKind::poi;
+  if (!kind) kind = lf.ele_m && !line ? LabelKind::peak : LabelKind::poi;
   lf.kind = *kind;
   return lf;
 }
@@ -193,6 +216,28 @@ std::string field_list(OGRLayer& layer) {
   for (int i = 0; i < defn->GetFieldCount() && i < 12; ++i)
     s += (s.empty() ? "" : ", ") + std::string(defn->GetFieldDefn(i)->GetNameRef());
   return s.empty() ? "none" : s;
+}
+
+// GDAL's own osmconf.ini with `ele` no longer ignored (the default drops it), in memory, for the
+// OSM driver's CONFIG_FILE: the heights of an OpenStreetMap export's peaks are kept.
+std::string osm_config() {
+  static const std::string path = [] {
+    const char* conf = CPLFindFile("gdal", "osmconf.ini");
+    std::string text;
+    if (conf) {
+      std::ifstream in(conf, std::ios::binary);
+      text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    if (text.empty()) return std::string();
+    for (size_t at; (at = text.find(",ele,")) != std::string::npos;) text.replace(at, 5, ",");
+    const std::string p = "/vsimem/panomap_osmconf.ini";
+    VSILFILE* f = VSIFOpenL(p.c_str(), "wb");
+    if (!f) return std::string();
+    VSIFWriteL(text.data(), 1, text.size(), f);
+    VSIFCloseL(f);
+    return p;
+  }();
+  return path;
 }
 
 // ", which covers lon A to B, lat C to D", for the message of a file with nothing inside.
@@ -246,9 +291,16 @@ std::vector<LabelFeature> read_label_features(const std::string& path, const Geo
   const char* csv_options[] = {"X_POSSIBLE_NAMES=lon,longitude,lng,long,x",
                                "Y_POSSIBLE_NAMES=lat,latitude,y", "KEEP_GEOM_COLUMNS=NO",
                                "AUTODETECT_TYPE=YES", nullptr};
+  const std::string ext = lower(std::filesystem::path(path).extension().string());
+  const std::string osm_option = "CONFIG_FILE=" + osm_config();
+  const char* osm_options[] = {osm_option.c_str(), nullptr};
+  const bool is_osm = (ext == ".osm" || ext == ".pbf") && !osm_config().empty();
   DatasetPtr ds(
       GDALDataset::FromHandle(GDALOpenEx(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr,
-                                         is_csv ? csv_options : nullptr, nullptr)));
+                                         is_csv   ? csv_options
+                                         : is_osm ? osm_options
+                                                  : nullptr,
+                                         nullptr)));
   if (!ds || ds->GetLayerCount() == 0)
     throw InputError(
         fmt::format("--labels {}: not a vector file OGR reads (GeoJSON, GeoPackage, "
@@ -269,15 +321,17 @@ std::vector<LabelFeature> read_label_features(const std::string& path, const Geo
       const std::optional<OGRPoint> p = g ? representative_point(*g) : std::nullopt;
       if (!p) continue;
       const auto type = wkbFlatten(g->getGeometryType());
-      LabelFeature lf = label_of(feature_fields(*f),
-                                 type == wkbLineString || type == wkbMultiLineString, o, path);
+      std::optional<LabelFeature> one = label_of(
+          feature_fields(*f), type == wkbLineString || type == wkbMultiLineString, o, path);
+      if (!one) continue;
+      LabelFeature& lf = *one;
       double x = p->getX(), y = p->getY();
       if (!t->Transform(1, &x, &y)) continue;
       // Pixel coordinates, then vertices: the surface's vertex (i, j) is cell (i, j)'s centre.
       lf.gx = inv[0] + inv[1] * x + inv[2] * y - 0.5;
       lf.gy = inv[3] + inv[4] * x + inv[5] * y - 0.5;
       if (lf.gx >= 0 && lf.gy >= 0 && lf.gx <= width - 1 && lf.gy <= height - 1) ++inside;
-      out.push_back(std::move(lf));
+      out.push_back(std::move(*one));
     }
   }
   if (!named)

@@ -34,7 +34,9 @@ struct LabelReadOptions {
 // Every feature of every layer of `path`, in the grid of `georef` (width x height cells).
 // Points at the point; lines at the middle of their longest part; polygons at a point on
 // their surface. Fields: name (or name:<lang>), ele (metres, or "1234 ft"), kind (or the
-// OSM tags natural/mountain_pass/place, also inside an OSM `tags` object), rank.
+// OSM tags natural/mountain_pass/place, also inside an OSM `tags` object or OGR's
+// `other_tags`), rank. From OpenStreetMap (a .osm/.pbf export, or GeoJSON with OSM ids) only
+// features of a kind a map names are kept: no roads or shops.
 // Throws InputError naming the file when it does not open, has no name field, has no CRS,
 // or has no feature inside the grid.
 std::vector<LabelFeature> read_label_features(const std::string& path, const Georef& georef,

@@ -140,8 +140,8 @@ LabelResult place_names(const std::vector<LabelFeature>& features,
     r.feature = i;
     r.text.name = f.name;
     r.text.font = st.font;
-    r.text.size_px = std::max(
-        st.min_size_px, st.size_pt[size_t(f.kind)] * px_per_pt * (major ? st.major_scale : 1));
+    r.text.size_px = std::max(st.min_size_px, st.size_pt[size_t(f.kind)] * px_per_pt) *
+                     (major ? st.major_scale : 1);
     r.text.second_size_px = std::max(0.8 * st.min_size_px, r.text.size_px * st.elevation_scale);
     if (st.elevation && f.ele_m && !f.automatic && (is_summit(f.kind) || f.kind == LabelKind::pass))
       r.text.second = elevation_text(*f.ele_m, st.unit);

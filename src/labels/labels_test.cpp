@@ -228,6 +228,31 @@ TEST(Features, OsmGeoJsonWithNestedTagsAndFeetIsRead) {
   EXPECT_EQ(read_label_features(path, g, 100, 100, {})[0].name, "Mount Rainier");
 }
 
+// The file OpenStreetMap's own export gives (.osm XML), read by OGR's OSM driver: the peak and
+// the lake are named, the road is not (a map of peaks names no streets).
+TEST(Features, OpenStreetMapExportIsReadAsItIs) {
+  const std::string path = write_file("export.osm", R"(<?xml version="1.0" encoding="UTF-8"?>
+<osm version="0.6" generator="openstreetmap-cgimap">
+ <node id="1" lat="46.8529" lon="-121.7604" version="1">
+  <tag k="name" v="Mount Rainier"/><tag k="natural" v="volcano"/><tag k="ele" v="4392"/>
+ </node>
+ <node id="2" lat="46.80" lon="-121.70" version="1"/>
+ <node id="3" lat="46.81" lon="-121.69" version="1"/>
+ <way id="10" version="1"><nd ref="2"/><nd ref="3"/>
+  <tag k="highway" v="secondary"/><tag k="name" v="Stevens Canyon Road"/></way>
+ <node id="4" lat="46.9300" lon="-121.8600" version="1">
+  <tag k="name" v="Mowich Lake"/><tag k="natural" v="water"/></node>
+</osm>
+)");
+  std::vector<LabelFeature> f = read_label_features(path, utm_grid(), 100, 100, {});
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_EQ(f[0].name, "Mount Rainier");
+  EXPECT_EQ(f[0].kind, LabelKind::volcano);
+  EXPECT_EQ(*f[0].ele_m, 4392);
+  EXPECT_EQ(f[1].name, "Mowich Lake");
+  EXPECT_EQ(f[1].kind, LabelKind::lake);
+}
+
 TEST(Features, CsvWithLonLatColumnsIsRead) {
   const std::string path =
       write_file("peaks.csv", "name,lat,lon,ele\nMount Rainier,46.8529,-121.7604,4392\n");
