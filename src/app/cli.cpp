@@ -108,7 +108,7 @@ std::array<double, 4> parse_crop(const std::string& s) {
 struct Flags {
   std::vector<std::string> dem;
   std::string landcover, style = "berann", scene, size, crop, crop_crs = "lonlat", output, layers,
-                         stats, color_target, labels_lang;
+                         stats, color_target, labels_lang, svg_trees = "vector";
   std::vector<std::string> sets, labels;
   // Numbers are kept as text and parsed strictly (whole, finite, in range, no overflow).
   std::string seed, threads, dem_max, pixel_size, max_memory, nodata, print, dpi;
@@ -195,6 +195,9 @@ RenderRequest make_request(const Flags& f, bool for_render) {
     rq.stats_path = f.stats;
     rq.color_target = f.color_target;
     rq.labels = f.labels;
+    if (f.svg_trees != "vector" && f.svg_trees != "raster")
+      throw InputError("--svg-trees " + f.svg_trees + ": expected vector or raster");
+    rq.svg_trees_raster = f.svg_trees == "raster";
     rq.labels_lang = f.labels_lang;
     if (!f.labels_lang.empty() && f.labels.empty())
       throw InputError("--labels-lang " + f.labels_lang + ": give --labels FILE too");
@@ -208,12 +211,15 @@ RenderRequest make_request(const Flags& f, bool for_render) {
 CLI::App* add_render(CLI::App& app, Flags& f) {
   CLI::App* render = app.add_subcommand("render", "paint a panorama map");
   add_common(render, f);
-  render->add_option("-o,--output", f.output, "output painting (.png 8-bit or .tif 16-bit)");
+  render->add_option("-o,--output", f.output,
+                     "output painting (.png 8-bit, .tif 16-bit, .svg or .pdf layered vector)");
   render->add_option("--seed", f.seed, "seed of every random choice");
   render->add_option("--layers", f.layers, "folder for the layer files and G-buffer channels");
   render->add_option("--labels", f.labels,
                      "names to paint: a vector file (GeoJSON, GeoPackage, shapefile, KML, CSV "
                      "with lon/lat), or auto for the DEM's prominent summits; repeatable");
+  render->add_option("--svg-trees", f.svg_trees,
+                     "trees in an SVG: vector (a symbol per brush, default) or raster (one image)");
   render->add_option("--labels-lang", f.labels_lang,
                      "language of the names: prefer the name:LANG field (e.g. en, de)");
   render->add_option("--stats", f.stats, "write a JSON report (docs/stats.schema.json)");

@@ -1,9 +1,10 @@
 #include "app/pipeline.h"
 
+#include "app/paint.h"
+
 #include <spdlog/spdlog.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
-#include <tbb/parallel_invoke.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -12,23 +13,17 @@
 #include <memory>
 #include <utility>
 
-#include "compose/color_transfer.h"
-#include "compose/composite.h"
 #include "core/fs.h"
 #include "io/image_io.h"
-#include "io/layers.h"
 #include "io/progress.h"
 #include "io/report.h"
 #include "labels/labels.h"
 #include "render/render.h"
 #include "render/scene.h"
-#include "shade/base_color.h"
 #include "shade/boundary_smoothing.h"
-#include "shade/shore.h"
 #include "shade/tone.h"
 #include "strokes/fall_lines.h"
 #include "strokes/painters.h"
-#include "strokes/skeletal_strokes.h"
 #include "strokes/trees.h"
 #include "view/framing.h"
 #include "view/heading.h"
@@ -50,30 +45,9 @@ class ThreadLimit {
   std::unique_ptr<tbb::global_control> limit_;
 };
 
-int or_auto(int value, int automatic) {
-  return value >= 0 ? value : automatic;
-}
-
 RenderOptions with_normals(RenderOptions o, bool normals) {
   o.normal_channel = normals;
   return o;
-}
-
-using Brushes = std::array<std::vector<Brush>, kClassCount>;
-
-Brushes load_style_brushes(const Config& c) {
-  Brushes b;
-  for (int k = 1; k < kClassCount; ++k)
-    if (!c.brushes[size_t(k)].empty())
-      b[size_t(k)] =
-          load_brushes(c.brushes[size_t(k)], std::string(kClassNames[size_t(k)]) + " brushes");
-  return b;
-}
-
-std::array<size_t, kClassCount> brush_counts(const Brushes& b) {
-  std::array<size_t, kClassCount> n{};
-  for (size_t k = 0; k < n.size(); ++k) n[k] = b[k].size();
-  return n;
 }
 
 // The report's closing entries; written to --stats.
@@ -277,182 +251,6 @@ Prepared prepare(const RenderRequest& rq, Progress& progress) {
   return s;
 }
 
-// Base colours with their shore lines (issue "Coasts and islands") and silhouettes (paper
-// §4.2, principle 4); `exact` also keeps them unquantised, for the 16-bit painting.
-struct BaseLayer {
-  Image<Rgba8> base;
-  Image<RgbaF> exact;  // empty unless asked for
-};
-BaseLayer base_layer(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
-                     const Image<float>& depth01, const BaseOptions& o, bool exact) {
-  BaseLayer b{base_color(g, classes, tone, depth01, o), {}};
-  if (exact) b.exact = base_color_exact(g, classes, tone, depth01, o);
-  auto apply = [&](const Image<float>& strength, Rgb color, double amount) {
-    tint(b.base, strength, color, float(amount));
-    if (exact) tint(b.exact, strength, color, float(amount));
-  };
-  if (o.coast.strength > 0)
-    apply(shore_line(g, classes, o.coast.width_px), o.coast.color, o.coast.strength);
-  if (o.silhouette.mode != SilhouetteMode::none)
-    apply(silhouettes(g, o.silhouette, o.silhouette.width_px),
-          o.silhouette.mode == SilhouetteMode::halo ? o.sky.horizon : o.silhouette.line_color,
-          o.silhouette.strength);
-  return b;
-}
-
-// The exact base over the sky, unquantised where the sky is a gradient (a sky image is 8-bit
-// already): the bottom of the 16-bit painting.
-void under_sky(Image<RgbaF>& exact, const Image<Rgba8>& sky_layer, const SkyOptions& o,
-               double horizon, const Image<uint8_t>& beyond) {
-  const SkyGradient grad = sky_gradient(o, horizon);
-  tbb::parallel_for(0, exact.height(), [&](int y) {
-    for (int x = 0; x < exact.width(); ++x) {
-      RgbaF& p = exact(x, y);
-      if (p.a >= 1) continue;
-      const RgbaF s = o.image.empty() ? RgbaF{grad.at(y, !beyond.empty() && beyond(x, y)), 1.0f}
-                                      : to_rgbaf(sky_layer(x, y));
-      p = over(p, s);
-    }
-  });
-}
-
-// The sky layer (§4.2) from the picture's horizon; with `exact`, the unquantised base is put
-// over the sky too. In a filled frame whatever shows no terrain is sky (a sloping skyline's
-// wedge too); otherwise what lies beyond the terrain is the style's outside (paper or sky).
-Image<Rgba8> sky_layer(const GBuffer& g, const Camera& camera, const SkyOptions& o,
-                       bool frame_filled, Image<RgbaF>* exact) {
-  const double horizon = horizon_row(skyline(g));
-  const Image<uint8_t> beyond = frame_filled ? Image<uint8_t>() : beyond_terrain(g, horizon);
-  Image<Rgba8> layer = sky(camera, o, horizon, beyond);
-  if (exact) under_sky(*exact, layer, o, horizon, beyond);
-  return layer;
-}
-
-// The paint layers (paper §4.4), bottom to top, and the names over them.
-struct PaintLayers {
-  Image<Rgba8> sky, base, water, rock, snow, trees;
-  Image<Rgba8> labels;  // empty unless names were asked for
-  // The painting's layers, which a colour transfer recolours (the names keep their colours).
-  std::vector<Image<Rgba8>*> in_order() { return {&sky, &base, &water, &rock, &snow, &trees}; }
-  std::vector<Image<Rgba8>*> stack() {
-    std::vector<Image<Rgba8>*> all = in_order();
-    if (!labels.empty()) all.push_back(&labels);
-    return all;
-  }
-  std::vector<PaintLayer> named() const {
-    std::vector<PaintLayer> n{{"sky", &sky},   {"base", &base}, {"water", &water},
-                              {"rock", &rock}, {"snow", &snow}, {"trees", &trees}};
-    if (!labels.empty()) n.push_back({"labels", &labels});
-    return n;
-  }
-};
-
-// The layers composited. Without layer files nobody needs the sky layer on its own, so the
-// painting is composed over it in place (no fresh poster-sized image).
-Image<Rgba8> compose(PaintLayers& paint, bool keep_layers) {
-  const std::vector<Image<Rgba8>*> all = paint.stack();
-  if (keep_layers) return composite({all.begin(), all.end()});
-  Image<Rgba8> out = std::move(paint.sky);
-  composite_over(out, {all.begin() + 1, all.end()});
-  return out;
-}
-
-// One stroke class's layer, with what the report says of it.
-struct StrokeLayer {
-  Image<Rgba8> layer;
-  size_t count = 0;     // strokes with a visible run
-  double coverage = 0;  // share of the class's pixels under a stroke
-  double mean_visible_length_px = 0;
-};
-
-// Cliff or snow strokes (§4.3): records along the fall lines, then painted.
-StrokeLayer cliff_or_snow(Class k, const FallLines& lines, const FallField& field, const GBuffer& g,
-                          const Image<Class>& classes, const ToneResult& tones,
-                          const Image<float>& depth01, const Brushes& brushes, const Config& c) {
-  const std::vector<Brush>& b = brushes[size_t(k)];
-  const StrokeSet set = skeletal_strokes(k, lines, field, g, tones.tone, depth01, b.size(),
-                                         c.stroke_colors[size_t(k)],
-                                         k == Class::rock ? c.rock : c.snow, c.base.haze(), c.seed);
-  StrokeLayer out{paint_strokes(set.strokes, b, g.width, g.height), set.strokes.size(), 0,
-                  mean_visible_length_px(set.strokes)};
-  out.coverage = coverage(out.layer, class_mask(g.flags, classes, k));
-  return out;
-}
-
-// Water strokes (§4.3), clipped to the water.
-StrokeLayer water_layer(const GBuffer& g, const Image<Class>& classes, const Image<Rgba8>& sky,
-                        const WaterOptions& o, uint64_t seed) {
-  const StrokeSet set = water_strokes(g, classes, sky, o, seed);
-  const Image<uint8_t> mask = class_mask(g.flags, classes, Class::water);
-  StrokeLayer out{paint_water(set.strokes, mask), set.strokes.size(), 0,
-                  mean_visible_length_px(set.strokes)};
-  out.coverage = coverage(out.layer, mask);
-  return out;
-}
-
-// The stroke stages (§4.3), each a layer: fall lines, trees, cliff and snow strokes, water.
-struct Strokes {
-  FallLines lines;
-  std::vector<TreeSeed> seeds;
-  ForestStats forest;
-  Image<Rgba8> trees;
-  StrokeLayer rock, snow, water;
-};
-Strokes stroke_layers(GBuffer& g, const Image<Class>& classes, const ToneResult& tones,
-                      const Image<float>& depth01, const Image<Rgba8>& sky, const Camera& camera,
-                      int auto_radius, const Config& c, Progress& progress) {
-  Strokes st;
-  const FallField field =
-      fall_field(std::move(g.gradient), g, classes, or_auto(c.field_smoothing_px, auto_radius));
-  st.lines = fall_lines(field, std::move(g.elevation), g, fall_line_options(c));
-  progress.stage("fall_lines");
-  const Brushes brushes = load_style_brushes(c);
-  st.seeds = tree_seeds(st.lines, g, classes, tones.tone, depth01, c.trees);
-  st.trees = paint_trees(tree_records(st.seeds, depth01, brush_counts(brushes), c.stroke_colors,
-                                      c.trees, c.base.haze(), c.seed),
-                         brushes, g.width, g.height);
-  st.forest = forest_stats(st.seeds, g, classes, camera.focal_px, c.seed);
-  progress.stage("trees");
-  tbb::parallel_invoke(  // own layers and occupancy: they run side by side
-      [&] {
-        st.rock =
-            cliff_or_snow(Class::rock, st.lines, field, g, classes, tones, depth01, brushes, c);
-      },
-      [&] {
-        st.snow =
-            cliff_or_snow(Class::snow, st.lines, field, g, classes, tones, depth01, brushes, c);
-      });
-  progress.stage("strokes");
-  st.water = water_layer(g, classes, sky, c.water, c.seed);
-  progress.stage("water");
-  return st;
-}
-
-void add_stroke_reports(Json& j, const Strokes& st) {
-  j["fall_lines"] = fall_line_report(st.lines);
-  j["trees"] = forest_report(st.seeds.size(), st.forest);
-  auto one = [](const StrokeLayer& l) {
-    return stroke_report(l.count, l.coverage, l.mean_visible_length_px);
-  };
-  j["strokes"] = {{"rock", one(st.rock)}, {"snow", one(st.snow)}, {"water", one(st.water)}};
-}
-
-// The style's label sizes are points on a poster of the reference width at 300 dpi.
-double px_per_pt(int width) {
-  return 300.0 / 72.0 * width / kReferenceWidth;
-}
-
-// Reinhard transfer (§5): statistics of the composite against the target; the same
-// per-colour map goes to every layer, so the layer files still composite to `final`.
-void transfer_colors(const std::vector<Image<Rgba8>*>& layers, const std::string& target,
-                     TransferSpace space) {
-  const Image<Rgba8> target_img = read_rgba(target);
-  const Image<Rgba8> plain = composite({layers.begin(), layers.end()});
-  const ChannelStats from = channel_stats(to_space(plain, space));
-  const ChannelStats to_stats = channel_stats(to_space(target_img, space));
-  for (Image<Rgba8>* l : layers) *l = apply_transfer(*l, from, to_stats, space);
-}
-
 }  // namespace
 
 double estimate_memory(int64_t dem_cells, int width, int height, bool exact16) {
@@ -519,17 +317,9 @@ Report render_painting(const RenderRequest& rq) {
       place_names(s.features, anchors, c.labels, c.width, c.height, px_per_pt(c.width));
   if (!s.features.empty()) paint.labels = paint_labels(names.records, c.width, c.height);
   progress.stage("labels");
-  if (exact16) {  // the 16-bit painting first, so its float base is freed before the 8-bit one
-    std::vector<const Image<Rgba8>*> over{&paint.water, &paint.rock, &paint.snow, &paint.trees};
-    if (!paint.labels.empty()) over.push_back(&paint.labels);
-    write_rgb16(rq.output, composite16(std::exchange(base.exact, {}), over), rq.dpi);
-  }
-  const Image<Rgba8> final_img = compose(paint, layers);
-  progress.stage("compose");
-  if (!exact16 && !rq.output.empty()) write_rgba(rq.output, final_img, false, rq.dpi);
-  if (layers)
-    write_paint_layers(rq.layers_dir, paint.named(), final_img, st.lines, st.seeds, c.seed);
-  progress.stage("write");
+  const Image<uint8_t> water_mask =
+      is_vector(rq.output) ? class_mask(g.flags, classes, Class::water) : Image<uint8_t>();
+  write_paintings(rq, paint, base, st, names, water_mask, c, progress);
   Json j = view_report(s.terrain, s.camera, s.light.light, shade_fraction(g.flags));
   j["image"] = {{"width", c.width}, {"height", c.height}};
   j["tones"] = tone_report(tones.stats);

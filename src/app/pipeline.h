@@ -21,6 +21,7 @@ struct RenderRequest {
   std::string color_target;         // --color-target (overrides transfer.target)
   std::vector<std::string> labels;  // --labels: names files, or "auto" (the DEM's summits)
   std::string labels_lang;          // --labels-lang: prefer name:<lang>
+  bool svg_trees_raster = false;    // --svg-trees raster: the trees as one image in the SVG
   int threads = 0;                  // 0 = all cores
   double max_memory_gb = 0;         // 0 = what the machine has
   double dpi = 0;                   // --dpi / --print: the painting's resolution, written into it

@@ -76,6 +76,20 @@ void write_oiio(const std::string& path, int w, int h, int nch, OIIO::TypeDesc t
 
 }  // namespace
 
+bool is_vector(const std::string& path) {
+  const std::string e = lower_ext(path);
+  return e == ".svg" || e == ".pdf";
+}
+
+bool is_pdf(const std::string& path) {
+  return lower_ext(path) == ".pdf";
+}
+
+void write_atomically(const std::string& path,
+                      const std::function<void(const std::string&)>& write) {
+  atomic_write(path, write);
+}
+
 bool is_tiff(const std::string& path) {
   const std::string ext = lower_ext(path);
   return ext == ".tif" || ext == ".tiff";
@@ -89,8 +103,9 @@ void check_output_path(const std::string& path) {
     throw InputError(path + ": the output path is a folder; expected a file name such as map.png");
   const std::string ext = lower_ext(path);
   if (ext != ".png" && ext != ".tif" && ext != ".tiff" && ext != ".json" && ext != ".csv" &&
-      ext != ".exr")
-    throw InputError(path + ": unsupported output format '" + ext + "'; use .png or .tif");
+      ext != ".exr" && ext != ".svg" && ext != ".pdf")
+    throw InputError(path + ": unsupported output format '" + ext +
+                     "'; use .png, .tif, .svg or .pdf");
   fs::path dir = p.parent_path();
   if (!dir.empty() && !fs::is_directory(dir, ec))
     throw InputError(path + ": the output folder " + dir.string() + " does not exist");

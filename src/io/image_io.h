@@ -17,6 +17,13 @@ void check_output_path(const std::string& path);
 
 // Whether `path` names a TIFF (.tif or .tiff, any case).
 bool is_tiff(const std::string& path);
+// Whether the path names a vector painting (.svg, .pdf).
+bool is_vector(const std::string& path);
+bool is_pdf(const std::string& path);
+// Writes a file through `write(temporary name)`, then renames it into place; on failure the
+// temporary is removed and nothing is left behind.
+void write_atomically(const std::string& path,
+                      const std::function<void(const std::string&)>& write);
 
 // PNG (8-bit) or TIFF (16-bit container) by extension; RGB or RGBA; dpi > 0 is written as
 // the file's resolution (PNG pHYs, TIFF XResolution/YResolution in inches).

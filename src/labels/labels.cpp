@@ -158,6 +158,8 @@ LabelResult place_names(const std::vector<LabelFeature>& features,
     r.ax = anchors[i].px;
     r.ay = anchors[i].py;
     const TextShaper::Extent e = shaper.measure(r.text);
+    r.baseline[0] = e.baseline[0];
+    r.baseline[1] = e.baseline[1];
     cands.push_back({r.ax, r.ay, e.width + 2 * r.halo_px, e.height + 2 * r.halo_px, r.mark_px,
                      is_water(f.kind), is_summit(f.kind) || f.kind == LabelKind::pass, f.name});
     order.push_back(i);

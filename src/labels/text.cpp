@@ -51,61 +51,40 @@ void set_source(cairo_t* cr, Rgb c, double alpha) {
   cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha);
 }
 
-// The mark at the anchor: a summit triangle, a town's dot, a pass's two arcs.
-void mark_path(cairo_t* cr, const LabelRecord& r) {
-  const double s = r.mark_px;
-  switch (r.mark) {
-    case LabelMark::triangle:
-      cairo_move_to(cr, r.ax, r.ay - 0.62 * s);
-      cairo_line_to(cr, r.ax + 0.55 * s, r.ay + 0.33 * s);
-      cairo_line_to(cr, r.ax - 0.55 * s, r.ay + 0.33 * s);
-      cairo_close_path(cr);
-      break;
-    case LabelMark::dot:
-      cairo_new_sub_path(cr);
-      cairo_arc(cr, r.ax, r.ay, 0.4 * s, 0, 2 * M_PI);
-      break;
-    case LabelMark::pass:
-      cairo_new_sub_path(cr);
-      cairo_arc(cr, r.ax - 0.75 * s, r.ay, 0.5 * s, -0.9, 0.9);
-      cairo_new_sub_path(cr);
-      cairo_arc(cr, r.ax + 0.75 * s, r.ay, 0.5 * s, M_PI - 0.9, M_PI + 0.9);
-      break;
-    case LabelMark::none:
-      break;
+void mark_path(cairo_t* cr, const MarkShape& m) {
+  for (const auto& line : m.lines) {
+    cairo_new_sub_path(cr);
+    for (const Vec2& p : line) cairo_line_to(cr, p.x, p.y);
+    if (m.filled) cairo_close_path(cr);
   }
 }
 
 void draw_mark(cairo_t* cr, const LabelRecord& r) {
-  if (r.mark == LabelMark::none) return;
-  const bool filled = r.mark != LabelMark::pass;
-  mark_path(cr, r);
+  const MarkShape m = mark_shape(r);
+  if (m.lines.empty()) return;
+  mark_path(cr, m);
   set_source(cr, r.halo_color, r.halo_opacity);
-  cairo_set_line_width(cr, 2 * r.halo_px + (filled ? 0 : r.leader_px * 1.5));
+  cairo_set_line_width(cr, m.halo_width_px);
   cairo_stroke(cr);
-  mark_path(cr, r);
+  mark_path(cr, m);
   set_source(cr, r.color, 1);
-  if (filled) {
+  if (m.filled) {
     cairo_fill(cr);
   } else {
-    cairo_set_line_width(cr, r.leader_px * 1.5);
+    cairo_set_line_width(cr, m.line_width_px);
     cairo_stroke(cr);
   }
 }
 
 void draw_leader(cairo_t* cr, const LabelRecord& r) {
-  double ex = 0, ey = 0;
-  leader_end(r, ex, ey);
-  const double dx = ex - r.ax, dy = ey - r.ay, len = std::hypot(dx, dy);
-  if (len <= r.mark_px) return;
-  // From the mark's edge, so the line does not cross the mark.
-  const double sx = r.ax + dx / len * 0.6 * r.mark_px, sy = r.ay + dy / len * 0.6 * r.mark_px;
+  double sx, sy, ex, ey;
+  if (!leader_segment(r, sx, sy, ex, ey)) return;
   for (int pass = 0; pass < 2; ++pass) {
     cairo_move_to(cr, sx, sy);
     cairo_line_to(cr, ex, ey);
     if (pass == 0) {
       set_source(cr, r.halo_color, r.halo_opacity);
-      cairo_set_line_width(cr, r.leader_px + 2 * r.halo_px * 0.6);
+      cairo_set_line_width(cr, leader_halo_px(r));
     } else {
       set_source(cr, r.leader_color, 1);
       cairo_set_line_width(cr, r.leader_px);
@@ -138,8 +117,63 @@ TextShaper::Extent TextShaper::measure(const LabelText& text) const {
   pango_layout_get_extents(layout, nullptr, &logical);
   Extent e{double(logical.width) / PANGO_SCALE, double(logical.height) / PANGO_SCALE,
            pango_layout_get_unknown_glyphs_count(layout)};
+  PangoLayoutIter* it = pango_layout_get_iter(layout);
+  for (int line = 0; line < 2; ++line) {
+    e.baseline[line] = double(pango_layout_iter_get_baseline(it)) / PANGO_SCALE;
+    if (!pango_layout_iter_next_line(it)) break;
+  }
+  pango_layout_iter_free(it);
   g_object_unref(layout);
   return e;
+}
+
+MarkShape mark_shape(const LabelRecord& r) {
+  MarkShape m;
+  const double s = r.mark_px;
+  const float ax = float(r.ax), ay = float(r.ay);
+  auto arc = [&](double cx, double cy, double rad, double a0, double a1, int n) {
+    std::vector<Vec2> line;
+    for (int k = 0; k <= n; ++k) {
+      const double a = a0 + (a1 - a0) * k / n;
+      line.push_back({float(cx + rad * std::cos(a)), float(cy + rad * std::sin(a))});
+    }
+    return line;
+  };
+  switch (r.mark) {
+    case LabelMark::triangle:
+      m.lines.push_back({{ax, float(ay - 0.62 * s)},
+                         {float(ax + 0.55 * s), float(ay + 0.33 * s)},
+                         {float(ax - 0.55 * s), float(ay + 0.33 * s)}});
+      break;
+    case LabelMark::dot:
+      m.lines.push_back(arc(ax, ay, 0.4 * s, 0, 2 * M_PI, 24));
+      break;
+    case LabelMark::pass:
+      m.filled = false;
+      m.lines.push_back(arc(ax - 0.75 * s, ay, 0.5 * s, -0.9, 0.9, 8));
+      m.lines.push_back(arc(ax + 0.75 * s, ay, 0.5 * s, M_PI - 0.9, M_PI + 0.9, 8));
+      break;
+    case LabelMark::none:
+      break;
+  }
+  m.line_width_px = r.leader_px * 1.5;
+  m.halo_width_px = 2 * r.halo_px + (m.filled ? 0 : m.line_width_px);
+  return m;
+}
+
+bool leader_segment(const LabelRecord& r, double& sx, double& sy, double& ex, double& ey) {
+  if (!r.leader) return false;
+  leader_end(r, ex, ey);
+  const double dx = ex - r.ax, dy = ey - r.ay, len = std::hypot(dx, dy);
+  if (len <= r.mark_px) return false;
+  // From the mark's edge, so the line does not cross the mark.
+  sx = r.ax + dx / len * 0.6 * r.mark_px;
+  sy = r.ay + dy / len * 0.6 * r.mark_px;
+  return true;
+}
+
+double leader_halo_px(const LabelRecord& r) {
+  return r.leader_px + 2 * r.halo_px * 0.6;
 }
 
 void leader_end(const LabelRecord& r, double& x, double& y) {

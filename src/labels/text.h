@@ -11,6 +11,7 @@
 
 #include "core/color.h"
 #include "core/image.h"
+#include "core/vec.h"
 
 namespace panomap {
 
@@ -32,7 +33,8 @@ struct LabelRecord {
   double ax = 0, ay = 0;                  // anchor
   LabelMark mark = LabelMark::none;
   double mark_px = 0;
-  bool leader = false;  // a line from the anchor to the block
+  bool leader = false;          // a line from the anchor to the block
+  double baseline[2] = {0, 0};  // the lines' baselines below the text's top (x0 + halo_px)
   Rgb color, halo_color, leader_color;
   double halo_px = 1, halo_opacity = 0.85, leader_px = 1;
 };
@@ -47,6 +49,7 @@ class TextShaper {
   struct Extent {
     double width = 0, height = 0;  // the logical box, px
     int unknown_glyphs = 0;        // characters no installed font has (drawn as boxes)
+    double baseline[2] = {0, 0};   // of each line, from the layout's top (vector text)
   };
   Extent measure(const LabelText& text) const;
 
@@ -64,5 +67,17 @@ Image<Rgba8> paint_labels(const std::vector<LabelRecord>& records, int width, in
 
 // The point on the block nearest the anchor, where its leader ends.
 void leader_end(const LabelRecord& r, double& x, double& y);
+// The leader from the mark's edge to the block; false when the label has none.
+bool leader_segment(const LabelRecord& r, double& sx, double& sy, double& ex, double& ey);
+double leader_halo_px(const LabelRecord& r);  // the halo's width under a leader
+
+// The mark at the anchor, in pixels: rings to fill (a summit's triangle, a town's dot) or
+// lines to stroke (a pass's two arcs), each over a halo of halo_width_px.
+struct MarkShape {
+  std::vector<std::vector<Vec2>> lines;
+  bool filled = true;
+  double line_width_px = 1, halo_width_px = 2;
+};
+MarkShape mark_shape(const LabelRecord& r);
 
 }  // namespace panomap

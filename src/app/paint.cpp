@@ -1,0 +1,223 @@
+#include "app/paint.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
+
+#include <utility>
+
+#include "compose/color_transfer.h"
+#include "compose/composite.h"
+#include "io/image_io.h"
+#include "io/layers.h"
+#include "io/vector.h"
+#include "shade/base_color.h"
+#include "shade/shore.h"
+#include "strokes/painters.h"
+#include "strokes/skeletal_strokes.h"
+#include "view/framing.h"
+
+namespace panomap {
+namespace {
+
+Brushes load_style_brushes(const Config& c) {
+  Brushes b;
+  for (int k = 1; k < kClassCount; ++k)
+    if (!c.brushes[size_t(k)].empty())
+      b[size_t(k)] =
+          load_brushes(c.brushes[size_t(k)], std::string(kClassNames[size_t(k)]) + " brushes");
+  return b;
+}
+
+std::array<size_t, kClassCount> brush_counts(const Brushes& b) {
+  std::array<size_t, kClassCount> n{};
+  for (size_t k = 0; k < n.size(); ++k) n[k] = b[k].size();
+  return n;
+}
+
+// The exact base over the sky, unquantised where the sky is a gradient (a sky image is 8-bit
+// already): the bottom of the 16-bit painting.
+void under_sky(Image<RgbaF>& exact, const Image<Rgba8>& sky_layer, const SkyOptions& o,
+               double horizon, const Image<uint8_t>& beyond) {
+  const SkyGradient grad = sky_gradient(o, horizon);
+  tbb::parallel_for(0, exact.height(), [&](int y) {
+    for (int x = 0; x < exact.width(); ++x) {
+      RgbaF& p = exact(x, y);
+      if (p.a >= 1) continue;
+      const RgbaF s = o.image.empty() ? RgbaF{grad.at(y, !beyond.empty() && beyond(x, y)), 1.0f}
+                                      : to_rgbaf(sky_layer(x, y));
+      p = over(p, s);
+    }
+  });
+}
+
+// The layers composited. Without layer files nobody needs the sky layer on its own, so the
+// painting is composed over it in place (no fresh poster-sized image).
+Image<Rgba8> compose(PaintLayers& paint, bool keep_layers) {
+  const std::vector<Image<Rgba8>*> all = paint.stack();
+  if (keep_layers) return composite({all.begin(), all.end()});
+  Image<Rgba8> out = std::move(paint.sky);
+  composite_over(out, {all.begin() + 1, all.end()});
+  return out;
+}
+
+// Cliff or snow strokes (§4.3): records along the fall lines, then painted.
+StrokeLayer cliff_or_snow(Class k, const FallLines& lines, const FallField& field, const GBuffer& g,
+                          const Image<Class>& classes, const ToneResult& tones,
+                          const Image<float>& depth01, const Brushes& brushes, const Config& c) {
+  const std::vector<Brush>& b = brushes[size_t(k)];
+  StrokeSet set = skeletal_strokes(k, lines, field, g, tones.tone, depth01, b.size(),
+                                   c.stroke_colors[size_t(k)], k == Class::rock ? c.rock : c.snow,
+                                   c.base.haze(), c.seed);
+  StrokeLayer out{paint_strokes(set.strokes, b, g.width, g.height),
+                  {},
+                  set.strokes.size(),
+                  0,
+                  mean_visible_length_px(set.strokes)};
+  out.coverage = coverage(out.layer, class_mask(g.flags, classes, k));
+  out.records = std::move(set.strokes);
+  return out;
+}
+
+// Water strokes (§4.3), clipped to the water.
+StrokeLayer water_layer(const GBuffer& g, const Image<Class>& classes, const Image<Rgba8>& sky,
+                        const WaterOptions& o, uint64_t seed) {
+  StrokeSet set = water_strokes(g, classes, sky, o, seed);
+  const Image<uint8_t> mask = class_mask(g.flags, classes, Class::water);
+  StrokeLayer out{paint_water(set.strokes, mask),
+                  {},
+                  set.strokes.size(),
+                  0,
+                  mean_visible_length_px(set.strokes)};
+  out.coverage = coverage(out.layer, mask);
+  out.records = std::move(set.strokes);
+  return out;
+}
+
+}  // namespace
+
+std::vector<PaintLayer> PaintLayers::named() const {
+  std::vector<PaintLayer> n{{"sky", &sky},   {"base", &base}, {"water", &water},
+                            {"rock", &rock}, {"snow", &snow}, {"trees", &trees}};
+  if (!labels.empty()) n.push_back({"labels", &labels});
+  return n;
+}
+
+BaseLayer base_layer(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
+                     const Image<float>& depth01, const BaseOptions& o, bool exact) {
+  BaseLayer b{base_color(g, classes, tone, depth01, o), {}};
+  if (exact) b.exact = base_color_exact(g, classes, tone, depth01, o);
+  auto apply = [&](const Image<float>& strength, Rgb color, double amount) {
+    tint(b.base, strength, color, float(amount));
+    if (exact) tint(b.exact, strength, color, float(amount));
+  };
+  if (o.coast.strength > 0)
+    apply(shore_line(g, classes, o.coast.width_px), o.coast.color, o.coast.strength);
+  if (o.silhouette.mode != SilhouetteMode::none)
+    apply(silhouettes(g, o.silhouette, o.silhouette.width_px),
+          o.silhouette.mode == SilhouetteMode::halo ? o.sky.horizon : o.silhouette.line_color,
+          o.silhouette.strength);
+  return b;
+}
+
+Image<Rgba8> sky_layer(const GBuffer& g, const Camera& camera, const SkyOptions& o,
+                       bool frame_filled, Image<RgbaF>* exact) {
+  const double horizon = horizon_row(skyline(g));
+  const Image<uint8_t> beyond = frame_filled ? Image<uint8_t>() : beyond_terrain(g, horizon);
+  Image<Rgba8> layer = sky(camera, o, horizon, beyond);
+  if (exact) under_sky(*exact, layer, o, horizon, beyond);
+  return layer;
+}
+
+Strokes stroke_layers(GBuffer& g, const Image<Class>& classes, const ToneResult& tones,
+                      const Image<float>& depth01, const Image<Rgba8>& sky, const Camera& camera,
+                      int auto_radius, const Config& c, Progress& progress) {
+  Strokes st;
+  const FallField field =
+      fall_field(std::move(g.gradient), g, classes, or_auto(c.field_smoothing_px, auto_radius));
+  st.lines = fall_lines(field, std::move(g.elevation), g, fall_line_options(c));
+  progress.stage("fall_lines");
+  st.brushes = load_style_brushes(c);
+  const Brushes& brushes = st.brushes;
+  st.seeds = tree_seeds(st.lines, g, classes, tones.tone, depth01, c.trees);
+  st.tree_records = tree_records(st.seeds, depth01, brush_counts(brushes), c.stroke_colors, c.trees,
+                                 c.base.haze(), c.seed);
+  st.trees = paint_trees(st.tree_records, brushes, g.width, g.height);
+  st.forest = forest_stats(st.seeds, g, classes, camera.focal_px, c.seed);
+  progress.stage("trees");
+  tbb::parallel_invoke(  // own layers and occupancy: they run side by side
+      [&] {
+        st.rock =
+            cliff_or_snow(Class::rock, st.lines, field, g, classes, tones, depth01, brushes, c);
+      },
+      [&] {
+        st.snow =
+            cliff_or_snow(Class::snow, st.lines, field, g, classes, tones, depth01, brushes, c);
+      });
+  progress.stage("strokes");
+  st.water = water_layer(g, classes, sky, c.water, c.seed);
+  progress.stage("water");
+  return st;
+}
+
+void add_stroke_reports(Json& j, const Strokes& st) {
+  j["fall_lines"] = fall_line_report(st.lines);
+  j["trees"] = forest_report(st.seeds.size(), st.forest);
+  auto one = [](const StrokeLayer& l) {
+    return stroke_report(l.count, l.coverage, l.mean_visible_length_px);
+  };
+  j["strokes"] = {{"rock", one(st.rock)}, {"snow", one(st.snow)}, {"water", one(st.water)}};
+}
+
+double px_per_pt(int width) {
+  return 300.0 / 72.0 * width / kReferenceWidth;
+}
+
+void transfer_colors(const std::vector<Image<Rgba8>*>& layers, const std::string& target,
+                     TransferSpace space) {
+  const Image<Rgba8> target_img = read_rgba(target);
+  const Image<Rgba8> plain = composite({layers.begin(), layers.end()});
+  const ChannelStats from = channel_stats(to_space(plain, space));
+  const ChannelStats to_stats = channel_stats(to_space(target_img, space));
+  for (Image<Rgba8>* l : layers) *l = apply_transfer(*l, from, to_stats, space);
+}
+
+void write_paintings(const RenderRequest& rq, PaintLayers& paint, BaseLayer& base,
+                     const Strokes& st, const LabelResult& names, const Image<uint8_t>& water_mask,
+                     const Config& c, Progress& progress) {
+  const bool layers = !rq.layers_dir.empty(), vector = is_vector(rq.output);
+  const bool exact16 = !base.exact.empty();
+  if (exact16) {  // the 16-bit painting first, so its float base is freed early
+    std::vector<const Image<Rgba8>*> over{&paint.water, &paint.rock, &paint.snow, &paint.trees};
+    if (!paint.labels.empty()) over.push_back(&paint.labels);
+    write_rgb16(rq.output, composite16(std::exchange(base.exact, {}), over), rq.dpi);
+  }
+  if (vector) {
+    const bool pdf = is_pdf(rq.output);
+    const VectorPainting v{c.width,
+                           c.height,
+                           rq.dpi,
+                           paint.sky,
+                           paint.base,
+                           st.water.records,
+                           water_mask,
+                           st.rock.records,
+                           st.brushes[size_t(Class::rock)],
+                           st.snow.records,
+                           st.brushes[size_t(Class::snow)],
+                           st.tree_records,
+                           st.brushes,
+                           pdf || rq.svg_trees_raster ? &paint.trees : nullptr,
+                           names.records};
+    pdf ? write_pdf(rq.output, v) : write_svg(rq.output, v);
+    progress.stage("vector");
+    if (!layers) return;
+  }
+  const Image<Rgba8> final_img = compose(paint, layers);
+  progress.stage("compose");
+  if (!exact16 && !vector && !rq.output.empty()) write_rgba(rq.output, final_img, false, rq.dpi);
+  if (layers)
+    write_paint_layers(rq.layers_dir, paint.named(), final_img, st.lines, st.seeds, c.seed);
+  progress.stage("write");
+}
+
+}  // namespace panomap

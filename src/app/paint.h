@@ -1,0 +1,100 @@
+// The painting stages the pipeline runs after the G-buffer (paper §4.2-§4.4): base and sky,
+// the stroke layers with their records, and the painting's files. Internal to app/: the
+// pipeline (pipeline.cpp) is the short list of calls that uses them.
+#pragma once
+#include <array>
+#include <string>
+#include <vector>
+
+#include "app/config.h"
+#include "app/pipeline.h"
+#include "io/layers.h"
+#include "io/progress.h"
+#include "io/report.h"
+#include "labels/labels.h"
+#include "render/gbuffer.h"
+#include "shade/tone.h"
+#include "strokes/brush.h"
+#include "strokes/fall_lines.h"
+#include "strokes/records.h"
+#include "strokes/trees.h"
+#include "view/camera.h"
+
+namespace panomap {
+
+inline int or_auto(int value, int automatic) {
+  return value >= 0 ? value : automatic;
+}
+
+using Brushes = std::array<std::vector<Brush>, kClassCount>;
+
+// Base colours with their shore lines (issue "Coasts and islands") and silhouettes (paper
+// §4.2, principle 4); `exact` also keeps them unquantised, for the 16-bit painting.
+struct BaseLayer {
+  Image<Rgba8> base;
+  Image<RgbaF> exact;  // empty unless asked for
+};
+BaseLayer base_layer(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
+                     const Image<float>& depth01, const BaseOptions& o, bool exact);
+
+// The sky layer (§4.2) from the picture's horizon; with `exact`, the unquantised base is put
+// over the sky too. In a filled frame whatever shows no terrain is sky (a sloping skyline's
+// wedge too); otherwise what lies beyond the terrain is the style's outside (paper or sky).
+Image<Rgba8> sky_layer(const GBuffer& g, const Camera& camera, const SkyOptions& o,
+                       bool frame_filled, Image<RgbaF>* exact);
+
+// The paint layers (paper §4.4), bottom to top, and the names over them.
+struct PaintLayers {
+  Image<Rgba8> sky, base, water, rock, snow, trees;
+  Image<Rgba8> labels;  // empty unless names were asked for
+  // The painting's layers, which a colour transfer recolours (the names keep their colours).
+  std::vector<Image<Rgba8>*> in_order() { return {&sky, &base, &water, &rock, &snow, &trees}; }
+  std::vector<Image<Rgba8>*> stack() {
+    std::vector<Image<Rgba8>*> all = in_order();
+    if (!labels.empty()) all.push_back(&labels);
+    return all;
+  }
+  std::vector<PaintLayer> named() const;
+};
+
+// One stroke class's layer, its records, and what the report says of it.
+struct StrokeLayer {
+  Image<Rgba8> layer;
+  std::vector<Stroke> records;  // what the layer paints, for the vector writers
+  size_t count = 0;             // strokes with a visible run
+  double coverage = 0;          // share of the class's pixels under a stroke
+  double mean_visible_length_px = 0;
+};
+
+// The stroke stages (§4.3), each a layer: fall lines, trees, cliff and snow strokes, water.
+struct Strokes {
+  FallLines lines;
+  std::vector<TreeSeed> seeds;
+  ForestStats forest;
+  Brushes brushes;
+  std::vector<Tree> tree_records;
+  Image<Rgba8> trees;
+  StrokeLayer rock, snow, water;
+};
+// Consumes the G-buffer's gradient and elevation channels.
+Strokes stroke_layers(GBuffer& g, const Image<Class>& classes, const ToneResult& tones,
+                      const Image<float>& depth01, const Image<Rgba8>& sky, const Camera& camera,
+                      int auto_radius, const Config& c, Progress& progress);
+// fall_lines, trees and strokes in the report.
+void add_stroke_reports(Json& j, const Strokes& st);
+
+// Reinhard transfer (§5): statistics of the composite against the target; the same
+// per-colour map goes to every layer, so the layer files still composite to `final`.
+void transfer_colors(const std::vector<Image<Rgba8>*>& layers, const std::string& target,
+                     TransferSpace space);
+
+// The style's label sizes are points on a poster of the reference width at 300 dpi.
+double px_per_pt(int width);
+
+// The painting's files: a 16-bit TIFF, an 8-bit PNG, or an SVG or PDF drawn from the records
+// (issue "Vector output"), and the --layers files.
+void write_paintings(const RenderRequest& rq, PaintLayers& paint, BaseLayer& base,
+                     const Strokes& st, const LabelResult& names, const Image<uint8_t>& water_mask,
+                     const Config& c, Progress& progress);
+
+}  // namespace panomap

@@ -1,0 +1,180 @@
+// The shapes the vector writers draw: brush profiles, stroke outlines, tree symbols.
+#include <algorithm>
+#include <cmath>
+
+#include "io/vector.h"
+
+namespace panomap {
+
+BrushProfile brush_profile(const Brush& b, int samples) {
+  constexpr int kAcross = 64;
+  BrushProfile p;
+  p.lo.assign(size_t(samples), 0.5f);
+  p.hi.assign(size_t(samples), 0.5f);
+  float peak = 0;
+  for (int k = 0; k < samples; ++k)
+    for (int j = 0; j < kAcross; ++j)
+      peak = std::max(peak, b.alpha_at((k + 0.5f) / samples, (j + 0.5f) / kAcross));
+  const float threshold = 0.5f * peak;
+  double sum = 0;
+  int n = 0;
+  for (int k = 0; k < samples; ++k) {
+    const float u = (k + 0.5f) / samples;
+    int first = -1, last = -1;
+    for (int j = 0; j < kAcross; ++j) {
+      const float a = b.alpha_at(u, (j + 0.5f) / kAcross);
+      if (a < threshold) continue;
+      if (first < 0) first = j;
+      last = j;
+      sum += a;
+      ++n;
+    }
+    if (first >= 0) {
+      p.lo[size_t(k)] = float(first) / kAcross;
+      p.hi[size_t(k)] = float(last + 1) / kAcross;
+    }
+  }
+  p.mean_alpha = n ? float(sum / n) : 0;
+  return p;
+}
+
+namespace {
+
+// The profile's [lo, hi] at u, linearly between its samples.
+std::pair<float, float> profile_at(const BrushProfile& p, float u) {
+  const float x = std::clamp(u * float(p.lo.size()) - 0.5f, 0.0f, float(p.lo.size() - 1));
+  const size_t i = size_t(x), j = std::min(i + 1, p.lo.size() - 1);
+  const float f = x - float(i);
+  return {p.lo[i] + (p.lo[j] - p.lo[i]) * f, p.hi[i] + (p.hi[j] - p.hi[i]) * f};
+}
+
+}  // namespace
+
+std::vector<Ring> stroke_outline(const Stroke& st, const BrushProfile& profile) {
+  const std::vector<Vec2>& pos = st.path;
+  std::vector<Ring> out;
+  if (pos.empty()) return out;
+  std::vector<float> arc(pos.size(), 0);
+  for (size_t i = 1; i < pos.size(); ++i) arc[i] = arc[i - 1] + length(pos[i] - pos[i - 1]);
+  // As the raster painter: u runs over the whole path (visible or not), v across the width.
+  const float total = std::max(1.0f, arc.back() + 1.0f), w = st.width, hw = w / 2;
+  auto tangent = [&](size_t i) {
+    const Vec2 a = pos[i];
+    const Vec2 nb =
+        i + 1 < pos.size() ? pos[i + 1] : (i > 0 ? a + (a - pos[i - 1]) : a + Vec2{0, 1});
+    const Vec2 seg = nb - a;
+    const float sl = std::max(1e-3f, length(seg));
+    return std::pair{seg * (1.0f / sl), sl};
+  };
+  for (auto [first, last] : st.runs) {
+    if (first >= last) continue;
+    Ring left, right;
+    auto add = [&](Vec2 c, Vec2 t, float s) {
+      const Vec2 n{-t.y, t.x};
+      const auto [lo, hi] = profile_at(profile, (s + 0.5f) / total);
+      left.push_back(c + n * (lo * w - hw));
+      right.push_back(c + n * (hi * w - hw));
+    };
+    // Half a step before the first point and after the last, as the painter covers.
+    auto [t0, sl0] = tangent(first);
+    add(pos[first] - t0 * (0.5f * sl0), t0, arc[first] - 0.5f * sl0);
+    for (uint32_t i = first; i < last; ++i) add(pos[i], tangent(i).first, arc[i]);
+    auto [t1, sl1] = tangent(last - 1);
+    add(pos[last - 1] + t1 * (0.5f * sl1), t1, arc[last - 1] + 0.5f * sl1);
+    Ring ring = std::move(left);
+    ring.insert(ring.end(), right.rbegin(), right.rend());
+    out.push_back(std::move(ring));
+  }
+  return out;
+}
+
+std::vector<Ring> water_outline(const Stroke& st) {
+  if (st.path.empty()) return {};
+  const float x0 = std::floor(st.path.front().x), x1 = std::floor(st.path.back().x);
+  const float yc = std::floor(st.path.front().y) + 0.5f;
+  // The raster bar fades linearly across its width: a solid bar half as wide holds the same
+  // paint.
+  const float h = (st.width / 2 + 0.5f) / 2;
+  const float taper = std::min(st.taper_px, (x1 - x0) / 2);
+  return {{{x0, yc},
+           {x0 + taper, yc - h},
+           {x1 - taper, yc - h},
+           {x1, yc},
+           {x1 - taper, yc + h},
+           {x0 + taper, yc + h}}};
+}
+
+TreeSymbol tree_symbol(const Brush& b, int rows) {
+  constexpr int kAcross = 48;
+  TreeSymbol s;
+  const float aspect = b.aspect();
+  // The samples inside the silhouette (alpha >= 0.5), and the median tone among them.
+  std::vector<float> tones;
+  double alpha_all = 0;
+  for (int r = 0; r < rows; ++r)
+    for (int j = 0; j < kAcross; ++j) {
+      const float u = (j + 0.5f) / kAcross, v = (r + 0.5f) / rows;
+      const float a = b.alpha_at(u, v);
+      alpha_all += a;
+      if (a >= 0.5f) tones.push_back(b.tone_at(u, v));
+    }
+  if (tones.empty()) return s;
+  std::vector<float> sorted = tones;
+  std::nth_element(sorted.begin(), sorted.begin() + long(sorted.size() / 2), sorted.end());
+  const float median = sorted[sorted.size() / 2];
+  // Row by row, the extent of the silhouette and of its darker part (the brushes are lit from
+  // one side, so the darker part is about one run a row).
+  Ring sl, sr, dl, dr;
+  double tone_sum = 0, tone_light = 0;
+  int inside = 0, dark = 0;
+  for (int r = 0; r < rows; ++r) {
+    const float v = (r + 0.5f) / rows;
+    int a0 = -1, a1 = -1, d0 = -1, d1 = -1;
+    for (int j = 0; j < kAcross; ++j) {
+      const float u = (j + 0.5f) / kAcross;
+      if (b.alpha_at(u, v) < 0.5f) continue;
+      if (a0 < 0) a0 = j;
+      a1 = j;
+      if (b.tone_at(u, v) < median) {
+        if (d0 < 0) d0 = j;
+        d1 = j;
+      }
+    }
+    if (a0 < 0) continue;
+    for (int j = a0; j <= a1; ++j) {
+      const float t = b.tone_at((j + 0.5f) / kAcross, v);
+      tone_sum += t;
+      ++inside;
+      if (d0 >= 0 && j >= d0 && j <= d1) {
+        ++dark;
+      } else {
+        tone_light += t;
+      }
+    }
+    const float y0 = float(r) / rows * aspect, y1 = float(r + 1) / rows * aspect;
+    for (float y : {y0, y1}) {
+      sl.push_back({float(a0) / kAcross, y});
+      sr.push_back({float(a1 + 1) / kAcross, y});
+      if (d0 >= 0) {
+        dl.push_back({float(d0) / kAcross, y});
+        dr.push_back({float(d1 + 1) / kAcross, y});
+      }
+    }
+  }
+  s.mean_tone = float(tone_sum / inside);
+  // Coverage kept: the silhouette's opacity carries all of the brush's alpha.
+  s.fill_opacity = std::min(1.0f, float(alpha_all / inside));
+  // The darker part's overlay brings the light part's tone down to the mean over the whole.
+  const float light = inside > dark ? float(tone_light / (inside - dark)) : s.mean_tone;
+  const float share = float(dark) / float(inside);
+  if (share > 0 && light > 0)
+    s.shade_opacity = std::clamp((1 - s.mean_tone / light) / share, 0.0f, 1.0f);
+  s.darkening = 1 - s.shade_opacity * share;
+  s.silhouette = std::move(sl);
+  s.silhouette.insert(s.silhouette.end(), sr.rbegin(), sr.rend());
+  s.shade = std::move(dl);
+  s.shade.insert(s.shade.end(), dr.rbegin(), dr.rend());
+  return s;
+}
+
+}  // namespace panomap
