@@ -3,6 +3,7 @@
 // as text. Coordinates carry one decimal; what repeats goes in style classes.
 #include <fmt/format.h>
 #include <glib.h>
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -201,6 +202,12 @@ void write_svg(const std::string& path, const VectorPainting& p) {
                  p.width, p.height);
   std::array<std::vector<TreeSymbol>, kClassCount> symbols;
   if (!p.trees_raster) tree_symbols(out, p.tree_brushes, symbols);
+  // librsvg (rsvg-convert, GNOME's viewers) refuses files with more than 500 000 references.
+  if (!p.trees_raster && p.trees.size() > 450'000)
+    spdlog::warn(
+        "{}: {} trees as <use> elements; Inkscape and Illustrator open it, librsvg "
+        "refuses more than 500000 (--svg-trees raster embeds them as one image)",
+        path, p.trees.size());
   // The water strokes are clipped to the water, as the raster painter clips them.
   Image<Rgba8> mask(p.width, p.height);
   for (size_t i = 0; i < mask.size(); ++i)

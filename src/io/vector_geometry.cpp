@@ -1,6 +1,7 @@
 // The shapes the vector writers draw: brush profiles, stroke outlines, tree symbols.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "io/vector.h"
 
@@ -48,6 +49,37 @@ std::pair<float, float> profile_at(const BrushProfile& p, float u) {
   return {p.lo[i] + (p.lo[j] - p.lo[i]) * f, p.hi[i] + (p.hi[j] - p.hi[i]) * f};
 }
 
+// Douglas-Peucker: the fewest of the points that keep the line within `tol` pixels, so a
+// stroke's outline carries a point per bend, not per pixel step (smaller files, faster PDF).
+Ring simplify(const Ring& line, float tol) {
+  if (line.size() < 3) return line;
+  std::vector<uint8_t> keep(line.size(), 0);
+  keep.front() = keep.back() = 1;
+  std::vector<std::pair<size_t, size_t>> todo{{0, line.size() - 1}};
+  while (!todo.empty()) {
+    const auto [a, b] = todo.back();
+    todo.pop_back();
+    const Vec2 d = line[b] - line[a];
+    const float len = std::max(1e-6f, length(d));
+    float worst = -1;
+    size_t at = a;
+    for (size_t i = a + 1; i < b; ++i) {
+      const Vec2 q = line[i] - line[a];
+      const float dist = std::abs(q.x * d.y - q.y * d.x) / len;
+      if (dist > worst) worst = dist, at = i;
+    }
+    if (worst > tol) {
+      keep[at] = 1;
+      todo.push_back({a, at});
+      todo.push_back({at, b});
+    }
+  }
+  Ring out;
+  for (size_t i = 0; i < line.size(); ++i)
+    if (keep[i]) out.push_back(line[i]);
+  return out;
+}
+
 }  // namespace
 
 std::vector<Ring> stroke_outline(const Stroke& st, const BrushProfile& profile) {
@@ -81,8 +113,9 @@ std::vector<Ring> stroke_outline(const Stroke& st, const BrushProfile& profile) 
     for (uint32_t i = first; i < last; ++i) add(pos[i], tangent(i).first, arc[i]);
     auto [t1, sl1] = tangent(last - 1);
     add(pos[last - 1] + t1 * (0.5f * sl1), t1, arc[last - 1] + 0.5f * sl1);
-    Ring ring = std::move(left);
-    ring.insert(ring.end(), right.rbegin(), right.rend());
+    Ring ring = simplify(left, 0.25f);
+    const Ring r = simplify(right, 0.25f);
+    ring.insert(ring.end(), r.rbegin(), r.rend());
     out.push_back(std::move(ring));
   }
   return out;
