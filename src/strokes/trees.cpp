@@ -38,10 +38,11 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
       t.shade = g.in_shade(p);
       t.index = uint32_t(seeds.size());
       seeds.push_back(t);
-      const int ri = int(std::ceil(r));
-      for (int dy = -ri; dy <= ri; ++dy)
+      const float ry = tree_footprint_ry(o, r, g.facing[p]);
+      const int ri = int(std::ceil(r)), rj = int(std::ceil(ry));
+      for (int dy = -rj; dy <= rj; ++dy)
         for (int dx = -ri; dx <= ri; ++dx) {
-          if (float(dx * dx + dy * dy) > r * r) continue;
+          if (float(dx * dx) / (r * r) + float(dy * dy) / (ry * ry) > 1) continue;
           int xx = x + dx, yy = y + dy;
           if (xx >= 0 && yy >= 0 && xx < W && yy < H) used(xx, yy) = 1;
         }
@@ -174,6 +175,9 @@ void declare_keys(Keys& keys, TreeOptions& o,
             "texel-size perspective factor: scale of the farthest trees");
   keys.real("trees.darken_max", o.darken_max, 0, 1, "", "4.3",
             "random blend towards the next darker colour (paper: 0-30 %)");
+  keys.real("trees.footprint_min_facing", o.footprint_min_facing, 0.05, 1, "", "4.3",
+            "a tree's footprint is foreshortened by the facing, down to this, so the forest is "
+            "even on the surface (1: an image-space disc)");
   for (Class k : {Class::evergreen, Class::deciduous}) {
     std::string n(class_name(k));
     keys.paths("trees." + n + "_brushes", brushes[size_t(k)], "4.3", n + " tree brushes");

@@ -17,6 +17,10 @@ struct TreeOptions {
   double pad_px = 3;          // paper §5: "pad the shape by 3 pixels" to control spacing
   double perspective = 0.6;   // scale of the farthest trees (principle 1: not true perspective)
   double darken_max = 0.3;    // random blend towards the next darker colour, 0..this
+  // A tree's ground footprint, seen on a slope turned away, is foreshortened up and down by
+  // the surface's facing (down to this): trees stand closer there in the picture, so the forest
+  // is even on the surface (Fig. 15), not in the image.
+  double footprint_min_facing = 0.5;
 };
 
 struct TreeSeed {
@@ -38,6 +42,10 @@ inline float tree_scale(const TreeOptions& o, float t01) {
 inline float tree_radius(const TreeOptions& o, float scale) {
   return float(o.brush_width_px / 2 + o.pad_px) * scale;
 }
+// The occupancy footprint's half height: the radius foreshortened by the facing.
+inline float tree_footprint_ry(const TreeOptions& o, float radius, float facing) {
+  return radius * std::clamp(facing, float(o.footprint_min_facing), 1.0f);
+}
 // Stride after a seed: max(1, round(spacing * s * clamp(facing, 0, 1))) (notes §1.6).
 inline int tree_stride(const TreeOptions& o, float scale, float facing) {
   return std::max(1, int(std::lround(o.spacing_px * scale * clamp01(facing))));
@@ -45,8 +53,9 @@ inline int tree_stride(const TreeOptions& o, float scale, float facing) {
 
 // Algorithm 2. One availability mask shared by both forest classes, whose paths are walked
 // together longest first. CircleAvailable is the *centre* test (notes §1.6 reading (b)): a
-// seed may go where its centre pixel is forest and not yet USED; the disc of radius r around
-// it is then marked USED. So no seed lies within an earlier seed's radius.
+// seed may go where its centre pixel is forest and not yet USED; its footprint, the disc of
+// radius r foreshortened up and down by the facing (tree_footprint_ry), is then marked USED.
+// So no seed lies within an earlier seed's footprint.
 std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
                                  const Image<Class>& classes, const Image<uint8_t>& tone,
                                  const Image<float>& depth01, const TreeOptions& options);

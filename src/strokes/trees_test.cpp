@@ -44,13 +44,19 @@ TEST(TreeSeeds, CentreTestSpacing) {
   TreeOptions o;
   std::vector<TreeSeed> seeds = tree_seeds(f.lines, f.g, f.g.classes, f.tone, f.depth01, o);
   ASSERT_GT(seeds.size(), 100u);
-  // No seed lies within an earlier seed's occupancy radius (pixel centres).
+  // No seed lies within an earlier seed's footprint (pixel centres): the disc of its radius,
+  // foreshortened up and down by its facing.
+  int closer = 0;
   for (size_t k = 0; k < seeds.size(); ++k)
     for (size_t j = 0; j < k; ++j) {
-      float r = tree_radius(o, seeds[j].scale);
-      float dx = seeds[k].x - seeds[j].x, dy = seeds[k].y - seeds[j].y;
-      ASSERT_GT(dx * dx + dy * dy, r * r) << k << " within " << j;
+      const float r = tree_radius(o, seeds[j].scale);
+      const float ry = tree_footprint_ry(o, r, seeds[j].facing);
+      const float dx = seeds[k].x - seeds[j].x, dy = seeds[k].y - seeds[j].y;
+      ASSERT_GT(dx * dx / (r * r) + dy * dy / (ry * ry), 1) << k << " within " << j;
+      closer += dx * dx + dy * dy <= r * r;
     }
+  // Where the surface turns away, trees stand closer than a disc would allow.
+  EXPECT_GT(closer, 0);
   // Both forest classes share one mask: trees on both.
   int dec = 0;
   for (const auto& s : seeds) dec += s.cls == Class::deciduous;
@@ -148,7 +154,7 @@ TEST(TreeSeeds, DensityCvBeatsJitteredSampling) {
   // Facing varies across the image: image-space jitter ignores it, Algorithm 2 does not.
   Forest f = forest(400, 300);
   TreeOptions o;
-  o.spacing_px = 14;
+  o.spacing_px = 3;  // dense: the footprints, not the stride, decide how close trees stand
   o.pad_px = 1;
   o.brush_width_px = 4;
   auto seeds = tree_seeds(f.lines, f.g, f.g.classes, f.tone, f.depth01, o);
@@ -157,7 +163,7 @@ TEST(TreeSeeds, DensityCvBeatsJitteredSampling) {
   double ours = density_cv(px, f.g, f.g.classes, 1000);
   double jit =
       density_cv(jittered_tree_pixels(f.g, f.g.classes, seeds.size(), 1), f.g, f.g.classes, 1000);
-  EXPECT_LT(ours, jit);
+  EXPECT_LT(ours, 0.9 * jit) << ours << " vs " << jit;  // issue "Brushwork": <= 0.9 of jitter
 }
 
 }  // namespace panomap
