@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "app/config.h"
+#include "app/paint.h"
 #include "bench_util.h"
 #include "compose/composite.h"
 #include "core/hash.h"
@@ -96,11 +97,10 @@ void BM_Labels500(benchmark::State& state) {
     f[k].gx = hash_float(1, k, 0) * float(p.surface.width - 1);
     f[k].gy = hash_float(1, k, 1) * float(p.surface.height - 1);
   }
-  const double px_per_pt = 300.0 / 72.0 * p.camera.width / kReferenceWidth;
   for (auto _ : state) {
     const auto anchors = label_anchors(f, p.surface, *p.scene, p.camera, c.labels.anchors);
-    const LabelResult r =
-        place_names(f, anchors, c.labels, p.camera.width, p.camera.height, px_per_pt);
+    const LabelResult r = place_names(f, anchors, c.labels, p.camera.width, p.camera.height,
+                                      px_per_pt(p.camera.width));
     Image<Rgba8> layer = paint_labels(r.records, p.camera.width, p.camera.height);
     benchmark::DoNotOptimize(layer.data());
   }

@@ -11,14 +11,9 @@
 namespace panomap {
 namespace {
 
-struct SurfaceCloser {
-  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
-};
-using SurfacePtr = std::unique_ptr<cairo_surface_t, SurfaceCloser>;
-
 // A straight-alpha RGBA image as Cairo's premultiplied ARGB32.
-SurfacePtr to_cairo(const Image<Rgba8>& img) {
-  SurfacePtr s(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, img.width(), img.height()));
+CairoSurfacePtr to_cairo(const Image<Rgba8>& img) {
+  CairoSurfacePtr s(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, img.width(), img.height()));
   if (cairo_surface_status(s.get()) != CAIRO_STATUS_SUCCESS)
     throw InternalError("cairo could not make an image for the PDF");
   unsigned char* data = cairo_image_surface_get_data(s.get());
@@ -35,8 +30,8 @@ SurfacePtr to_cairo(const Image<Rgba8>& img) {
   return s;
 }
 
-SurfacePtr to_cairo_mask(const Image<uint8_t>& m) {
-  SurfacePtr s(cairo_image_surface_create(CAIRO_FORMAT_A8, m.width(), m.height()));
+CairoSurfacePtr to_cairo_mask(const Image<uint8_t>& m) {
+  CairoSurfacePtr s(cairo_image_surface_create(CAIRO_FORMAT_A8, m.width(), m.height()));
   unsigned char* data = cairo_image_surface_get_data(s.get());
   const int stride = cairo_image_surface_get_stride(s.get());
   for (int y = 0; y < m.height(); ++y)
@@ -47,7 +42,7 @@ SurfacePtr to_cairo_mask(const Image<uint8_t>& m) {
 }
 
 void paint_image(cairo_t* cr, const Image<Rgba8>& img) {
-  SurfacePtr s = to_cairo(img);
+  CairoSurfacePtr s = to_cairo(img);
   cairo_set_source_surface(cr, s.get(), 0, 0);
   cairo_paint(cr);
 }
@@ -77,7 +72,7 @@ void strokes(cairo_t* cr, const std::vector<Stroke>& set, const std::vector<Brus
 void write_pdf(const std::string& path, const VectorPainting& p) {
   const double dpi = p.dpi > 0 ? p.dpi : 300;
   write_atomically(path, [&](const std::string& tmp) {
-    SurfacePtr pdf(
+    CairoSurfacePtr pdf(
         cairo_pdf_surface_create(tmp.c_str(), p.width * 72.0 / dpi, p.height * 72.0 / dpi));
     if (cairo_surface_status(pdf.get()) != CAIRO_STATUS_SUCCESS)
       throw InputError(path + ": cannot write the PDF here");
@@ -90,7 +85,7 @@ void write_pdf(const std::string& path, const VectorPainting& p) {
     cairo_push_group(cr);
     for (const Stroke& st : p.water) fill_rings(cr, water_outline(st), st.color, st.opacity);
     cairo_pop_group_to_source(cr);
-    SurfacePtr mask = to_cairo_mask(p.water_mask);
+    CairoSurfacePtr mask = to_cairo_mask(p.water_mask);
     cairo_mask_surface(cr, mask.get(), 0, 0);
     strokes(cr, p.rock, p.rock_brushes);
     strokes(cr, p.snow, p.snow_brushes);

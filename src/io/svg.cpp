@@ -36,26 +36,10 @@ std::string png_data_uri(const Image<Rgba8>& img) {
 }
 
 std::string escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        o += "&amp;";
-        break;
-      case '<':
-        o += "&lt;";
-        break;
-      case '>':
-        o += "&gt;";
-        break;
-      case '"':
-        o += "&quot;";
-        break;
-      default:
-        o += c;
-    }
-  }
-  return o;
+  gchar* e = g_markup_escape_text(s.c_str(), gssize(s.size()));
+  std::string out(e);
+  g_free(e);
+  return out;
 }
 
 void rings(Out out, const std::vector<Ring>& rs, bool closed = true) {

@@ -134,12 +134,7 @@ std::optional<OGRPoint> representative_point(const OGRGeometry& g) {
   }
 }
 
-struct TransformCloser {
-  void operator()(OGRCoordinateTransformation* t) const {
-    OGRCoordinateTransformation::DestroyCT(t);
-  }
-};
-using TransformPtr = std::unique_ptr<OGRCoordinateTransformation, TransformCloser>;
+using TransformPtr = std::unique_ptr<OGRCoordinateTransformation>;
 
 // The file's CRS to the grid's, with lon/lat in that order whatever the CRS's axis order.
 TransformPtr to_grid(const OGRSpatialReference* layer_srs, bool is_csv, const Georef& georef,

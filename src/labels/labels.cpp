@@ -122,6 +122,7 @@ LabelResult place_names(const std::vector<LabelFeature>& features,
   LabelResult out;
   out.status.resize(features.size());
   out.box.resize(features.size(), {0, 0, 0, 0});
+  if (features.empty()) return out;  // no font map for a map without names
   TextShaper shaper;
   std::vector<size_t> order;  // the candidates, in priority order
   std::vector<LabelCandidate> cands;

@@ -214,11 +214,6 @@ std::array<int, 4> label_rect(const LabelRecord& r, int width, int height) {
           std::clamp(int(std::ceil(x1)), 0, width), std::clamp(int(std::ceil(y1)), 0, height)};
 }
 
-struct SurfaceCloser {
-  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
-};
-using SurfacePtr = std::unique_ptr<cairo_surface_t, SurfaceCloser>;
-
 // Cairo's ARGB32 (premultiplied, one native-endian word a pixel) as straight RGBA.
 RgbaF from_cairo(uint32_t v) {
   const float a = float(v >> 24) / 255.0f;
@@ -229,7 +224,7 @@ RgbaF from_cairo(uint32_t v) {
 
 }  // namespace
 
-void draw_labels(cairo_t* cr, const std::vector<LabelRecord>& records) {
+void draw_labels(cairo_t* cr, std::span<const LabelRecord> records) {
   PangoContext* ctx = pango_cairo_create_context(cr);
   set_font_options(ctx);
   cairo_save(cr);
@@ -244,21 +239,17 @@ Image<Rgba8> paint_labels(const std::vector<LabelRecord>& records, int width, in
   // Each label on its own small surface, in parallel (placement keeps blocks, marks and leaders
   // apart, so the order they meet in does not matter), then put over the layer in order.
   std::vector<std::array<int, 4>> rects(records.size());
-  std::vector<SurfacePtr> surfaces(records.size());
+  std::vector<CairoSurfacePtr> surfaces(records.size());
   tbb::parallel_for(size_t(0), records.size(), [&](size_t k) {
     rects[k] = label_rect(records[k], width, height);
     const auto [x0, y0, x1, y1] = rects[k];
     if (x1 <= x0 || y1 <= y0) return;
-    SurfacePtr s(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, x1 - x0, y1 - y0));
+    CairoSurfacePtr s(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, x1 - x0, y1 - y0));
     if (cairo_surface_status(s.get()) != CAIRO_STATUS_SUCCESS)
       throw InternalError("cairo could not make an image for a label");
     cairo_t* cr = cairo_create(s.get());
     cairo_translate(cr, -x0, -y0);
-    PangoContext* ctx = pango_cairo_create_context(cr);  // this thread's font map
-    set_font_options(ctx);
-    draw_setup(cr);
-    draw_label(cr, ctx, records[k]);
-    g_object_unref(ctx);
+    draw_labels(cr, std::span(&records[k], 1));  // Pango: this thread's font map
     cairo_destroy(cr);
     cairo_surface_flush(s.get());
     surfaces[k] = std::move(s);

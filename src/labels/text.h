@@ -6,6 +6,7 @@
 #include <cairo.h>
 
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -58,9 +59,15 @@ class TextShaper {
   std::unique_ptr<Impl> impl_;
 };
 
-// Draws the records with Cairo onto `cr`, whose user space is the picture's pixels (a raster,
-// PDF or SVG surface): leaders, then halos, marks and text.
-void draw_labels(cairo_t* cr, const std::vector<LabelRecord>& records);
+// A Cairo surface, destroyed with its owner.
+struct CairoSurfaceCloser {
+  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
+};
+using CairoSurfacePtr = std::unique_ptr<cairo_surface_t, CairoSurfaceCloser>;
+
+// Draws the records with Cairo onto `cr`, whose user space is the picture's pixels (a raster
+// or PDF surface): each label's leader, mark, halo and text, in order.
+void draw_labels(cairo_t* cr, std::span<const LabelRecord> records);
 
 // The labels layer: the records painted on a transparent picture-sized RGBA image.
 Image<Rgba8> paint_labels(const std::vector<LabelRecord>& records, int width, int height);
