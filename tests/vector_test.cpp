@@ -85,6 +85,29 @@ TEST(Vector, TreeSymbolKeepsTheBrushesCoverageAndMeanTone) {
   EXPECT_NEAR(s.shade_opacity, 0.5, 0.05);  // (1 - 0.75 / 1) / 0.5
 }
 
+// Where the rock, snow or water layer of a run's --layers folder paints.
+std::vector<uint8_t> stroke_pixels(const std::string& dir, size_t size) {
+  std::vector<uint8_t> strokes(size, 0);
+  for (const char* n : {"rock", "snow", "water"}) {
+    const Image<Rgba8> l = read_rgba(dir + "/" + n + ".png");
+    for (size_t i = 0; i < l.size(); ++i) strokes[i] |= l[i].a > 0;
+  }
+  return strokes;
+}
+
+// A vector file's rendering against the PNG painting (final.png) of the same run: the issue's
+// bounds, a mean of 3 DN over the picture and 8 DN over stroke pixels.
+void expect_matches_painting(const std::string& dir, const std::string& rendering) {
+  const Image<Rgba8> png = read_rgba(dir + "/final.png"), other = read_rgba(rendering);
+  ASSERT_EQ(other.width(), png.width());
+  ASSERT_EQ(other.height(), png.height());
+  const auto [all, on_strokes] = mean_difference(png, other, stroke_pixels(dir, png.size()));
+  EXPECT_LE(all, 3) << rendering << ": mean DN";
+  EXPECT_LE(on_strokes, 8) << rendering << ": mean DN over stroke pixels";
+  testing::Test::RecordProperty("mean_dn", std::to_string(all));
+  testing::Test::RecordProperty("mean_dn_strokes", std::to_string(on_strokes));
+}
+
 // The SVG has the seven layers in painting order, one path per stroke, one <use> per tree, one
 // <text> per placed name; librsvg draws it close to the PNG painting (at the issue's 1600 x 1000).
 TEST(Vector, SvgLayersCountsAndFidelity) {
@@ -117,24 +140,13 @@ TEST(Vector, SvgLayersCountsAndFidelity) {
   EXPECT_GT(placed, 3);
   // librsvg's picture against the PNG painting (final.png of the same run).
   ASSERT_EQ(std::system(("rsvg-convert " + dir + "/map.svg -o " + dir + "/rsvg.png").c_str()), 0);
-  const Image<Rgba8> png = read_rgba(dir + "/final.png"), svg_img = read_rgba(dir + "/rsvg.png");
-  ASSERT_EQ(svg_img.width(), png.width());
-  std::vector<uint8_t> strokes(png.size(), 0);
-  for (const char* n : {"rock", "snow", "water"}) {
-    const Image<Rgba8> l = read_rgba(dir + "/" + n + ".png");
-    for (size_t i = 0; i < l.size(); ++i) strokes[i] |= l[i].a > 0;
-  }
-  const auto [all, on_strokes] = mean_difference(png, svg_img, strokes);
-  EXPECT_LE(on_strokes, 8) << "mean DN over stroke pixels";
-  // Tree symbols are flat two-tone shapes where the raster trees are shaded brushes: within
-  // 5 DN over the picture for now (issue "Vector output" asks 3; see the README).
-  EXPECT_LE(all, 5) << "mean DN";
-  // With the trees as one image, the rest matches within the issue's 3 DN.
+  expect_matches_painting(dir, dir + "/rsvg.png");
+  // With the trees as one image, the rest matches as closely.
   ASSERT_EQ(run(args + " --svg-trees raster -o " + dir + "/raster_trees.svg").code, 0);
   ASSERT_EQ(
       std::system(("rsvg-convert " + dir + "/raster_trees.svg -o " + dir + "/rsvg2.png").c_str()),
       0);
-  EXPECT_LE(mean_difference(png, read_rgba(dir + "/rsvg2.png"), strokes).first, 3);
+  expect_matches_painting(dir, dir + "/rsvg2.png");
 }
 
 TEST(Vector, PdfHasThePrintPageSizeAndRealText) {
@@ -156,6 +168,19 @@ TEST(Vector, PdfHasThePrintPageSizeAndRealText) {
   EXPECT_NE(command_output("pdftotext " + dir + "/map.pdf -").find("Mount Rainier"),
             std::string::npos);
   EXPECT_NE(command_output("pdffonts " + dir + "/map.pdf").find("Noto"), std::string::npos);
+}
+
+// The PDF shows the same picture: Cairo's own rasteriser (pdftocairo) draws it within the SVG's
+// bounds of the PNG painting, with the trees as JPEG under their alpha.
+TEST(Vector, PdfMatchesThePainting) {
+  const std::string dir = fresh_dir("pdf_fidelity");
+  CliRun r = run("render " + repo_data("mt_rainier_srtm3.tif") + " --size 1600x1000 --quiet -o " +
+                 dir + "/map.pdf --layers " + dir);
+  ASSERT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
+  ASSERT_EQ(std::system(
+                ("pdftocairo -r 300 -png -singlefile " + dir + "/map.pdf " + dir + "/pdf").c_str()),
+            0);
+  expect_matches_painting(dir, dir + "/pdf.png");
 }
 
 }  // namespace panomap

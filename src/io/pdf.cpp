@@ -1,8 +1,12 @@
 // The painting as PDF through Cairo (issue "Vector output"): the SVG's content in its order,
 // the continuous-tone layers as full-resolution images, strokes as filled outlines, names as
 // real text (Pango draws them, so the PDF carries the fonts and the text can be searched).
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
 #include <cairo-pdf.h>
 #include <tbb/parallel_for.h>
+
+#include <memory>
 
 #include "core/check.h"
 #include "io/image_io.h"
@@ -10,25 +14,6 @@
 
 namespace panomap {
 namespace {
-
-// A straight-alpha RGBA image as Cairo's premultiplied ARGB32.
-CairoSurfacePtr to_cairo(const Image<Rgba8>& img) {
-  CairoSurfacePtr s(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, img.width(), img.height()));
-  if (cairo_surface_status(s.get()) != CAIRO_STATUS_SUCCESS)
-    throw InternalError("cairo could not make an image for the PDF");
-  unsigned char* data = cairo_image_surface_get_data(s.get());
-  const int stride = cairo_image_surface_get_stride(s.get());
-  tbb::parallel_for(0, img.height(), [&](int y) {
-    auto* row = reinterpret_cast<uint32_t*>(data + size_t(y) * size_t(stride));
-    for (int x = 0; x < img.width(); ++x) {
-      const Rgba8 p = img(x, y);
-      auto pre = [&](uint8_t c) { return uint32_t((c * p.a + 127) / 255); };
-      row[x] = uint32_t(p.a) << 24 | pre(p.r) << 16 | pre(p.g) << 8 | pre(p.b);
-    }
-  });
-  cairo_surface_mark_dirty(s.get());
-  return s;
-}
 
 CairoSurfacePtr to_cairo_mask(const Image<uint8_t>& m) {
   CairoSurfacePtr s(cairo_image_surface_create(CAIRO_FORMAT_A8, m.width(), m.height()));
@@ -41,10 +26,102 @@ CairoSurfacePtr to_cairo_mask(const Image<uint8_t>& m) {
   return s;
 }
 
-void paint_image(cairo_t* cr, const Image<Rgba8>& img) {
-  CairoSurfacePtr s = to_cairo(img);
-  cairo_set_source_surface(cr, s.get(), 0, 0);
-  cairo_paint(cr);
+// The sky under the base, as one opaque RGB image: nothing is drawn between them, and an image
+// without alpha needs no soft mask, which halves what zlib has to deflate.
+CairoSurfacePtr opaque_ground(const Image<Rgba8>& sky, const Image<Rgba8>& base) {
+  CairoSurfacePtr s(cairo_image_surface_create(CAIRO_FORMAT_RGB24, base.width(), base.height()));
+  if (cairo_surface_status(s.get()) != CAIRO_STATUS_SUCCESS)
+    throw InternalError("cairo could not make an image for the PDF");
+  unsigned char* data = cairo_image_surface_get_data(s.get());
+  const int stride = cairo_image_surface_get_stride(s.get());
+  tbb::parallel_for(0, base.height(), [&](int y) {
+    auto* row = reinterpret_cast<uint32_t*>(data + size_t(y) * size_t(stride));
+    for (int x = 0; x < base.width(); ++x) {
+      const Rgba8 b = base(x, y), k = sky(x, y);
+      auto over = [&](uint8_t top, uint8_t under) {
+        return uint32_t((top * b.a + under * (255 - b.a) + 127) / 255);
+      };
+      row[x] = 0xff000000u | over(b.r, k.r) << 16 | over(b.g, k.g) << 8 | over(b.b, k.b);
+    }
+  });
+  cairo_surface_mark_dirty(s.get());
+  return s;
+}
+
+// The painting's pixels are shown as pixels (/Interpolate false): the page is at the render's
+// own resolution, and a viewer's smoothing would blur the brushwork against the PNG.
+void set_source_pixels(cairo_t* cr, cairo_surface_t* s) {
+  cairo_set_source_surface(cr, s, 0, 0);
+  cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
+}
+void mask_pixels(cairo_t* cr, cairo_surface_t* s) {
+  cairo_pattern_t* m = cairo_pattern_create_for_surface(s);
+  cairo_pattern_set_filter(m, CAIRO_FILTER_NEAREST);
+  cairo_mask(cr, m);
+  cairo_pattern_destroy(m);
+}
+
+// An RGB24 surface as JPEG, attached as its mime data: Cairo then embeds the JPEG as it is
+// (DCTDecode) instead of deflating the pixels, which for the noisy tree texture is most of the
+// PDF's time and size.
+void attach_jpeg(cairo_surface_t* s, int quality) {
+  const int w = cairo_image_surface_get_width(s), h = cairo_image_surface_get_height(s);
+  const int stride = cairo_image_surface_get_stride(s);
+  const unsigned char* data = cairo_image_surface_get_data(s);
+  std::vector<unsigned char> rgb(size_t(w) * size_t(h) * 3);
+  tbb::parallel_for(0, h, [&](int y) {
+    const auto* row = reinterpret_cast<const uint32_t*>(data + size_t(y) * size_t(stride));
+    unsigned char* out = &rgb[size_t(y) * size_t(w) * 3];
+    for (int x = 0; x < w; ++x) {
+      out[3 * x] = uint8_t(row[x] >> 16);
+      out[3 * x + 1] = uint8_t(row[x] >> 8);
+      out[3 * x + 2] = uint8_t(row[x]);
+    }
+  });
+  auto jpeg = std::make_unique<std::vector<unsigned char>>();
+  OIIO::Filesystem::IOVecOutput proxy(*jpeg);
+  auto out = OIIO::ImageOutput::create("jpg");
+  OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::UINT8);
+  spec.attribute("Compression", "jpeg:" + std::to_string(quality));
+  if (!out) throw InternalError("OpenImageIO has no JPEG writer");
+  if (!out->set_ioproxy(&proxy) || !out->open("trees.jpg", spec) ||
+      !out->write_image(OIIO::TypeDesc::UINT8, rgb.data()) || !out->close())
+    throw InternalError("OpenImageIO could not encode the trees as JPEG: " + out->geterror());
+  std::vector<unsigned char>* bytes = jpeg.release();
+  cairo_surface_set_mime_data(
+      s, CAIRO_MIME_TYPE_JPEG, bytes->data(), bytes->size(),
+      [](void* v) { delete static_cast<std::vector<unsigned char>*>(v); }, bytes);
+}
+
+// The tree layer as a JPEG colour image under a deflated 8-bit alpha mask. Where there is no
+// tree the colour is the ground's, so the JPEG has no hard edges to ring at the trees' rims.
+void paint_trees_image(cairo_t* cr, const Image<Rgba8>& trees, cairo_surface_t* ground) {
+  const int w = trees.width(), h = trees.height();
+  CairoSurfacePtr color(cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h));
+  CairoSurfacePtr alpha(cairo_image_surface_create(CAIRO_FORMAT_A8, w, h));
+  if (cairo_surface_status(color.get()) != CAIRO_STATUS_SUCCESS ||
+      cairo_surface_status(alpha.get()) != CAIRO_STATUS_SUCCESS)
+    throw InternalError("cairo could not make an image for the PDF");
+  unsigned char *c = cairo_image_surface_get_data(color.get()),
+                *a = cairo_image_surface_get_data(alpha.get());
+  const unsigned char* g = cairo_image_surface_get_data(ground);
+  const size_t cs = size_t(cairo_image_surface_get_stride(color.get())),
+               as = size_t(cairo_image_surface_get_stride(alpha.get())),
+               gs = size_t(cairo_image_surface_get_stride(ground));
+  tbb::parallel_for(0, h, [&](int y) {
+    auto* crow = reinterpret_cast<uint32_t*>(c + size_t(y) * cs);
+    const auto* grow = reinterpret_cast<const uint32_t*>(g + size_t(y) * gs);
+    for (int x = 0; x < w; ++x) {
+      const Rgba8 p = trees(x, y);
+      crow[x] = p.a ? 0xff000000u | uint32_t(p.r) << 16 | uint32_t(p.g) << 8 | p.b : grow[x];
+      a[size_t(y) * as + size_t(x)] = p.a;
+    }
+  });
+  cairo_surface_mark_dirty(color.get());
+  cairo_surface_mark_dirty(alpha.get());
+  attach_jpeg(color.get(), 92);
+  set_source_pixels(cr, color.get());
+  mask_pixels(cr, alpha.get());
 }
 
 void fill_rings(cairo_t* cr, const std::vector<Ring>& rings, Rgb c, double alpha) {
@@ -79,17 +156,18 @@ void write_pdf(const std::string& path, const VectorPainting& p) {
     cairo_pdf_surface_set_metadata(pdf.get(), CAIRO_PDF_METADATA_CREATOR, "panomap");
     cairo_t* cr = cairo_create(pdf.get());
     cairo_scale(cr, 72.0 / dpi, 72.0 / dpi);  // user space: the picture's pixels
-    paint_image(cr, p.sky);
-    paint_image(cr, p.base);
+    CairoSurfacePtr ground = opaque_ground(p.sky, p.base);
+    set_source_pixels(cr, ground.get());
+    cairo_paint(cr);
     // Water strokes, clipped to the water as the raster painter clips them.
     cairo_push_group(cr);
     for (const Stroke& st : p.water) fill_rings(cr, water_outline(st), st.color, st.opacity);
     cairo_pop_group_to_source(cr);
     CairoSurfacePtr mask = to_cairo_mask(p.water_mask);
-    cairo_mask_surface(cr, mask.get(), 0, 0);
+    mask_pixels(cr, mask.get());
     strokes(cr, p.rock, p.rock_brushes);
     strokes(cr, p.snow, p.snow_brushes);
-    if (p.trees_raster) paint_image(cr, *p.trees_raster);
+    if (p.trees_raster) paint_trees_image(cr, *p.trees_raster, ground.get());
     draw_labels(cr, p.labels);
     cairo_show_page(cr);
     const cairo_status_t status = cairo_status(cr);

@@ -64,6 +64,38 @@ void paint_skeletal(const Stroke& st, const Brush& b, std::vector<uint8_t>& draw
   }
 }
 
+// A brush's summed-area tables of alpha and alpha x tone, (w + 1) x (h + 1): the integral of
+// the texels over any box, so a tree a few pixels wide is area-sampled (each pixel takes the mean
+// of the brush over its footprint) rather than point-sampled at its centre, which aliases.
+struct BrushIntegral {
+  int w = 0, h = 0;
+  std::vector<double> alpha, shade;  // row-major, (w + 1) per row
+  explicit BrushIntegral(const Brush& b) : w(b.alpha.width()), h(b.alpha.height()) {
+    alpha.assign(size_t(w + 1) * size_t(h + 1), 0);
+    shade = alpha;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const size_t i = size_t(y + 1) * size_t(w + 1) + size_t(x + 1);
+        const double a = b.alpha(x, y), t = b.tone.empty() ? 1.0 : b.tone(x, y);
+        alpha[i] = a + alpha[i - 1] + alpha[i - size_t(w + 1)] - alpha[i - size_t(w + 2)];
+        shade[i] = a * t + shade[i - 1] + shade[i - size_t(w + 1)] - shade[i - size_t(w + 2)];
+      }
+  }
+  // The table at a fractional texel position: bilinear, which is exact for box texels.
+  static double at(const std::vector<double>& s, int w, int h, double x, double y) {
+    x = std::clamp(x, 0.0, double(w));
+    y = std::clamp(y, 0.0, double(h));
+    const int i = std::min(int(x), w - 1), j = std::min(int(y), h - 1);
+    const double fx = x - i, fy = y - j;
+    const size_t r = size_t(w + 1), k = size_t(j) * r + size_t(i);
+    return (s[k] * (1 - fx) + s[k + 1] * fx) * (1 - fy) +
+           (s[k + r] * (1 - fx) + s[k + r + 1] * fx) * fy;
+  }
+  double box(const std::vector<double>& s, double x0, double y0, double x1, double y1) const {
+    return at(s, w, h, x1, y1) - at(s, w, h, x0, y1) - at(s, w, h, x1, y0) + at(s, w, h, x0, y0);
+  }
+};
+
 }  // namespace
 
 Image<Rgba8> paint_strokes(const std::vector<Stroke>& strokes, const std::vector<Brush>& brushes,
@@ -108,8 +140,11 @@ Image<Rgba8> paint_water(const std::vector<Stroke>& strokes, const Image<uint8_t
 Image<Rgba8> paint_trees(const std::vector<Tree>& trees,
                          const std::array<std::vector<Brush>, kClassCount>& brushes, int W, int H) {
   Image<Rgba8> layer(W, H);
+  std::array<std::vector<BrushIntegral>, kClassCount> integrals;
+  for (size_t k = 0; k < kClassCount; ++k)
+    for (const Brush& b : brushes[k]) integrals[k].emplace_back(b);
   struct Stamp {
-    const Brush* brush;
+    const BrushIntegral* brush;
     Rgb col, lift;
     float x0, y0, bw, bh;
     int ix0, iy0, ix1, iy1;
@@ -118,14 +153,14 @@ Image<Rgba8> paint_trees(const std::vector<Tree>& trees,
   stamps.reserve(trees.size());
   for (const Tree& t : trees) {
     const auto& set = brushes[size_t(t.cls)];
-    if (t.brush >= set.size()) continue;
-    const Brush& b = set[t.brush];
-    const float bw = t.width, bh = bw * b.aspect();
+    if (t.brush >= set.size() || set[t.brush].alpha.empty()) continue;
+    const float bw = t.width, bh = bw * set[t.brush].aspect();
     const float x0 = t.x - bw / 2, y0 = t.y - bh;  // anchored bottom-centre on the seed
     const int ix0 = std::max(0, int(std::floor(x0))), iy0 = std::max(0, int(std::floor(y0)));
     const int ix1 = std::min(W, int(std::ceil(x0 + bw))), iy1 = std::min(H, int(std::ceil(t.y)));
     if (ix0 < ix1 && iy0 < iy1)
-      stamps.push_back({&b, t.color, t.lift, x0, y0, bw, bh, ix0, iy0, ix1, iy1});
+      stamps.push_back({&integrals[size_t(t.cls)][t.brush], t.color, t.lift, x0, y0, bw, bh, ix0,
+                        iy0, ix1, iy1});
   }
   constexpr int kBand = 32;
   const int bands = (H + kBand - 1) / kBand;
@@ -137,14 +172,19 @@ Image<Rgba8> paint_trees(const std::vector<Tree>& trees,
     const int by0 = band * kBand, by1 = std::min(H, by0 + kBand);
     for (uint32_t k : in_band[size_t(band)]) {
       const Stamp& st = stamps[k];
-      for (int y = std::max(by0, st.iy0); y < std::min(by1, st.iy1); ++y)
+      const BrushIntegral& b = *st.brush;
+      // Texels per pixel, and the pixel's area in texels.
+      const double sx = b.w / double(st.bw), sy = b.h / double(st.bh), area = sx * sy;
+      for (int y = std::max(by0, st.iy0); y < std::min(by1, st.iy1); ++y) {
+        const double ty0 = (y - st.y0) * sy, ty1 = ty0 + sy;
         for (int x = st.ix0; x < st.ix1; ++x) {
-          const float u = (float(x) + 0.5f - st.x0) / st.bw, v = (float(y) + 0.5f - st.y0) / st.bh;
-          if (u < 0 || u > 1 || v < 0 || v > 1) continue;
-          const float a = st.brush->alpha_at(u, v);
-          if (a <= 0.004f) continue;
-          paint_over(layer(x, y), st.col * st.brush->tone_at(u, v) + st.lift, a);
+          const double tx0 = (x - st.x0) * sx, tx1 = tx0 + sx;
+          const double a = b.box(b.alpha, tx0, ty0, tx1, ty1);
+          if (a <= 0.004 * area) continue;
+          const float tone = float(b.box(b.shade, tx0, ty0, tx1, ty1) / a);
+          paint_over(layer(x, y), st.col * tone + st.lift, float(a / area));
         }
+      }
     }
   });
   return layer;

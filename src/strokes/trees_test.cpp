@@ -150,6 +150,30 @@ TEST(TreeSeeds, FarTreesFadeIntoTheHaze) {
   EXPECT_LT(d(80, 6).b, 40);
 }
 
+// A tree is area-sampled: an opaque brush 3.5 px wide, standing between pixel centres, puts
+// exactly its area into the layer, full alpha inside and the covered share on its edges.
+TEST(TreeSeeds, TreesAreAreaSampled) {
+  std::array<std::vector<Brush>, kClassCount> brushes;
+  Brush b;
+  b.alpha = Image<float>(8, 16, 1.0f);
+  b.tone = Image<float>(8, 16, 1.0f);
+  brushes[size_t(Class::evergreen)] = {b};
+  Tree t;
+  t.cls = Class::evergreen;
+  t.x = 10.25f;  // spans x 8.5 .. 12.0
+  t.y = 20.0f;   // spans y 13.0 .. 20.0 (aspect 2)
+  t.width = 3.5f;
+  t.color = Rgb{1, 1, 1};
+  const Image<Rgba8> l = paint_trees({t}, brushes, 24, 24);
+  double sum = 0;
+  for (size_t i = 0; i < l.size(); ++i) sum += l[i].a / 255.0;
+  EXPECT_NEAR(sum, 3.5 * 7.0, 0.05);
+  EXPECT_EQ(l(9, 15).a, 255);
+  EXPECT_NEAR(l(8, 15).a, 128, 1);  // half of the pixel covered
+  EXPECT_EQ(l(12, 15).a, 0);
+  EXPECT_EQ(l(10, 20).a, 0);
+}
+
 TEST(TreeSeeds, DensityCvBeatsJitteredSampling) {
   // Facing varies across the image: image-space jitter ignores it, Algorithm 2 does not.
   Forest f = forest(400, 300);
