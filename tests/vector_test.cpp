@@ -171,15 +171,32 @@ TEST(Vector, PdfHasThePrintPageSizeAndRealText) {
 }
 
 // The PDF shows the same picture: Cairo's own rasteriser (pdftocairo) draws it within the SVG's
-// bounds of the PNG painting, with the trees as JPEG under their alpha.
+// bounds of the PNG painting, with the trees as JPEG under their alpha. It renders at twice the
+// resolution, averaged down: poppler widens strokes thinner than a device pixel (the rims of
+// strokes 1-2 px wide at this size), which is the viewer's doing, not the file's.
 TEST(Vector, PdfMatchesThePainting) {
   const std::string dir = fresh_dir("pdf_fidelity");
   CliRun r = run("render " + repo_data("mt_rainier_srtm3.tif") + " --size 1600x1000 --quiet -o " +
                  dir + "/map.pdf --layers " + dir);
   ASSERT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
-  ASSERT_EQ(std::system(
-                ("pdftocairo -r 300 -png -singlefile " + dir + "/map.pdf " + dir + "/pdf").c_str()),
-            0);
+  ASSERT_EQ(
+      std::system(
+          ("pdftocairo -r 600 -png -singlefile " + dir + "/map.pdf " + dir + "/pdf2").c_str()),
+      0);
+  const Image<Rgba8> big = read_rgba(dir + "/pdf2.png");
+  ASSERT_EQ(big.width(), 3200);
+  ASSERT_EQ(big.height(), 2000);
+  Image<Rgba8> half(1600, 1000);
+  for (int y = 0; y < 1000; ++y)
+    for (int x = 0; x < 1600; ++x) {
+      int c[3] = {0, 0, 0};
+      for (int k = 0; k < 4; ++k) {
+        const Rgba8 p = big(2 * x + k % 2, 2 * y + k / 2);
+        c[0] += p.r, c[1] += p.g, c[2] += p.b;
+      }
+      half(x, y) = {uint8_t((c[0] + 2) / 4), uint8_t((c[1] + 2) / 4), uint8_t((c[2] + 2) / 4), 255};
+    }
+  write_rgba(dir + "/pdf.png", half, false);
   expect_matches_painting(dir, dir + "/pdf.png");
 }
 

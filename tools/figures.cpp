@@ -11,6 +11,8 @@
 //                     terrain by depth over the nearest 30 %
 //   terrain_share     share of the picture's pixels that show terrain
 //   snow_shade_b      mean CIELAB b* of snow pixels in shade in final.png (bluish: below 0)
+//   grass_hard_edges  share of grass pixels in base.png with a grass 4-neighbour of the same
+//                     light/shade set more than dE76 3 away: the steps of posterised tones
 //   texture.CLASS     high-pass L* std (pixel minus its 7x7 mean) over the class's pixels in
 //                     final.png, divided by the same in base.png
 //
@@ -196,6 +198,25 @@ int main(int argc, char** argv) {
         ++b_n;
       }
   if (b_n >= 100) std::printf(", \"snow_shade_b\": %.2f", b_sum / double(b_n));
+  // Posterised grass: steps between neighbours of one class and light/shade set.
+  int64_t g_n = 0, g_hard = 0;
+  auto grass = [&](int x, int y) {
+    return terrain(x, y) && int(std::lround(cls.at(x, y) * 255)) == 6;
+  };
+  for (int y = 0; y + 1 < h; ++y)
+    for (int x = 0; x + 1 < w; ++x) {
+      if (!grass(x, y)) continue;
+      ++g_n;
+      const auto a = lab(base.at(x, y, 0), base.at(x, y, 1), base.at(x, y, 2));
+      bool hard = false;
+      for (auto [xx, yy] : {std::pair{x + 1, y}, std::pair{x, y + 1}}) {
+        if (!grass(xx, yy) || (shade.at(x, y) < 0.5f) != (shade.at(xx, yy) < 0.5f)) continue;
+        const auto b = lab(base.at(xx, yy, 0), base.at(xx, yy, 1), base.at(xx, yy, 2));
+        hard |= std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]) > 3;
+      }
+      g_hard += hard;
+    }
+  if (g_n >= 1000) std::printf(", \"grass_hard_edges\": %.4f", double(g_hard) / double(g_n));
   std::printf("}\n");
   return 0;
 }

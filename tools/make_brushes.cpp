@@ -100,41 +100,50 @@ int main(int argc, char** argv) {
         },
         lit);
   }
-  // Cliff strokes: length along u, width along v. Berann: tapered, streaky, varied.
+  // Cliff strokes: length along u, width along v. Berann: tapered, streaky, varied. The tone
+  // gives each stroke a core and an edge (issue "Brushwork that reads"): the paint pools along
+  // both edges, darker there, with streaks of drier paint along the core. A rim on both sides
+  // is what one vector path can carry too (its fill and its stroke), so SVG and PDF keep it.
+  auto rimmed = [](std::function<double(double, double)> cover, double rim, double dark,
+                   std::function<double(double, double)> streak) {
+    return [=](double u, double v) {
+      const bool edge = cover(u, v - rim) < 0.5 || cover(u, v + rim) < 0.5;
+      return (edge ? dark : 1.0) * streak(u, v);
+    };
+  };
   for (int k = 0; k < 3; ++k) {
-    write(
-        dir + "/berann/cliff_" + std::to_string(k + 1) + ".png", 128, 16,
-        [=](double u, double v) {
-          // Full width over most of the length, tapering at the ends (more on brush 3).
-          double taper = std::pow(std::sin(kPi * u), 0.2 + 0.1 * k) * (1 - 0.1 * k * u);
-          double across = taper * 0.5 - std::abs(v - 0.5);
-          // Streaks and grain vary the paint, but the body stays mostly opaque.
-          double streak = 0.86 + 0.14 * std::sin(v * 23 + k * 1.7) * std::sin(u * 9 + k);
-          double grain = 0.9 + 0.1 * h01(int(u * 128), int(v * 16) + 31 * k);
-          return smooth(0.05, across) * streak * grain;
-        },
-        [](double, double v) { return 1.05 - 0.2 * v; });
+    auto cover = [=](double u, double v) {
+      // Full width over most of the length, tapering at the ends (more on brush 3).
+      double taper = std::pow(std::sin(kPi * u), 0.2 + 0.1 * k) * (1 - 0.1 * k * u);
+      double across = taper * 0.5 - std::abs(v - 0.5);
+      // Streaks and grain vary the paint, but the body stays mostly opaque.
+      double streak = 0.86 + 0.14 * std::sin(v * 23 + k * 1.7) * std::sin(u * 9 + k);
+      double grain = 0.9 + 0.1 * h01(int(u * 128), int(v * 16) + 31 * k);
+      return smooth(0.05, across) * streak * grain;
+    };
+    write(dir + "/berann/cliff_" + std::to_string(k + 1) + ".png", 128, 16, cover,
+          rimmed(cover, 0.2, 0.7, [=](double u, double v) {
+            return std::min(1.0, 0.95 + 0.05 * std::sin(v * 31 + k * 2.3) * std::sin(u * 5 + k));
+          }));
   }
-  // Niehues cliff strokes: simple, uniform lines.
+  // Niehues cliff strokes: simple, uniform lines with a crisp darker edge.
   for (int k = 0; k < 2; ++k) {
-    write(
-        dir + "/niehues/cliff_" + std::to_string(k + 1) + ".png", 128, 16,
-        [=](double u, double v) {
-          double taper = std::min(1.0, std::min(u, 1 - u) * (6 + 4 * k));
-          return smooth(0.06, taper * 0.48 - std::abs(v - 0.5));
-        },
-        [](double, double) { return 1.0; });
+    auto cover = [=](double u, double v) {
+      double taper = std::min(1.0, std::min(u, 1 - u) * (6 + 4 * k));
+      return smooth(0.06, taper * 0.48 - std::abs(v - 0.5));
+    };
+    write(dir + "/niehues/cliff_" + std::to_string(k + 1) + ".png", 128, 16, cover,
+          rimmed(cover, 0.2, 0.66, [](double, double) { return 1.0; }));
   }
-  // Snow strokes: soft, broad, feathered.
+  // Snow strokes: soft, broad, feathered, with a shaded edge that models the snow.
   for (int k = 0; k < 2; ++k) {
-    write(
-        dir + "/snow_" + std::to_string(k + 1) + ".png", 128, 16,
-        [=](double u, double v) {
-          double taper = std::pow(std::sin(kPi * u), 0.3);
-          double across = taper * 0.5 - std::abs(v - 0.5);
-          return smooth(0.15, across) * (0.85 + 0.15 * std::sin(u * 13 + k * 2.1));
-        },
-        [](double, double) { return 1.0; });
+    auto cover = [=](double u, double v) {
+      double taper = std::pow(std::sin(kPi * u), 0.3);
+      double across = taper * 0.5 - std::abs(v - 0.5);
+      return smooth(0.15, across) * (0.85 + 0.15 * std::sin(u * 13 + k * 2.1));
+    };
+    write(dir + "/snow_" + std::to_string(k + 1) + ".png", 128, 16, cover,
+          rimmed(cover, 0.2, 0.82, [](double, double) { return 1.0; }));
   }
   return 0;
 }

@@ -12,6 +12,7 @@
 #include "io/vector.h"
 #include "shade/base_color.h"
 #include "shade/shore.h"
+#include "shade/tone_blend.h"
 #include "strokes/painters.h"
 #include "strokes/skeletal_strokes.h"
 #include "view/framing.h"
@@ -106,6 +107,8 @@ BaseLayer base_layer(const GBuffer& g, const Image<Class>& classes, const Image<
                      const Image<float>& depth01, const BaseOptions& o, bool exact) {
   BaseLayer b{base_color(g, classes, tone, depth01, o), {}};
   if (exact) b.exact = base_color_exact(g, classes, tone, depth01, o);
+  soften_tone_edges(b.base, g, classes, tone, o.tone_blend_px);
+  if (exact) soften_tone_edges(b.exact, g, classes, tone, o.tone_blend_px);
   auto apply = [&](const Image<float>& strength, Rgb color, double amount) {
     tint(b.base, strength, color, float(amount));
     if (exact) tint(b.exact, strength, color, float(amount));

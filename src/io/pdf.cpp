@@ -124,13 +124,17 @@ void paint_trees_image(cairo_t* cr, const Image<Rgba8>& trees, cairo_surface_t* 
   mask_pixels(cr, alpha.get());
 }
 
-void fill_rings(cairo_t* cr, const std::vector<Ring>& rings, Rgb c, double alpha) {
+void add_rings(cairo_t* cr, const std::vector<Ring>& rings) {
   for (const Ring& r : rings) {
     if (r.empty()) continue;
     cairo_move_to(cr, r[0].x, r[0].y);
     for (size_t i = 1; i < r.size(); ++i) cairo_line_to(cr, r[i].x, r[i].y);
     cairo_close_path(cr);
   }
+}
+
+void fill_rings(cairo_t* cr, const std::vector<Ring>& rings, Rgb c, double alpha) {
+  add_rings(cr, rings);
   cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha);
   cairo_fill(cr);
 }
@@ -138,10 +142,25 @@ void fill_rings(cairo_t* cr, const std::vector<Ring>& rings, Rgb c, double alpha
 void strokes(cairo_t* cr, const std::vector<Stroke>& set, const std::vector<Brush>& brushes) {
   std::vector<BrushProfile> profiles;
   for (const Brush& b : brushes) profiles.push_back(brush_profile(b));
-  for (const Stroke& st : set)
-    if (st.brush < profiles.size())
-      fill_rings(cr, stroke_outline(st, profiles[st.brush]), st.color,
-                 st.opacity * profiles[st.brush].mean_alpha);
+  for (const Stroke& st : set) {
+    if (st.brush >= profiles.size()) continue;
+    const BrushProfile& pr = profiles[st.brush];
+    const double opacity = st.opacity * pr.mean_alpha;
+    if (pr.rim <= 0) {
+      fill_rings(cr, stroke_outline(st, pr), st.color * pr.core_tone, opacity);
+      continue;
+    }
+    // As the SVG: the rim stroked along the core's outline, the core filled over it.
+    add_rings(cr, stroke_outline(st, pr, true));
+    const Rgb rim = st.color * pr.rim_tone;
+    cairo_set_source_rgba(cr, rim.r, rim.g, rim.b, opacity);
+    cairo_set_line_width(cr, 2 * pr.rim * st.width);
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+    cairo_stroke_preserve(cr);
+    const Rgb core = st.color * pr.core_tone;
+    cairo_set_source_rgba(cr, core.r, core.g, core.b, opacity);
+    cairo_fill(cr);
+  }
 }
 
 }  // namespace

@@ -79,9 +79,20 @@ void stroke_layer(Out out, const char* name, const std::vector<Stroke>& strokes,
   open_layer(out, name);
   for (const Stroke& st : strokes) {
     if (st.brush >= profiles.size()) continue;
-    fmt::format_to(out, "<path class=\"s\" fill=\"{}\" fill-opacity=\"{:.2f}\" d=\"",
-                   to_hex(st.color), st.opacity * profiles[st.brush].mean_alpha);
-    rings(out, stroke_outline(st, profiles[st.brush]));
+    const BrushProfile& pr = profiles[st.brush];
+    const float opacity = st.opacity * pr.mean_alpha;
+    if (pr.rim > 0) {  // the core filled, the rim as the stroke under it
+      fmt::format_to(out,
+                     "<path class=\"e\" fill=\"{}\" stroke=\"{}\" fill-opacity=\"{:.2f}\" "
+                     "stroke-opacity=\"{:.2f}\" stroke-width=\"{:.2f}\" d=\"",
+                     to_hex(st.color * pr.core_tone), to_hex(st.color * pr.rim_tone), opacity,
+                     opacity, 2 * pr.rim * st.width);
+      rings(out, stroke_outline(st, pr, true));
+    } else {
+      fmt::format_to(out, "<path class=\"s\" fill=\"{}\" fill-opacity=\"{:.2f}\" d=\"",
+                     to_hex(st.color * pr.core_tone), opacity);
+      rings(out, stroke_outline(st, pr));
+    }
     fmt::format_to(out, "\"/>\n");
   }
   fmt::format_to(out, "</g>\n");
@@ -180,7 +191,8 @@ void write_svg(const std::string& path, const VectorPainting& p) {
                  "xmlns:xlink=\"http://www.w3.org/1999/xlink\" "
                  "xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" "
                  "width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\">\n<defs>\n"
-                 "<style>.s{{stroke:none}}.l{{fill:none;stroke-linecap:round}}"
+                 "<style>.s{{stroke:none}}.e{{paint-order:stroke;stroke-linejoin:round}}"
+                 ".l{{fill:none;stroke-linecap:round}}"
                  ".m{{stroke-linejoin:round}}"
                  ".t{{text-anchor:middle;stroke-linejoin:round;paint-order:stroke}}</style>\n",
                  p.width, p.height);

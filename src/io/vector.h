@@ -39,16 +39,24 @@ struct VectorPainting {
 using Ring = std::vector<Vec2>;
 
 // How a brush covers its strip along a skeletal stroke: at each of `samples` steps along u,
-// the [lo, hi] of v where its alpha reaches half its peak, and its mean alpha there.
+// the [lo, hi] of v where its alpha reaches half its peak, and its mean alpha there. A brush
+// whose tone is darker along its edges (a core and a rim) also gives its core's [lo, hi], the
+// rim's mean thickness in v and the two mean tones, so that one vector path draws it: the core
+// filled, the rim as the path's stroke underneath (paint-order: stroke).
 struct BrushProfile {
   std::vector<float> lo, hi;
+  std::vector<float> core_lo, core_hi;  // = lo, hi without a rim
   float mean_alpha = 1;
+  float rim = 0;  // 0: no rim
+  float core_tone = 1, rim_tone = 1;
 };
 BrushProfile brush_profile(const Brush& brush, int samples = 24);
 
 // A rock or snow stroke's outline: one ring per visible run, the brush's profile laid along the
-// whole path's arc length as the raster painter lays it.
-std::vector<Ring> stroke_outline(const Stroke& stroke, const BrushProfile& profile);
+// whole path's arc length as the raster painter lays it. With core = true, the outline of the
+// brush's core instead (the rim's centre line is then rim * width / 2 outside it).
+std::vector<Ring> stroke_outline(const Stroke& stroke, const BrushProfile& profile,
+                                 bool core = false);
 // A water stroke's outline: a bar tapered to a point over taper_px at each end.
 std::vector<Ring> water_outline(const Stroke& stroke);
 

@@ -12,41 +12,77 @@ BrushProfile brush_profile(const Brush& b, int samples) {
   BrushProfile p;
   p.lo.assign(size_t(samples), 0.5f);
   p.hi.assign(size_t(samples), 0.5f);
-  float peak = 0;
+  float peak = 0, tone_min = 1e9f, tone_max = -1e9f;
   for (int k = 0; k < samples; ++k)
     for (int j = 0; j < kAcross; ++j)
       peak = std::max(peak, b.alpha_at((k + 0.5f) / samples, (j + 0.5f) / kAcross));
   const float threshold = 0.5f * peak;
-  double sum = 0;
-  int n = 0;
+  for (int k = 0; k < samples; ++k)
+    for (int j = 0; j < kAcross; ++j) {
+      const float u = (k + 0.5f) / samples, v = (j + 0.5f) / kAcross;
+      if (b.alpha_at(u, v) < threshold) continue;
+      tone_min = std::min(tone_min, b.tone_at(u, v));
+      tone_max = std::max(tone_max, b.tone_at(u, v));
+    }
+  // A rim only where the tone really falls towards the edges.
+  const bool rimmed = !b.tone.empty() && tone_max - tone_min > 0.1f;
+  const float core_cut = (tone_min + tone_max) / 2;
+  p.core_lo = p.lo;
+  p.core_hi = p.hi;
+  double sum = 0, core_sum = 0, rim_sum = 0, rim_v = 0;
+  int n = 0, core_n = 0, rim_n = 0, rim_rows = 0;
   for (int k = 0; k < samples; ++k) {
     const float u = (k + 0.5f) / samples;
-    int first = -1, last = -1;
+    int first = -1, last = -1, c0 = -1, c1 = -1;
     for (int j = 0; j < kAcross; ++j) {
-      const float a = b.alpha_at(u, (j + 0.5f) / kAcross);
+      const float v = (j + 0.5f) / kAcross, a = b.alpha_at(u, v);
       if (a < threshold) continue;
       if (first < 0) first = j;
       last = j;
       sum += a;
       ++n;
+      const float t = b.tone_at(u, v);
+      if (rimmed && t < core_cut) {
+        rim_sum += t, ++rim_n;
+        continue;
+      }
+      core_sum += t, ++core_n;
+      if (c0 < 0) c0 = j;
+      c1 = j;
     }
-    if (first >= 0) {
-      p.lo[size_t(k)] = float(first) / kAcross;
-      p.hi[size_t(k)] = float(last + 1) / kAcross;
+    if (first < 0) continue;
+    p.lo[size_t(k)] = float(first) / kAcross;
+    p.hi[size_t(k)] = float(last + 1) / kAcross;
+    const float mid = (p.lo[size_t(k)] + p.hi[size_t(k)]) / 2;
+    p.core_lo[size_t(k)] = c0 >= 0 ? float(c0) / kAcross : mid;
+    p.core_hi[size_t(k)] = c0 >= 0 ? float(c1 + 1) / kAcross : mid;
+    if (rimmed && c0 >= 0) {
+      rim_v +=
+          (p.core_lo[size_t(k)] - p.lo[size_t(k)] + p.hi[size_t(k)] - p.core_hi[size_t(k)]) / 2;
+      ++rim_rows;
     }
   }
   p.mean_alpha = n ? float(sum / n) : 0;
+  if (core_n) p.core_tone = float(core_sum / core_n);
+  if (rimmed && rim_n && rim_rows) {
+    p.rim = float(rim_v / rim_rows);
+    p.rim_tone = float(rim_sum / rim_n);
+  } else {
+    p.core_lo = p.lo;
+    p.core_hi = p.hi;
+  }
   return p;
 }
 
 namespace {
 
-// The profile's [lo, hi] at u, linearly between its samples.
-std::pair<float, float> profile_at(const BrushProfile& p, float u) {
-  const float x = std::clamp(u * float(p.lo.size()) - 0.5f, 0.0f, float(p.lo.size() - 1));
-  const size_t i = size_t(x), j = std::min(i + 1, p.lo.size() - 1);
+// A profile's [lo, hi] at u, linearly between its samples.
+std::pair<float, float> profile_at(const std::vector<float>& lo, const std::vector<float>& hi,
+                                   float u) {
+  const float x = std::clamp(u * float(lo.size()) - 0.5f, 0.0f, float(lo.size() - 1));
+  const size_t i = size_t(x), j = std::min(i + 1, lo.size() - 1);
   const float f = x - float(i);
-  return {p.lo[i] + (p.lo[j] - p.lo[i]) * f, p.hi[i] + (p.hi[j] - p.hi[i]) * f};
+  return {lo[i] + (lo[j] - lo[i]) * f, hi[i] + (hi[j] - hi[i]) * f};
 }
 
 // Douglas-Peucker: the fewest of the points that keep the line within `tol` pixels, so a
@@ -82,7 +118,9 @@ Ring simplify(const Ring& line, float tol) {
 
 }  // namespace
 
-std::vector<Ring> stroke_outline(const Stroke& st, const BrushProfile& profile) {
+std::vector<Ring> stroke_outline(const Stroke& st, const BrushProfile& profile, bool core) {
+  const std::vector<float>& lo_v = core ? profile.core_lo : profile.lo;
+  const std::vector<float>& hi_v = core ? profile.core_hi : profile.hi;
   const std::vector<Vec2>& pos = st.path;
   std::vector<Ring> out;
   if (pos.empty()) return out;
@@ -103,7 +141,7 @@ std::vector<Ring> stroke_outline(const Stroke& st, const BrushProfile& profile) 
     Ring left, right;
     auto add = [&](Vec2 c, Vec2 t, float s) {
       const Vec2 n{-t.y, t.x};
-      const auto [lo, hi] = profile_at(profile, (s + 0.5f) / total);
+      const auto [lo, hi] = profile_at(lo_v, hi_v, (s + 0.5f) / total);
       left.push_back(c + n * (lo * w - hw));
       right.push_back(c + n * (hi * w - hw));
     };

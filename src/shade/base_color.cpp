@@ -247,6 +247,8 @@ void declare_keys(Keys& keys, BaseOptions& o) {
               "halo width at the reference width");
   keys.real("silhouette.strength", o.silhouette.strength, 0, 1, "", "3.1", "halo or line strength");
   keys.color("silhouette.line_color", o.silhouette.line_color, "3.1", "colour of silhouette lines");
+  keys.pixels("colors.tone_blend_px", o.tone_blend_px, 0, 100, PixelScale::offset, "4.2",
+              "width of the blend between tone colours of a class (0 = the paper's hard bins)");
   declare_keys(keys, o.coast);
 }
 

@@ -37,6 +37,7 @@ struct SkyOptions {
 
 struct BaseOptions {
   std::array<Palette, kClassCount> colors{};
+  double tone_blend_px = 6;  // soft tone boundaries (soften_tone_edges); 0 = hard bins
   AerialOptions aerial;
   SilhouetteOptions silhouette;
   SkyOptions sky;

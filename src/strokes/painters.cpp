@@ -13,21 +13,38 @@
 namespace panomap {
 namespace {
 
-// Accumulates one stroke's alpha as a max, then composites it over the layer in one go.
+// Accumulates one stroke's coverage (area x the brush's alpha, clamped at 1 when flushed) and its
+// alpha-weighted tone, then composites it over the layer in one go. Each brush sample stands for
+// its share of the stroke's area and is spread over the pixels its small square covers, so a
+// stroke a pixel or two wide is area-sampled, as a vector renderer covers it, not aliased.
 struct Scratch {
-  Image<uint8_t> alpha;
+  Image<float> alpha, tone;
   std::vector<uint32_t> touched;
-  void put(int x, int y, float a) {
-    if (!alpha.contains(x, y) || a <= 0) return;
-    uint8_t& d = alpha(x, y);
-    uint8_t v = to_u8(a);
-    if (d == 0 && v > 0) touched.push_back(uint32_t(alpha.index(x, y)));
-    d = std::max(d, v);
+  // A sample stands for a square half a pixel wide around p: its paint goes to the pixels that
+  // square overlaps, by the overlap.
+  void put(Vec2 p, float a, float t) {
+    if (a <= 0) return;
+    const float lx = p.x - 0.25f, ly = p.y - 0.25f;
+    const int x0 = int(std::floor(lx)), y0 = int(std::floor(ly));
+    const float fx = std::min(1.0f, (float(x0 + 1) - lx) * 2),
+                fy = std::min(1.0f, (float(y0 + 1) - ly) * 2);
+    add(x0, y0, a * fx * fy, t);
+    if (fx < 1) add(x0 + 1, y0, a * (1 - fx) * fy, t);
+    if (fy < 1) add(x0, y0 + 1, a * fx * (1 - fy), t);
+    if (fx < 1 && fy < 1) add(x0 + 1, y0 + 1, a * (1 - fx) * (1 - fy), t);
+  }
+  void add(int x, int y, float a, float t) {
+    if (a <= 0 || !alpha.contains(x, y)) return;
+    const size_t i = alpha.index(x, y);
+    if (alpha[i] == 0) touched.push_back(uint32_t(i));
+    alpha[i] += a;
+    tone[i] += a * t;
   }
   void flush(Image<Rgba8>& layer, Rgb col) {
     for (uint32_t i : touched) {
-      paint_over(layer[i], col, alpha[i] / 255.0f);
-      alpha[i] = 0;
+      const float a = std::min(1.0f, alpha[i]);
+      if (a >= 0.5f / 255) paint_over(layer[i], col * (tone[i] / alpha[i]), a);
+      alpha[i] = tone[i] = 0;
     }
     touched.clear();
   }
@@ -42,6 +59,9 @@ void paint_skeletal(const Stroke& st, const Brush& b, std::vector<uint8_t>& draw
   for (size_t i = 1; i < pos.size(); ++i) arc[i] = arc[i - 1] + length(pos[i] - pos[i - 1]);
   const float total = std::max(1.0f, arc.back() + 1.0f);
   const float w = st.width, hw = w / 2;
+  // Samples about half a pixel apart across, at their centres, each for its share of the width.
+  const int across = std::max(1, int(std::ceil(w / 0.5f)));
+  const float step_o = w / float(across);
   for (size_t i = 0; i < pos.size(); ++i) {
     if (!drawn[i]) continue;
     const Vec2 a = pos[i];
@@ -51,14 +71,17 @@ void paint_skeletal(const Stroke& st, const Brush& b, std::vector<uint8_t>& draw
     const float sl = std::max(1e-3f, length(seg));
     const Vec2 t = seg * (1.0f / sl), n{-t.y, t.x};
     // Cover from half a step behind to half a step ahead, so runs are continuous.
-    for (float s = -0.5f * sl; s < 0.5f * sl; s += 0.5f) {
+    const int along = std::max(1, int(std::ceil(sl / 0.5f)));
+    const float step_s = sl / float(along), area = step_s * step_o;
+    for (int ks = 0; ks < along; ++ks) {
+      const float s = -0.5f * sl + (float(ks) + 0.5f) * step_s;
       const Vec2 c = a + t * s;
       const float u = (arc[i] + s + 0.5f) / total;
-      for (float off = -hw; off <= hw; off += 0.5f) {
+      for (int ko = 0; ko < across; ++ko) {
+        const float off = -hw + (float(ko) + 0.5f) * step_o;
         const float v = (off + hw) / w;
-        const float alpha = b.alpha_at(u, v) * st.opacity;
-        const Vec2 p = c + n * off;
-        scratch.put(int(std::floor(p.x)), int(std::floor(p.y)), alpha);
+        scratch.put(c + n * off, b.alpha_at(u, v) * st.opacity * area,
+                    b.tone.empty() ? 1.0f : std::min(1.0f, b.tone_at(u, v)));
       }
     }
   }
@@ -101,7 +124,7 @@ struct BrushIntegral {
 Image<Rgba8> paint_strokes(const std::vector<Stroke>& strokes, const std::vector<Brush>& brushes,
                            int W, int H) {
   Image<Rgba8> layer(W, H);
-  Scratch scratch{Image<uint8_t>(W, H, 0), {}};
+  Scratch scratch{Image<float>(W, H, 0.0f), Image<float>(W, H, 0.0f), {}};
   std::vector<uint8_t> drawn;
   for (const Stroke& st : strokes) {
     if (st.path.empty() || st.brush >= brushes.size()) continue;

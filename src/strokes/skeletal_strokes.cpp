@@ -114,7 +114,11 @@ StrokeSet skeletal_strokes(Class cls, const FallLines& lines, const FallField& f
     const uint32_t origin = path[0];
     const float d01 = depth01[origin];
     const bool shade = g.in_shade(origin);
-    const int tn = tone[origin] == kNoTone ? int(kMedium) : int(tone[origin]);
+    // The origin's tone, moved one step lighter or darker for a share of the strokes.
+    const float jitter = hash_float(seed, id, 4);
+    const int step = jitter < o.tone_jitter / 2 ? -1 : jitter < o.tone_jitter ? 1 : 0;
+    const int tn =
+        std::clamp((tone[origin] == kNoTone ? int(kMedium) : int(tone[origin])) + step, 0, 2);
     Stroke st;
     st.id = id;
     st.cls = cls;
@@ -231,6 +235,8 @@ void declare_keys(Keys& keys, Class cls, StrokeOptions& o, std::vector<std::stri
   keys.real(n + ".darken_max", o.darken_max, 0, 1, "", "4.3",
             "random blend towards the next darker colour (paper: 0-50 %)");
   keys.real(n + ".opacity", o.opacity, 0, 1, "", "4.3", n + " stroke opacity");
+  keys.real(n + ".tone_jitter", o.tone_jitter, 0, 1, "", "4.3",
+            "share of strokes a tone lighter or darker than their origin (half each)");
   keys.paths(n + ".brushes", brushes, "4.3", n + " stroke brushes (skeletal strokes)");
   keys.palette("strokes." + n, colors, n + " stroke colours");
 }

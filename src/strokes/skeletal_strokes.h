@@ -13,9 +13,12 @@ namespace panomap {
 struct StrokeOptions {
   std::vector<double> widths_px{3, 4, 5, 6};  // picked at random per stroke (paper §5: 3-6)
   double overlap_px = 1;                      // drawn strokes may overlap by this much
-  double min_run_px = 4;                      // visible runs shorter than this are dropped (specks)
+  double min_run_px = 10;                     // visible runs shorter than this are dropped (specks)
   double darken_max = 0.5;  // random blend towards the next darker colour, 0..this
   double opacity = 0.9;
+  // Share of strokes painted a tone lighter or darker than their origin's (half each), so
+  // neighbouring strokes contrast and the lit side gets highlights (issue "Brushwork that reads").
+  double tone_jitter = 0.5;
   // A pruned path ends where it meets one claimed earlier; its stroke may go on down the
   // same fall line to this length (0 = the pruned length), still subject to occupancy, so
   // strokes read as long brushwork instead of stopping at every merge.

@@ -197,4 +197,60 @@ TEST(WaterStrokes, HorizontalAndClippedToTheWater) {
   EXPECT_LT(std::min(o_deg, 180 - o_deg), 2.0);
 }
 
+// Neighbouring strokes contrast (issue "Brushwork that reads"): on a field of one tone, a share
+// tone_jitter of the strokes takes the lighter or the darker tone, half each; none without it.
+TEST(SkeletalStrokes, ToneJitterGivesLighterAndDarkerStrokes) {
+  Slope s = slope(63);
+  Image<uint8_t> tone(200, 160, kMedium);
+  Image<float> d01(200, 160, 0.0f);
+  Palette colors;
+  for (auto& shade : colors.c)
+    for (int k = 0; k < 3; ++k) shade[size_t(k)] = {Rgb{0.8f - 0.3f * k}, Rgb{0.8f - 0.3f * k}};
+  StrokeOptions o;
+  o.widths_px = {3};
+  o.darken_max = 0;
+  auto counts = [&](double jitter) {
+    o.tone_jitter = jitter;
+    std::map<int, int> n;  // by red channel, in tenths: 8 light, 5 medium, 2 dark
+    for (const Stroke& st :
+         skeletal_strokes(Class::rock, s.lines, s.field, s.g, tone, d01, 1, colors, o, Haze{}, 7)
+             .strokes)
+      n[int(std::lround(st.color.r * 10))]++;
+    return n;
+  };
+  const std::map<int, int> none = counts(0);
+  ASSERT_EQ(none.size(), 1u);
+  EXPECT_EQ(none.begin()->first, 5);
+  std::map<int, int> half = counts(0.5);
+  const int total = half[8] + half[5] + half[2];
+  ASSERT_GT(total, 50);
+  EXPECT_NEAR(double(half[8]) / total, 0.25, 0.1);
+  EXPECT_NEAR(double(half[2]) / total, 0.25, 0.1);
+}
+
+// The painter shades a stroke by its brush's tone: a brush dark along one edge paints that
+// edge darker than the core, in the stroke's own colour. And it covers by area: a straight
+// stroke 8 px wide on pixel boundaries is opaque across its 8 rows and leaves the rest empty.
+TEST(SkeletalStrokes, BrushToneGivesACoreAndAnEdge) {
+  Brush b;
+  b.alpha = Image<float>(32, 8, 1.0f);
+  b.tone = Image<float>(32, 8, 1.0f);
+  for (int x = 0; x < 32; ++x) b.tone(x, 6) = b.tone(x, 7) = 0.5f;
+  Stroke st;
+  st.cls = Class::rock;
+  for (int x = 10; x <= 50; ++x) st.path.push_back({float(x) + 0.5f, 20.0f});
+  st.runs = {{0u, uint32_t(st.path.size())}};
+  st.width = 8;  // rows 16 .. 23
+  st.color = Rgb{1, 1, 1};
+  const Image<Rgba8> l = paint_strokes({st}, {b}, 64, 40);
+  EXPECT_EQ(l(30, 18).r, 255);  // the core: the colour itself
+  EXPECT_EQ(l(30, 18).a, 255);
+  EXPECT_NEAR(l(30, 23).r, 128, 2);  // the last row: the dark edge (the normal is +y)
+  EXPECT_LT(l(30, 22).r, 160);       // the row above: mostly edge (the tone is bilinear)
+  EXPECT_EQ(l(30, 23).a, 255);
+  EXPECT_EQ(l(30, 16).a, 255);
+  EXPECT_EQ(l(30, 15).a, 0);
+  EXPECT_EQ(l(30, 24).a, 0);
+}
+
 }  // namespace panomap
