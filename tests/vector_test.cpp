@@ -104,8 +104,9 @@ void expect_matches_painting(const std::string& dir, const std::string& renderin
   const auto [all, on_strokes] = mean_difference(png, other, stroke_pixels(dir, png.size()));
   EXPECT_LE(all, 3) << rendering << ": mean DN";
   EXPECT_LE(on_strokes, 8) << rendering << ": mean DN over stroke pixels";
-  testing::Test::RecordProperty("mean_dn", std::to_string(all));
-  testing::Test::RecordProperty("mean_dn_strokes", std::to_string(on_strokes));
+  const std::string name = rendering.substr(rendering.find_last_of('/') + 1);
+  testing::Test::RecordProperty(name + " mean_dn", std::to_string(all));
+  testing::Test::RecordProperty(name + " mean_dn_strokes", std::to_string(on_strokes));
 }
 
 // The SVG has the seven layers in painting order, one path per stroke, one <use> per tree, one

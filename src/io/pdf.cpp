@@ -27,7 +27,7 @@ CairoSurfacePtr to_cairo_mask(const Image<uint8_t>& m) {
 }
 
 // The sky under the base, as one opaque RGB image: nothing is drawn between them, and an image
-// without alpha needs no soft mask, which halves what zlib has to deflate.
+// without alpha needs no soft mask.
 CairoSurfacePtr opaque_ground(const Image<Rgba8>& sky, const Image<Rgba8>& base) {
   CairoSurfacePtr s(cairo_image_surface_create(CAIRO_FORMAT_RGB24, base.width(), base.height()));
   if (cairo_surface_status(s.get()) != CAIRO_STATUS_SUCCESS)
@@ -62,8 +62,9 @@ void mask_pixels(cairo_t* cr, cairo_surface_t* s) {
 }
 
 // An RGB24 surface as JPEG, attached as its mime data: Cairo then embeds the JPEG as it is
-// (DCTDecode) instead of deflating the pixels, which for the noisy tree texture is most of the
-// PDF's time and size.
+// (DCTDecode) instead of deflating the pixels. The ground and the trees are continuous tone
+// (soft tone blends, aerial perspective, brush shading), which zlib deflates slowly and poorly:
+// on one core that was most of the PDF's time and size.
 void attach_jpeg(cairo_surface_t* s, int quality) {
   const int w = cairo_image_surface_get_width(s), h = cairo_image_surface_get_height(s);
   const int stride = cairo_image_surface_get_stride(s);
@@ -84,9 +85,9 @@ void attach_jpeg(cairo_surface_t* s, int quality) {
   OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::UINT8);
   spec.attribute("Compression", "jpeg:" + std::to_string(quality));
   if (!out) throw InternalError("OpenImageIO has no JPEG writer");
-  if (!out->set_ioproxy(&proxy) || !out->open("trees.jpg", spec) ||
+  if (!out->set_ioproxy(&proxy) || !out->open("layer.jpg", spec) ||
       !out->write_image(OIIO::TypeDesc::UINT8, rgb.data()) || !out->close())
-    throw InternalError("OpenImageIO could not encode the trees as JPEG: " + out->geterror());
+    throw InternalError("OpenImageIO could not encode a layer as JPEG: " + out->geterror());
   std::vector<unsigned char>* bytes = jpeg.release();
   cairo_surface_set_mime_data(
       s, CAIRO_MIME_TYPE_JPEG, bytes->data(), bytes->size(),
@@ -150,16 +151,18 @@ void strokes(cairo_t* cr, const std::vector<Stroke>& set, const std::vector<Brus
       fill_rings(cr, stroke_outline(st, pr), st.color * pr.core_tone, opacity);
       continue;
     }
-    // As the SVG: the rim stroked along the core's outline, the core filled over it.
-    add_rings(cr, stroke_outline(st, pr, true));
+    // The core, then the rim as the ring between the outline and the core (even-odd): two
+    // fills that do not overlap, as the raster painter lays them (a stroke under the core, as
+    // in the SVG, costs Cairo's PDF writer a fifth of a second per thousand strokes more).
+    const std::vector<Ring> core = stroke_outline(st, pr, true);
+    fill_rings(cr, core, st.color * pr.core_tone, opacity);
+    add_rings(cr, stroke_outline(st, pr));
+    add_rings(cr, core);
+    cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);
     const Rgb rim = st.color * pr.rim_tone;
     cairo_set_source_rgba(cr, rim.r, rim.g, rim.b, opacity);
-    cairo_set_line_width(cr, 2 * pr.rim * st.width);
-    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-    cairo_stroke_preserve(cr);
-    const Rgb core = st.color * pr.core_tone;
-    cairo_set_source_rgba(cr, core.r, core.g, core.b, opacity);
     cairo_fill(cr);
+    cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
   }
 }
 
@@ -176,6 +179,7 @@ void write_pdf(const std::string& path, const VectorPainting& p) {
     cairo_t* cr = cairo_create(pdf.get());
     cairo_scale(cr, 72.0 / dpi, 72.0 / dpi);  // user space: the picture's pixels
     CairoSurfacePtr ground = opaque_ground(p.sky, p.base);
+    attach_jpeg(ground.get(), 95);
     set_source_pixels(cr, ground.get());
     cairo_paint(cr);
     // Water strokes, clipped to the water as the raster painter clips them.
