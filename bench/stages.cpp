@@ -17,6 +17,7 @@
 #include "render/scene.h"
 #include "shade/base_color.h"
 #include "shade/tone.h"
+#include "shade/tone_blend.h"
 #include "strokes/fall_lines.h"
 
 namespace {
@@ -62,6 +63,8 @@ void BM_BaseShading(benchmark::State& state) {
     ToneResult t = tone(p.g, p.g.classes);
     Image<float> d = normalised_distance(p.g);
     Image<Rgba8> b = base_color(p.g, p.g.classes, t.tone, d, p.config.base);
+    // The soft tone boundaries, at the poster's 6 px (issue "Brushwork that reads").
+    soften_tone_edges(b, p.g, p.g.classes, t.tone, p.config.base.tone_blend_px);
     benchmark::DoNotOptimize(b.data());
   }
 }
