@@ -1,6 +1,5 @@
 #include "shade/tone_blend.h"
 
-#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
