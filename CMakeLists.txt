@@ -116,6 +116,10 @@ endif()
 add_executable(make_brushes EXCLUDE_FROM_ALL tools/make_brushes.cpp)
 target_link_libraries(make_brushes PRIVATE PkgConfig::OIIO)
 
+# Issue 18's seam figure: a tiled render against the untiled one.
+add_executable(panomap_seams EXCLUDE_FROM_ALL tools/seams.cpp)
+target_link_libraries(panomap_seams PRIVATE panomap_lib panomap_warnings)
+
 # The issues' figures (frame fill, horizon dE, far/near contrast, texture) from a --layers folder;
 # tools/figures.sh runs it over the bundled DEMs.
 add_executable(panomap_figures tools/figures.cpp)

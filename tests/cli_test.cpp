@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/pipeline.h"
 #include "cli_util.h"
 #include "compose/composite.h"
 #include "io/image_io.h"
@@ -348,13 +349,27 @@ TEST(Cli, CropPreviewAndMemoryGuard) {
   CliRun p = run("render " + kZion + " --preview --quiet -o " + dir + "/p.png");
   ASSERT_EQ(p.code, 0);
   EXPECT_EQ(read_rgba(dir + "/p.png").width(), 1280);
+  // Too big for memory even in tiles: refused, one line.
   CliRun m =
-      run("render " + kZion + " --size 8000x6000 --max-memory 0.5 --quiet -o " + dir + "/m.png");
+      run("render " + kZion + " --size 8000x6000 --max-memory 0.1 --quiet -o " + dir + "/m.png");
   EXPECT_EQ(m.code, 2);
   ASSERT_EQ(m.err.size(), 1u);
   EXPECT_NE(m.err[0].find("GB"), std::string::npos) << m.err[0];
   EXPECT_NE(m.err[0].find("--size"), std::string::npos) << m.err[0];
   EXPECT_FALSE(fs::exists(dir + "/m.png"));
+}
+
+// Too big for memory untiled, but not in tiles: painted in tiles, automatically (issue 18).
+TEST(Cli, TooBigForMemoryPaintsInTiles) {
+  const std::string dir = fresh_dir("auto_tiles");
+  CliRun r = run("render " + kZion + " --size 2600x1800 --max-memory 0.4 --quiet --stats " + dir +
+                 "/s.json -o " + dir + "/t.png");
+  ASSERT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
+  const nlohmann::json stats = nlohmann::json::parse(slurp(dir + "/s.json"));
+  EXPECT_GT(stats["tiles"].size(), 1u);
+  EXPECT_EQ(read_rgba(dir + "/t.png").width(), 2600);
+  // Without the limit the same picture is painted whole.
+  EXPECT_EQ(estimate_memory(0, 2600, 1800) > 0.4e9, true);
 }
 
 }  // namespace panomap

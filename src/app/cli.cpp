@@ -111,7 +111,7 @@ struct Flags {
                          stats, color_target, labels_lang, svg_trees = "vector";
   std::vector<std::string> sets, labels;
   // Numbers are kept as text and parsed strictly (whole, finite, in range, no overflow).
-  std::string seed, threads, dem_max, pixel_size, max_memory, nodata, print, dpi;
+  std::string seed, threads, dem_max, pixel_size, max_memory, nodata, print, dpi, tile_size;
   bool quiet = false, preview = false;
 };
 
@@ -203,6 +203,7 @@ RenderRequest make_request(const Flags& f, bool for_render) {
       throw InputError("--labels-lang " + f.labels_lang + ": give --labels FILE too");
     if (!f.max_memory.empty())
       rq.max_memory_gb = positive_flag("--max-memory", f.max_memory, 1e6, "GB");
+    if (!f.tile_size.empty()) rq.tile_size = whole_flag("--tile-size", f.tile_size, 64, 65536);
   }
   return rq;
 }
@@ -227,6 +228,9 @@ CLI::App* add_render(CLI::App& app, Flags& f) {
                      "painting whose colours to transfer (Reinhard)");
   render->add_option("--max-memory", f.max_memory,
                      "memory limit in GB (default: what is available)");
+  render->add_option("--tile-size", f.tile_size,
+                     "paint in tiles of N pixels (default: only when the picture would not fit "
+                     "in memory); .png or .tif");
   render->add_flag("--preview", f.preview, "a quick 1280x720 painting of the same scene");
   render->add_option(
       "--print", f.print,

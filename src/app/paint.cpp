@@ -38,14 +38,15 @@ std::array<size_t, kClassCount> brush_counts(const Brushes& b) {
 // The exact base over the sky, unquantised where the sky is a gradient (a sky image is 8-bit
 // already): the bottom of the 16-bit painting.
 void under_sky(Image<RgbaF>& exact, const Image<Rgba8>& sky_layer, const SkyOptions& o,
-               double horizon, const Image<uint8_t>& beyond) {
+               double horizon, int row0, const Image<uint8_t>& beyond) {
   const SkyGradient grad = sky_gradient(o, horizon);
   tbb::parallel_for(0, exact.height(), [&](int y) {
     for (int x = 0; x < exact.width(); ++x) {
       RgbaF& p = exact(x, y);
       if (p.a >= 1) continue;
-      const RgbaF s = o.image.empty() ? RgbaF{grad.at(y, !beyond.empty() && beyond(x, y)), 1.0f}
-                                      : to_rgbaf(sky_layer(x, y));
+      const RgbaF s = o.image.empty()
+                          ? RgbaF{grad.at(row0 + y, !beyond.empty() && beyond(x, y)), 1.0f}
+                          : to_rgbaf(sky_layer(x, y));
       p = over(p, s);
     }
   });
@@ -80,17 +81,13 @@ StrokeLayer cliff_or_snow(Class k, const FallLines& lines, const FallField& fiel
 }
 
 // Water strokes (§4.3), clipped to the water.
-StrokeLayer water_layer(const GBuffer& g, const Image<Class>& classes, const Image<Rgba8>& sky,
-                        const WaterOptions& o, uint64_t seed) {
-  StrokeSet set = water_strokes(g, classes, sky, o, seed);
+StrokeLayer water_layer(const GBuffer& g, const Image<Class>& classes,
+                        std::vector<Stroke> strokes) {
   const Image<uint8_t> mask = class_mask(g.flags, classes, Class::water);
-  StrokeLayer out{paint_water(set.strokes, mask),
-                  {},
-                  set.strokes.size(),
-                  0,
-                  mean_visible_length_px(set.strokes)};
+  StrokeLayer out{
+      paint_water(strokes, mask), {}, strokes.size(), 0, mean_visible_length_px(strokes)};
   out.coverage = coverage(out.layer, mask);
-  out.records = std::move(set.strokes);
+  out.records = std::move(strokes);
   return out;
 }
 
@@ -122,22 +119,32 @@ BaseLayer base_layer(const GBuffer& g, const Image<Class>& classes, const Image<
   return b;
 }
 
-Image<Rgba8> sky_layer(const GBuffer& g, const Camera& camera, const SkyOptions& o,
-                       bool frame_filled, Image<RgbaF>* exact) {
-  const double horizon = horizon_row(skyline(g));
-  const Image<uint8_t> beyond = frame_filled ? Image<uint8_t>() : beyond_terrain(g, horizon);
-  Image<Rgba8> layer = sky(camera, o, horizon, beyond);
-  if (exact) under_sky(*exact, layer, o, horizon, beyond);
+Image<Rgba8> sky_layer(const GBuffer& g, const Camera& camera, const SkyOptions& o, double horizon,
+                       bool frame_filled, Image<uint8_t> beyond, Image<RgbaF>* exact) {
+  if (frame_filled)
+    beyond = {};
+  else if (beyond.empty())
+    beyond = beyond_terrain(g, horizon - g.window.y0);
+  Image<Rgba8> layer = sky(camera, g.window, o, horizon, beyond);
+  if (exact) under_sky(*exact, layer, o, horizon, g.window.y0, beyond);
   return layer;
 }
 
-Strokes stroke_layers(GBuffer& g, const Image<Class>& classes, const ToneResult& tones,
-                      const Image<float>& depth01, const Image<Rgba8>& sky, const Camera& camera,
-                      int auto_radius, const Config& c, Progress& progress) {
+PictureStats picture_stats(const GBuffer& g, const Image<Class>& classes, const FallField& field) {
+  PictureStats p;
+  p.tone_cuts = tone_cuts(g, classes);
+  p.depth = depth_range(g);
+  p.horizon_row = horizon_row(skyline(g));
+  p.elevation = elevation_ranges(field, g.elevation);
+  return p;
+}
+
+Strokes stroke_layers(GBuffer& g, const FallField& field, const Image<Class>& classes,
+                      const ToneResult& tones, const Image<float>& depth01,
+                      const ElevationRanges& elevation, std::vector<Stroke> water,
+                      const Camera& camera, const Config& c, Progress& progress) {
   Strokes st;
-  const FallField field =
-      fall_field(std::move(g.gradient), g, classes, or_auto(c.field_smoothing_px, auto_radius));
-  st.lines = fall_lines(field, std::move(g.elevation), g, fall_line_options(c));
+  st.lines = fall_lines(field, std::move(g.elevation), g, fall_line_options(c), elevation);
   progress.stage("fall_lines");
   st.brushes = load_style_brushes(c);
   const Brushes& brushes = st.brushes;
@@ -157,7 +164,7 @@ Strokes stroke_layers(GBuffer& g, const Image<Class>& classes, const ToneResult&
             cliff_or_snow(Class::snow, st.lines, field, g, classes, tones, depth01, brushes, c);
       });
   progress.stage("strokes");
-  st.water = water_layer(g, classes, sky, c.water, c.seed);
+  st.water = water_layer(g, classes, std::move(water));
   progress.stage("water");
   return st;
 }

@@ -13,6 +13,7 @@
 #include "io/report.h"
 #include "labels/labels.h"
 #include "render/gbuffer.h"
+#include "shade/base_color.h"
 #include "shade/tone.h"
 #include "strokes/brush.h"
 #include "strokes/fall_lines.h"
@@ -40,8 +41,10 @@ BaseLayer base_layer(const GBuffer& g, const Image<Class>& classes, const Image<
 // The sky layer (§4.2) from the picture's horizon; with `exact`, the unquantised base is put
 // over the sky too. In a filled frame whatever shows no terrain is sky (a sloping skyline's
 // wedge too); otherwise what lies beyond the terrain is the style's outside (paper or sky).
+// horizon_row is the picture's; `beyond` (empty = computed from g) the window's.
 Image<Rgba8> sky_layer(const GBuffer& g, const Camera& camera, const SkyOptions& o,
-                       bool frame_filled, Image<RgbaF>* exact);
+                       double horizon_row, bool frame_filled, Image<uint8_t> beyond,
+                       Image<RgbaF>* exact);
 
 // The paint layers (paper §4.4), bottom to top, and the names over them.
 struct PaintLayers {
@@ -76,10 +79,23 @@ struct Strokes {
   Image<Rgba8> trees;
   StrokeLayer rock, snow, water;
 };
-// Consumes the G-buffer's gradient and elevation channels.
-Strokes stroke_layers(GBuffer& g, const Image<Class>& classes, const ToneResult& tones,
-                      const Image<float>& depth01, const Image<Rgba8>& sky, const Camera& camera,
-                      int auto_radius, const Config& c, Progress& progress);
+// What a picture's painting depends on beyond each pixel's neighbourhood: computed once for
+// the whole picture and shared by its tiles (issue 18), or from the G-buffer of an untiled
+// render itself.
+struct PictureStats {
+  ToneCuts tone_cuts;
+  DepthRange depth;
+  double horizon_row = 0;  // the picture's row
+  ElevationRanges elevation{};
+};
+PictureStats picture_stats(const GBuffer& g, const Image<Class>& classes, const FallField& field);
+
+// The stroke stages (§4.3) on a G-buffer's field: fall lines, trees, cliff and snow strokes,
+// and the water strokes given (in the G-buffer's pixels). Consumes the elevation channel.
+Strokes stroke_layers(GBuffer& g, const FallField& field, const Image<Class>& classes,
+                      const ToneResult& tones, const Image<float>& depth01,
+                      const ElevationRanges& elevation, std::vector<Stroke> water,
+                      const Camera& camera, const Config& c, Progress& progress);
 // fall_lines, trees and strokes in the report.
 void add_stroke_reports(Json& j, const Strokes& st);
 

@@ -1,6 +1,7 @@
 #include "app/pipeline.h"
 
 #include "app/paint.h"
+#include "app/tiles.h"
 
 #include <spdlog/spdlog.h>
 #include <tbb/global_control.h>
@@ -24,6 +25,7 @@
 #include "shade/tone.h"
 #include "strokes/fall_lines.h"
 #include "strokes/painters.h"
+#include "strokes/skeletal_strokes.h"
 #include "strokes/trees.h"
 #include "view/framing.h"
 #include "view/heading.h"
@@ -79,11 +81,47 @@ bool paints_16_bit(const RenderRequest& rq) {
   return is_tiff(rq.output) && rq.color_target.empty() && rq.config.transfer_target.empty();
 }
 
-// Memory guard: an InputError naming --size before anything big is allocated.
-void guard_memory(const RenderRequest& rq, int64_t dem_cells) {
+double memory_limit(const RenderRequest& rq) {
+  return rq.max_memory_gb > 0 ? rq.max_memory_gb * 1e9 : available_memory_bytes();
+}
+
+// What a tiled render cannot write (yet): the reason, or empty.
+std::string untileable(const RenderRequest& rq) {
+  if (is_vector(rq.output)) return "SVG and PDF are written untiled";
+  if (!rq.layers_dir.empty()) return "--layers are written untiled";
+  if (rq.output.empty()) return "it needs -o FILE.png or FILE.tif";
+  if (!rq.color_target.empty() || !rq.config.transfer_target.empty())
+    return "a colour transfer needs the whole picture";
+  return {};
+}
+
+// The tile size to paint with: --tile-size, or, when the untiled render would not fit in
+// memory, the largest of 4096, 2048, 1024 whose windows fit; 0 = untiled.
+int choose_tile_size(const RenderRequest& rq, int64_t dem_cells, int halo) {
   const Config& c = rq.config;
-  const double limit = rq.max_memory_gb > 0 ? rq.max_memory_gb * 1e9 : available_memory_bytes();
-  const double est = estimate_memory(dem_cells, c.width, c.height, paints_16_bit(rq));
+  if (rq.tile_size > 0) {
+    if (const std::string why = untileable(rq); !why.empty())
+      throw InputError(fmt::format("--tile-size {}: {}", rq.tile_size, why));
+    return rq.tile_size;
+  }
+  const double limit = memory_limit(rq);
+  if (estimate_memory(dem_cells, c.width, c.height, paints_16_bit(rq)) <= limit ||
+      !untileable(rq).empty())
+    return 0;
+  for (int t : {4096, 2048, 1024})
+    if (estimate_memory(dem_cells, std::min(c.width, t + 2 * halo),
+                        std::min(c.height, t + 2 * halo)) <= limit)
+      return t;
+  return 0;
+}
+
+// Memory guard: an InputError naming --size before anything big is allocated.
+void guard_memory(const RenderRequest& rq, int64_t dem_cells, int tile_size = 0, int halo = 0) {
+  const Config& c = rq.config;
+  const double limit = memory_limit(rq);
+  const int w = tile_size > 0 ? std::min(c.width, tile_size + 2 * halo) : c.width;
+  const int h = tile_size > 0 ? std::min(c.height, tile_size + 2 * halo) : c.height;
+  const double est = estimate_memory(dem_cells, w, h, tile_size == 0 && paints_16_bit(rq));
   if (est <= limit) return;
   if (rq.max_memory_gb > 0)
     throw InputError(fmt::format(
@@ -272,14 +310,41 @@ Report terrain_info(const RenderRequest& rq) {
   return {j.dump(), info_text(s.terrain, s.camera, s.light.light, s.light.shade_fraction)};
 }
 
+// The picture tile by tile (issue 18): the same stages on each tile's window, with what
+// depends on the whole picture computed once before the tiles.
+Report render_tiled(const RenderRequest& rq, Prepared& s, const Config& c, const TileGrid& grid,
+                    Progress& progress) {
+  const std::vector<LabelAnchor> anchors =
+      label_anchors(s.features, s.surface, *s.scene, s.camera, c.labels.anchors);
+  const LabelResult names =
+      place_names(s.features, anchors, c.labels, c.width, c.height, px_per_pt(c.width));
+  const TiledView view{*s.scene,      s.surface,      s.camera,
+                       s.light.light, s.frame_filled, std::sqrt(s.terrain.dx * s.terrain.dy)};
+  Json tiles = render_tiles(view, grid, rq.config, c, names.records, rq.output, rq.dpi, progress);
+  Json j = view_report(s.terrain, s.camera, s.light.light, s.light.shade_fraction);
+  j["image"] = {{"width", c.width}, {"height", c.height}};
+  j["tile_size"] = grid.tile_size;
+  j["tile_halo"] = grid.halo;
+  j["tiles"] = std::move(tiles);
+  if (!rq.labels.empty()) j["labels"] = label_report(s.features, anchors, names);
+  return finish_report(std::move(j), rq, c.seed, progress);
+}
+
 Report render_painting(const RenderRequest& rq) {
   ThreadLimit thread_limit(rq.threads);
   check_outputs(rq);
-  guard_memory(rq, 0);
   Progress progress(rq.quiet);
-  Prepared s = prepare(rq, progress);
-  guard_memory(rq, int64_t(s.terrain.height.size()));
   const Config c = at_output_size(rq.config);  // pixel keys converted once (notes A11)
+  const int halo = halo_px(c);
+  if (choose_tile_size(rq, 0, halo) == 0) guard_memory(rq, 0);
+  Prepared s = prepare(rq, progress);
+  const int64_t cells = int64_t(s.terrain.height.size());
+  if (const int tile = choose_tile_size(rq, cells, halo); tile > 0) {
+    const TileGrid grid = tile_grid(c.width, c.height, tile, halo, fall_line_options(c).block_px);
+    guard_memory(rq, cells, grid.tile_size, grid.halo);
+    return render_tiled(rq, s, c, grid, progress);
+  }
+  guard_memory(rq, cells);
   const bool layers = !rq.layers_dir.empty();
   GBuffer g =
       render(*s.scene, s.surface, s.camera, s.light.light, with_normals(c.render, layers), c.seed);
@@ -292,18 +357,24 @@ Report render_painting(const RenderRequest& rq) {
   const Image<Class> classes =
       smooth_class_boundaries(g, or_auto(c.smoothing_radius_px, auto_radius));
   progress.stage("smoothing");
-  const ToneResult tones = tone(g, classes);
-  const Image<float> depth01 = normalised_distance(g);
+  // The gradient goes into the field (the layer files keep a copy).
+  const FallField field = fall_field(layers ? Image<Vec2>(g.gradient) : std::move(g.gradient), g,
+                                     classes, or_auto(c.field_smoothing_px, auto_radius));
+  const PictureStats stats = picture_stats(g, classes, field);
+  const ToneResult tones = tone(g, classes, stats.tone_cuts);
+  const Image<float> depth01 = normalised_distance(g, stats.depth);
   PaintLayers paint;
   const bool exact16 = paints_16_bit(rq);
   BaseLayer base = base_layer(g, classes, tones.tone, depth01, c.base, exact16);
   paint.base = std::move(base.base);
-  paint.sky = sky_layer(g, s.camera, c.base.sky, s.frame_filled, exact16 ? &base.exact : nullptr);
+  paint.sky = sky_layer(g, s.camera, c.base.sky, stats.horizon_row, s.frame_filled, {},
+                        exact16 ? &base.exact : nullptr);
   progress.stage("base");
   if (layers)
     write_gbuffer_layers(rq.layers_dir, g, std::move(g.normal), classes, tones.tone, depth01);
-  Strokes st =
-      stroke_layers(g, classes, tones, depth01, paint.sky, s.camera, auto_radius, c, progress);
+  std::vector<Stroke> water = water_strokes(g, classes, paint.sky, c.water, c.seed).strokes;
+  Strokes st = stroke_layers(g, field, classes, tones, depth01, stats.elevation, std::move(water),
+                             s.camera, c, progress);
   paint.trees = std::move(st.trees);
   paint.rock = std::move(st.rock.layer);
   paint.snow = std::move(st.snow.layer);

@@ -24,6 +24,8 @@ struct RenderRequest {
   bool svg_trees_raster = false;    // --svg-trees raster: the trees as one image in the SVG
   int threads = 0;                  // 0 = all cores
   double max_memory_gb = 0;         // 0 = what the machine has
+  int tile_size = 0;                // --tile-size: paint in tiles of this size; 0 = only when
+                                    // the untiled render would not fit in memory (issue 18)
   double dpi = 0;                   // --dpi / --print: the painting's resolution, written into it
   bool quiet = false;
 };

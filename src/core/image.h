@@ -16,6 +16,14 @@
 
 namespace panomap {
 
+// A pixel rectangle of the picture: [x0, x0 + width) x [y0, y0 + height) (a tile, issue 18).
+struct PixelWindow {
+  int x0 = 0, y0 = 0, width = 0, height = 0;
+  int x1() const { return x0 + width; }
+  int y1() const { return y0 + height; }
+  bool operator==(const PixelWindow&) const = default;
+};
+
 // Pixel storage from calloc, with plain pixel values left as the zero bytes it returns. A
 // poster-sized channel comes as fresh pages from the system, which are zero already; zeroing
 // them again in user space would take one page fault per 4 KB, serially, which costs more

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <map>
 #include <string>
 
 namespace panomap {
@@ -132,7 +133,10 @@ Json label_report(const std::vector<LabelFeature>& features,
 
 Json timing_report(const std::vector<std::pair<std::string, double>>& stages, double total) {
   Json j = Json::object();
-  for (const auto& [name, sec] : stages) j[name] = num(sec);
+  std::map<std::string, double> sum;  // a tiled render repeats its stages once a tile
+  for (const auto& [name, sec] : stages) sum[name] += sec;
+  for (const auto& [name, sec] : stages)
+    if (!j.contains(name)) j[name] = num(sum[name]);
   j["total"] = num(total);
   return j;
 }

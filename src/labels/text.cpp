@@ -206,12 +206,13 @@ void draw_setup(cairo_t* cr) {
 }
 
 // The pixels a label can touch: its block, mark and leader, with the halo around them.
-std::array<int, 4> label_rect(const LabelRecord& r, int width, int height) {
+std::array<int, 4> label_rect(const LabelRecord& r, PixelWindow w) {
   const double pad = r.halo_px + r.mark_px + r.leader_px + 2;
   const double x0 = std::min(r.x0, r.ax) - pad, y0 = std::min(r.y0, r.ay) - pad;
   const double x1 = std::max(r.x1, r.ax) + pad, y1 = std::max(r.y1, r.ay) + pad;
-  return {std::clamp(int(std::floor(x0)), 0, width), std::clamp(int(std::floor(y0)), 0, height),
-          std::clamp(int(std::ceil(x1)), 0, width), std::clamp(int(std::ceil(y1)), 0, height)};
+  return {
+      std::clamp(int(std::floor(x0)), w.x0, w.x1()), std::clamp(int(std::floor(y0)), w.y0, w.y1()),
+      std::clamp(int(std::ceil(x1)), w.x0, w.x1()), std::clamp(int(std::ceil(y1)), w.y0, w.y1())};
 }
 
 // Cairo's ARGB32 (premultiplied, one native-endian word a pixel) as straight RGBA.
@@ -234,14 +235,14 @@ void draw_labels(cairo_t* cr, std::span<const LabelRecord> records) {
   g_object_unref(ctx);
 }
 
-Image<Rgba8> paint_labels(const std::vector<LabelRecord>& records, int width, int height) {
-  Image<Rgba8> out(width, height);
+Image<Rgba8> paint_labels(const std::vector<LabelRecord>& records, PixelWindow window) {
+  Image<Rgba8> out(window.width, window.height);
   // Each label on its own small surface, in parallel (placement keeps blocks, marks and leaders
   // apart, so the order they meet in does not matter), then put over the layer in order.
   std::vector<std::array<int, 4>> rects(records.size());
   std::vector<CairoSurfacePtr> surfaces(records.size());
   tbb::parallel_for(size_t(0), records.size(), [&](size_t k) {
-    rects[k] = label_rect(records[k], width, height);
+    rects[k] = label_rect(records[k], window);
     const auto [x0, y0, x1, y1] = rects[k];
     if (x1 <= x0 || y1 <= y0) return;
     CairoSurfacePtr s(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, x1 - x0, y1 - y0));
@@ -254,7 +255,7 @@ Image<Rgba8> paint_labels(const std::vector<LabelRecord>& records, int width, in
     cairo_surface_flush(s.get());
     surfaces[k] = std::move(s);
   });
-  tbb::parallel_for(0, height, [&](int y) {
+  tbb::parallel_for(window.y0, window.y1(), [&](int y) {
     for (size_t k = 0; k < records.size(); ++k) {
       const auto [x0, y0, x1, y1] = rects[k];
       if (y < y0 || y >= y1 || !surfaces[k]) continue;
@@ -264,8 +265,9 @@ Image<Rgba8> paint_labels(const std::vector<LabelRecord>& records, int width, in
           size_t(y - y0) * size_t(cairo_image_surface_get_stride(s)));
       for (int x = x0; x < x1; ++x) {
         if (row[x - x0] == 0) continue;
-        const RgbaF o = over(from_cairo(row[x - x0]), to_rgbaf(out(x, y)));
-        out(x, y) = to_rgba8(o.c, o.a);
+        Rgba8& p = out(x - window.x0, y - window.y0);
+        const RgbaF o = over(from_cairo(row[x - x0]), to_rgbaf(p));
+        p = to_rgba8(o.c, o.a);
       }
     }
   });

@@ -70,7 +70,11 @@ using CairoSurfacePtr = std::unique_ptr<cairo_surface_t, CairoSurfaceCloser>;
 void draw_labels(cairo_t* cr, std::span<const LabelRecord> records);
 
 // The labels layer: the records painted on a transparent picture-sized RGBA image.
-Image<Rgba8> paint_labels(const std::vector<LabelRecord>& records, int width, int height);
+// Painted for `window` of the picture (a tile, issue 18).
+Image<Rgba8> paint_labels(const std::vector<LabelRecord>& records, PixelWindow window);
+inline Image<Rgba8> paint_labels(const std::vector<LabelRecord>& records, int width, int height) {
+  return paint_labels(records, PixelWindow{0, 0, width, height});
+}
 
 // The point on the block nearest the anchor, where its leader ends.
 void leader_end(const LabelRecord& r, double& x, double& y);

@@ -23,6 +23,16 @@ constexpr double kDepthJumpFootprints = 40;
 // 38 bytes per pixel.
 struct GBuffer {
   int width = 0, height = 0;
+  // The picture's pixels it holds: its pixel (x, y) is the picture's (window.x0 + x,
+  // window.y0 + y), in a picture picture_width x picture_height (a tile with its halo, issue
+  // 18; otherwise the whole picture). Ids keyed to picture pixels agree across tiles.
+  PixelWindow window;
+  int picture_width = 0, picture_height = 0;  // 0: the G-buffer is the whole picture
+  uint64_t picture_index(size_t i) const {
+    const uint64_t pw = uint64_t(picture_width ? picture_width : width);
+    return uint64_t(window.y0 + int(i / size_t(width))) * pw +
+           uint64_t(window.x0 + int(i % size_t(width)));
+  }
   Image<float> luminance;  // n.l in light, ambient * AO in shade, reflection on water
   Image<Vec3> normal;      // interpolated vertex normal at the hit
   Image<Vec2> gradient;    // unit image-plane direction of -g (downhill); (0,0) where flat

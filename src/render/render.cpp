@@ -274,11 +274,15 @@ void water_pass(const TerrainScene& scene, const Surface& s, const Camera& cam, 
 
 }  // namespace
 
-GBuffer render(const TerrainScene& scene, const Surface& s, const Camera& cam, const Light& light,
-               const RenderOptions& o, uint64_t seed) {
+GBuffer render(const TerrainScene& scene, const Surface& s, const Camera& picture,
+               PixelWindow window, const Light& light, const RenderOptions& o, uint64_t seed) {
   PANOMAP_CHECK_EQ(scene.grid_width(), s.width);
   PANOMAP_CHECK_EQ(scene.grid_height(), s.height);
+  const Camera cam = window_camera(picture, window);
   GBuffer g = empty_gbuffer(cam.width, cam.height, cam.focal_px, o.normal_channel);
+  g.window = window;
+  g.picture_width = picture.width;
+  g.picture_height = picture.height;
   Image<Vec2> grid_hit(cam.width, cam.height);  // transient: where each pixel met the grid
   const Vec3 L = to_f(light.direction());
   primary_pass(scene, s, cam, L, g, grid_hit);

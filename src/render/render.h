@@ -25,8 +25,14 @@ struct RenderOptions {
 
 // Primary rays in 4x4 packets, shadow rays, AO per DEM vertex in shade, lowered reflections
 // on water. Randomness (AO directions) is hash(seed, vertex): independent of the threads.
+// `window` is the part of the picture rendered (a tile and its halo, issue 18): its pixels get
+// the very rays, and so the very values, they get in the whole picture.
 GBuffer render(const TerrainScene& scene, const Surface& surface, const Camera& camera,
-               const Light& light, const RenderOptions& options, uint64_t seed);
+               PixelWindow window, const Light& light, const RenderOptions& options, uint64_t seed);
+inline GBuffer render(const TerrainScene& scene, const Surface& surface, const Camera& camera,
+                      const Light& light, const RenderOptions& options, uint64_t seed) {
+  return render(scene, surface, camera, {0, 0, camera.width, camera.height}, light, options, seed);
+}
 
 // A primary hit of a probe camera: position, interpolated and geometric normal.
 struct SurfaceHit {

@@ -11,20 +11,25 @@
 
 namespace panomap {
 
-Image<float> normalised_distance(const GBuffer& g) {
+DepthRange depth_range(const GBuffer& g) {
   std::vector<float> sample;
   const size_t stride = std::max<size_t>(1, g.flags.size() / 400000);  // ~400k samples
   sample.reserve(g.flags.size() / stride + 1);
   for (size_t i = 0; i < g.flags.size(); i += stride)
     if (g.is_terrain(i)) sample.push_back(g.distance[i]);
-  Image<float> out(g.width, g.height, 1.0f);
-  if (sample.empty()) return out;
+  if (sample.empty()) return {};
   auto pct = [&](double q) {
     size_t k = std::min(sample.size() - 1, size_t(std::lround(q * double(sample.size() - 1))));
     std::nth_element(sample.begin(), sample.begin() + long(k), sample.end());
     return sample[k];
   };
-  const float lo = pct(0.01), hi = pct(0.99);
+  return {pct(0.01), pct(0.99), true};
+}
+
+Image<float> normalised_distance(const GBuffer& g, DepthRange range) {
+  Image<float> out(g.width, g.height, 1.0f);
+  if (!range.any) return out;
+  const auto [lo, hi, any] = range;
   const float inv = hi > lo ? 1.0f / (hi - lo) : 0.0f;
   tbb::parallel_for(0, g.height, [&](int y) {
     for (int x = 0; x < g.width; ++x) {
@@ -163,24 +168,31 @@ Image<uint8_t> beyond_terrain(const GBuffer& g, double horizon) {
   return out;
 }
 
-Image<Rgba8> sky(const Camera& cam, const SkyOptions& o, double horizon,
+Image<Rgba8> sky(const Camera& cam, PixelWindow w, const SkyOptions& o, double horizon,
                  const Image<uint8_t>& beyond) {
-  Image<Rgba8> out(cam.width, cam.height);
+  Image<Rgba8> out(w.width, w.height);
   if (!o.image.empty()) {
     OIIO::ImageBuf src(o.image);
     if (!src.read(0, 0, true, OIIO::TypeDesc::FLOAT))
       throw InputError(o.image + ": could not read the sky image (" + src.geterror() + ")");
     const auto& spec = src.spec();
-    // Cover the picture, keeping the image's aspect (crop the excess, centred).
+    // Cover the picture, keeping the image's aspect (crop the excess, centred); only the
+    // window's part of the resized image is computed.
     double sc = std::max(double(cam.width) / spec.width, double(cam.height) / spec.height);
     int rw = std::max(cam.width, int(std::ceil(spec.width * sc)));
     int rh = std::max(cam.height, int(std::ceil(spec.height * sc)));
-    OIIO::ImageBuf resized =
-        OIIO::ImageBufAlgo::resize(src, "", 0, OIIO::ROI(0, rw, 0, rh, 0, 1, 0, spec.nchannels));
-    const int ox = (rw - cam.width) / 2, oy = (rh - cam.height) / 2;
+    const int ox = (rw - cam.width) / 2 + w.x0, oy = (rh - cam.height) / 2 + w.y0;
+    OIIO::ImageSpec part(w.width, w.height, spec.nchannels, OIIO::TypeDesc::FLOAT);
+    part.x = ox;
+    part.y = oy;
+    part.full_x = part.full_y = 0;
+    part.full_width = rw;
+    part.full_height = rh;
+    OIIO::ImageBuf resized(part);
+    OIIO::ImageBufAlgo::resize(resized, src);
     std::vector<float> px(size_t(std::max(3, spec.nchannels)));
-    for (int y = 0; y < cam.height; ++y)
-      for (int x = 0; x < cam.width; ++x) {
+    for (int y = 0; y < w.height; ++y)
+      for (int x = 0; x < w.width; ++x) {
         resized.getpixel(x + ox, y + oy, px.data(), spec.nchannels);
         Rgb c = spec.nchannels >= 3 ? Rgb{px[0], px[1], px[2]} : Rgb{px[0], px[0], px[0]};
         out(x, y) = to_rgba8(c, 1.0f);
@@ -188,9 +200,10 @@ Image<Rgba8> sky(const Camera& cam, const SkyOptions& o, double horizon,
     return out;
   }
   const SkyGradient grad = sky_gradient(o, horizon);
-  tbb::parallel_for(0, cam.height, [&](int y) {
-    const Rgba8 c = to_rgba8(grad.at(y, false), 1.0f), off = to_rgba8(grad.at(y, true), 1.0f);
-    for (int x = 0; x < cam.width; ++x) out(x, y) = !beyond.empty() && beyond(x, y) ? off : c;
+  tbb::parallel_for(0, w.height, [&](int y) {
+    const Rgba8 c = to_rgba8(grad.at(w.y0 + y, false), 1.0f);
+    const Rgba8 off = to_rgba8(grad.at(w.y0 + y, true), 1.0f);
+    for (int x = 0; x < w.width; ++x) out(x, y) = !beyond.empty() && beyond(x, y) ? off : c;
   });
   return out;
 }

@@ -45,9 +45,19 @@ struct BaseOptions {
   Haze haze() const { return {aerial, sky.horizon}; }
 };
 
-// Distance normalised over the terrain in view (1st-99th percentile), so near and far
-// really differ under a far camera (notes A5, A6). 0 near, 1 far; sky gets 1.
-Image<float> normalised_distance(const GBuffer& g);
+// The terrain's ray distances in view, 1st to 99th percentile (a picture's, shared by its
+// tiles, issue 18).
+struct DepthRange {
+  float lo = 0, hi = 0;
+  bool any = false;  // false: no terrain in view
+};
+DepthRange depth_range(const GBuffer& g);
+// Distance normalised over the range, so near and far really differ under a far camera
+// (notes A5, A6). 0 near, 1 far; sky gets 1.
+Image<float> normalised_distance(const GBuffer& g, DepthRange range);
+inline Image<float> normalised_distance(const GBuffer& g) {
+  return normalised_distance(g, depth_range(g));
+}
 
 // Base colour layer: terrain pixels opaque, sky transparent.
 Image<Rgba8> base_color(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
@@ -67,9 +77,14 @@ Image<float> silhouettes(const GBuffer& g, const SilhouetteOptions& options, dou
 // of the terrain in the picture) to the zenith colour at the top edge, or the user's image
 // resized to cover the picture. The view looks down, so rows, not ray elevations, carry it.
 // Where `beyond` is set it is `options.outside`: paper, or the gradient mirrored (an empty
-// `beyond`: nothing lies beyond the terrain).
-Image<Rgba8> sky(const Camera& camera, const SkyOptions& options, double horizon_row,
-                 const Image<uint8_t>& beyond);
+// `beyond`: nothing lies beyond the terrain). Painted for `window` of the picture that
+// `camera` sees (a tile, issue 18); horizon_row is the picture's, beyond the window's.
+Image<Rgba8> sky(const Camera& camera, PixelWindow window, const SkyOptions& options,
+                 double horizon_row, const Image<uint8_t>& beyond);
+inline Image<Rgba8> sky(const Camera& camera, const SkyOptions& options, double horizon_row,
+                        const Image<uint8_t>& beyond) {
+  return sky(camera, {0, 0, camera.width, camera.height}, options, horizon_row, beyond);
+}
 
 // The sky's gradient, unquantised: its colour at a row, or the outside colour beyond the
 // terrain. sky() paints it; the 16-bit painting reads it directly.
@@ -77,7 +92,7 @@ struct SkyGradient {
   Rgb horizon, zenith, paper;
   Outside outside = Outside::paper;
   double horizon_row = 0, span = 1;
-  Rgb at(int y, bool beyond) const;
+  Rgb at(int y, bool beyond) const;  // y: the picture's row
 };
 SkyGradient sky_gradient(const SkyOptions& options, double horizon_row);
 

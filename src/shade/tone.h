@@ -20,7 +20,23 @@ struct ToneStats {
 
 struct ToneResult {
   Image<uint8_t> tone;  // Tone per pixel; kNoTone for sky
-  ToneStats stats;
+  ToneStats stats;      // of this G-buffer's pixels
+};
+// Pixels are ranked brightest first: luminance descending, then ray distance ascending, then
+// picture index (the order below). A cut is the key of the first pixel of the next tone.
+struct ToneKey {
+  float luminance = 0, distance = 0;
+  uint64_t index = 0;
+  bool before(const ToneKey& o) const {
+    if (luminance != o.luminance) return luminance > o.luminance;
+    if (distance != o.distance) return distance < o.distance;
+    return index < o.index;
+  }
+};
+// The two cuts (light|medium, medium|dark) per class and light/shade set: what the tones of a
+// picture depend on beyond each pixel, so tiles share them (issue 18).
+struct ToneCuts {
+  std::array<std::array<std::array<ToneKey, 2>, 2>, kClassCount> cuts{};  // [class][shade]
 };
 
 // Equal luminances cannot be split by value, so ties at a threshold are broken by a spatially
@@ -28,6 +44,11 @@ struct ToneResult {
 // clean contours, never noise or stripes (notes A8). A 4096-bin histogram finds the two
 // boundary bins; only their members are sorted.
 // classes: the smoothed classes (the G-buffer holds the raw ones).
-ToneResult tone(const GBuffer& g, const Image<Class>& classes);
+ToneCuts tone_cuts(const GBuffer& g, const Image<Class>& classes);
+// Each pixel's tone from the cuts: exact thirds when the cuts come from the same G-buffer.
+ToneResult tone(const GBuffer& g, const Image<Class>& classes, const ToneCuts& cuts);
+inline ToneResult tone(const GBuffer& g, const Image<Class>& classes) {
+  return tone(g, classes, tone_cuts(g, classes));
+}
 
 }  // namespace panomap

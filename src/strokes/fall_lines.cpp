@@ -205,10 +205,12 @@ namespace {
 
 constexpr uint32_t kNone = 0xffffffffu;
 
-// Elevation range per class label, for its buckets (one parallel pass; min/max are exact, so
-// the reduction order does not matter).
-using Range = std::array<std::pair<float, float>, kClassCount>;
-Range class_ranges(const FallField& f, const Image<float>& elevation) {
+}  // namespace
+
+// Elevation range per class label (one parallel pass; min/max are exact, so the reduction
+// order does not matter).
+ElevationRanges elevation_ranges(const FallField& f, const Image<float>& elevation) {
+  using Range = ElevationRanges;
   const int W = f.width;
   Range empty;
   empty.fill({1e30f, -1e30f});
@@ -230,17 +232,38 @@ Range class_ranges(const FallField& f, const Image<float>& elevation) {
       });
 }
 
-// The paths of one class traced in rows [y0, y1): pixels of path k are
-// pixels[start[k] .. start[k] + len[k]); exit[k] is where it would step out of the band.
+namespace {
+
+// A block of the window, [x0, x1) x [y0, y1) in window pixels.
+struct Block {
+  int x0, y0, x1, y1;
+  bool contains(int x, int y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
+  bool on_edge(int x, int y) const { return x == x0 || x == x1 - 1 || y == y0 || y == y1 - 1; }
+};
+
+// The blocks of the grid fixed to the picture that the window covers, in picture order.
+std::vector<Block> blocks_of(const GBuffer& g, int b) {
+  const PixelWindow w = g.window;
+  auto first = [&](int o) { return o - ((o % b) + b) % b; };  // grid line at or before o
+  std::vector<Block> out;
+  for (int by = first(w.y0); by < w.y0 + g.height; by += b)
+    for (int bx = first(w.x0); bx < w.x0 + g.width; bx += b)
+      out.push_back({std::max(0, bx - w.x0), std::max(0, by - w.y0),
+                     std::min(g.width, bx + b - w.x0), std::min(g.height, by + b - w.y0)});
+  return out;
+}
+
+// The paths of one class traced in one block: pixels of path k are
+// pixels[start[k] .. start[k] + len[k]); exit[k] is where it would step out of the block.
 struct Task {
   std::vector<uint32_t> pixels, start, len, exit;
 };
 
-// Upstream first: a stable counting sort of the band's pixels of the class into elevation
+// Upstream first: a stable counting sort of the block's pixels of the class into elevation
 // buckets, highest first; each unclaimed pixel starts a path that claims pixels downhill.
-Task trace_band(const FallField& f, const GBuffer& g, const Image<float>& elevation, Class cls,
-                std::pair<float, float> range, int y0, int y1, const FallLineOptions& o,
-                Image<uint8_t>& claimed) {
+Task trace_block(const FallField& f, const GBuffer& g, const Image<float>& elevation, Class cls,
+                 std::pair<float, float> range, Block bl, const FallLineOptions& o,
+                 Image<uint8_t>& claimed) {
   const int W = f.width;
   const uint8_t code = uint8_t(cls);
   const int cap = o.max_length[size_t(cls)];
@@ -248,16 +271,20 @@ Task trace_band(const FallField& f, const GBuffer& g, const Image<float>& elevat
   const auto [lo, hi] = range;
   const float sc = hi > lo ? float(nb) / (hi - lo) : 0.0f;
   auto bucket = [&](uint32_t i) {
-    return nb - 1 - std::min(nb - 1, int((elevation[i] - lo) * sc));
+    // Clamped: a tile's pixels may lie outside the picture's range, taken from the pre-pass.
+    return nb - 1 - std::clamp(int((elevation[i] - lo) * sc), 0, nb - 1);
   };
   std::vector<uint32_t> count(size_t(nb) + 1, 0);
-  const size_t first = size_t(y0) * size_t(W), last = size_t(y1) * size_t(W);
-  for (size_t i = first; i < last; ++i)
-    if ((f.label[i] & 0x7f) == code) count[size_t(bucket(uint32_t(i))) + 1]++;
+  auto each = [&](auto&& fn) {
+    for (int y = bl.y0; y < bl.y1; ++y)
+      for (size_t i = size_t(y) * size_t(W) + size_t(bl.x0), e = i + size_t(bl.x1 - bl.x0); i < e;
+           ++i)
+        if ((f.label[i] & 0x7f) == code) fn(uint32_t(i));
+  };
+  each([&](uint32_t i) { count[size_t(bucket(i)) + 1]++; });
   for (int b = 0; b < nb; ++b) count[size_t(b) + 1] += count[size_t(b)];
   std::vector<uint32_t> order(count[size_t(nb)]);
-  for (size_t i = first; i < last; ++i)
-    if ((f.label[i] & 0x7f) == code) order[count[size_t(bucket(uint32_t(i)))]++] = uint32_t(i);
+  each([&](uint32_t i) { order[count[size_t(bucket(i))]++] = i; });
 
   Task t;
   for (uint32_t p : order) {
@@ -270,7 +297,7 @@ Task trace_band(const FallField& f, const GBuffer& g, const Image<float>& elevat
     Vec2 pos{float(px) + 0.5f, float(py) + 0.5f};
     while (int(n) < cap && advance(f, g, cls, pos, px, py)) {
       const uint32_t q = uint32_t(py) * uint32_t(W) + uint32_t(px);
-      if (py < y0 || py >= y1) {  // leaves the band: join across the seam later
+      if (!bl.contains(px, py)) {  // leaves the block: join across the seam later
         exit = q;
         break;
       }
@@ -285,7 +312,7 @@ Task trace_band(const FallField& f, const GBuffer& g, const Image<float>& elevat
   return t;
 }
 
-// A path is a chain of task paths, joined across band seams.
+// A path is a chain of task paths, joined across block seams.
 struct Ref {
   uint32_t task, path;
 };
@@ -295,31 +322,31 @@ struct Chain {
   bool consumed = false;
 };
 
-// Seam joining, in a fixed order (class, band, path): a path that left its band is joined to
-// the path that starts where it would have stepped, when the joined length fits the cap.
+// Seam joining, in a fixed order (class, block, path): a path that left its block is joined
+// to the path that starts where it would have stepped, when the joined length fits the cap.
 std::vector<Chain> join_seams(const std::vector<Task>& tasks, const std::vector<Class>& classes,
-                              int bands, int band_rows, int W, int H, const FallLineOptions& o) {
+                              const std::vector<Block>& blocks, int W, const FallLineOptions& o) {
+  const size_t nblocks = blocks.size();
   std::vector<size_t> base(tasks.size() + 1, 0);
   for (size_t ti = 0; ti < tasks.size(); ++ti) base[ti + 1] = base[ti] + tasks[ti].len.size();
   std::vector<Chain> chains(base.back());
   std::unordered_map<uint32_t, uint32_t> seam_origin;  // origin pixel -> chain, near seams
   for (size_t ti = 0; ti < tasks.size(); ++ti) {
     const Task& t = tasks[ti];
-    const int band = int(ti % size_t(bands));
-    const int y0 = band * band_rows, y1 = std::min(H, y0 + band_rows);
+    const Block& bl = blocks[ti % nblocks];
     for (size_t k = 0; k < t.len.size(); ++k) {
       Chain& c = chains[base[ti] + k];
       c.parts.push_back({uint32_t(ti), uint32_t(k)});
       c.len = t.len[k];
       c.exit = t.exit[k];
       const uint32_t origin = t.pixels[t.start[k]];
-      const int oy = int(origin / uint32_t(W));
-      if (oy == y0 || oy == y1 - 1) seam_origin.emplace(origin, uint32_t(base[ti] + k));
+      if (bl.on_edge(int(origin % uint32_t(W)), int(origin / uint32_t(W))))
+        seam_origin.emplace(origin, uint32_t(base[ti] + k));
     }
   }
   for (size_t ci = 0; ci < classes.size(); ++ci) {
     const uint32_t cap = uint32_t(o.max_length[size_t(classes[ci])]);
-    for (size_t ti = ci * size_t(bands); ti < (ci + 1) * size_t(bands); ++ti)
+    for (size_t ti = ci * nblocks; ti < (ci + 1) * nblocks; ++ti)
       for (size_t k = 0; k < tasks[ti].len.size(); ++k) {
         Chain& c = chains[base[ti] + k];
         while (!c.consumed && c.exit != kNone) {
@@ -339,7 +366,7 @@ std::vector<Chain> join_seams(const std::vector<Task>& tasks, const std::vector<
 }
 
 // The chains as one flat pixel list, by a counting sort on length: longest first, ties in
-// (class, band, path) order.
+// (class, block, path) order.
 void longest_first(const std::vector<Chain>& chains, const std::vector<Task>& tasks,
                    FallLines& out) {
   size_t max_len = 0, total = 0, paths = 0;
@@ -371,7 +398,7 @@ void longest_first(const std::vector<Chain>& chains, const std::vector<Task>& ta
 }  // namespace
 
 FallLines fall_lines(const FallField& f, Image<float> elevation, const GBuffer& g,
-                     const FallLineOptions& o) {
+                     const FallLineOptions& o, const ElevationRanges& range) {
   const int W = f.width, H = f.height;
   FallLines out;
   out.width = W;
@@ -380,18 +407,15 @@ FallLines fall_lines(const FallField& f, Image<float> elevation, const GBuffer& 
   std::vector<Class> classes;
   for (int c = 1; c < kClassCount; ++c)
     if (o.max_length[size_t(c)] > 0) classes.push_back(Class(c));
-  // Bands of about band_rows x 2642 pixels: the elevation order jumps around inside a band,
-  // so keeping its pixel count fixed keeps the tracing cache-friendly at any width.
-  const int band_rows = std::max(16, int(int64_t(o.band_rows) * 2642 / std::max(W, 2642)));
-  const int bands = std::max(1, (H + band_rows - 1) / band_rows);
-  const Range range = class_ranges(f, elevation);
-  std::vector<Task> tasks(classes.size() * size_t(bands));
+  const std::vector<Block> blocks = blocks_of(g, std::max(8, o.block_px));
+  const size_t nblocks = blocks.size();
+  std::vector<Task> tasks(classes.size() * nblocks);
   tbb::parallel_for(size_t(0), tasks.size(), [&](size_t ti) {
-    const Class cls = classes[ti / size_t(bands)];
-    const int y0 = int(ti % size_t(bands)) * band_rows, y1 = std::min(H, y0 + band_rows);
-    tasks[ti] = trace_band(f, g, elevation, cls, range[size_t(cls)], y0, y1, o, claimed);
+    const Class cls = classes[ti / nblocks];
+    tasks[ti] =
+        trace_block(f, g, elevation, cls, range[size_t(cls)], blocks[ti % nblocks], o, claimed);
   });
-  longest_first(join_seams(tasks, classes, bands, band_rows, W, H, o), tasks, out);
+  longest_first(join_seams(tasks, classes, blocks, W, o), tasks, out);
   return out;
 }
 

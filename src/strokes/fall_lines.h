@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "core/keys.h"
@@ -34,10 +35,17 @@ FallField fall_field(Image<Vec2> gradient, const GBuffer& g, const Image<Class>&
 struct FallLineOptions {
   std::array<int, kClassCount> max_length{};  // path length cap per class, pixels; 0 = none
   int elevation_buckets = 1024;
-  // Rows per band: bands are traced in parallel (paths stop at a band's edge) and then
-  // joined across the seams. A fixed number, so the result does not depend on threads.
-  int band_rows = 384;
+  // Blocks of block_px x block_px picture pixels, on a grid fixed to the picture: each block is
+  // traced on its own, in parallel (paths stop at its edge), and the paths are then joined
+  // across the seams. Fixed to the picture, so the result depends neither on the threads nor
+  // on the tiles (a tile's window is whole blocks, issue 18).
+  int block_px = 128;
 };
+
+// Elevation range per class, which sets the buckets of the upstream order: the picture's, so
+// that tiles share it (issue 18).
+using ElevationRanges = std::array<std::pair<float, float>, kClassCount>;
+ElevationRanges elevation_ranges(const FallField& field, const Image<float>& elevation);
 
 // Paths as one flat pixel list: path k covers pixels[offset[k] .. offset[k+1]), from its
 // origin downhill. ids (1-based) follow this order: longest first, ties by class then origin
@@ -60,13 +68,18 @@ struct FallLines {
 // not the paper's "most elements so far". It covers every pixel exactly once by
 // construction, needs no uphill rule and is cache-friendly; the paper's rule needs stored raw
 // paths (gigabytes) or an elevation-ordered sweep that is 3x slower (notes §4.3).
-// For parallelism each class is traced in horizontal bands; a path that leaves its band is
+// For parallelism each class is traced in square blocks; a path that leaves its block is
 // joined to the path that starts where it would have stepped, when that pixel starts one and
 // the joined length fits the cap (so seams cut few paths, and coverage stays exact).
 // Consumes the G-buffer's elevation channel (the upstream order); g supplies the depth
 // continuity across edges.
 FallLines fall_lines(const FallField& field, Image<float> elevation, const GBuffer& g,
-                     const FallLineOptions& options);
+                     const FallLineOptions& options, const ElevationRanges& ranges);
+inline FallLines fall_lines(const FallField& field, Image<float> elevation, const GBuffer& g,
+                            const FallLineOptions& options) {
+  const ElevationRanges ranges = elevation_ranges(field, elevation);
+  return fall_lines(field, std::move(elevation), g, options, ranges);
+}
 
 // One RK4 step on the masked field from `pos`, scaled so the dominant axis moves one pixel;
 // returns false where the path must end (image edge, class or surface change, stall).

@@ -73,7 +73,7 @@ TEST(FallLines, DisjointCoveringSortedConnected) {
   for (int x = 0; x < 230; ++x) g.flags(x, 0) = kSky;  // some sky, not covered
   FallField f = fall_field(g.gradient, g, g.classes, 2);
   FallLineOptions o = caps(50);
-  o.band_rows = 40;  // five bands, four seams to join across
+  o.block_px = 40;  // blocks of 40, seams to join across both ways
   FallLines lines = fall_lines(f, g.elevation, g, o);
   Image<int> cover(230, 170, 0);
   for (size_t k = 0; k < lines.count(); ++k) {
@@ -102,7 +102,9 @@ TEST(FallLines, MatchesAPlainReferenceOn200x200) {
   GBuffer g = wavy_gbuffer(200, 200);
   FallField f = fall_field(g.gradient, g, g.classes, 1);
   const int L = 40;
-  FallLines lines = fall_lines(f, g.elevation, g, caps(L));
+  FallLineOptions o = caps(L);
+  o.block_px = 256;  // one block: no seams
+  FallLines lines = fall_lines(f, g.elevation, g, o);
   std::vector<std::vector<uint32_t>> raw(g.flags.size());
   for (uint32_t p = 0; p < raw.size(); ++p) {
     int x = int(p % 200), y = int(p / 200);
@@ -149,7 +151,7 @@ TEST(FallLines, SameForOneAndTwoThreads) {
   GBuffer g = wavy_gbuffer(180, 140);
   FallField f = fall_field(g.gradient, g, g.classes, 2);
   FallLineOptions o = caps(50);
-  o.band_rows = 32;
+  o.block_px = 32;
   FallLines a, b;
   {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
@@ -171,7 +173,8 @@ TEST(FallLines, SeamsCutFewPaths) {
     for (int x = 0; x < 120; ++x) g.elevation(x, y) = -float(y);
   FallField f = fall_field(g.gradient, g, g.classes, 0);
   FallLineOptions one = caps(200), many = caps(200);
-  many.band_rows = 50;
+  one.block_px = 512;  // one block
+  many.block_px = 50;
   FallLines a = fall_lines(f, g.elevation, g, one), b = fall_lines(f, g.elevation, g, many);
   EXPECT_EQ(b.count(), a.count());
   EXPECT_EQ(b.pixels, a.pixels);

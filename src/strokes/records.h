@@ -14,7 +14,9 @@ namespace panomap {
 
 // One rock, snow or water stroke.
 struct Stroke {
-  uint32_t id = 0;  // rock/snow: the fall line's id (1-based); water: y * width + x of its start
+  // The picture index of the path's origin (rock/snow) or start (water): the key of its random
+  // choices, the same in every tile (issue 18).
+  uint64_t id = 0;
   Class cls = Class::none;
   std::vector<Vec2> path;  // centre line, pixels (pixel centres at +0.5)
   // Visible runs [first, last) of path points, in order: occupancy and the dropped specks
@@ -27,7 +29,8 @@ struct Stroke {
   Rgb color{};
 };
 
-// An accepted occupancy footprint: a disc of radius r around (x, y), owned by stroke `id`.
+// An accepted occupancy footprint: a disc of radius r around (x, y), owned by stroke `id`
+// (the stroke's index in its set, 1-based).
 struct Footprint {
   float x, y, r;
   uint32_t id;
@@ -40,7 +43,7 @@ struct StrokeSet {
 
 // One tree (Algorithm 2's seed, with its brush and colour chosen).
 struct Tree {
-  uint32_t id = 0;     // placement order of its seed
+  uint64_t id = 0;     // its seed's picture index
   float x = 0, y = 0;  // where the brush stands, bottom-centre (the seed pixel's centre)
   float width = 1;     // brush width, pixels; its height follows the brush's aspect
   float distance = 0;  // ray distance, metres

@@ -79,11 +79,12 @@ StrokeSet skeletal_strokes(Class cls, const FallLines& lines, const FallField& f
   for (size_t k = 0; k < lines.count(); ++k) {
     auto path = lines.path(k);
     if (field.class_at(path[0]) != cls) continue;
-    const uint32_t id = uint32_t(k + 1);
+    const uint32_t id = uint32_t(k + 1);            // occupancy owner
+    const uint64_t key = g.picture_index(path[0]);  // random choices, the same in any tile
     std::vector<Vec2> pos = path_positions(field, g, path);
     const double w = std::max(
         1.0, o.widths_px[std::min(o.widths_px.size() - 1,
-                                  size_t(hash_float(seed, id, 1) * float(o.widths_px.size())))]);
+                                  size_t(hash_float(seed, key, 1) * float(o.widths_px.size())))]);
     const double fw = std::max(1.0, w - o.overlap_px);
     const Disc disc{occupancy, float(fw), float(fw / 2), int(std::ceil(float(fw / 2)))};
     // Occupancy: test the footprint at each point against earlier strokes (a stroke never
@@ -115,21 +116,21 @@ StrokeSet skeletal_strokes(Class cls, const FallLines& lines, const FallField& f
     const float d01 = depth01[origin];
     const bool shade = g.in_shade(origin);
     // The origin's tone, moved one step lighter or darker for a share of the strokes.
-    const float jitter = hash_float(seed, id, 4);
+    const float jitter = hash_float(seed, key, 4);
     const int step = jitter < o.tone_jitter / 2 ? -1 : jitter < o.tone_jitter ? 1 : 0;
     const int tn =
         std::clamp((tone[origin] == kNoTone ? int(kMedium) : int(tone[origin])) + step, 0, 2);
     Stroke st;
-    st.id = id;
+    st.id = key;
     st.cls = cls;
     st.runs = runs_of(drawn);
     st.path = std::move(pos);
     st.width = float(w);
     st.opacity = float(o.opacity);
     st.brush =
-        uint16_t(std::min(brush_count - 1, size_t(hash_float(seed, id, 2) * float(brush_count))));
+        uint16_t(std::min(brush_count - 1, size_t(hash_float(seed, key, 2) * float(brush_count))));
     st.color = aerial(mix(colors.at(shade, tn, d01), colors.next_darker(shade, tn, d01),
-                          float(o.darken_max) * hash_float(seed, id, 3)),
+                          float(o.darken_max) * hash_float(seed, key, 3)),
                       d01, haze);
     out.strokes.push_back(std::move(st));
   }

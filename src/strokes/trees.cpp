@@ -37,6 +37,7 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
       t.tone = tone[p] == kNoTone ? uint8_t(kMedium) : tone[p];
       t.shade = g.in_shade(p);
       t.index = uint32_t(seeds.size());
+      t.id = g.picture_index(p);
       seeds.push_back(t);
       const float ry = tree_footprint_ry(o, r, g.facing[p]);
       const int ri = int(std::ceil(r)), rj = int(std::ceil(ry));
@@ -59,8 +60,10 @@ std::vector<Tree> tree_records(const std::vector<TreeSeed>& seeds, const Image<f
   // Back to front: far trees first, so near ones overlap them (texel occlusion, principle 3).
   std::vector<uint32_t> order(seeds.size());
   std::iota(order.begin(), order.end(), 0u);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](uint32_t a, uint32_t b) { return seeds[a].distance > seeds[b].distance; });
+  std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+    if (seeds[a].distance != seeds[b].distance) return seeds[a].distance > seeds[b].distance;
+    return seeds[a].id < seeds[b].id;
+  });
   std::vector<Tree> trees;
   trees.reserve(order.size());
   for (uint32_t k : order) {
@@ -70,16 +73,16 @@ std::vector<Tree> tree_records(const std::vector<TreeSeed>& seeds, const Image<f
     const float d01 = depth01[depth01.index(int(t.x), int(t.y))];
     const Palette& pal = colors[size_t(t.cls)];
     Tree tree;
-    tree.id = t.index;
+    tree.id = t.id;
     tree.x = t.x;
     tree.y = t.y;
     tree.width = std::max(1.0f, float(o.brush_width_px) * t.scale);
     tree.distance = t.distance;
     tree.cls = t.cls;
-    tree.brush = uint16_t(std::min(n - 1, size_t(hash_float(seed, t.index, 1) * float(n))));
+    tree.brush = uint16_t(std::min(n - 1, size_t(hash_float(seed, t.id, 1) * float(n))));
     tree.lift = aerial(Rgb{0, 0, 0}, d01, haze);
     tree.color = aerial(mix(pal.at(t.shade, t.tone, d01), pal.next_darker(t.shade, t.tone, d01),
-                            float(o.darken_max) * hash_float(seed, t.index, 2)),
+                            float(o.darken_max) * hash_float(seed, t.id, 2)),
                         d01, haze) -
                  tree.lift;
     trees.push_back(tree);

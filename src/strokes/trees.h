@@ -31,7 +31,9 @@ struct TreeSeed {
   Class cls = Class::none;
   uint8_t tone = 0;
   bool shade = false;
-  uint32_t index = 0;  // order of placement, the id for randomness
+  uint32_t index = 0;  // order of placement
+  uint64_t id = 0;     // the seed pixel's picture index: the key of its random choices, the
+                       // same in every tile (issue 18)
 };
 
 // Brush scale at normalised distance t: lerp(1, perspective, t) (notes A5).
@@ -62,7 +64,7 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
 
 // The trees to paint, back to front: per seed one of its class's brush_counts brushes and a
 // colour from the class's 12 tree colours (darkened at random, faded by aerial perspective),
-// each keyed to the seed's id. Seeds of a class without brushes are left out.
+// each keyed to the seed's id (its picture pixel). Seeds of a class without brushes are left out.
 std::vector<Tree> tree_records(const std::vector<TreeSeed>& seeds, const Image<float>& depth01,
                                const std::array<size_t, kClassCount>& brush_counts,
                                const std::array<Palette, kClassCount>& colors,

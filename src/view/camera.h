@@ -3,6 +3,7 @@
 #pragma once
 #include <optional>
 
+#include "core/image.h"
 #include "core/keys.h"
 #include "core/vec.h"
 #include "terrain/surface.h"
@@ -24,6 +25,9 @@ struct CameraOptions {
 
 struct Camera {
   int width = 0, height = 0;
+  // A tile's camera sees the picture's pixels from (x0, y0): its pixel (x, y) is the picture's
+  // (x0 + x, y0 + y), with the very same ray (issue 18). 0 for the whole picture.
+  int x0 = 0, y0 = 0;
   Vec3d eye, forward, right, up;
   double focal_px = 1;    // focal length in pixels
   double cx = 0, cy = 0;  // principal point (pixels; y down)
@@ -32,15 +36,15 @@ struct Camera {
 
   // Unit direction of the ray through the pixel position (x, y) (pixel centres at +0.5).
   Vec3d ray(double x, double y) const {
-    return normalize(forward * focal_px + right * (x - cx) - up * (y - cy));
+    return normalize(forward * focal_px + right * (x + x0 - cx) - up * (y + y0 - cy));
   }
   // Image position of a world point; false when it is behind the eye.
   bool project(Vec3d p, double& x, double& y) const {
     Vec3d d = p - eye;
     double z = dot(d, forward);
     if (z <= 1e-9) return false;
-    x = cx + focal_px * dot(d, right) / z;
-    y = cy - focal_px * dot(d, up) / z;
+    x = cx - x0 + focal_px * dot(d, right) / z;
+    y = cy - y0 - focal_px * dot(d, up) / z;
     return true;
   }
   // Image-plane direction of a 3D direction w at p: the Jacobian of the projection applied
@@ -53,6 +57,18 @@ struct Camera {
     return {float(jx), float(jy)};
   }
 };
+
+// The camera of a window of the picture `camera` sees (same eye, same rays).
+inline Camera window_camera(const Camera& camera, PixelWindow w) {
+  Camera c = camera;
+  c.x0 = camera.x0 + w.x0;
+  c.y0 = camera.y0 + w.y0;
+  c.width = w.width;
+  c.height = w.height;
+  return c;
+}
+// The same view at `scale` times the resolution (a pre-pass or a probe).
+Camera scaled_camera(const Camera& camera, int width, int height);
 
 // Builds the camera for an output size; framing comes from the surface's vertices (or from
 // framing_points(), which gives the same view without building the surface).

@@ -26,14 +26,8 @@ void dominant_gradient(const Surface& s, double& azimuth_deg, double& anisotropy
 // The camera at a 192-pixel-wide probe resolution, same view.
 Camera probe_camera(const Camera& camera) {
   const int pw = 192;
-  const double sx = double(pw) / camera.width;
-  Camera pc = camera;
-  pc.width = pw;
-  pc.height = std::max(16, int(std::lround(camera.height * sx)));
-  pc.focal_px *= sx;
-  pc.cx *= sx;
-  pc.cy *= sx;
-  return pc;
+  return scaled_camera(camera, pw,
+                       std::max(16, int(std::lround(double(camera.height) * pw / camera.width))));
 }
 
 }  // namespace

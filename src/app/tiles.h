@@ -1,0 +1,64 @@
+// Print-size posters in bounded memory (issue 18): the picture is painted tile by tile. Each
+// tile is painted from its window, the tile grown by a halo wide enough that every stage that
+// looks at neighbours (class smoothing, fall lines to their cap and the stroke width, tree
+// occupancy, tone blends, silhouettes) sees the same input on both sides of a seam. What
+// depends on the whole picture (PictureStats, the water strokes, the names) is computed once,
+// before the tiles, from a small pre-pass render of the same view.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "app/config.h"
+#include "core/image.h"
+#include "io/progress.h"
+#include "io/report.h"
+#include "labels/text.h"
+#include "render/scene.h"
+#include "view/camera.h"
+#include "view/light.h"
+
+namespace panomap {
+
+struct TileGrid {
+  int width = 0, height = 0;  // the picture
+  int tile_size = 0, halo = 0, block = 1;
+  std::vector<PixelWindow> tiles;  // the tiles' own pixels, row by row; they cover the picture
+  // Tile k grown by the halo, clipped to the picture.
+  PixelWindow window(size_t k) const;
+};
+
+// Tiles of tile_size (rounded up to whole blocks of the fall lines' grid) and a halo of whole
+// blocks at least halo_px wide, so that a window is made of whole blocks.
+TileGrid tile_grid(int width, int height, int tile_size, int halo_px, int block_px);
+
+// The halo a picture's stages need, in pixels, from its keys at output size.
+int halo_px(const Config& c);
+
+// How a tiled picture differs from the untiled one: the mean absolute difference (over RGB,
+// DN) within `band` pixels of a seam between tiles, and elsewhere (issue 18: seams cannot be
+// seen when the first is at most 1.5 times the second).
+struct SeamDifference {
+  double near_seams = 0, elsewhere = 0;
+  int64_t near_pixels = 0, other_pixels = 0;
+};
+SeamDifference seam_difference(const Image<Rgba8>& tiled, const Image<Rgba8>& untiled,
+                               const TileGrid& grid, int band = 16);
+
+// The view every tile shares.
+struct TiledView {
+  const TerrainScene& scene;
+  const Surface& surface;
+  const Camera& camera;  // the whole picture's
+  Light light;
+  bool frame_filled = false;
+  double cell_m = 1;  // the DEM's cell size, for the automatic smoothing radii
+};
+
+// Paints the picture tile by tile into `output` (.png or .tif). `request_config` is the
+// picture's configuration as given (the pre-pass derives its own size from it), `c` the same
+// at output size. Returns the report's tile entries.
+Json render_tiles(const TiledView& view, const TileGrid& grid, const Config& request_config,
+                  const Config& c, const std::vector<LabelRecord>& names, const std::string& output,
+                  double dpi, Progress& progress);
+
+}  // namespace panomap

@@ -1,0 +1,130 @@
+// Tiled rendering (issue 18): the tile grid, and tiled paintings against untiled ones with
+// tiny tiles, so that seams are everywhere.
+#include <gdal_priv.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "app/tiles.h"
+#include "cli_util.h"
+#include "io/image_io.h"
+
+namespace panomap {
+namespace {
+using namespace panomap::test;
+
+TEST(TileGrid, CoversThePictureOnceOnWholeBlocks) {
+  const TileGrid g = tile_grid(1000, 700, 300, 70, 64);
+  EXPECT_EQ(g.tile_size, 320);  // rounded up to whole blocks
+  EXPECT_EQ(g.halo, 128);
+  Image<int> cover(1000, 700, 0);
+  for (size_t k = 0; k < g.tiles.size(); ++k) {
+    const PixelWindow t = g.tiles[k], w = g.window(k);
+    EXPECT_EQ(t.x0 % 64, 0);
+    EXPECT_EQ(t.y0 % 64, 0);
+    EXPECT_EQ(w.x0 % 64, 0) << "a window starts on the blocks' grid";
+    EXPECT_EQ(w.y0 % 64, 0);
+    EXPECT_LE(w.x0, t.x0);
+    EXPECT_LE(w.y0, t.y0);
+    EXPECT_GE(w.x1(), t.x1());
+    EXPECT_GE(w.y1(), t.y1());
+    EXPECT_TRUE(w.x0 == 0 || t.x0 - w.x0 == 128);
+    EXPECT_TRUE(w.x1() == 1000 || w.x1() - t.x1() == 128);
+    for (int y = t.y0; y < t.y1(); ++y)
+      for (int x = t.x0; x < t.x1(); ++x) cover(x, y)++;
+  }
+  for (size_t i = 0; i < cover.size(); ++i) ASSERT_EQ(cover[i], 1) << i;
+}
+
+TEST(TileGrid, SeamDifferenceSeparatesTheBands) {
+  Image<Rgba8> a(64, 64, Rgba8{100, 100, 100, 255}), b = a;
+  for (int y = 0; y < 64; ++y) b(31, y) = b(32, y) = Rgba8{130, 130, 130, 255};  // the seam
+  b(10, 10) = Rgba8{103, 103, 103, 255};
+  const SeamDifference s = seam_difference(a, b, tile_grid(64, 64, 32, 0, 1), 2);
+  EXPECT_EQ(s.near_pixels, 64 * 4 * 2 - 16);  // the cross of the seams, 2 px on each side
+  EXPECT_GT(s.near_seams, 10 * s.elsewhere);
+  EXPECT_GT(s.elsewhere, 0);
+}
+
+const std::string kArgs = " --size 800x500 --seed 5 --quiet";
+
+// One untiled and one tiled painting of Zion (with its land cover), rendered once.
+struct Paintings {
+  std::string dir = fresh_dir("tiles");
+  std::string untiled = dir + "/untiled.png", tiled = dir + "/tiled.png";
+  Paintings() {
+    const std::string in = "render " + kZion + " --landcover " + repo_data("zion_nlcd2011.tif");
+    EXPECT_EQ(run(in + kArgs + " -o " + untiled).code, 0);
+    EXPECT_EQ(run(in + kArgs + " --tile-size 128 --stats " + dir + "/tiled.json -o " + tiled).code,
+              0);
+  }
+};
+const Paintings& paintings() {
+  static const Paintings p;
+  return p;
+}
+
+TEST(Tiles, SeamsCannotBeSeen) {
+  const Paintings& p = paintings();
+  const Image<Rgba8> a = read_rgba(p.tiled), b = read_rgba(p.untiled);
+  const SeamDifference s = seam_difference(a, b, tile_grid(800, 500, 128, 0, 1));
+  // Within 16 px of a seam no worse than elsewhere (issue 18: 1.5 x); where the pictures are
+  // all but identical, both are a fraction of a level.
+  EXPECT_TRUE(s.near_seams <= 1.5 * s.elsewhere || s.near_seams < 0.25)
+      << s.near_seams << " near the seams, " << s.elsewhere << " elsewhere";
+  EXPECT_LT(s.elsewhere, 3.0) << "the tiles paint the same picture";
+  RecordProperty("near_seams", std::to_string(s.near_seams));
+  RecordProperty("elsewhere", std::to_string(s.elsewhere));
+  std::printf("seams: %.3f near, %.3f elsewhere\n", s.near_seams, s.elsewhere);
+}
+
+TEST(Tiles, StatsListTheTiles) {
+  const Paintings& p = paintings();
+  const nlohmann::json j = nlohmann::json::parse(slurp(p.dir + "/tiled.json"));
+  EXPECT_EQ(j["tile_size"], 128);
+  ASSERT_EQ(j["tiles"].size(), 7u * 4u) << "800 x 500 in tiles of 128";
+  EXPECT_EQ(j["tiles"][0], nlohmann::json({0, 0, 128, 128}));
+  EXPECT_EQ(j["tiles"].back(), nlohmann::json({768, 384, 800, 500}));
+  const std::string cmd = "/usr/bin/python3 -m jsonschema -i " + p.dir + "/tiled.json " +
+                          std::string(PANOMAP_SOURCE_DIR) + "/docs/stats.schema.json 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+}
+
+TEST(Tiles, SameForOneAndTwoThreads) {
+  const std::string dir = fresh_dir("tiles_threads");
+  const std::string in = "render " + kZion + kArgs + " --tile-size 192";
+  ASSERT_EQ(run(in + " --threads 1 -o " + dir + "/a.png").code, 0);
+  ASSERT_EQ(run(in + " --threads 2 -o " + dir + "/b.png").code, 0);
+  EXPECT_EQ(slurp(dir + "/a.png"), slurp(dir + "/b.png"));
+}
+
+TEST(Tiles, TiffIsACloudOptimizedGeoTiff) {
+  const std::string dir = fresh_dir("tiles_tif");
+  ASSERT_EQ(
+      run("render " + kZion + " --size 1200x800 --quiet --tile-size 512 -o " + dir + "/p.tif").code,
+      0);
+  GDALAllRegister();
+  GDALDataset* ds = GDALDataset::Open((dir + "/p.tif").c_str(), GDAL_OF_RASTER);
+  ASSERT_NE(ds, nullptr);
+  EXPECT_EQ(ds->GetRasterXSize(), 1200);
+  EXPECT_EQ(ds->GetRasterYSize(), 800);
+  EXPECT_EQ(ds->GetRasterCount(), 3);
+  EXPECT_GE(ds->GetRasterBand(1)->GetOverviewCount(), 1) << "overviews";
+  const char* layout = ds->GetMetadataItem("LAYOUT", "IMAGE_STRUCTURE");
+  EXPECT_STREQ(layout ? layout : "", "COG");
+  GDALClose(ds);
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_EQ(e.path().filename().string()[0] == '.', false) << "no scratch file left";
+}
+
+TEST(Tiles, VectorOutputIsRefusedOneLine) {
+  const std::string dir = fresh_dir("tiles_svg");
+  const CliRun r = run("render " + kZion + " --size 400x300 --tile-size 128 -o " + dir + "/p.svg");
+  EXPECT_EQ(r.code, 2);
+  ASSERT_EQ(r.err.size(), 1u);
+  EXPECT_NE(r.err[0].find("--tile-size"), std::string::npos) << r.err[0];
+  EXPECT_FALSE(fs::exists(dir + "/p.svg"));
+}
+
+}  // namespace
+}  // namespace panomap
