@@ -126,5 +126,52 @@ TEST(Tiles, VectorOutputIsRefusedOneLine) {
   EXPECT_FALSE(fs::exists(dir + "/p.svg"));
 }
 
+// Across machines: plan, each tile on its own, assemble; and the same on Dask. Both give the
+// single-process tiled render's pixels.
+TEST(Plan, TilesAndDaskGiveTheSingleProcessPixels) {
+  const std::string dir = fresh_dir("plan");
+  const std::string in = kZion + kArgs + " --tile-size 256";
+  ASSERT_EQ(run("render " + in + " -o " + dir + "/single.png").code, 0);
+  const CliRun p = run("plan " + in + " -o " + dir + "/plan.json");
+  ASSERT_EQ(p.code, 0) << (p.err.empty() ? "" : p.err[0]);
+  const nlohmann::json plan = nlohmann::json::parse(slurp(dir + "/plan.json"));
+  ASSERT_EQ(plan["tiles"].size(), 8u);  // 800 x 500 in 256: 4 x 2
+  for (int k = 0; k < 8; ++k) {
+    const CliRun t = run("render --plan " + dir + "/plan.json --tile " + std::to_string(k));
+    ASSERT_EQ(t.code, 0) << (t.err.empty() ? "" : t.err[0]);
+  }
+  ASSERT_EQ(run("assemble " + dir + "/plan.json -o " + dir + "/poster.png").code, 0);
+  EXPECT_EQ(slurp(dir + "/poster.png"), slurp(dir + "/single.png"));
+  const std::string dask = std::string(PANOMAP_SOURCE_DIR) + "/scripts/render-dask " + dir +
+                           "/plan.json --tiles " + dir + "/dask --workers 1 --panomap " +
+                           PANOMAP_BINARY + " -o " + dir + "/dask.png >/dev/null 2>&1";
+  ASSERT_EQ(std::system(dask.c_str()), 0) << dask;
+  EXPECT_EQ(slurp(dir + "/dask.png"), slurp(dir + "/single.png"));
+}
+
+TEST(Plan, BadPlansAndTilesGetOneLine) {
+  const std::string dir = fresh_dir("plan_bad");
+  const std::string junk = write_text_file("junk.json", "{ not json");
+  CliRun r = run("render --plan " + junk + " --tile 0 -o " + dir + "/t.tif");
+  EXPECT_EQ(r.code, 2);
+  ASSERT_EQ(r.err.size(), 1u);
+  EXPECT_NE(r.err[0].find("junk.json"), std::string::npos) << r.err[0];
+  ASSERT_EQ(
+      run("plan " + kZion + " --size 400x300 --tile-size 256 --quiet -o " + dir + "/plan.json")
+          .code,
+      0);
+  r = run("render --plan " + dir + "/plan.json --tile 9 --quiet");
+  EXPECT_EQ(r.code, 2);
+  ASSERT_EQ(r.err.size(), 1u);
+  EXPECT_NE(r.err[0].find("--tile 9"), std::string::npos) << r.err[0];
+  r = run("render --plan " + dir + "/plan.json --quiet");
+  EXPECT_EQ(r.code, 2) << "no --tile";
+  r = run("assemble " + dir + "/plan.json -o " + dir + "/poster.tif");
+  EXPECT_EQ(r.code, 2);
+  ASSERT_EQ(r.err.size(), 1u);
+  EXPECT_NE(r.err[0].find("tile_0.tif"), std::string::npos) << r.err[0];
+  EXPECT_FALSE(fs::exists(dir + "/poster.tif"));
+}
+
 }  // namespace
 }  // namespace panomap

@@ -6,15 +6,18 @@
 #include <CLI/CLI.hpp>
 
 #include <fmt/format.h>
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <optional>
 #include <string_view>
 
 #include "app/pipeline.h"
+#include "app/plan.h"
 #include "compose/color_transfer.h"
 #include "git_commit.h"
 #include "io/image_io.h"
@@ -113,13 +116,14 @@ struct Flags {
   // Numbers are kept as text and parsed strictly (whole, finite, in range, no overflow).
   std::string seed, threads, dem_max, pixel_size, max_memory, nodata, print, dpi, tile_size;
   bool quiet = false, preview = false;
+  std::string plan, tile;  // render --plan PLAN --tile K
 };
 
-void add_common(CLI::App* cmd, Flags& f) {
-  cmd->add_option("DEM", f.dem,
-                  "elevation raster (GeoTIFF, .dem, .hgt, .asc, ...); several tiles are "
-                  "mosaicked")
-      ->required();
+void add_common(CLI::App* cmd, Flags& f, bool dem_required = true) {
+  CLI::Option* dem = cmd->add_option("DEM", f.dem,
+                                     "elevation raster (GeoTIFF, .dem, .hgt, .asc, ...); several "
+                                     "tiles are mosaicked");
+  if (dem_required) dem->required();
   cmd->add_option("--landcover", f.landcover, "land-cover raster (NLCD codes by default)");
   cmd->add_option("--style", f.style, "berann, niehues or a style .toml");
   cmd->add_option("--scene", f.scene, "scene .toml (camera, light, terrain, ...)");
@@ -208,10 +212,16 @@ RenderRequest make_request(const Flags& f, bool for_render) {
   return rq;
 }
 
-// `panomap render` and its options.
-CLI::App* add_render(CLI::App& app, Flags& f) {
-  CLI::App* render = app.add_subcommand("render", "paint a panorama map");
-  add_common(render, f);
+// `panomap render` and its options (`plan` takes the same).
+CLI::App* add_render(CLI::App& app, Flags& f, const char* name = "render",
+                     const char* what = "paint a panorama map") {
+  CLI::App* render = app.add_subcommand(name, what);
+  const bool plan = std::string(name) == "plan";
+  add_common(render, f, plan);
+  if (!plan) {
+    render->add_option("--plan", f.plan, "paint one tile of a plan (panomap plan): --tile K");
+    render->add_option("--tile", f.tile, "the tile of --plan to paint, 0 to N-1");
+  }
   render->add_option("-o,--output", f.output,
                      "output painting (.png 8-bit, .tif 16-bit, .svg or .pdf layered vector)");
   render->add_option("--seed", f.seed, "seed of every random choice");
@@ -251,6 +261,64 @@ void run_transfer(const std::string& src, const std::string& tgt, const std::str
              false);
 }
 
+// The render options of `plan` as given, for the tiles to replay: every argument after the
+// subcommand but -o and --stats (the plan's own files).
+std::vector<std::string> plan_args(int argc, char** argv) {
+  std::vector<std::string> out;
+  int i = 1;
+  while (i < argc && std::string(argv[i]) != "plan") ++i;
+  for (++i; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-o" || a == "--output" || a == "--stats") {
+      ++i;
+      continue;
+    }
+    if (a.rfind("--output=", 0) == 0 || a.rfind("--stats=", 0) == 0 ||
+        (a.rfind("-o", 0) == 0 && a.size() > 2 && a[2] != '-'))
+      continue;
+    out.push_back(a);
+  }
+  return out;
+}
+
+std::string absolute(const std::string& path) {
+  return path.empty() ? path : std::filesystem::absolute(path).string();
+}
+
+// `render --plan PLAN --tile K`: the request is the plan's own options, replayed in the folder
+// the plan was written in; only -o, --stats, --threads and --quiet are the tile's.
+void run_plan_tile(const Flags& f) {
+  if (f.tile.empty()) throw InputError("--plan " + f.plan + ": give --tile K too");
+  if (!f.dem.empty())
+    throw InputError("--plan " + f.plan +
+                     ": the DEM and every option come from the plan; give "
+                     "only --tile, -o, --stats, --threads and --quiet");
+  const Plan plan = read_plan(f.plan);
+  const size_t k = size_t(whole_flag("--tile", f.tile, 0, 1 << 30));
+  const std::string plan_dir = std::filesystem::absolute(f.plan).parent_path().string();
+  const std::string output = f.output.empty() ? tile_file(plan_dir, k) : absolute(f.output);
+  const std::string stats = absolute(f.stats);
+  std::error_code ec;
+  if (std::filesystem::is_directory(plan.cwd, ec)) std::filesystem::current_path(plan.cwd);
+  CLI::App app;
+  Flags pf;
+  add_render(app, pf, "plan");
+  std::vector<std::string> args{"plan"};
+  args.insert(args.end(), plan.args.begin(), plan.args.end());
+  std::reverse(args.begin(), args.end());  // CLI11 takes them last first
+  try {
+    app.parse(args);
+  } catch (const CLI::ParseError& e) {
+    throw InputError(fmt::format("--plan {}: its options do not parse ({})", f.plan, e.what()));
+  }
+  RenderRequest rq = make_request(pf, true);
+  rq.output = output;
+  rq.stats_path = stats;
+  rq.quiet = f.quiet;
+  rq.threads = f.threads.empty() ? 0 : whole_flag("--threads", f.threads, 0, 1024);
+  render_plan_tile(rq, plan, k);
+}
+
 }  // namespace
 
 int run_cli(int argc, char** argv) {
@@ -263,6 +331,16 @@ int run_cli(int argc, char** argv) {
   app.require_subcommand(1);
   Flags f;
   CLI::App* render = add_render(app, f);
+  CLI::App* plan = add_render(app, f, "plan",
+                              "write a poster's shared pre-pass and tiles to -o PLAN.json, for "
+                              "render --plan on any machine");
+  std::string tiles_dir;
+  CLI::App* assemble_cmd =
+      app.add_subcommand("assemble", "join a plan's tiles into the poster (.tif COG or .png)");
+  assemble_cmd->add_option("PLAN", f.plan, "the plan (panomap plan)")->required();
+  assemble_cmd->add_option("-o,--output", f.output, "poster .tif or .png")->required();
+  assemble_cmd->add_option("--tiles", tiles_dir, "folder of tile_K.tif (default: the plan's)");
+  assemble_cmd->add_option("--dpi", f.dpi, "print resolution, written into the file");
   CLI::App* info = app.add_subcommand("info", "describe a DEM and the view render would choose");
   add_common(info, f);
   std::string src, tgt, out, space = "lab";
@@ -292,9 +370,25 @@ int run_cli(int argc, char** argv) {
   }
   try {
     if (f.quiet) spdlog::set_level(spdlog::level::warn);
-    if (*render) {
+    if (*render && !f.plan.empty()) {
+      run_plan_tile(f);
+    } else if (*render) {
+      if (f.dem.empty()) throw InputError("render: give a DEM (or --plan PLAN --tile K)");
       if (f.output.empty() && f.layers.empty() && f.stats.empty()) f.output = "panomap.png";
       render_painting(make_request(f, true));
+    } else if (*plan) {
+      if (f.output.empty()) throw InputError("plan: give -o PLAN.json");
+      const std::string plan_path = f.output;
+      Flags pf = f;
+      pf.output.clear();
+      write_plan(make_request(pf, true), plan_args(argc, argv), plan_path);
+    } else if (*assemble_cmd) {
+      const Plan p = read_plan(f.plan);
+      const double dpi = f.dpi.empty() ? 0 : positive_flag("--dpi", f.dpi, 10000, "dots per inch");
+      assemble_poster(
+          p,
+          tiles_dir.empty() ? std::filesystem::absolute(f.plan).parent_path().string() : tiles_dir,
+          f.output, dpi);
     } else if (*info) {
       Report r = terrain_info(make_request(f, false));
       std::fputs(r.text.c_str(), stdout);

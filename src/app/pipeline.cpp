@@ -1,6 +1,8 @@
 #include "app/pipeline.h"
 
 #include "app/paint.h"
+#include "app/plan.h"
+#include "app/prepare.h"
 #include "app/tiles.h"
 
 #include <spdlog/spdlog.h>
@@ -10,11 +12,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <utility>
 
 #include "core/fs.h"
+#include "git_commit.h"
 #include "io/image_io.h"
 #include "io/progress.h"
 #include "io/report.h"
@@ -185,110 +189,6 @@ void check_outputs(const RenderRequest& rq) {
   check_no_clash(rq);
 }
 
-// Terrain through light: the part `info` and `render` share.
-struct Prepared {
-  Terrain terrain;
-  Surface surface;
-  Camera camera;
-  std::unique_ptr<TerrainScene> scene;
-  LightChoice light;
-  bool frame_filled = false;  // cropped to the terrain: nothing lies beyond it in the picture
-  std::vector<LabelFeature> features;  // what --labels names
-};
-
-Terrain load_terrain(const RenderRequest& rq, Progress& progress) {
-  const Config& c = rq.config;
-  DemOptions dem_options = rq.dem_options;
-  dem_options.sea = c.classify.sea;  // the DEM reader and the classifier agree on the sea
-  Terrain t = load_dem(rq.dem, dem_options);
-  progress.stage("dem");
-  if (!rq.landcover.empty()) {
-    LandcoverResult lc = load_landcover(rq.landcover, t, c.landcover);
-    t.classes = std::move(lc.classes);
-    // Slivers the land cover misses (up to 1 % of the grid) take their neighbours' classes.
-    extend_landcover(t.classes, t.state,
-                     std::max(2, std::max(t.height.width(), t.height.height()) / 100));
-    if (!lc.unknown.empty()) {
-      std::string codes;
-      int64_t n = 0;
-      for (auto [code, cnt] : lc.unknown) {
-        codes += (codes.empty() ? "" : ", ") + std::to_string(code);
-        n += cnt;
-      }
-      spdlog::warn(
-          "{}: {} cells have codes not in landcover.codes ({}); mapped by "
-          "landcover.default",
-          rq.landcover, n, codes);
-    }
-  }
-  classify(t, c.classify);
-  progress.stage("classes");
-  return t;
-}
-
-// --labels: the features of each names file, and for "auto" the DEM's prominent summits, those
-// a named peak stands on left out (issue "Names on the map").
-std::vector<LabelFeature> label_features(const RenderRequest& rq, const Terrain& t) {
-  const LabelOptions& o = rq.config.labels;
-  std::vector<LabelFeature> named, automatic;
-  for (const std::string& path : rq.labels) {
-    if (path == "auto") {
-      if (automatic.empty()) automatic = automatic_summits(t, o.automatic, o.style.unit);
-      continue;
-    }
-    std::vector<LabelFeature> f =
-        read_label_features(path, t.georef, t.height.width(), t.height.height(), {rq.labels_lang});
-    named.insert(named.end(), std::make_move_iterator(f.begin()), std::make_move_iterator(f.end()));
-  }
-  return merge_summits(std::move(named), automatic, t.dx, t.dy, o.automatic.merge_m);
-}
-
-// The view (§4.1), cropped so the terrain fills the frame; nullopt when camera.fill < 1 or a
-// set camera.fov_deg keep the framing from the outline, or no crop fills the frame.
-std::optional<Camera> frame_filled(const TerrainScene& scene, const Surface& surface, int width,
-                                   int height, const CameraOptions& o) {
-  if (o.fill < 1 || o.fov_deg) return {};
-  CameraOptions whole = o;  // all the terrain in view, with room around it
-  whole.fill = 0;
-  whole.crop_foreground = 0;
-  whole.sky_band = std::max(o.sky_band, 0.25);
-  const Camera all = make_camera(surface, width, height, whole);
-  // The highest summit should stay well inside the picture.
-  std::optional<std::pair<double, double>> summit;
-  size_t top = 0;
-  for (size_t i = 0; i < surface.elevation.size(); ++i)
-    if (surface.state[i] != CellState::outside && surface.elevation[i] > surface.elevation[top])
-      top = i;
-  if (double x = 0, y = 0; all.project(to_d(surface.position[top]), x, y)) summit = {{x, y}};
-  return fill_frame(
-      all, [&](const Camera& c, double x, double y) { return terrain_at(scene, c, x, y); },
-      o.sky_band, summit);
-}
-
-Prepared prepare(const RenderRequest& rq, Progress& progress) {
-  const Config& c = rq.config;
-  Prepared s;
-  s.terrain = load_terrain(rq, progress);
-  s.features = label_features(rq, s.terrain);
-  SurfaceOptions so = c.surface;
-  CameraOptions co = c.camera;
-  co.heading_deg = c.heading_deg
-                       ? *c.heading_deg
-                       : choose_heading(s.terrain, c.surface, c.camera, c.width, c.height);
-  so.heading_deg = co.heading_deg;
-  s.surface = build_surface(s.terrain, so);
-  progress.stage("surface");
-  s.scene = std::make_unique<TerrainScene>(s.surface);
-  progress.stage("bvh");
-  const auto filled = frame_filled(*s.scene, s.surface, c.width, c.height, co);
-  s.frame_filled = filled.has_value();
-  s.camera = filled ? *filled : make_camera(s.surface, c.width, c.height, co);
-  progress.stage("framing");
-  s.light = choose_light(*s.scene, s.surface, s.camera, c.light);
-  progress.stage("light");
-  return s;
-}
-
 }  // namespace
 
 double estimate_memory(int64_t dem_cells, int width, int height, bool exact16) {
@@ -310,23 +210,41 @@ Report terrain_info(const RenderRequest& rq) {
   return {j.dump(), info_text(s.terrain, s.camera, s.light.light, s.light.shade_fraction)};
 }
 
-// The picture tile by tile (issue 18): the same stages on each tile's window, with what
-// depends on the whole picture computed once before the tiles.
-Report render_tiled(const RenderRequest& rq, Prepared& s, const Config& c, const TileGrid& grid,
-                    Progress& progress) {
-  const std::vector<LabelAnchor> anchors =
-      label_anchors(s.features, s.surface, *s.scene, s.camera, c.labels.anchors);
-  const LabelResult names =
-      place_names(s.features, anchors, c.labels, c.width, c.height, px_per_pt(c.width));
-  const TiledView view{*s.scene,      s.surface,      s.camera,
-                       s.light.light, s.frame_filled, std::sqrt(s.terrain.dx * s.terrain.dy)};
-  Json tiles = render_tiles(view, grid, rq.config, c, names.records, rq.output, rq.dpi, progress);
+TiledView tiled_view(const Prepared& s) {
+  return {*s.scene,      s.surface,      s.camera,
+          s.light.light, s.frame_filled, std::sqrt(s.terrain.dx * s.terrain.dy)};
+}
+
+// The report of a tiled render or a plan: the view and the tiles.
+Json tiles_report(const Prepared& s, const Config& c, const TileGrid& grid) {
   Json j = view_report(s.terrain, s.camera, s.light.light, s.light.shade_fraction);
   j["image"] = {{"width", c.width}, {"height", c.height}};
   j["tile_size"] = grid.tile_size;
   j["tile_halo"] = grid.halo;
+  Json tiles = Json::array();
+  for (const PixelWindow& t : grid.tiles) tiles.push_back({t.x0, t.y0, t.x1(), t.y1()});
   j["tiles"] = std::move(tiles);
+  return j;
+}
+
+// What the tiles share (issue 18): the pre-pass, and the names placed on the whole picture.
+PrePass shared_pass(const RenderRequest& rq, const Prepared& s, const Config& c, Json& j) {
+  const std::vector<LabelAnchor> anchors =
+      label_anchors(s.features, s.surface, *s.scene, s.camera, c.labels.anchors);
+  const LabelResult names =
+      place_names(s.features, anchors, c.labels, c.width, c.height, px_per_pt(c.width));
   if (!rq.labels.empty()) j["labels"] = label_report(s.features, anchors, names);
+  return pre_pass(tiled_view(s), rq.config, c.seed, names.records);
+}
+
+// The picture tile by tile (issue 18): the same stages on each tile's window, with what
+// depends on the whole picture computed once before the tiles.
+Report render_tiled(const RenderRequest& rq, Prepared& s, const Config& c, const TileGrid& grid,
+                    Progress& progress) {
+  Json j = tiles_report(s, c, grid);
+  const PrePass pre = shared_pass(rq, s, c, j);
+  progress.stage("pre_pass");
+  render_tiles(tiled_view(s), grid, pre, c, rq.output, rq.dpi, progress);
   return finish_report(std::move(j), rq, c.seed, progress);
 }
 
@@ -397,6 +315,73 @@ Report render_painting(const RenderRequest& rq) {
   add_stroke_reports(j, st);
   if (!rq.labels.empty()) j["labels"] = label_report(s.features, anchors, names);
   return finish_report(std::move(j), rq, c.seed, progress);
+}
+
+Report write_plan(const RenderRequest& request, const std::vector<std::string>& args,
+                  const std::string& plan_path) {
+  ThreadLimit thread_limit(request.threads);
+  RenderRequest rq = request;
+  rq.output = plan_path + ".png";  // what the tiles can write
+  if (const std::string why = untileable(rq); !why.empty()) throw InputError("plan: " + why);
+  rq.output = plan_path;  // checked as an output, never an input
+  check_outputs(rq);
+  Progress progress(rq.quiet);
+  const Config c = at_output_size(rq.config);
+  const int halo = halo_px(c);
+  Prepared s = prepare(rq, progress);
+  const int64_t cells = int64_t(s.terrain.height.size());
+  int tile = rq.tile_size;
+  for (int t : {4096, 2048, 1024})
+    if (tile == 0 && estimate_memory(cells, std::min(c.width, t + 2 * halo),
+                                     std::min(c.height, t + 2 * halo)) <= memory_limit(rq))
+      tile = t;
+  const TileGrid grid =
+      tile_grid(c.width, c.height, tile > 0 ? tile : 1024, halo, fall_line_options(c).block_px);
+  guard_memory(rq, cells, grid.tile_size, grid.halo);
+  Json j = tiles_report(s, c, grid);
+  Plan plan;
+  plan.shared = shared_pass(rq, s, c, j);
+  progress.stage("pre_pass");
+  plan.cwd = std::filesystem::current_path().string();
+  plan.args = args;
+  plan.commit = PANOMAP_GIT_COMMIT;
+  plan.camera = s.camera;
+  plan.light = s.light.light;
+  plan.shade_fraction = s.light.shade_fraction;
+  plan.frame_filled = s.frame_filled;
+  plan.grid = grid;
+  write_text(plan_path, plan_json(plan));
+  progress.stage("write");
+  return finish_report(std::move(j), rq, c.seed, progress);
+}
+
+Report render_plan_tile(const RenderRequest& request, const Plan& plan, size_t k) {
+  ThreadLimit thread_limit(request.threads);
+  if (k >= plan.grid.tiles.size())
+    throw InputError(
+        fmt::format("--tile {}: the plan has tiles 0 to {}", k, plan.grid.tiles.size() - 1));
+  if (plan.commit != PANOMAP_GIT_COMMIT)
+    spdlog::warn("the plan was written by panomap commit {}, this is {}: tiles may not match",
+                 plan.commit, PANOMAP_GIT_COMMIT);
+  RenderRequest rq = request;
+  check_outputs(rq);
+  Progress progress(rq.quiet);
+  rq.config.heading_deg = plan.camera.heading_deg;  // the plan's surface
+  const Config c = at_output_size(rq.config);
+  Prepared s = prepare_view(rq, plan.camera, plan.light, plan.frame_filled, progress);
+  guard_memory(rq, int64_t(s.terrain.height.size()), plan.grid.tile_size, plan.grid.halo);
+  write_tile(rq.output, paint_tile(tiled_view(s), plan.shared, plan.grid, k, c, progress),
+             plan.grid.tiles[k]);
+  progress.stage("write");
+  Json j = tiles_report(s, c, plan.grid);
+  j["tile"] = k;
+  return finish_report(std::move(j), rq, c.seed, progress);
+}
+
+Report assemble_poster(const Plan& plan, const std::string& tiles_dir, const std::string& output,
+                       double dpi) {
+  assemble(plan, tiles_dir, output, dpi);
+  return {};
 }
 
 }  // namespace panomap

@@ -39,6 +39,17 @@ struct Report {
 Report render_painting(const RenderRequest& request);
 Report terrain_info(const RenderRequest& request);
 
+// Across machines (issue 18). `plan`: the shared pre-pass and the tiles, written to plan_path;
+// `args` are the render options as given (replayed by each tile). `render --plan`: tile k of a
+// plan into request.output. `assemble`: the plan's tiles (tile_K.tif in tiles_dir) as one
+// poster.
+struct Plan;
+Report write_plan(const RenderRequest& request, const std::vector<std::string>& args,
+                  const std::string& plan_path);
+Report render_plan_tile(const RenderRequest& request, const Plan& plan, size_t k);
+Report assemble_poster(const Plan& plan, const std::string& tiles_dir, const std::string& output,
+                       double dpi);
+
 // Estimated peak memory of a render, bytes (the memory guard).
 double estimate_memory(int64_t dem_cells, int width, int height, bool exact16 = false);
 

@@ -14,19 +14,39 @@
 namespace panomap {
 namespace {
 
-// What the tiles share, from a small render of the same view (the pre-pass): the picture's
-// statistics, its water strokes (horizontal dashes, decided as coarsely as they are drawn)
-// and, for a view that is not frame-filling, what lies beyond the terrain.
-struct PrePass {
-  PictureStats stats;
-  std::vector<Stroke> water;  // picture pixels
-  Image<uint8_t> beyond;      // pre-pass pixels; empty in a filled frame
-  double scale = 1;           // picture pixels per pre-pass pixel
-};
+// The water strokes that reach into the window, in its pixels.
+std::vector<Stroke> water_in(const std::vector<Stroke>& water, PixelWindow w) {
+  std::vector<Stroke> out;
+  for (const Stroke& st : water) {
+    const float y = st.path.front().y, xa = st.path.front().x, xb = st.path.back().x;
+    if (y + st.width < float(w.y0) || y - st.width > float(w.y1()) || xb < float(w.x0) ||
+        xa > float(w.x1()))
+      continue;
+    Stroke t = st;
+    for (Vec2& q : t.path) q = q - Vec2{float(w.x0), float(w.y0)};
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+// Beyond the terrain in the window: its sky pixels where the pre-pass saw beyond.
+Image<uint8_t> beyond_in(const PrePass& p, const GBuffer& g) {
+  Image<uint8_t> out(g.width, g.height, 0);
+  for (int y = 0; y < g.height; ++y)
+    for (int x = 0; x < g.width; ++x) {
+      const int px = std::min(p.beyond.width() - 1, int((g.window.x0 + x) / p.scale));
+      const int py = std::min(p.beyond.height() - 1, int((g.window.y0 + y) / p.scale));
+      out(x, y) = !g.is_terrain(g.flags.index(x, y)) && p.beyond(px, py);
+    }
+  return out;
+}
+
+}  // namespace
 
 constexpr int kPrePassWidth = 1600;
 
-PrePass pre_pass(const TiledView& v, const Config& request_config, uint64_t seed) {
+PrePass pre_pass(const TiledView& v, const Config& request_config, uint64_t seed,
+                 std::vector<LabelRecord> names) {
   Config pc = request_config;
   pc.width = std::min(request_config.width, kPrePassWidth);
   pc.height = std::max(
@@ -55,41 +75,16 @@ PrePass pre_pass(const TiledView& v, const Config& request_config, uint64_t seed
     st.width *= s;
   }
   p.stats.horizon_row *= p.scale;
+  p.names = std::move(names);
   return p;
-}
-
-// The water strokes that reach into the window, in its pixels.
-std::vector<Stroke> water_in(const std::vector<Stroke>& water, PixelWindow w) {
-  std::vector<Stroke> out;
-  for (const Stroke& st : water) {
-    const float y = st.path.front().y, xa = st.path.front().x, xb = st.path.back().x;
-    if (y + st.width < float(w.y0) || y - st.width > float(w.y1()) || xb < float(w.x0) ||
-        xa > float(w.x1()))
-      continue;
-    Stroke t = st;
-    for (Vec2& q : t.path) q = q - Vec2{float(w.x0), float(w.y0)};
-    out.push_back(std::move(t));
-  }
-  return out;
-}
-
-// Beyond the terrain in the window: its sky pixels where the pre-pass saw beyond.
-Image<uint8_t> beyond_in(const PrePass& p, const GBuffer& g) {
-  Image<uint8_t> out(g.width, g.height, 0);
-  for (int y = 0; y < g.height; ++y)
-    for (int x = 0; x < g.width; ++x) {
-      const int px = std::min(p.beyond.width() - 1, int((g.window.x0 + x) / p.scale));
-      const int py = std::min(p.beyond.height() - 1, int((g.window.y0 + y) / p.scale));
-      out(x, y) = !g.is_terrain(g.flags.index(x, y)) && p.beyond(px, py);
-    }
-  return out;
 }
 
 // One tile: its window painted as the untiled pipeline paints a picture, with the shared
 // statistics; returns the composite of its own pixels.
-Image<Rgba8> paint_tile(const TiledView& v, const PrePass& pre, PixelWindow w, PixelWindow tile,
-                        const Config& c, const std::vector<LabelRecord>& names,
-                        Progress& progress) {
+Image<Rgba8> paint_tile(const TiledView& v, const PrePass& pre, const TileGrid& grid, size_t k,
+                        const Config& c, Progress& progress) {
+  const PixelWindow w = grid.window(k), tile = grid.tiles.at(k);
+  const std::vector<LabelRecord>& names = pre.names;
   RenderOptions ro = c.render;
   ro.normal_channel = false;
   GBuffer g = render(v.scene, v.surface, v.camera, w, v.light, ro, c.seed);
@@ -126,8 +121,6 @@ Image<Rgba8> paint_tile(const TiledView& v, const PrePass& pre, PixelWindow w, P
   progress.stage("compose");
   return out;
 }
-
-}  // namespace
 
 PixelWindow TileGrid::window(size_t k) const {
   const PixelWindow& t = tiles.at(k);
@@ -204,22 +197,16 @@ int halo_px(const Config& c) {
 
 namespace panomap {
 
-Json render_tiles(const TiledView& v, const TileGrid& grid, const Config& request_config,
-                  const Config& c, const std::vector<LabelRecord>& names, const std::string& output,
-                  double dpi, Progress& progress) {
-  const PrePass pre = pre_pass(v, request_config, c.seed);
-  progress.stage("pre_pass");
+void render_tiles(const TiledView& v, const TileGrid& grid, const PrePass& pre, const Config& c,
+                  const std::string& output, double dpi, Progress& progress) {
   TiledOutput out(output, grid.width, grid.height, dpi);
-  Json tiles = Json::array();
   for (size_t k = 0; k < grid.tiles.size(); ++k) {
     const PixelWindow t = grid.tiles[k];
-    out.write(paint_tile(v, pre, grid.window(k), t, c, names, progress), t.x0, t.y0);
+    out.write(paint_tile(v, pre, grid, k, c, progress), t.x0, t.y0);
     progress.stage("write");
-    tiles.push_back({t.x0, t.y0, t.x1(), t.y1()});
   }
   out.finish();
   progress.stage("write");
-  return tiles;
 }
 
 }  // namespace panomap

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/config.h"
+#include "app/paint.h"
 #include "core/image.h"
 #include "io/progress.h"
 #include "io/report.h"
@@ -54,11 +55,27 @@ struct TiledView {
   double cell_m = 1;  // the DEM's cell size, for the automatic smoothing radii
 };
 
-// Paints the picture tile by tile into `output` (.png or .tif). `request_config` is the
-// picture's configuration as given (the pre-pass derives its own size from it), `c` the same
-// at output size. Returns the report's tile entries.
-Json render_tiles(const TiledView& view, const TileGrid& grid, const Config& request_config,
-                  const Config& c, const std::vector<LabelRecord>& names, const std::string& output,
-                  double dpi, Progress& progress);
+// What the tiles share, from a small render of the same view (the pre-pass): the picture's
+// statistics, its water strokes (horizontal dashes, decided as coarsely as they are drawn)
+// and, for a view that is not frame-filling, what lies beyond the terrain.
+struct PrePass {
+  PictureStats stats;
+  std::vector<Stroke> water;       // picture pixels
+  Image<uint8_t> beyond;           // pre-pass pixels; empty in a filled frame
+  double scale = 1;                // picture pixels per pre-pass pixel
+  std::vector<LabelRecord> names;  // placed on the whole picture
+};
+PrePass pre_pass(const TiledView& view, const Config& request_config, uint64_t seed,
+                 std::vector<LabelRecord> names);
+
+// Tile k of the grid: its window painted as the untiled pipeline paints a picture, with the
+// shared pass; the composite of the tile's own pixels.
+Image<Rgba8> paint_tile(const TiledView& view, const PrePass& pre, const TileGrid& grid, size_t k,
+                        const Config& c, Progress& progress);
+
+// Paints the picture tile by tile into `output` (.png or .tif), one window in memory at a
+// time. `c` is the configuration at output size.
+void render_tiles(const TiledView& view, const TileGrid& grid, const PrePass& pre, const Config& c,
+                  const std::string& output, double dpi, Progress& progress);
 
 }  // namespace panomap

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <vector>
 
@@ -18,9 +19,12 @@ TiledOutput::TiledOutput(const std::string& path, int width, int height, double 
   gdal_init();
   check_output_path(path);
   const fs::path p(path);
-  scratch_ = (p.parent_path() /
-              ("." + p.filename().string() + ".tiles" + std::to_string(::getpid()) + ".tif"))
-                 .string();
+  // Built by append: GCC 12 warns (-Wrestrict, a false positive) on "." + std::string.
+  std::string name(1, '.');
+  name.append(p.filename().string()).append(".tiles").append(std::to_string(::getpid()));
+  scratch_ = (p.parent_path() / name.append(".tif")).string();
+  // GDAL's block cache is memory too: each tile is flushed to disk after it is written.
+  GDALSetCacheMax64(std::min<GIntBig>(GDALGetCacheMax64(), GIntBig(256) << 20));
   GDALDriver* gtiff = GetGDALDriverManager()->GetDriverByName("GTiff");
   if (!gtiff) throw InternalError("GDAL has no GTiff driver");
   // Tiled and uncompressed: tiles land in any order, and the copy at the end reads it fast.
@@ -41,7 +45,8 @@ TiledOutput::~TiledOutput() {
   fs::remove(scratch_, ec);
 }
 
-void TiledOutput::write(const Image<Rgba8>& img, int x0, int y0) {
+void write_rgb(GDALDataset* ds, const Image<Rgba8>& img, int x0, int y0,
+               const std::string& path) {
   std::vector<uint8_t> rgb(img.size() * 3);
   for (size_t i = 0; i < img.size(); ++i) {
     rgb[3 * i] = img[i].r;
@@ -49,19 +54,28 @@ void TiledOutput::write(const Image<Rgba8>& img, int x0, int y0) {
     rgb[3 * i + 2] = img[i].b;
   }
   int bands[3] = {1, 2, 3};
-  if (ds_->RasterIO(GF_Write, x0, y0, img.width(), img.height(), rgb.data(), img.width(),
-                    img.height(), GDT_Byte, 3, bands, 3, 3 * img.width(), 1, nullptr) != CE_None)
-    throw InternalError("writing a tile of " + path_ + ": " + last_gdal_error());
+  if (ds->RasterIO(GF_Write, x0, y0, img.width(), img.height(), rgb.data(), img.width(),
+                   img.height(), GDT_Byte, 3, bands, 3, 3 * img.width(), 1, nullptr) != CE_None)
+    throw InternalError("writing " + path + ": " + last_gdal_error());
+}
+
+void TiledOutput::write(const Image<Rgba8>& img, int x0, int y0) {
+  write_rgb(ds_.get(), img, x0, y0, path_);
+  ds_->FlushCache();
 }
 
 void TiledOutput::finish() {
-  const bool tiff = is_tiff(path_);
-  if (dpi_ > 0) {  // the painting's resolution, in pixels per inch
-    ds_->SetMetadataItem("TIFFTAG_XRESOLUTION", fmt::format("{:g}", dpi_).c_str());
-    ds_->SetMetadataItem("TIFFTAG_YRESOLUTION", fmt::format("{:g}", dpi_).c_str());
-    ds_->SetMetadataItem("TIFFTAG_RESOLUTIONUNIT", "2");
-  }
   ds_->FlushCache();
+  write_poster(ds_.get(), path_, dpi_);
+}
+
+void write_poster(GDALDataset* src, const std::string& path, double dpi) {
+  const bool tiff = is_tiff(path);
+  if (dpi > 0) {  // the painting's resolution, in pixels per inch
+    src->SetMetadataItem("TIFFTAG_XRESOLUTION", fmt::format("{:g}", dpi).c_str());
+    src->SetMetadataItem("TIFFTAG_YRESOLUTION", fmt::format("{:g}", dpi).c_str());
+    src->SetMetadataItem("TIFFTAG_RESOLUTIONUNIT", "2");
+  }
   GDALDriver* drv = GetGDALDriverManager()->GetDriverByName(tiff ? "COG" : "PNG");
   if (!drv) throw InternalError(std::string("GDAL has no ") + (tiff ? "COG" : "PNG") + " driver");
   CPLStringList opts;
@@ -71,9 +85,9 @@ void TiledOutput::finish() {
     opts.SetNameValue("OVERVIEWS", "AUTO");
     opts.SetNameValue("NUM_THREADS", "ALL_CPUS");
   }
-  write_atomically(path_, [&](const std::string& tmp) {
-    DatasetPtr out(drv->CreateCopy(tmp.c_str(), ds_.get(), FALSE, opts.List(), nullptr, nullptr));
-    if (!out) throw InternalError("writing " + path_ + ": " + last_gdal_error());
+  write_atomically(path, [&](const std::string& tmp) {
+    DatasetPtr out(drv->CreateCopy(tmp.c_str(), src, FALSE, opts.List(), nullptr, nullptr));
+    if (!out) throw InternalError("writing " + path + ": " + last_gdal_error());
     out.reset();
     std::error_code ec;
     fs::remove(tmp + ".aux.xml", ec);  // GDAL's sidecar: the picture needs none

@@ -29,4 +29,11 @@ class TiledOutput {
   DatasetPtr ds_;
 };
 
+// The RGB of `img` into a 3-band Byte raster at (x0, y0); InternalError naming `path`.
+void write_rgb(GDALDataset* ds, const Image<Rgba8>& img, int x0, int y0, const std::string& path);
+
+// The poster from a raster of it (the tiles' BigTIFF, or a VRT of tile files): a COG with
+// overviews (.tif) or a PNG, written under a temporary name and renamed.
+void write_poster(GDALDataset* src, const std::string& path, double dpi);
+
 }  // namespace panomap

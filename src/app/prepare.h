@@ -1,0 +1,38 @@
+// Terrain through light: the part `info`, `render` and `plan` share (internal to app/).
+#pragma once
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "app/pipeline.h"
+#include "io/progress.h"
+#include "labels/features.h"
+#include "render/scene.h"
+#include "terrain/surface.h"
+#include "terrain/terrain.h"
+#include "view/camera.h"
+#include "view/light.h"
+
+namespace panomap {
+
+struct Prepared {
+  Terrain terrain;
+  Surface surface;
+  Camera camera;
+  std::unique_ptr<TerrainScene> scene;
+  LightChoice light;
+  bool frame_filled = false;  // cropped to the terrain: nothing lies beyond it in the picture
+  std::vector<LabelFeature> features;  // what --labels names
+};
+
+// The DEM and land cover, classified.
+Terrain load_terrain(const RenderRequest& request, Progress& progress);
+// What --labels names.
+std::vector<LabelFeature> label_features(const RenderRequest& request, const Terrain& terrain);
+// Terrain, surface, scene, the automatic view and light.
+Prepared prepare(const RenderRequest& request, Progress& progress);
+// The surface and scene for a view that is already chosen (a tile of a plan).
+Prepared prepare_view(const RenderRequest& request, const Camera& camera, const Light& light,
+                      bool frame_filled, Progress& progress);
+
+}  // namespace panomap
