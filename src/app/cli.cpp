@@ -340,7 +340,8 @@ int run_cli(int argc, char** argv) {
   assemble_cmd->add_option("PLAN", f.plan, "the plan (panomap plan)")->required();
   assemble_cmd->add_option("-o,--output", f.output, "poster .tif or .png")->required();
   assemble_cmd->add_option("--tiles", tiles_dir, "folder of tile_K.tif (default: the plan's)");
-  assemble_cmd->add_option("--dpi", f.dpi, "print resolution, written into the file");
+  assemble_cmd->add_option("--dpi", f.dpi,
+                           "print resolution written into the file (default: the plan's)");
   CLI::App* info = app.add_subcommand("info", "describe a DEM and the view render would choose");
   add_common(info, f);
   std::string src, tgt, out, space = "lab";
@@ -384,7 +385,8 @@ int run_cli(int argc, char** argv) {
       write_plan(make_request(pf, true), plan_args(argc, argv), plan_path);
     } else if (*assemble_cmd) {
       const Plan p = read_plan(f.plan);
-      const double dpi = f.dpi.empty() ? 0 : positive_flag("--dpi", f.dpi, 10000, "dots per inch");
+      const double dpi =
+          f.dpi.empty() ? p.dpi : positive_flag("--dpi", f.dpi, 10000, "dots per inch");
       assemble_poster(
           p,
           tiles_dir.empty() ? std::filesystem::absolute(f.plan).parent_path().string() : tiles_dir,

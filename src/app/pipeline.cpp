@@ -349,6 +349,7 @@ Report write_plan(const RenderRequest& request, const std::vector<std::string>& 
   plan.light = s.light.light;
   plan.shade_fraction = s.light.shade_fraction;
   plan.frame_filled = s.frame_filled;
+  plan.dpi = rq.dpi;
   plan.grid = grid;
   write_text(plan_path, plan_json(plan));
   progress.stage("write");

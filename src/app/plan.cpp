@@ -220,6 +220,7 @@ std::string plan_json(const Plan& p) {
       {"light", {{"azimuth_deg", p.light.azimuth_deg}, {"altitude_deg", p.light.altitude_deg}}},
       {"shade_fraction", p.shade_fraction},
       {"frame_filled", p.frame_filled},
+      {"dpi", p.dpi},
       {"stats", stats_json(p.shared.stats)},
       {"pre_pass_scale", p.shared.scale},
       {"beyond", p.shared.beyond.empty() ? Json() : beyond_json(p.shared.beyond)},
@@ -256,6 +257,7 @@ Plan read_plan(const std::string& path) {
     p.light = {j.at("light").at("azimuth_deg"), j.at("light").at("altitude_deg")};
     p.shade_fraction = j.at("shade_fraction");
     p.frame_filled = j.at("frame_filled");
+    p.dpi = j.at("dpi");
     p.shared.stats = stats_of(j.at("stats"));
     p.shared.scale = j.at("pre_pass_scale");
     p.shared.beyond = beyond_of(j.at("beyond"));

@@ -19,6 +19,7 @@ struct Plan {
   Light light;
   double shade_fraction = 0;
   bool frame_filled = false;
+  double dpi = 0;  // --print / --dpi: written into the poster
   PrePass shared;
   TileGrid grid;
 };

@@ -45,8 +45,7 @@ TiledOutput::~TiledOutput() {
   fs::remove(scratch_, ec);
 }
 
-void write_rgb(GDALDataset* ds, const Image<Rgba8>& img, int x0, int y0,
-               const std::string& path) {
+void write_rgb(GDALDataset* ds, const Image<Rgba8>& img, int x0, int y0, const std::string& path) {
   std::vector<uint8_t> rgb(img.size() * 3);
   for (size_t i = 0; i < img.size(); ++i) {
     rgb[3 * i] = img[i].r;

@@ -329,11 +329,26 @@ Terrain load_dem(const std::vector<std::string>& paths, const DemOptions& option
     throw InputError(fmt::format(
         "{}: the DEM is {}x{} cells; at least {} on each side are needed to paint a terrain", path,
         t.source_width, t.source_height, min_side));
-  if (source_cells > options.max_cells && options.dem_max <= 0)
+  // More cells than a run holds (a mosaic of a whole range, up to 16 times as many: the Alps
+  // at 30 m): read decimated, so its longer side keeps the grid within max_cells (issue 18).
+  // GDAL reads the source block by block. Beyond that, or with a crop, --dem-max says how.
+  constexpr int64_t kAutoDecimation = 16;
+  if (source_cells > options.max_cells &&
+      (source_cells > kAutoDecimation * options.max_cells || options.crop) &&
+      options.dem_max <= 0)
     throw InputError(fmt::format(
         "{}: the DEM is {}x{} cells, more than the {} this run allows; use --dem-max N to "
         "downsample or --crop to take part of it",
         path, t.source_width, t.source_height, options.max_cells));
+  DemOptions opts = options;
+  if (source_cells > options.max_cells && options.dem_max <= 0) {
+    const double keep = std::sqrt(0.95 * double(options.max_cells) / double(source_cells));
+    opts.dem_max = std::max(min_side, int(keep * std::max(t.source_width, t.source_height)));
+    spdlog::info(
+        "{}: the DEM is {}x{} cells, more than {}; read decimated to {} cells on its "
+        "longer side (--dem-max N to choose)",
+        path, t.source_width, t.source_height, options.max_cells, opts.dem_max);
+  }
   double gt[6];
   const bool has_gt = src->GetGeoTransform(gt) == CE_None;
   const OGRSpatialReference* srs = src->GetSpatialRef();
@@ -351,13 +366,13 @@ Terrain load_dem(const std::vector<std::string>& paths, const DemOptions& option
   const HeightScale vertical = height_scale(band, path, t);
   DatasetPtr renodata;  // the source with its nodata value set, when it needed one
   const bool scanned = source_cells <= options.max_cells;
-  src = settle_nodata(src, vertical, options, scanned, path, t, renodata);
+  src = settle_nodata(src, vertical, opts, scanned, path, t, renodata);
 
-  const Grid grid = georeferenced ? metric_grid(src, in.coverage.get(), gt, srs, t, options, path)
-                                  : pixel_size_grid(src, in.coverage.get(), t, options, path);
-  const Heights hs = read_heights(grid, src, vertical, options, path);
+  const Grid grid = georeferenced ? metric_grid(src, in.coverage.get(), gt, srs, t, opts, path)
+                                  : pixel_size_grid(src, in.coverage.get(), t, opts, path);
+  const Heights hs = read_heights(grid, src, vertical, opts, path);
   if (!scanned) t.nodata_fraction = 1.0 - double(hs.n_valid) / double(hs.z.size());
-  crop_and_fill(hs, grid.gt, options, min_side, t, path);
+  crop_and_fill(hs, grid.gt, opts, min_side, t, path);
   double lo = 1e30, hi = -1e30;
   for (size_t i = 0; i < t.height.size(); ++i)
     if (t.state[i] != CellState::outside) {

@@ -1,3 +1,4 @@
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -233,6 +234,27 @@ TEST(LoadDem, TilesInAnotherCrsAreRefused) {
     EXPECT_NE(std::string(e.what()).find("utm11.tif"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("gdalwarp"), std::string::npos) << e.what();
   }
+}
+
+// A mosaic of a hundred tiles with more cells than a run holds is read decimated to fit,
+// without --dem-max (issue 18), and still the same ramp.
+TEST(LoadDem, AHundredTilesAreReadDecimatedToFit) {
+  std::vector<std::string> tiles;
+  for (int r = 0; r < 10; ++r)
+    for (int c = 0; c < 10; ++c)
+      tiles.push_back(ramp_tile(fmt::format("m{}_{}.tif", r, c), 30 * c, 30 * r, 30, 30));
+  DemOptions o;
+  o.max_cells = 20000;  // the mosaic has 90000
+  const Terrain t = load_dem(tiles, o);
+  EXPECT_LE(int64_t(t.height.size()), o.max_cells);
+  EXPECT_GE(t.height.width(), 100);
+  EXPECT_EQ(t.source_width, 300);
+  // The ramp 100 + 3x + 2y of the source, at the decimated cells' centres.
+  const double step = 300.0 / t.height.width();
+  for (int y = 5; y < t.height.height() - 5; y += 17)
+    for (int x = 5; x < t.height.width() - 5; x += 17)
+      EXPECT_NEAR(t.height(x, y), 100 + 3 * (x + 0.5) * step + 2 * (y + 0.5) * step - 2.5, 8.0)
+          << x << "," << y;
 }
 
 TEST(LoadDem, DemMaxDownsamples) {
