@@ -24,14 +24,6 @@ struct PixelWindow {
   bool operator==(const PixelWindow&) const = default;
 };
 
-// Big pixel buffers come straight from the system as zeroed, 2 MB-aligned memory marked for
-// transparent huge pages: one page fault per 2 MB instead of per 4 KB. A picture's stages
-// allocate gigabytes of fresh channels (a tiled print allocates them again for every tile),
-// and on a virtual machine the faults cost more than the pixels' work (issue 18).
-constexpr size_t kHugeBytes = size_t(8) << 20;
-void* huge_pages(size_t bytes);  // throws std::bad_alloc
-void free_huge_pages(void* p, size_t bytes) noexcept;
-
 // Pixel storage from calloc, with plain pixel values left as the zero bytes it returns. A
 // poster-sized channel comes as fresh pages from the system, which are zero already; zeroing
 // them again in user space would take one page fault per 4 KB, serially, which costs more
@@ -47,17 +39,11 @@ struct PixelAllocator : std::allocator<T> {
   template <typename U>
   PixelAllocator(const PixelAllocator<U>&) noexcept {}
   T* allocate(size_t n) {
-    if (n * sizeof(T) >= kHugeBytes) return static_cast<T*>(huge_pages(n * sizeof(T)));
     void* p = std::calloc(n, sizeof(T));
     if (!p && n) throw std::bad_alloc();
     return static_cast<T*>(p);
   }
-  void deallocate(T* p, size_t n) noexcept {
-    if (n * sizeof(T) >= kHugeBytes)
-      free_huge_pages(p, n * sizeof(T));
-    else
-      std::free(p);
-  }
+  void deallocate(T* p, size_t) noexcept { std::free(p); }
   template <typename U>
   bool operator==(const PixelAllocator<U>&) const noexcept {
     return true;
