@@ -334,8 +334,7 @@ Terrain load_dem(const std::vector<std::string>& paths, const DemOptions& option
   // GDAL reads the source block by block. Beyond that, or with a crop, --dem-max says how.
   constexpr int64_t kAutoDecimation = 16;
   if (source_cells > options.max_cells &&
-      (source_cells > kAutoDecimation * options.max_cells || options.crop) &&
-      options.dem_max <= 0)
+      (source_cells > kAutoDecimation * options.max_cells || options.crop) && options.dem_max <= 0)
     throw InputError(fmt::format(
         "{}: the DEM is {}x{} cells, more than the {} this run allows; use --dem-max N to "
         "downsample or --crop to take part of it",
