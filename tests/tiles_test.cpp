@@ -54,7 +54,7 @@ struct Paintings {
   std::string untiled = dir + "/untiled.png", tiled = dir + "/tiled.png";
   Paintings() {
     const std::string in = "render " + kZion + " --landcover " + repo_data("zion_nlcd2011.tif");
-    EXPECT_EQ(run(in + kArgs + " -o " + untiled).code, 0);
+    EXPECT_EQ(run(in + kArgs + " --stats " + dir + "/untiled.json -o " + untiled).code, 0);
     EXPECT_EQ(run(in + kArgs + " --tile-size 128 --stats " + dir + "/tiled.json -o " + tiled).code,
               0);
   }
@@ -88,6 +88,47 @@ TEST(Tiles, StatsListTheTiles) {
   const std::string cmd = "/usr/bin/python3 -m jsonschema -i " + p.dir + "/tiled.json " +
                           std::string(PANOMAP_SOURCE_DIR) + "/docs/stats.schema.json 2>&1";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+}
+
+// The tiles' own counts add up to the picture's (issue 18: the tiled render passes the
+// painting's own criteria). At this size the pre-pass is the picture, so the tones are the
+// untiled ones exactly; strokes and trees near a seam may differ by a few.
+TEST(Tiles, StatsAddUpToThePicturesCriteria) {
+  const Paintings& p = paintings();
+  const nlohmann::json t = nlohmann::json::parse(slurp(p.dir + "/tiled.json"));
+  const nlohmann::json u = nlohmann::json::parse(slurp(p.dir + "/untiled.json"));
+  ASSERT_TRUE(t.contains("tones") && t.contains("trees") && t.contains("strokes"));
+  int sets = 0;
+  for (const auto& [cls, v] : u["tones"].items())
+    for (const char* sh : {"light", "shade"}) {
+      const auto &a = t["tones"][cls][sh], &b = v[sh];
+      EXPECT_EQ(a["count"], b["count"]) << cls << " " << sh;
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_NEAR(a["fractions"][k].get<double>(), b["fractions"][k].get<double>(), 1e-5);
+        if (b["count"].get<int64_t>() > 3000) {
+          EXPECT_NEAR(a["fractions"][k].get<double>(), 1.0 / 3, 0.01) << cls << " thirds";
+          ++sets;
+        }
+      }
+    }
+  EXPECT_GE(sets, 6) << "at least two sets big enough to show their thirds";
+  auto near = [](const nlohmann::json& a, const nlohmann::json& b, double rel) {
+    const double x = a.get<double>(), y = b.get<double>();
+    return std::abs(x - y) <= rel * std::max(std::abs(y), 1e-9);
+  };
+  EXPECT_GT(u["trees"]["count"].get<int>(), 500);
+  EXPECT_TRUE(near(t["trees"]["count"], u["trees"]["count"], 0.02)) << t["trees"];
+  EXPECT_TRUE(near(t["trees"]["density_cv"], u["trees"]["density_cv"], 0.1)) << t["trees"];
+  EXPECT_GT(t["trees"]["jittered_density_cv"].get<double>(), 0);
+  EXPECT_TRUE(near(t["fall_lines"]["count"], u["fall_lines"]["count"], 0.02)) << t["fall_lines"];
+  EXPECT_TRUE(near(t["fall_lines"]["mean_length_px"], u["fall_lines"]["mean_length_px"], 0.05));
+  for (const char* l : {"rock", "water"}) {
+    const auto &a = t["strokes"][l], &b = u["strokes"][l];
+    EXPECT_GT(b["count"].get<int>(), 20) << l;
+    EXPECT_TRUE(near(a["count"], b["count"], 0.05)) << l << " " << a << " vs " << b;
+    EXPECT_NEAR(a["coverage"].get<double>(), b["coverage"].get<double>(), 0.02) << l;
+    EXPECT_TRUE(near(a["mean_visible_length_px"], b["mean_visible_length_px"], 0.05)) << l;
+  }
 }
 
 TEST(Tiles, SameForOneAndTwoThreads) {

@@ -244,7 +244,7 @@ Report render_tiled(const RenderRequest& rq, Prepared& s, const Config& c, const
   Json j = tiles_report(s, c, grid);
   const PrePass pre = shared_pass(rq, s, c, j);
   progress.stage("pre_pass");
-  render_tiles(tiled_view(s), grid, pre, c, rq.output, rq.dpi, progress);
+  add_tally_reports(j, render_tiles(tiled_view(s), grid, pre, c, rq.output, rq.dpi, progress));
   return finish_report(std::move(j), rq, c.seed, progress);
 }
 
@@ -371,11 +371,12 @@ Report render_plan_tile(const RenderRequest& request, const Plan& plan, size_t k
   const Config c = at_output_size(rq.config);
   Prepared s = prepare_view(rq, plan.camera, plan.light, plan.frame_filled, progress);
   guard_memory(rq, int64_t(s.terrain.height.size()), plan.grid.tile_size, plan.grid.halo);
-  write_tile(rq.output, paint_tile(tiled_view(s), plan.shared, plan.grid, k, c, progress),
-             plan.grid.tiles[k]);
+  const TilePainting p = paint_tile(tiled_view(s), plan.shared, plan.grid, k, c, progress);
+  write_tile(rq.output, p.pixels, plan.grid.tiles[k]);
   progress.stage("write");
   Json j = tiles_report(s, c, plan.grid);
   j["tile"] = k;
+  add_tally_reports(j, p.tally);  // of this tile's own pixels
   return finish_report(std::move(j), rq, c.seed, progress);
 }
 

@@ -81,7 +81,7 @@ PrePass pre_pass(const TiledView& v, const Config& request_config, uint64_t seed
 
 // One tile: its window painted as the untiled pipeline paints a picture, with the shared
 // statistics; returns the composite of its own pixels.
-Image<Rgba8> paint_tile(const TiledView& v, const PrePass& pre, const TileGrid& grid, size_t k,
+TilePainting paint_tile(const TiledView& v, const PrePass& pre, const TileGrid& grid, size_t k,
                         const Config& c, Progress& progress) {
   const PixelWindow w = grid.window(k), tile = grid.tiles.at(k);
   const std::vector<LabelRecord>& names = pre.names;
@@ -105,6 +105,9 @@ Image<Rgba8> paint_tile(const TiledView& v, const PrePass& pre, const TileGrid& 
   progress.stage("base");
   Strokes st = stroke_layers(g, field, classes, tones, depth01, pre.stats.elevation,
                              water_in(pre.water, w), v.camera, c, progress);
+  const PixelWindow own{tile.x0 - w.x0, tile.y0 - w.y0, tile.width, tile.height};
+  TilePainting out{Image<Rgba8>(tile.width, tile.height),
+                   painting_tally(g, classes, tones, st, v.camera.focal_px, c.seed, own)};
   paint.trees = std::move(st.trees);
   paint.rock = std::move(st.rock.layer);
   paint.snow = std::move(st.snow.layer);
@@ -115,9 +118,8 @@ Image<Rgba8> paint_tile(const TiledView& v, const PrePass& pre, const TileGrid& 
   for (Image<Rgba8>* l : paint.stack())
     if (l != &paint.sky) over.push_back(l);
   composite_over(all, over);
-  Image<Rgba8> out(tile.width, tile.height);
   for (int y = 0; y < tile.height; ++y)
-    for (int x = 0; x < tile.width; ++x) out(x, y) = all(tile.x0 - w.x0 + x, tile.y0 - w.y0 + y);
+    for (int x = 0; x < tile.width; ++x) out.pixels(x, y) = all(own.x0 + x, own.y0 + y);
   progress.stage("compose");
   return out;
 }
@@ -197,16 +199,21 @@ int halo_px(const Config& c) {
 
 namespace panomap {
 
-void render_tiles(const TiledView& v, const TileGrid& grid, const PrePass& pre, const Config& c,
-                  const std::string& output, double dpi, Progress& progress) {
+PaintingTally render_tiles(const TiledView& v, const TileGrid& grid, const PrePass& pre,
+                           const Config& c, const std::string& output, double dpi,
+                           Progress& progress) {
   TiledOutput out(output, grid.width, grid.height, dpi);
+  PaintingTally all;
   for (size_t k = 0; k < grid.tiles.size(); ++k) {
     const PixelWindow t = grid.tiles[k];
-    out.write(paint_tile(v, pre, grid, k, c, progress), t.x0, t.y0);
+    TilePainting p = paint_tile(v, pre, grid, k, c, progress);
+    out.write(p.pixels, t.x0, t.y0);
+    all += p.tally;
     progress.stage("write");
   }
   out.finish();
   progress.stage("write");
+  return all;
 }
 
 }  // namespace panomap

@@ -10,6 +10,7 @@
 
 #include "app/config.h"
 #include "app/paint.h"
+#include "app/tally.h"
 #include "core/image.h"
 #include "io/progress.h"
 #include "io/report.h"
@@ -69,13 +70,18 @@ PrePass pre_pass(const TiledView& view, const Config& request_config, uint64_t s
                  std::vector<LabelRecord> names);
 
 // Tile k of the grid: its window painted as the untiled pipeline paints a picture, with the
-// shared pass; the composite of the tile's own pixels.
-Image<Rgba8> paint_tile(const TiledView& view, const PrePass& pre, const TileGrid& grid, size_t k,
+// shared pass; the composite of the tile's own pixels, and their tally.
+struct TilePainting {
+  Image<Rgba8> pixels;
+  PaintingTally tally;
+};
+TilePainting paint_tile(const TiledView& view, const PrePass& pre, const TileGrid& grid, size_t k,
                         const Config& c, Progress& progress);
 
 // Paints the picture tile by tile into `output` (.png or .tif), one window in memory at a
-// time. `c` is the configuration at output size.
-void render_tiles(const TiledView& view, const TileGrid& grid, const PrePass& pre, const Config& c,
-                  const std::string& output, double dpi, Progress& progress);
+// time. `c` is the configuration at output size. Returns the tiles' tallies added up.
+PaintingTally render_tiles(const TiledView& view, const TileGrid& grid, const PrePass& pre,
+                           const Config& c, const std::string& output, double dpi,
+                           Progress& progress);
 
 }  // namespace panomap

@@ -89,8 +89,11 @@ Json tone_report(const ToneStats& stats) {
 Json fall_line_report(const FallLines& lines) {
   size_t total = 0;
   for (size_t k = 0; k < lines.count(); ++k) total += lines.length(k);
-  return {{"count", int64_t(lines.count())},
-          {"mean_length_px", num(lines.count() ? double(total) / double(lines.count()) : 0.0)}};
+  return fall_line_report(int64_t(lines.count()), int64_t(total));
+}
+
+Json fall_line_report(int64_t count, int64_t total) {
+  return {{"count", count}, {"mean_length_px", num(count ? double(total) / double(count) : 0.0)}};
 }
 
 Json forest_report(size_t trees, const ForestStats& f) {

@@ -23,6 +23,7 @@ Json view_report(const Terrain& terrain, const Camera& camera, const Light& ligh
 // Per class, in light and in shade: pixels and the light/medium/dark shares.
 Json tone_report(const ToneStats& stats);
 Json fall_line_report(const FallLines& lines);
+Json fall_line_report(int64_t count, int64_t total_length_px);
 Json forest_report(size_t trees, const ForestStats& stats);
 // count and coverage of one stroke layer
 Json stroke_report(size_t count, double coverage, double mean_visible_length_px);

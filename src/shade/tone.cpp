@@ -17,12 +17,13 @@ int set_of(const GBuffer& g, const Image<Class>& classes, size_t i) {
   return int(classes[i]) * 2 + (g.in_shade(i) ? 1 : 0);
 }
 
-// The count and light/medium/dark share of each set.
+// The count and light/medium/dark share of each set, over `own`.
 void tone_shares(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
-                 ToneStats& stats) {
+                 PixelWindow own, ToneStats& stats) {
   std::array<std::array<int64_t, 3>, kSets> counts{};
-  for (size_t i = 0; i < g.flags.size(); ++i)
-    if (g.is_terrain(i)) counts[size_t(set_of(g, classes, i))][tone[i]]++;
+  for (int y = own.y0; y < own.y1(); ++y)
+    for (size_t i = g.flags.index(own.x0, y), e = i + size_t(own.width); i < e; ++i)
+      if (g.is_terrain(i)) counts[size_t(set_of(g, classes, i))][tone[i]]++;
   for (int s = 0; s < kSets; ++s) {
     auto& st = stats.sets[size_t(s / 2)][size_t(s % 2)];
     st.count = counts[size_t(s)][0] + counts[size_t(s)][1] + counts[size_t(s)][2];
@@ -119,8 +120,30 @@ ToneResult tone(const GBuffer& g, const Image<Class>& classes, const ToneCuts& c
       r.tone[i] = k.before(c[0]) ? kLight : k.before(c[1]) ? kMedium : kDark;
     }
   });
-  tone_shares(g, classes, r.tone, r.stats);
+  tone_shares(g, classes, r.tone, {0, 0, g.width, g.height}, r.stats);
   return r;
+}
+
+ToneStats tone_stats(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
+                     PixelWindow own) {
+  ToneStats s;
+  tone_shares(g, classes, tone, own, s);
+  return s;
+}
+
+ToneStats& operator+=(ToneStats& a, const ToneStats& b) {
+  for (size_t k = 0; k < a.sets.size(); ++k)
+    for (size_t sh = 0; sh < 2; ++sh) {
+      ToneSetStats& x = a.sets[k][sh];
+      const ToneSetStats& y = b.sets[k][sh];
+      const int64_t n = x.count + y.count;
+      for (size_t t = 0; t < 3; ++t)
+        x.fractions[t] =
+            n ? (x.fractions[t] * double(x.count) + y.fractions[t] * double(y.count)) / double(n)
+              : 0.0;
+      x.count = n;
+    }
+  return a;
 }
 
 }  // namespace panomap

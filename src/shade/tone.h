@@ -50,5 +50,11 @@ ToneResult tone(const GBuffer& g, const Image<Class>& classes, const ToneCuts& c
 inline ToneResult tone(const GBuffer& g, const Image<Class>& classes) {
   return tone(g, classes, tone_cuts(g, classes));
 }
+// The sets' counts and shares over the pixels of `own` (G-buffer pixels): a tile's own, which
+// tiles add up to the picture's (issue 18).
+ToneStats tone_stats(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
+                     PixelWindow own);
+// Adds another region's counts; shares weighted by count.
+ToneStats& operator+=(ToneStats& a, const ToneStats& b);
 
 }  // namespace panomap

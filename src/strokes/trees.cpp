@@ -90,35 +90,52 @@ std::vector<Tree> tree_records(const std::vector<TreeSeed>& seeds, const Image<f
   return trees;
 }
 
-double density_cv(const std::vector<uint32_t>& trees, const GBuffer& g, const Image<Class>& classes,
-                  double focal_px) {
-  // Deciles of facing over forest pixels from a fine histogram (a sort of 12 M floats costs
-  // a second at poster size).
-  constexpr int kBins = 4096;
-  std::vector<int64_t> hist(kBins, 0);
-  auto bin = [](float f) { return std::min(kBins - 1, int(std::max(0.0f, f) * kBins)); };
-  int64_t n_forest = 0;
-  for (size_t i = 0; i < g.flags.size(); ++i)
-    if (g.is_terrain(i) && is_forest(classes[i]) && g.facing[i] > 0) {
-      hist[size_t(bin(g.facing[i]))]++;
-      ++n_forest;
-    }
-  if (n_forest < 10 || trees.empty()) return 0;
-  std::vector<int> decile_of_bin(kBins, 0);
-  int64_t acc = 0;
-  for (int b = 0; b < kBins; ++b) {
-    decile_of_bin[size_t(b)] = std::min(9, int(acc * 10 / n_forest));
-    acc += hist[size_t(b)];
-  }
-  auto decile = [&](float v) { return decile_of_bin[size_t(bin(v))]; };
-  std::array<double, 10> area{}, count{};
+namespace {
+
+bool counts_in_forest(const GBuffer& g, const Image<Class>& classes, size_t i) {
+  return g.is_terrain(i) && is_forest(classes[i]) && g.facing[i] > 0;
+}
+
+int facing_bin(float f) {
+  return std::min(ForestTally::kBins - 1, int(std::max(0.0f, f) * ForestTally::kBins));
+}
+
+// The forest pixels of `own` and the given tree pixels, binned by facing.
+ForestTally tally(const std::vector<uint32_t>& trees, const std::vector<uint32_t>& jittered,
+                  const GBuffer& g, const Image<Class>& classes, double focal_px, PixelWindow own) {
+  ForestTally t;
   const double inv_f2 = 1.0 / (focal_px * focal_px);
-  for (size_t i = 0; i < g.flags.size(); ++i)
-    if (g.is_terrain(i) && is_forest(classes[i]) && g.facing[i] > 0)
-      area[size_t(decile(g.facing[i]))] +=
-          double(g.distance[i]) * g.distance[i] * inv_f2 / std::max(0.02f, g.facing[i]);
+  for (int y = own.y0; y < own.y1(); ++y)
+    for (size_t i = g.flags.index(own.x0, y), e = i + size_t(own.width); i < e; ++i)
+      if (counts_in_forest(g, classes, i)) {
+        const size_t b = size_t(facing_bin(g.facing[i]));
+        ++t.pixels[b];
+        t.area[b] += double(g.distance[i]) * g.distance[i] * inv_f2 / std::max(0.02f, g.facing[i]);
+      }
   for (uint32_t p : trees)
-    if (g.facing[p] > 0) count[size_t(decile(g.facing[p]))] += 1;
+    if (g.facing[p] > 0) ++t.trees[size_t(facing_bin(g.facing[p]))];
+  for (uint32_t p : jittered)
+    if (g.facing[p] > 0) ++t.jittered[size_t(facing_bin(g.facing[p]))];
+  return t;
+}
+
+// Trees per square metre across the deciles of facing: their coefficient of variation.
+double decile_cv(const ForestTally& t, const std::vector<int64_t>& trees) {
+  int64_t n_forest = 0;
+  for (int64_t n : t.pixels) n_forest += n;
+  int64_t n_trees = 0;
+  for (int64_t n : trees) n_trees += n;
+  if (n_forest < 10 || n_trees == 0) return 0;
+  // Deciles of facing over forest pixels from the fine histogram (a sort of 12 M floats costs
+  // a second at poster size).
+  std::array<double, 10> area{}, count{};
+  int64_t acc = 0;
+  for (int b = 0; b < ForestTally::kBins; ++b) {
+    const size_t d = size_t(std::min<int64_t>(9, acc * 10 / n_forest));
+    acc += t.pixels[size_t(b)];
+    area[d] += t.area[size_t(b)];
+    count[d] += double(trees[size_t(b)]);
+  }
   double mean = 0, sq = 0;
   int n = 0;
   for (int d = 0; d < 10; ++d) {
@@ -134,34 +151,73 @@ double density_cv(const std::vector<uint32_t>& trees, const GBuffer& g, const Im
   return std::sqrt(var) / mean;
 }
 
-std::vector<uint32_t> jittered_tree_pixels(const GBuffer& g, const Image<Class>& classes,
-                                           size_t count, uint64_t seed) {
-  std::vector<uint32_t> out;
-  size_t forest = 0;
-  for (size_t i = 0; i < g.flags.size(); ++i)
-    if (g.is_terrain(i) && is_forest(classes[i])) ++forest;
-  if (forest == 0 || count == 0) return out;
-  const double cell = std::sqrt(double(forest) / double(count));
-  const int nx = std::max(1, int(g.width / cell)), ny = std::max(1, int(g.height / cell));
-  const double cw = double(g.width) / nx, ch = double(g.height) / ny;
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      uint64_t id = uint64_t(j) * uint64_t(nx) + uint64_t(i);
-      int x = std::min(g.width - 1, int((i + hash_float(seed, id, 11)) * cw));
-      int y = std::min(g.height - 1, int((j + hash_float(seed, id, 12)) * ch));
-      size_t p = g.flags.index(x, y);
-      if (g.is_terrain(p) && is_forest(classes[p])) out.push_back(uint32_t(p));
-    }
-  return out;
+}  // namespace
+
+ForestTally& ForestTally::operator+=(const ForestTally& o) {
+  for (int b = 0; b < kBins; ++b) {
+    pixels[size_t(b)] += o.pixels[size_t(b)];
+    area[size_t(b)] += o.area[size_t(b)];
+    trees[size_t(b)] += o.trees[size_t(b)];
+    jittered[size_t(b)] += o.jittered[size_t(b)];
+  }
+  return *this;
+}
+
+ForestStats ForestTally::stats() const {
+  return {decile_cv(*this, trees), decile_cv(*this, jittered)};
+}
+
+double density_cv(const std::vector<uint32_t>& trees, const GBuffer& g, const Image<Class>& classes,
+                  double focal_px) {
+  const ForestTally t = tally(trees, {}, g, classes, focal_px, {0, 0, g.width, g.height});
+  return decile_cv(t, t.trees);
 }
 
 ForestStats forest_stats(const std::vector<TreeSeed>& seeds, const GBuffer& g,
                          const Image<Class>& classes, double focal_px, uint64_t seed) {
+  return forest_tally(seeds, g, classes, focal_px, seed, {0, 0, g.width, g.height}).stats();
+}
+
+ForestTally forest_tally(const std::vector<TreeSeed>& seeds, const GBuffer& g,
+                         const Image<Class>& classes, double focal_px, uint64_t seed,
+                         PixelWindow own) {
   std::vector<uint32_t> px;
   px.reserve(seeds.size());
-  for (const auto& t : seeds) px.push_back(uint32_t(g.flags.index(int(t.x), int(t.y))));
-  return {density_cv(px, g, classes, focal_px),
-          density_cv(jittered_tree_pixels(g, classes, seeds.size(), seed), g, classes, focal_px)};
+  for (const auto& t : seeds)
+    if (int(t.x) >= own.x0 && int(t.x) < own.x1() && int(t.y) >= own.y0 && int(t.y) < own.y1())
+      px.push_back(uint32_t(g.flags.index(int(t.x), int(t.y))));
+  const std::vector<uint32_t> jittered = jittered_tree_pixels(g, classes, px.size(), seed, own);
+  return tally(px, jittered, g, classes, focal_px, own);
+}
+
+std::vector<uint32_t> jittered_tree_pixels(const GBuffer& g, const Image<Class>& classes,
+                                           size_t count, uint64_t seed) {
+  return jittered_tree_pixels(g, classes, count, seed, {0, 0, g.width, g.height});
+}
+
+std::vector<uint32_t> jittered_tree_pixels(const GBuffer& g, const Image<Class>& classes,
+                                           size_t count, uint64_t seed, PixelWindow r) {
+  std::vector<uint32_t> out;
+  size_t forest = 0;
+  for (int y = r.y0; y < r.y1(); ++y)
+    for (size_t i = g.flags.index(r.x0, y), e = i + size_t(r.width); i < e; ++i)
+      if (g.is_terrain(i) && is_forest(classes[i])) ++forest;
+  if (forest == 0 || count == 0) return out;
+  const double cell = std::sqrt(double(forest) / double(count));
+  const int nx = std::max(1, int(r.width / cell)), ny = std::max(1, int(r.height / cell));
+  const double cw = double(r.width) / nx, ch = double(r.height) / ny;
+  // A region's strata are its own: keyed by its place in the picture as well.
+  const uint64_t key =
+      r.x0 == 0 && r.y0 == 0 ? seed : hash(seed, g.picture_index(g.flags.index(r.x0, r.y0)), 13);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      uint64_t id = uint64_t(j) * uint64_t(nx) + uint64_t(i);
+      int x = r.x0 + std::min(r.width - 1, int((i + hash_float(key, id, 11)) * cw));
+      int y = r.y0 + std::min(r.height - 1, int((j + hash_float(key, id, 12)) * ch));
+      size_t p = g.flags.index(x, y);
+      if (g.is_terrain(p) && is_forest(classes[p])) out.push_back(uint32_t(p));
+    }
+  return out;
 }
 
 void declare_keys(Keys& keys, TreeOptions& o,

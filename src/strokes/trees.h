@@ -83,10 +83,29 @@ struct ForestStats {
 ForestStats forest_stats(const std::vector<TreeSeed>& seeds, const GBuffer& g,
                          const Image<Class>& classes, double focal_px, uint64_t seed);
 
+// What density_cv sums, per fine bin of facing, so that tiles can add theirs (issue 18): the
+// deciles are found on the sum, as on the whole picture.
+struct ForestTally {
+  static constexpr int kBins = 4096;
+  std::vector<int64_t> pixels = std::vector<int64_t>(kBins, 0);  // forest pixels facing > 0
+  std::vector<double> area = std::vector<double>(kBins, 0.0);    // their surface, t^2/(f^2 facing)
+  std::vector<int64_t> trees = std::vector<int64_t>(kBins, 0), jittered = trees;
+  ForestTally& operator+=(const ForestTally& o);
+  ForestStats stats() const;
+};
+// The tally of the forest pixels and seeds inside `own` (G-buffer pixels), with a jittered
+// sample of as many trees as seeds there, stratified over `own`.
+ForestTally forest_tally(const std::vector<TreeSeed>& seeds, const GBuffer& g,
+                         const Image<Class>& classes, double focal_px, uint64_t seed,
+                         PixelWindow own);
+
 // Image-space stratified jittered sampling of the forest with about `count` trees, the
 // paper's Fig. 15 comparison.
 std::vector<uint32_t> jittered_tree_pixels(const GBuffer& g, const Image<Class>& classes,
                                            size_t count, uint64_t seed);
+// The same, stratified over the pixels of `region` only.
+std::vector<uint32_t> jittered_tree_pixels(const GBuffer& g, const Image<Class>& classes,
+                                           size_t count, uint64_t seed, PixelWindow region);
 
 // Scene keys of the forest (trees.*, and strokes.<forest class> colours).
 void declare_keys(Keys& keys, TreeOptions& o,
