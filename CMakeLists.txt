@@ -145,6 +145,8 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # The label fonts (the libraries come from shlibdeps): Latin, Greek, Cyrillic and CJK.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "fonts-noto-core, fonts-noto-cjk")
+# animate --video runs ffmpeg; a plan's tiles run on Dask with scripts/render-dask.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "ffmpeg, python3-distributed")
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_PACKAGE_INSTALL_DIRECTORY panomap)
 set(CPACK_STRIP_FILES ON)

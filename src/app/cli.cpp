@@ -16,6 +16,7 @@
 #include <optional>
 #include <string_view>
 
+#include "app/animate.h"
 #include "app/pipeline.h"
 #include "app/plan.h"
 #include "compose/color_transfer.h"
@@ -342,6 +343,19 @@ int run_cli(int argc, char** argv) {
   assemble_cmd->add_option("--tiles", tiles_dir, "folder of tile_K.tif (default: the plan's)");
   assemble_cmd->add_option("--dpi", f.dpi,
                            "print resolution written into the file (default: the plan's)");
+  AnimateRequest anim;
+  CLI::App* animate_cmd = app.add_subcommand(
+      "animate", "a fly-through along a camera path: frames whose strokes stay on the terrain");
+  add_common(animate_cmd, f);
+  animate_cmd->add_option("--path", anim.path, "camera path .toml: fps, [[keyframe]] tables")
+      ->required();
+  animate_cmd->add_option("-o,--output", f.output, "folder for frame_0000.png, ...")->required();
+  animate_cmd->add_option("--video", anim.video, "also encode the frames to this .mp4 (ffmpeg)");
+  animate_cmd->add_option("--seed", f.seed, "seed of every random choice");
+  animate_cmd->add_option("--stats", f.stats,
+                          "write a JSON report: frames with their flicker, flicker_mean");
+  animate_cmd->add_flag("--image-space", anim.image_space,
+                        "paint each frame as a still (strokes placed in the image), to compare");
   CLI::App* info = app.add_subcommand("info", "describe a DEM and the view render would choose");
   add_common(info, f);
   std::string src, tgt, out, space = "lab";
@@ -391,6 +405,13 @@ int run_cli(int argc, char** argv) {
           p,
           tiles_dir.empty() ? std::filesystem::absolute(f.plan).parent_path().string() : tiles_dir,
           f.output, dpi);
+    } else if (*animate_cmd) {
+      if (f.size.empty()) f.size = "1280x720";
+      Flags af = f;
+      af.output.clear();
+      anim.render = make_request(af, true);
+      anim.frames_dir = f.output;
+      animate(anim);
     } else if (*info) {
       Report r = terrain_info(make_request(f, false));
       std::fputs(r.text.c_str(), stdout);

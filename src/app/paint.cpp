@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 
+#include <algorithm>
 #include <utility>
 
 #include "compose/color_transfer.h"
@@ -18,7 +19,6 @@
 #include "view/framing.h"
 
 namespace panomap {
-namespace {
 
 Brushes load_style_brushes(const Config& c) {
   Brushes b;
@@ -28,6 +28,8 @@ Brushes load_style_brushes(const Config& c) {
           load_brushes(c.brushes[size_t(k)], std::string(kClassNames[size_t(k)]) + " brushes");
   return b;
 }
+
+namespace {
 
 std::array<size_t, kClassCount> brush_counts(const Brushes& b) {
   std::array<size_t, kClassCount> n{};
@@ -166,6 +168,56 @@ Strokes stroke_layers(GBuffer& g, const FallField& field, const Image<Class>& cl
   progress.stage("strokes");
   st.water = water_layer(g, classes, std::move(water));
   progress.stage("water");
+  return st;
+}
+
+Strokes seeded_layers(const GBuffer& g, const FallField& field, const Image<Class>& classes,
+                      const ToneResult& tones, const Image<float>& depth01, const ToneCuts& cuts,
+                      const Light& light, const std::vector<SeenSeed>& seeds,
+                      const Image<Rgba8>& sky, const Brushes& brushes, const Config& c,
+                      SeedWinners& winners) {
+  if (winners.light && (winners.light->azimuth_deg != light.azimuth_deg ||
+                        winners.light->altitude_deg != light.altitude_deg))
+    for (SeedLooks* l : {&winners.trees, &winners.rock, &winners.snow})
+      for (auto& [id, look] : l->looks) look = {kNoTone, false};
+  winners.light = light;
+  Strokes st;
+  auto ids = [](const auto& records) {
+    std::vector<uint64_t> v;
+    for (const auto& r : records) v.push_back(r.id);
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  st.seeds = seeded_trees(seeds, winners.trees, g, cuts, depth01, c.trees);
+  winners.trees.looks.clear();
+  for (const TreeSeed& t : st.seeds) winners.trees.looks.push_back({t.id, {t.tone, t.shade}});
+  winners.trees.sort();
+  st.tree_records = tree_records(st.seeds, depth01, brush_counts(brushes), c.stroke_colors, c.trees,
+                                 c.base.haze(), c.seed);
+  st.trees = paint_trees(st.tree_records, brushes, g.width, g.height);
+  auto cliffs = [&](Class k) {
+    const std::vector<Brush>& b = brushes[size_t(k)];
+    SeedLooks& won = k == Class::rock ? winners.rock : winners.snow;
+    SeedLooks painted;
+    StrokeSet set =
+        seeded_strokes(k, seeds, won, painted, field, g, tones.tone, cuts, depth01, b.size(),
+                       c.stroke_colors[size_t(k)], k == Class::rock ? c.rock : c.snow,
+                       c.base.haze(), c.seed, c.cliff_length_px);
+    won = std::move(painted);
+    StrokeLayer out{paint_strokes(set.strokes, b, g.width, g.height),
+                    {},
+                    set.strokes.size(),
+                    0,
+                    mean_visible_length_px(set.strokes)};
+    out.records = std::move(set.strokes);
+    return out;
+  };
+  tbb::parallel_invoke([&] { st.rock = cliffs(Class::rock); },
+                       [&] { st.snow = cliffs(Class::snow); });
+  StrokeSet water =
+      seeded_water(seeds, winners.water, g, water_tones(g, classes, sky), c.water, c.seed);
+  winners.water = ids(water.strokes);
+  st.water = water_layer(g, classes, std::move(water.strokes));
   return st;
 }
 

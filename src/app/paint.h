@@ -3,6 +3,7 @@
 // pipeline (pipeline.cpp) is the short list of calls that uses them.
 #pragma once
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,10 +17,12 @@
 #include "shade/base_color.h"
 #include "shade/tone.h"
 #include "strokes/brush.h"
+#include "strokes/coherent.h"
 #include "strokes/fall_lines.h"
 #include "strokes/records.h"
 #include "strokes/trees.h"
 #include "view/camera.h"
+#include "view/light.h"
 
 namespace panomap {
 
@@ -28,6 +31,8 @@ inline int or_auto(int value, int automatic) {
 }
 
 using Brushes = std::array<std::vector<Brush>, kClassCount>;
+// The style's brush images per class (an InputError naming a file that does not load).
+Brushes load_style_brushes(const Config& c);
 
 // Base colours with their shore lines (issue "Coasts and islands") and silhouettes (paper
 // §4.2, principle 4); `exact` also keeps them unquantised, for the 16-bit painting.
@@ -96,6 +101,22 @@ Strokes stroke_layers(GBuffer& g, const FallField& field, const Image<Class>& cl
                       const ToneResult& tones, const Image<float>& depth01,
                       const ElevationRanges& elevation, std::vector<Stroke> water,
                       const Camera& camera, const Config& c, Progress& progress);
+// The same layers from surface seeds (issue 19: strokes that stay on the terrain): trees and
+// cliff and snow strokes from the seeds the frame sees, in their fixed order; no fall lines
+// are traced but the strokes' own. Coverage is left 0.
+// `winners` holds the previous frame's trees and rock and snow strokes (their sorted ids), which
+// go first (winners_first), and is replaced by this frame's.
+struct SeedWinners {
+  SeedLooks trees, rock, snow;
+  std::vector<uint64_t> water;
+  std::optional<Light> light;  // the looks' light: another light forgets them
+};
+// The water strokes come from water seeds too, coloured as the still's (`sky` gives the range).
+Strokes seeded_layers(const GBuffer& g, const FallField& field, const Image<Class>& classes,
+                      const ToneResult& tones, const Image<float>& depth01, const ToneCuts& cuts,
+                      const Light& light, const std::vector<SeenSeed>& seeds,
+                      const Image<Rgba8>& sky, const Brushes& brushes, const Config& c,
+                      SeedWinners& winners);
 // fall_lines, trees and strokes in the report.
 void add_stroke_reports(Json& j, const Strokes& st);
 

@@ -207,7 +207,7 @@ void primary_pass(const TerrainScene& scene, const Surface& s, const Camera& cam
 // Ambient occlusion per DEM vertex, only where shade needs it (notes A7): smooth, cheap and
 // independent of the output size and thread count.
 void ambient_pass(const TerrainScene& scene, const Surface& s, const RenderOptions& o,
-                  uint64_t seed, const Image<Vec2>& grid_hit, GBuffer& g) {
+                  uint64_t seed, const Image<Vec2>& grid_hit, GBuffer& g, AmbientCache* cache) {
   std::vector<uint8_t> need(s.position.size(), 0);
   for (size_t i = 0; i < g.flags.size(); ++i) {
     if ((g.flags[i] & (kShade | kSky)) != kShade) continue;
@@ -215,11 +215,13 @@ void ambient_pass(const TerrainScene& scene, const Surface& s, const RenderOptio
     need[s.index(c.i0, c.j0)] = need[s.index(c.i0 + 1, c.j0)] = 1;
     need[s.index(c.i0, c.j0 + 1)] = need[s.index(c.i0 + 1, c.j0 + 1)] = 1;
   }
-  std::vector<float> ao(s.position.size(), 1.0f);
+  std::vector<float> own;
+  if (cache && cache->ao.size() != s.position.size()) cache->ao.assign(s.position.size(), -1.0f);
+  std::vector<float>& ao = cache ? cache->ao : (own = std::vector<float>(s.position.size(), -1.0f));
   tbb::parallel_for(tbb::blocked_range<size_t>(0, need.size(), 1024),
                     [&](const tbb::blocked_range<size_t>& r) {
                       for (size_t v = r.begin(); v < r.end(); ++v)
-                        if (need[v]) ao[v] = vertex_ao(scene, s, v, o, seed);
+                        if (need[v] && ao[v] < 0) ao[v] = vertex_ao(scene, s, v, o, seed);
                     });
   tbb::parallel_for(0, g.height, [&](int y) {
     for (int x = 0; x < g.width; ++x) {
@@ -275,7 +277,8 @@ void water_pass(const TerrainScene& scene, const Surface& s, const Camera& cam, 
 }  // namespace
 
 GBuffer render(const TerrainScene& scene, const Surface& s, const Camera& picture,
-               PixelWindow window, const Light& light, const RenderOptions& o, uint64_t seed) {
+               PixelWindow window, const Light& light, const RenderOptions& o, uint64_t seed,
+               AmbientCache* ambient) {
   PANOMAP_CHECK_EQ(scene.grid_width(), s.width);
   PANOMAP_CHECK_EQ(scene.grid_height(), s.height);
   const Camera cam = window_camera(picture, window);
@@ -286,7 +289,7 @@ GBuffer render(const TerrainScene& scene, const Surface& s, const Camera& pictur
   Image<Vec2> grid_hit(cam.width, cam.height);  // transient: where each pixel met the grid
   const Vec3 L = to_f(light.direction());
   primary_pass(scene, s, cam, L, g, grid_hit);
-  ambient_pass(scene, s, o, seed, grid_hit, g);
+  ambient_pass(scene, s, o, seed, grid_hit, g, ambient);
   water_pass(scene, s, cam, L, o, grid_hit, g);
   scene.check_device("rendering the G-buffer");
   return g;

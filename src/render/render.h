@@ -23,12 +23,19 @@ struct RenderOptions {
   bool normal_channel = true;           // keep the normals (only layer files read them)
 };
 
+// The AO of the DEM vertices computed so far (-1: not yet), kept across the frames of an
+// animation (issue 19): AO depends on the vertex and the seed only, never on the view.
+struct AmbientCache {
+  std::vector<float> ao;
+};
+
 // Primary rays in 4x4 packets, shadow rays, AO per DEM vertex in shade, lowered reflections
 // on water. Randomness (AO directions) is hash(seed, vertex): independent of the threads.
 // `window` is the part of the picture rendered (a tile and its halo, issue 18): its pixels get
 // the very rays, and so the very values, they get in the whole picture.
 GBuffer render(const TerrainScene& scene, const Surface& surface, const Camera& camera,
-               PixelWindow window, const Light& light, const RenderOptions& options, uint64_t seed);
+               PixelWindow window, const Light& light, const RenderOptions& options, uint64_t seed,
+               AmbientCache* ambient = nullptr);
 inline GBuffer render(const TerrainScene& scene, const Surface& surface, const Camera& camera,
                       const Light& light, const RenderOptions& options, uint64_t seed) {
   return render(scene, surface, camera, {0, 0, camera.width, camera.height}, light, options, seed);

@@ -45,6 +45,11 @@ struct ToneCuts {
 // boundary bins; only their members are sorted.
 // classes: the smoothed classes (the G-buffer holds the raw ones).
 ToneCuts tone_cuts(const GBuffer& g, const Image<Class>& classes);
+// The tone of one point of a set (a class, in light or shade) from the cuts.
+inline uint8_t tone_of(const ToneCuts& cuts, Class cls, bool shade, const ToneKey& key) {
+  const auto& c = cuts.cuts[size_t(cls)][shade ? 1 : 0];
+  return key.before(c[0]) ? kLight : key.before(c[1]) ? kMedium : kDark;
+}
 // Each pixel's tone from the cuts: exact thirds when the cuts come from the same G-buffer.
 ToneResult tone(const GBuffer& g, const Image<Class>& classes, const ToneCuts& cuts);
 inline ToneResult tone(const GBuffer& g, const Image<Class>& classes) {

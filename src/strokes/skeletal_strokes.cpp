@@ -68,86 +68,92 @@ std::vector<std::pair<uint32_t, uint32_t>> runs_of(const std::vector<uint8_t>& d
 
 }  // namespace
 
+void add_stroke(const StrokeContext& c, std::vector<Vec2> pos, uint32_t origin, uint64_t key,
+                uint32_t owner, Image<uint32_t>& occupancy, std::vector<uint8_t>& drawn,
+                StrokeSet& out, uint8_t origin_tone) {
+  const StrokeOptions& o = c.options;
+  const uint64_t seed = c.seed;
+  const double w = std::max(
+      1.0, o.widths_px[std::min(o.widths_px.size() - 1,
+                                size_t(hash_float(seed, key, 1) * float(o.widths_px.size())))]);
+  const double fw = std::max(1.0, w - o.overlap_px);
+  const Disc disc{occupancy, float(fw), float(fw / 2), int(std::ceil(float(fw / 2)))};
+  // Occupancy: test the footprint at each point against earlier strokes (a stroke never
+  // blocks itself), drop the specks, then mark what is kept.
+  drawn.assign(pos.size(), 0);
+  for (size_t i = 0; i < pos.size(); ++i) drawn[i] = disc.free(pos[i]);
+  // The extension down the fall line goes on only while its footprints are free (it is
+  // brushwork beyond the pruned path, never a reason to test the whole cap length).
+  if (int(pos.size()) < o.extend_to_px && !pos.empty() && drawn.back()) {
+    Vec2 p = pos.back();
+    int px = int(std::floor(p.x)), py = int(std::floor(p.y));
+    while (int(pos.size()) < o.extend_to_px && advance(c.field, c.g, c.cls, p, px, py) &&
+           disc.free(p)) {
+      pos.push_back(p);
+      drawn.push_back(1);
+    }
+  }
+  drop_specks(drawn, o.min_run_px);
+  for (size_t i = 0; i < pos.size(); ++i) {
+    if (!drawn[i]) continue;
+    disc.each(pos[i], [&](int x, int y) {
+      occupancy(x, y) = owner;
+      return true;
+    });
+    out.footprints.push_back({pos[i].x, pos[i].y, fw <= 1 ? 0.0f : disc.fr, owner});
+  }
+  if (std::find(drawn.begin(), drawn.end(), 1) == drawn.end()) return;
+  const float d01 = c.depth01[origin];
+  const bool shade = c.g.in_shade(origin);
+  // The origin's tone, moved one step lighter or darker for a share of the strokes.
+  const float jitter = hash_float(seed, key, 4);
+  const int step = jitter < o.tone_jitter / 2 ? -1 : jitter < o.tone_jitter ? 1 : 0;
+  const uint8_t t0 = origin_tone != kNoTone ? origin_tone : c.tone[origin];
+  const int tn = std::clamp((t0 == kNoTone ? int(kMedium) : int(t0)) + step, 0, 2);
+  Stroke st;
+  st.id = key;
+  st.cls = c.cls;
+  st.runs = runs_of(drawn);
+  st.path = std::move(pos);
+  st.width = float(w);
+  st.opacity = float(o.opacity);
+  st.brush = uint16_t(
+      std::min(c.brush_count - 1, size_t(hash_float(seed, key, 2) * float(c.brush_count))));
+  st.color = aerial(mix(c.colors.at(shade, tn, d01), c.colors.next_darker(shade, tn, d01),
+                        float(o.darken_max) * hash_float(seed, key, 3)),
+                    d01, c.haze);
+  out.strokes.push_back(std::move(st));
+}
+
 StrokeSet skeletal_strokes(Class cls, const FallLines& lines, const FallField& field,
                            const GBuffer& g, const Image<uint8_t>& tone,
                            const Image<float>& depth01, size_t brush_count, const Palette& colors,
                            const StrokeOptions& o, const Haze& haze, uint64_t seed) {
   StrokeSet out;
   if (brush_count == 0 || o.widths_px.empty()) return out;
+  const StrokeContext c{cls, field, g, tone, depth01, brush_count, colors, o, haze, seed};
   Image<uint32_t> occupancy(lines.width, lines.height, 0);  // owning stroke id, 0 = free
   std::vector<uint8_t> drawn;
   for (size_t k = 0; k < lines.count(); ++k) {
     auto path = lines.path(k);
     if (field.class_at(path[0]) != cls) continue;
-    const uint32_t id = uint32_t(k + 1);            // occupancy owner
-    const uint64_t key = g.picture_index(path[0]);  // random choices, the same in any tile
-    std::vector<Vec2> pos = path_positions(field, g, path);
-    const double w = std::max(
-        1.0, o.widths_px[std::min(o.widths_px.size() - 1,
-                                  size_t(hash_float(seed, key, 1) * float(o.widths_px.size())))]);
-    const double fw = std::max(1.0, w - o.overlap_px);
-    const Disc disc{occupancy, float(fw), float(fw / 2), int(std::ceil(float(fw / 2)))};
-    // Occupancy: test the footprint at each point against earlier strokes (a stroke never
-    // blocks itself), drop the specks, then mark what is kept.
-    drawn.assign(pos.size(), 0);
-    for (size_t i = 0; i < pos.size(); ++i) drawn[i] = disc.free(pos[i]);
-    // The extension down the fall line goes on only while its footprints are free (it is
-    // brushwork beyond the pruned path, never a reason to test the whole cap length).
-    if (int(pos.size()) < o.extend_to_px && !pos.empty() && drawn.back()) {
-      Vec2 p = pos.back();
-      int px = int(std::floor(p.x)), py = int(std::floor(p.y));
-      while (int(pos.size()) < o.extend_to_px && advance(field, g, cls, p, px, py) &&
-             disc.free(p)) {
-        pos.push_back(p);
-        drawn.push_back(1);
-      }
-    }
-    drop_specks(drawn, o.min_run_px);
-    for (size_t i = 0; i < pos.size(); ++i) {
-      if (!drawn[i]) continue;
-      disc.each(pos[i], [&](int x, int y) {
-        occupancy(x, y) = id;
-        return true;
-      });
-      out.footprints.push_back({pos[i].x, pos[i].y, fw <= 1 ? 0.0f : disc.fr, id});
-    }
-    if (std::find(drawn.begin(), drawn.end(), 1) == drawn.end()) continue;
-    const uint32_t origin = path[0];
-    const float d01 = depth01[origin];
-    const bool shade = g.in_shade(origin);
-    // The origin's tone, moved one step lighter or darker for a share of the strokes.
-    const float jitter = hash_float(seed, key, 4);
-    const int step = jitter < o.tone_jitter / 2 ? -1 : jitter < o.tone_jitter ? 1 : 0;
-    const int tn =
-        std::clamp((tone[origin] == kNoTone ? int(kMedium) : int(tone[origin])) + step, 0, 2);
-    Stroke st;
-    st.id = key;
-    st.cls = cls;
-    st.runs = runs_of(drawn);
-    st.path = std::move(pos);
-    st.width = float(w);
-    st.opacity = float(o.opacity);
-    st.brush =
-        uint16_t(std::min(brush_count - 1, size_t(hash_float(seed, key, 2) * float(brush_count))));
-    st.color = aerial(mix(colors.at(shade, tn, d01), colors.next_darker(shade, tn, d01),
-                          float(o.darken_max) * hash_float(seed, key, 3)),
-                      d01, haze);
-    out.strokes.push_back(std::move(st));
+    // Random choices keyed to the origin's picture pixel: the same in any tile.
+    add_stroke(c, path_positions(field, g, path), path[0], g.picture_index(path[0]),
+               uint32_t(k + 1), occupancy, drawn, out);
   }
   return out;
 }
 
-StrokeSet water_strokes(const GBuffer& g, const Image<Class>& classes, const Image<Rgba8>& sky,
-                        const WaterOptions& o, uint64_t seed) {
+WaterTones water_tones(const GBuffer& g, const Image<Class>& classes, const Image<Rgba8>& sky) {
   const int W = g.width, H = g.height;
-  StrokeSet out;
+  WaterTones w;
   // The sky's darkest and lightest colours (2nd and 98th luminance percentiles).
   std::vector<std::pair<float, Rgb>> sk;
   for (size_t i = 0; i < sky.size(); i += 97)
     sk.push_back({luminance(to_rgb(sky[i])), to_rgb(sky[i])});
   std::sort(sk.begin(), sk.end(), [](auto& a, auto& b) { return a.first < b.first; });
-  const Rgb dark = sk.empty() ? Rgb{0.3f, 0.4f, 0.6f} : sk[sk.size() * 2 / 100].second;
-  const Rgb light = sk.empty() ? Rgb{0.9f, 0.9f, 0.9f} : sk[sk.size() * 98 / 100].second;
+  w.dark = sk.empty() ? Rgb{0.3f, 0.4f, 0.6f} : sk[sk.size() * 2 / 100].second;
+  w.light = sk.empty() ? Rgb{0.9f, 0.9f, 0.9f} : sk[sk.size() * 98 / 100].second;
   auto is_water = [&](size_t i) { return g.is_terrain(i) && classes[i] == Class::water; };
   // Water luminance range (2-98 %), from a histogram: luminance lies in [0, 1].
   constexpr int kBins = 1024;
@@ -165,15 +171,30 @@ StrokeSet water_strokes(const GBuffer& g, const Image<Class>& classes, const Ima
         for (size_t k = 0; k < a.size(); ++k) a[k] += b[k];
         return a;
       });
-  const int64_t water_px = std::accumulate(hist.begin(), hist.end(), int64_t{0});
-  if (water_px == 0) return out;
+  w.pixels = std::accumulate(hist.begin(), hist.end(), int64_t{0});
+  if (w.pixels == 0) return w;
   auto percentile = [&](int64_t rank) {
     int64_t seen = 0;
     for (int k = 0; k < kBins; ++k)
       if ((seen += hist[size_t(k)]) > rank) return (float(k) + 0.5f) / float(kBins);
     return 1.0f;
   };
-  const float lo = percentile(water_px * 2 / 100), hi = percentile(water_px * 98 / 100);
+  w.lo = percentile(w.pixels * 2 / 100);
+  w.hi = percentile(w.pixels * 98 / 100);
+  return w;
+}
+
+Rgb WaterTones::at(float lum) const {
+  return mix(dark, light, hi > lo ? clamp01((lum - lo) / (hi - lo)) : 0.5f);
+}
+
+StrokeSet water_strokes(const GBuffer& g, const Image<Class>& classes, const Image<Rgba8>& sky,
+                        const WaterOptions& o, uint64_t seed) {
+  const int W = g.width, H = g.height;
+  StrokeSet out;
+  const WaterTones tones = water_tones(g, classes, sky);
+  if (tones.pixels == 0) return out;
+  auto is_water = [&](size_t i) { return g.is_terrain(i) && classes[i] == Class::water; };
   const int spacing = std::max(2, int(std::lround(o.row_spacing_px)));
   // Rows of strokes, each a run along the row of a random length, then a random gap.
   for (int row = 0; row * spacing < H; ++row) {
@@ -192,7 +213,6 @@ StrokeSet water_strokes(const GBuffer& g, const Image<Class>& classes, const Ima
       const int xe = std::min(W, x + std::max(2, int(len)));
       const int xm = std::min(W - 1, (x + xe) / 2);
       const size_t ci = g.flags.index(xm, y);
-      const float lum = hi > lo ? clamp01((g.luminance[ci] - lo) / (hi - lo)) : 0.5f;
       Stroke st;
       st.id = uint32_t(id);
       st.cls = Class::water;
@@ -201,7 +221,7 @@ StrokeSet water_strokes(const GBuffer& g, const Image<Class>& classes, const Ima
       st.width = float(std::max(1.0, o.width_px));
       st.opacity = float(o.opacity);
       st.taper_px = std::max(1.0f, len * 0.25f);
-      st.color = mix(dark, light, lum);
+      st.color = tones.at(g.luminance[ci]);
       out.strokes.push_back(std::move(st));
       x = xe + gap;
     }

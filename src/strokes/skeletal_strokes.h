@@ -42,6 +42,27 @@ StrokeSet skeletal_strokes(Class cls, const FallLines& lines, const FallField& f
                            const Image<float>& depth01, size_t brush_count, const Palette& colors,
                            const StrokeOptions& options, const Haze& haze, uint64_t seed);
 
+// What one stroke's choices read (skeletal_strokes and, issue 19, seeded_strokes).
+struct StrokeContext {
+  Class cls;
+  const FallField& field;
+  const GBuffer& g;
+  const Image<uint8_t>& tone;
+  const Image<float>& depth01;
+  size_t brush_count;  // > 0
+  const Palette& colors;
+  const StrokeOptions& options;
+  const Haze& haze;
+  uint64_t seed;
+};
+// One stroke along the positions `pos` from the G-buffer pixel `origin`: its footprints tested
+// and marked in `occupancy` as `owner`, the extension, the specks dropped, and (if any of it
+// shows) the stroke appended to `out`, its random choices keyed to `key`. `drawn` is scratch.
+// The colour's tone is the origin pixel's, or `origin_tone` when given (a seed's own).
+void add_stroke(const StrokeContext& c, std::vector<Vec2> pos, uint32_t origin, uint64_t key,
+                uint32_t owner, Image<uint32_t>& occupancy, std::vector<uint8_t>& drawn,
+                StrokeSet& out, uint8_t origin_tone = kNoTone);
+
 struct WaterOptions {
   double row_spacing_px = 10;  // at the reference width
   double min_length_px = 24;
@@ -55,6 +76,15 @@ struct WaterOptions {
 // by the water's normalised base luminance.
 StrokeSet water_strokes(const GBuffer& g, const Image<Class>& classes, const Image<Rgba8>& sky,
                         const WaterOptions& options, uint64_t seed);
+// The water strokes' colours: between the sky's darkest and lightest (2nd and 98th
+// percentiles), by the water's luminance within its own 2-98 % range.
+struct WaterTones {
+  Rgb dark{}, light{};
+  float lo = 0, hi = 1;
+  int64_t pixels = 0;  // water pixels; 0 = no water
+  Rgb at(float luminance) const;
+};
+WaterTones water_tones(const GBuffer& g, const Image<Class>& classes, const Image<Rgba8>& sky);
 
 // Scene keys of the rock or snow strokes (<class>.*, strokes.<class>).
 void declare_keys(Keys& keys, Class cls, StrokeOptions& o, std::vector<std::string>& brushes,

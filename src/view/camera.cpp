@@ -118,6 +118,26 @@ Camera make_camera(const std::vector<Vec3>& points, int width, int height, const
   return c;
 }
 
+Camera orbit_camera(const Camera& still, double heading_deg, double tilt_deg, double fov_deg,
+                    double distance_m) {
+  Camera c = still;
+  c.heading_deg = heading_deg;
+  c.tilt_deg = tilt_deg;
+  const double hd = deg2rad(heading_deg), tl = deg2rad(tilt_deg);
+  c.forward =
+      normalize(Vec3d{std::sin(hd) * std::cos(tl), std::cos(hd) * std::cos(tl), -std::sin(tl)});
+  c.right = normalize(cross(c.forward, Vec3d{0, 0, 1}));
+  c.up = cross(c.right, c.forward);
+  c.distance_m = distance_m;
+  c.eye = c.target - c.forward * distance_m;
+  c.fov_deg = fov_deg;
+  c.focal_px = c.width / 2.0 / std::tan(deg2rad(fov_deg) / 2);
+  const double k = c.focal_px / still.focal_px;
+  c.cx = c.width / 2.0 + (still.cx - still.width / 2.0) * k;
+  c.cy = c.height / 2.0 + (still.cy - still.height / 2.0) * k;
+  return c;
+}
+
 Camera scaled_camera(const Camera& camera, int width, int height) {
   const double sx = double(width) / camera.width;
   Camera c = camera;

@@ -70,6 +70,12 @@ inline Camera window_camera(const Camera& camera, PixelWindow w) {
 // The same view at `scale` times the resolution (a pre-pass or a probe).
 Camera scaled_camera(const Camera& camera, int width, int height);
 
+// The still's view moved (issue 19): the same target, picture and shift of the principal
+// point (as a share of the focal length), seen from another heading, tilt, field of view and
+// distance.
+Camera orbit_camera(const Camera& still, double heading_deg, double tilt_deg, double fov_deg,
+                    double distance_m);
+
 // Builds the camera for an output size; framing comes from the surface's vertices (or from
 // framing_points(), which gives the same view without building the surface).
 Camera make_camera(const Surface& surface, int width, int height, const CameraOptions& options);

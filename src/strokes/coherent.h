@@ -1,0 +1,99 @@
+// Strokes that stay on the terrain (issue 19; the paper's own limit, §6): tree seeds and
+// stroke origins are points on the terrain surface with stable ids, not choices made in each
+// frame's image. Each frame projects them, culls the hidden ones with its depth, and runs the
+// paper's occupancy tests in a fixed order, so the same seed wins the same conflict frame
+// after frame; the trees and strokes are then the still's (Algorithm 2's footprints, §4.3's
+// skeletal strokes along that frame's fall lines), their colour, brush and width keyed to the
+// seed's id.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "render/gbuffer.h"
+#include "shade/tone.h"
+#include "strokes/fall_lines.h"
+#include "strokes/records.h"
+#include "strokes/skeletal_strokes.h"
+#include "strokes/trees.h"
+#include "terrain/surface.h"
+#include "view/camera.h"
+
+namespace panomap {
+
+// A surface seed seen in a frame.
+struct SeenSeed {
+  Vec2 pos;        // image position, pixels (pixel centres at +0.5)
+  uint32_t pixel;  // G-buffer pixel under it
+  uint64_t id;     // stable: the DEM cell and the seed's rank in it
+  Vec3 world;      // the point on the surface
+  float distance;  // from the eye, metres
+  Class cls;       // of its nearest DEM vertex: the seed's own, whatever pixel it falls in
+};
+
+// A seed's light or shade and tone from the G-buffer bilinear at its own position (over the
+// neighbours on the same surface; shade where they mostly are), and the cuts: a seed that
+// moves across pixels keeps its colour unless it crosses a cut or a shadow's edge itself,
+// where the pixel's tone would flip with the pixel.
+struct SeedTone {
+  uint8_t tone = kMedium;
+  bool shade = false;
+};
+SeedTone seed_tone(const SeenSeed& s, const GBuffer& g, const ToneCuts& cuts);
+
+// The seeds painted in the last frame, each with the light or shade and tone it was painted
+// in: under the same light a seed keeps them, as a point of the terrain does (a seed that
+// moves across pixels would otherwise flip at shadow edges and cuts with the pixel grid).
+struct SeedLooks {
+  std::vector<std::pair<uint64_t, SeedTone>> looks;  // sorted by id
+  std::vector<uint64_t> ids() const;
+  const SeedTone* find(uint64_t id) const;
+  void sort();
+};
+
+// The seeds a frame sees, highest priority first. Each DEM cell holds a sequence of points
+// (a low-discrepancy sequence from a per-cell offset); a frame takes as many of them as the
+// cell's projected area times `per_px`, so the density follows the frame's pixel footprint
+// while a seed, once taken, keeps its place. Priority is the rank within the cell first: a
+// seed added as the camera comes closer only fills gaps, never displaces one seen before.
+// Hidden seeds (farther than the G-buffer's depth, by its continuity rule) are left out.
+std::vector<SeenSeed> seen_seeds(const Surface& surface, const Camera& camera, const GBuffer& g,
+                                 double per_px, uint64_t seed);
+
+// The seeds that won in the previous frame go first, in their order, then the others: a seed
+// keeps its tree or stroke until its own conflicts change, and a conflict that flips does not
+// cascade down the order. `previous` holds sorted ids; with the previous frame's own winners
+// the order gives that frame's set again, so a still camera repeats its frame exactly.
+std::vector<SeenSeed> winners_first(const std::vector<SeenSeed>& seeds,
+                                    const std::vector<uint64_t>& previous);
+
+// Algorithm 2's occupancy on seeds, in continuous image coordinates: in priority order
+// (winners_first of `previous`, the last frame's trees), a seed whose own class is a forest
+// and that lies in no earlier tree's footprint (tree_footprint_ry) becomes a tree. Between two
+// of the last frame's trees the footprint is taken `keep` times as large (hysteresis): a tree
+// that stood goes only when its neighbour has come clearly closer, not when a conflict wavers
+// at the edge. A tree keeps the look it had (`previous`); its id keys its brush and colour
+// (tree_records).
+std::vector<TreeSeed> seeded_trees(const std::vector<SeenSeed>& seeds, const SeedLooks& previous,
+                                   const GBuffer& g, const ToneCuts& cuts,
+                                   const Image<float>& depth01, const TreeOptions& options,
+                                   float keep = 0.8f);
+
+// Cliff or snow strokes from seeds (§4.3): from each seed of the class, in priority order
+// (winners_first of `previous`), the fall line of this frame's field is traced to `cap_px`;
+// occupancy, specks and colours as in skeletal_strokes, keyed to the seed's id. `painted`
+// gets the strokes' seeds and looks.
+StrokeSet seeded_strokes(Class cls, const std::vector<SeenSeed>& seeds, const SeedLooks& previous,
+                         SeedLooks& painted, const FallField& field, const GBuffer& g,
+                         const Image<uint8_t>& tone, const ToneCuts& cuts,
+                         const Image<float>& depth01, size_t brush_count, const Palette& colors,
+                         const StrokeOptions& options, const Haze& haze, uint64_t seed, int cap_px);
+
+// Water strokes from seeds (§4.3 "Water"): from each water seed, in priority order
+// (winners_first of `previous`), a horizontal dash of the still's lengths centred on it, kept
+// when no earlier dash lies within half a row spacing above or below along its length. Colour
+// from the water's luminance there (water_tones); length keyed to the seed's id.
+StrokeSet seeded_water(const std::vector<SeenSeed>& seeds, const std::vector<uint64_t>& previous,
+                       const GBuffer& g, const WaterTones& tones, const WaterOptions& options,
+                       uint64_t seed);
+
+}  // namespace panomap
