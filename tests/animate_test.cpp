@@ -145,5 +145,26 @@ TEST(Animate, BadPathFilesGetOneLineAndExit2) {
   EXPECT_EQ(slurp(dem), before) << "the DEM is never overwritten";
 }
 
+// render --coherent: a still painted as a fly-through's frame, from seeds on the surface.
+TEST(Animate, AStillRenderCanPaintFromSurfaceSeeds) {
+  const std::string dir = fresh_dir("animate_coherent_still");
+  const std::string in = "render " + kRainier + " --size 640x400 --quiet";
+  ASSERT_EQ(run(in + " -o " + dir + "/image.png").code, 0);
+  ASSERT_EQ(
+      run(in + " --coherent --threads 1 --stats " + dir + "/c.json -o " + dir + "/c1.png").code, 0);
+  ASSERT_EQ(run(in + " --coherent --threads 2 -o " + dir + "/c2.png").code, 0);
+  EXPECT_EQ(slurp(dir + "/c1.png"), slurp(dir + "/c2.png"));
+  EXPECT_NE(slurp(dir + "/c1.png"), slurp(dir + "/image.png"));
+  const nlohmann::json j = stats(dir + "/c.json");
+  EXPECT_GT(j["trees"]["count"].get<int>(), 1000);
+  EXPECT_GT(j["strokes"]["rock"]["count"].get<int>(), 50);
+  EXPECT_GT(j["strokes"]["rock"]["coverage"].get<double>(), 0.3);
+  EXPECT_GT(j["strokes"]["snow"]["count"].get<int>(), 5);
+  const CliRun tiled = run(in + " --coherent --tile-size 256 -o " + dir + "/t.png");
+  EXPECT_EQ(tiled.code, 2);
+  ASSERT_EQ(tiled.err.size(), 1u);
+  EXPECT_NE(tiled.err[0].find("--coherent"), std::string::npos) << tiled.err[0];
+}
+
 }  // namespace
 }  // namespace panomap

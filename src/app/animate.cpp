@@ -34,10 +34,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Surface seeds per picture pixel: enough that the occupancy tests, not the seeds, set the
-// density of trees and strokes (a tree's footprint is several pixels even at 1280 px).
-constexpr double kSeedsPerPx = 0.6;
-
 // What every frame shares.
 struct Shot {
   const TerrainScene& scene;
@@ -113,7 +109,7 @@ FrameView paint_frame(const Shot& shot, const Camera& cam, const Light& light, c
   paint.sky = sky_layer(g, cam, c.base.sky, horizon_row(skyline(g)), false, {}, nullptr);
   Strokes st;
   if (shot.coherent) {
-    const std::vector<SeenSeed> seeds = seen_seeds(shot.surface, cam, g, kSeedsPerPx, c.seed);
+    const std::vector<SeenSeed> seeds = seen_seeds(shot.surface, cam, g, kSeedsPerPixel, c.seed);
     st = seeded_layers(g, field, classes, tones, depth01, shot.stats.tone_cuts, light, seeds,
                        paint.sky, shot.brushes, c, winners);
   } else {

@@ -116,7 +116,7 @@ struct Flags {
   std::vector<std::string> sets, labels;
   // Numbers are kept as text and parsed strictly (whole, finite, in range, no overflow).
   std::string seed, threads, dem_max, pixel_size, max_memory, nodata, print, dpi, tile_size;
-  bool quiet = false, preview = false;
+  bool quiet = false, preview = false, coherent = false;
   std::string plan, tile;  // render --plan PLAN --tile K
 };
 
@@ -194,6 +194,7 @@ RenderRequest make_request(const Flags& f, bool for_render) {
   // 0 is all cores; more than 1024 threads is a typo, not a machine.
   if (!f.threads.empty()) rq.threads = whole_flag("--threads", f.threads, 0, 1024);
   rq.quiet = f.quiet;
+  rq.coherent = f.coherent;
   if (for_render) {
     rq.output = f.output;
     rq.layers_dir = f.layers;
@@ -243,6 +244,9 @@ CLI::App* add_render(CLI::App& app, Flags& f, const char* name = "render",
                      "paint in tiles of N pixels (default: only when the picture would not fit "
                      "in memory); .png or .tif");
   render->add_flag("--preview", f.preview, "a quick 1280x720 painting of the same scene");
+  if (!plan)
+    render->add_flag("--coherent", f.coherent,
+                     "trees and strokes from seeds on the terrain, as animate paints them");
   render->add_option(
       "--print", f.print,
       "paper size WIDTHxHEIGHT in cm, mm or in (e.g. 50x35cm): sets --size at --dpi");

@@ -182,6 +182,7 @@ Strokes seeded_layers(const GBuffer& g, const FallField& field, const Image<Clas
       for (auto& [id, look] : l->looks) look = {kNoTone, false};
   winners.light = light;
   Strokes st;
+  st.brushes = brushes;
   auto ids = [](const auto& records) {
     std::vector<uint64_t> v;
     for (const auto& r : records) v.push_back(r.id);
@@ -209,6 +210,7 @@ Strokes seeded_layers(const GBuffer& g, const FallField& field, const Image<Clas
                     set.strokes.size(),
                     0,
                     mean_visible_length_px(set.strokes)};
+    out.coverage = coverage(out.layer, class_mask(g.flags, classes, k));
     out.records = std::move(set.strokes);
     return out;
   };

@@ -103,7 +103,7 @@ Strokes stroke_layers(GBuffer& g, const FallField& field, const Image<Class>& cl
                       const Camera& camera, const Config& c, Progress& progress);
 // The same layers from surface seeds (issue 19: strokes that stay on the terrain): trees and
 // cliff and snow strokes from the seeds the frame sees, in their fixed order; no fall lines
-// are traced but the strokes' own. Coverage is left 0.
+// are traced but the strokes' own.
 // `winners` holds the previous frame's trees and rock and snow strokes (their sorted ids), which
 // go first (winners_first), and is replaced by this frame's.
 struct SeedWinners {

@@ -96,6 +96,7 @@ std::string untileable(const RenderRequest& rq) {
   if (rq.output.empty()) return "it needs -o FILE.png or FILE.tif";
   if (!rq.color_target.empty() || !rq.config.transfer_target.empty())
     return "a colour transfer needs the whole picture";
+  if (rq.coherent) return "--coherent paints untiled";
   return {};
 }
 
@@ -290,9 +291,19 @@ Report render_painting(const RenderRequest& rq) {
   progress.stage("base");
   if (layers)
     write_gbuffer_layers(rq.layers_dir, g, std::move(g.normal), classes, tones.tone, depth01);
-  std::vector<Stroke> water = water_strokes(g, classes, paint.sky, c.water, c.seed).strokes;
-  Strokes st = stroke_layers(g, field, classes, tones, depth01, stats.elevation, std::move(water),
-                             s.camera, c, progress);
+  Strokes st;
+  if (rq.coherent) {  // seeds on the surface, as a fly-through paints them (issue 19)
+    SeedWinners first;
+    st = seeded_layers(g, field, classes, tones, depth01, stats.tone_cuts, s.light.light,
+                       seen_seeds(s.surface, s.camera, g, kSeedsPerPixel, c.seed), paint.sky,
+                       load_style_brushes(c), c, first);
+    st.forest = forest_stats(st.seeds, g, classes, s.camera.focal_px, c.seed);
+    progress.stage("strokes");
+  } else {
+    std::vector<Stroke> water = water_strokes(g, classes, paint.sky, c.water, c.seed).strokes;
+    st = stroke_layers(g, field, classes, tones, depth01, stats.elevation, std::move(water),
+                       s.camera, c, progress);
+  }
   paint.trees = std::move(st.trees);
   paint.rock = std::move(st.rock.layer);
   paint.snow = std::move(st.snow.layer);

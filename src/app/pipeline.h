@@ -27,6 +27,9 @@ struct RenderRequest {
   int tile_size = 0;                // --tile-size: paint in tiles of this size; 0 = only when
                                     // the untiled render would not fit in memory (issue 18)
   double dpi = 0;                   // --dpi / --print: the painting's resolution, written into it
+  // --coherent: trees and strokes from seeds on the terrain surface, as a fly-through paints
+  // them (issue 19), instead of the paper's image-space placement.
+  bool coherent = false;
   bool quiet = false;
 };
 

@@ -20,6 +20,10 @@
 
 namespace panomap {
 
+// Surface seeds a frame takes per picture pixel of terrain: enough that the occupancy tests,
+// not the seeds, set the density of trees and strokes.
+constexpr double kSeedsPerPixel = 0.6;
+
 // A surface seed seen in a frame.
 struct SeenSeed {
   Vec2 pos;        // image position, pixels (pixel centres at +0.5)
