@@ -64,14 +64,9 @@ Image<Rgba8> compose(PaintLayers& paint, bool keep_layers) {
   return out;
 }
 
-// Cliff or snow strokes (§4.3): records along the fall lines, then painted.
-StrokeLayer cliff_or_snow(Class k, const FallLines& lines, const FallField& field, const GBuffer& g,
-                          const Image<Class>& classes, const ToneResult& tones,
-                          const Image<float>& depth01, const Brushes& brushes, const Config& c) {
-  const std::vector<Brush>& b = brushes[size_t(k)];
-  StrokeSet set = skeletal_strokes(k, lines, field, g, tones.tone, depth01, b.size(),
-                                   c.stroke_colors[size_t(k)], k == Class::rock ? c.rock : c.snow,
-                                   c.base.haze(), c.seed);
+// A cliff or snow stroke set painted with its class's brushes, and what the report says of it.
+StrokeLayer cliff_layer(Class k, StrokeSet set, const std::vector<Brush>& b, const GBuffer& g,
+                        const Image<Class>& classes) {
   StrokeLayer out{paint_strokes(set.strokes, b, g.width, g.height),
                   {},
                   set.strokes.size(),
@@ -80,6 +75,17 @@ StrokeLayer cliff_or_snow(Class k, const FallLines& lines, const FallField& fiel
   out.coverage = coverage(out.layer, class_mask(g.flags, classes, k));
   out.records = std::move(set.strokes);
   return out;
+}
+
+// Cliff or snow strokes (§4.3): records along the fall lines, then painted.
+StrokeLayer cliff_or_snow(Class k, const FallLines& lines, const FallField& field, const GBuffer& g,
+                          const Image<Class>& classes, const ToneResult& tones,
+                          const Image<float>& depth01, const Brushes& brushes, const Config& c) {
+  const std::vector<Brush>& b = brushes[size_t(k)];
+  StrokeSet set = skeletal_strokes(k, lines, field, g, tones.tone, depth01, b.size(),
+                                   c.stroke_colors[size_t(k)], k == Class::rock ? c.rock : c.snow,
+                                   c.base.haze(), c.seed);
+  return cliff_layer(k, std::move(set), b, g, classes);
 }
 
 // Water strokes (§4.3), clipped to the water.
@@ -205,14 +211,7 @@ Strokes seeded_layers(const GBuffer& g, const FallField& field, const Image<Clas
                        c.stroke_colors[size_t(k)], k == Class::rock ? c.rock : c.snow,
                        c.base.haze(), c.seed, c.cliff_length_px);
     won = std::move(painted);
-    StrokeLayer out{paint_strokes(set.strokes, b, g.width, g.height),
-                    {},
-                    set.strokes.size(),
-                    0,
-                    mean_visible_length_px(set.strokes)};
-    out.coverage = coverage(out.layer, class_mask(g.flags, classes, k));
-    out.records = std::move(set.strokes);
-    return out;
+    return cliff_layer(k, std::move(set), b, g, classes);
   };
   tbb::parallel_invoke([&] { st.rock = cliffs(Class::rock); },
                        [&] { st.snow = cliffs(Class::snow); });

@@ -37,7 +37,7 @@ PaintingTally::Layer layer_tally(const StrokeLayer& l, const GBuffer& g,
     ++t.count;
     if (st.runs.empty()) continue;
     ++t.visible;
-    t.visible_length_px += mean_visible_length_px({st});
+    t.visible_length_px += visible_length_px(st);
   }
   for (int y = own.y0; y < own.y1(); ++y)
     for (size_t i = g.flags.index(own.x0, y), e = i + size_t(own.width); i < e; ++i)

@@ -229,16 +229,20 @@ StrokeSet water_strokes(const GBuffer& g, const Image<Class>& classes, const Ima
   return out;
 }
 
+double visible_length_px(const Stroke& st) {
+  double len = 0;
+  for (auto [first, last] : st.runs)
+    for (uint32_t k = first + 1; k < last && k < st.path.size(); ++k)
+      len += std::hypot(st.path[k].x - st.path[k - 1].x, st.path[k].y - st.path[k - 1].y);
+  return len;
+}
+
 double mean_visible_length_px(const std::vector<Stroke>& strokes) {
   double total = 0;
   int64_t n = 0;
   for (const Stroke& st : strokes) {
-    double len = 0;
-    for (auto [first, last] : st.runs)
-      for (uint32_t k = first + 1; k < last && k < st.path.size(); ++k)
-        len += std::hypot(st.path[k].x - st.path[k - 1].x, st.path[k].y - st.path[k - 1].y);
     if (st.runs.empty()) continue;
-    total += len;
+    total += visible_length_px(st);
     ++n;
   }
   return n ? total / double(n) : 0;

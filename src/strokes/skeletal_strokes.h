@@ -36,6 +36,8 @@ struct StrokeOptions {
 // runs' lengths over the strokes with any (issue "Brushwork that reads": long strokes read as
 // strokes, specks do not). 0 without strokes.
 double mean_visible_length_px(const std::vector<Stroke>& strokes);
+// The length of one stroke's visible runs, pixels along its path.
+double visible_length_px(const Stroke& stroke);
 
 StrokeSet skeletal_strokes(Class cls, const FallLines& lines, const FallField& field,
                            const GBuffer& g, const Image<uint8_t>& tone,
