@@ -6,7 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
+#include <utility>
 
 #include "core/check.h"
 
@@ -312,87 +312,98 @@ Task trace_block(const FallField& f, const GBuffer& g, const Image<float>& eleva
   return t;
 }
 
-// A path is a chain of task paths, joined across block seams.
-struct Ref {
-  uint32_t task, path;
-};
-struct Chain {
-  std::vector<Ref> parts;
-  uint32_t len = 0, exit = kNone;
-  bool consumed = false;
+// A path is a chain of task paths, joined across block seams: a list through `next`, held in
+// flat arrays indexed by the task paths in (class, block, path) order (no allocation per path).
+struct Chains {
+  std::vector<size_t> base;  // task ti's paths are base[ti] .. base[ti + 1)
+  std::vector<uint32_t> task, len, exit, next, tail;
+  std::vector<uint8_t> consumed;
 };
 
 // Seam joining, in a fixed order (class, block, path): a path that left its block is joined
 // to the path that starts where it would have stepped, when the joined length fits the cap.
-std::vector<Chain> join_seams(const std::vector<Task>& tasks, const std::vector<Class>& classes,
-                              const std::vector<Block>& blocks, int W, const FallLineOptions& o) {
+Chains join_seams(const std::vector<Task>& tasks, const std::vector<Class>& classes,
+                  const std::vector<Block>& blocks, int W, const FallLineOptions& o) {
   const size_t nblocks = blocks.size();
-  std::vector<size_t> base(tasks.size() + 1, 0);
-  for (size_t ti = 0; ti < tasks.size(); ++ti) base[ti + 1] = base[ti] + tasks[ti].len.size();
-  std::vector<Chain> chains(base.back());
-  std::unordered_map<uint32_t, uint32_t> seam_origin;  // origin pixel -> chain, near seams
+  Chains c;
+  c.base.assign(tasks.size() + 1, 0);
+  for (size_t ti = 0; ti < tasks.size(); ++ti) c.base[ti + 1] = c.base[ti] + tasks[ti].len.size();
+  const size_t n = c.base.back();
+  c.task.resize(n);
+  c.len.resize(n);
+  c.exit.resize(n);
+  c.next.assign(n, kNone);
+  c.tail.resize(n);
+  c.consumed.assign(n, 0);
+  // Origin pixel -> path, for the origins on a block's edge (a pixel starts one path at most).
+  std::vector<std::pair<uint32_t, uint32_t>> seam_origin;
   for (size_t ti = 0; ti < tasks.size(); ++ti) {
     const Task& t = tasks[ti];
     const Block& bl = blocks[ti % nblocks];
     for (size_t k = 0; k < t.len.size(); ++k) {
-      Chain& c = chains[base[ti] + k];
-      c.parts.push_back({uint32_t(ti), uint32_t(k)});
-      c.len = t.len[k];
-      c.exit = t.exit[k];
+      const uint32_t i = uint32_t(c.base[ti] + k);
+      c.task[i] = uint32_t(ti);
+      c.len[i] = t.len[k];
+      c.exit[i] = t.exit[k];
+      c.tail[i] = i;
       const uint32_t origin = t.pixels[t.start[k]];
       if (bl.on_edge(int(origin % uint32_t(W)), int(origin / uint32_t(W))))
-        seam_origin.emplace(origin, uint32_t(base[ti] + k));
+        seam_origin.emplace_back(origin, i);
     }
   }
+  std::sort(seam_origin.begin(), seam_origin.end());
+  auto starting_at = [&](uint32_t pixel) {
+    auto it = std::lower_bound(seam_origin.begin(), seam_origin.end(),
+                               std::pair<uint32_t, uint32_t>{pixel, 0});
+    return it != seam_origin.end() && it->first == pixel ? it->second : kNone;
+  };
   for (size_t ci = 0; ci < classes.size(); ++ci) {
     const uint32_t cap = uint32_t(o.max_length[size_t(classes[ci])]);
-    for (size_t ti = ci * nblocks; ti < (ci + 1) * nblocks; ++ti)
-      for (size_t k = 0; k < tasks[ti].len.size(); ++k) {
-        Chain& c = chains[base[ti] + k];
-        while (!c.consumed && c.exit != kNone) {
-          auto it = seam_origin.find(c.exit);
-          if (it == seam_origin.end()) break;
-          Chain& d = chains[it->second];
-          if (&d == &c || d.consumed || c.len + d.len > cap) break;
-          c.parts.insert(c.parts.end(), d.parts.begin(), d.parts.end());
-          c.len += d.len;
-          c.exit = d.exit;
-          d.consumed = true;
-          d.parts.clear();
-        }
+    for (size_t i = c.base[ci * nblocks]; i < c.base[(ci + 1) * nblocks]; ++i)
+      while (!c.consumed[i] && c.exit[i] != kNone) {
+        const uint32_t d = starting_at(c.exit[i]);
+        if (d == kNone || d == i || c.consumed[d] || c.len[i] + c.len[d] > cap) break;
+        c.next[c.tail[i]] = d;
+        c.tail[i] = c.tail[d];
+        c.len[i] += c.len[d];
+        c.exit[i] = c.exit[d];
+        c.consumed[d] = 1;
       }
   }
-  return chains;
+  return c;
 }
 
 // The chains as one flat pixel list, by a counting sort on length: longest first, ties in
-// (class, block, path) order.
-void longest_first(const std::vector<Chain>& chains, const std::vector<Task>& tasks,
-                   FallLines& out) {
-  size_t max_len = 0, total = 0, paths = 0;
-  for (const Chain& c : chains)
-    if (!c.consumed) {
-      max_len = std::max(max_len, size_t(c.len));
-      total += c.len;
+// (class, block, path) order. The pixels are copied in parallel, each path to its own offset.
+void longest_first(const Chains& c, const std::vector<Task>& tasks, FallLines& out) {
+  const uint32_t n = uint32_t(c.len.size());
+  size_t max_len = 0, paths = 0;
+  for (uint32_t i = 0; i < n; ++i)
+    if (!c.consumed[i]) {
+      max_len = std::max(max_len, size_t(c.len[i]));
       ++paths;
     }
   std::vector<uint32_t> slot_start(max_len + 2, 0);
-  for (const Chain& c : chains)
-    if (!c.consumed) slot_start[max_len - c.len + 1]++;
+  for (uint32_t i = 0; i < n; ++i)
+    if (!c.consumed[i]) slot_start[max_len - c.len[i] + 1]++;
   for (size_t k = 0; k + 1 < slot_start.size(); ++k) slot_start[k + 1] += slot_start[k];
   std::vector<uint32_t> sorted(paths);
-  for (uint32_t i = 0; i < chains.size(); ++i)
-    if (!chains[i].consumed) sorted[slot_start[max_len - chains[i].len]++] = i;
-  out.pixels.reserve(total);
-  out.offset.reserve(paths + 1);
-  for (uint32_t i : sorted) {
-    for (const Ref& r : chains[i].parts) {
-      const Task& t = tasks[r.task];
-      out.pixels.insert(out.pixels.end(), t.pixels.begin() + t.start[r.path],
-                        t.pixels.begin() + t.start[r.path] + t.len[r.path]);
+  for (uint32_t i = 0; i < n; ++i)
+    if (!c.consumed[i]) sorted[slot_start[max_len - c.len[i]]++] = i;
+  out.offset.resize(paths + 1);
+  out.offset[0] = 0;
+  for (size_t j = 0; j < paths; ++j) out.offset[j + 1] = out.offset[j] + c.len[sorted[j]];
+  out.pixels.resize(out.offset.back());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, paths), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t j = r.begin(); j < r.end(); ++j) {
+      uint32_t* dst = out.pixels.data() + out.offset[j];
+      for (uint32_t i = sorted[j]; i != kNone; i = c.next[i]) {
+        const Task& t = tasks[c.task[i]];
+        const size_t k = i - c.base[c.task[i]];
+        dst = std::copy_n(t.pixels.begin() + t.start[k], t.len[k], dst);
+      }
     }
-    out.offset.push_back(uint32_t(out.pixels.size()));
-  }
+  });
 }
 
 }  // namespace
