@@ -44,6 +44,14 @@ struct Shot {
   bool coherent;
 };
 
+// A fly-through's frame is the product at its own size: trees at least kMinTreePx wide, so a
+// moving forest stays trees instead of shimmering pixel noise (issue 19), unless the scene says.
+constexpr double kMinTreePx = 4;
+Config animation_config(Config c) {
+  if (!c.trees.min_width_px) c.trees.min_width_px = kMinTreePx;
+  return c;
+}
+
 // A [1 2 1]^2 / 16 filter over the base's terrain (sky left as it is): the base's hard
 // class and tone edges fall on whole pixels, and from frame to frame they would step by a pixel
 // where the terrain moves by a fraction; softened by half a pixel they move with it.
@@ -237,7 +245,7 @@ Report animate(const AnimateRequest& a) {
   const std::string ffmpeg = find_ffmpeg();
   check_request(a, ffmpeg);
   Progress progress(rq.quiet);
-  const Config c = at_output_size(rq.config);
+  const Config c = at_output_size(animation_config(rq.config));
   Prepared s = prepare(rq, progress);
   const std::vector<double> times = frame_times(path);
   // The automatic light is the middle frame's, chosen once.

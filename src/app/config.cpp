@@ -175,6 +175,7 @@ Config at_output_size(Config c) {
   PixelScaler scaler(c.width / kReferenceWidth);
   registry::declare_all(scaler, c);
   c.water.max_length_px = std::max(c.water.min_length_px, c.water.max_length_px);
+  c.trees = at_least_wide(c.trees);
   // Strokes go on down the fall line to the cap.
   for (StrokeOptions* o : {&c.rock, &c.snow}) o->extend_to_px = c.cliff_length_px;
   return c;

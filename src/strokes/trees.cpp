@@ -220,6 +220,15 @@ std::vector<uint32_t> jittered_tree_pixels(const GBuffer& g, const Image<Class>&
   return out;
 }
 
+TreeOptions at_least_wide(TreeOptions o) {
+  if (!o.min_width_px || o.brush_width_px >= *o.min_width_px || o.brush_width_px <= 0) return o;
+  const double k = *o.min_width_px / o.brush_width_px;
+  o.brush_width_px *= k;
+  o.pad_px *= k;
+  o.spacing_px *= k;
+  return o;
+}
+
 void declare_keys(Keys& keys, TreeOptions& o,
                   std::array<std::vector<std::string>, kClassCount>& brushes,
                   std::array<Palette, kClassCount>& colors) {
@@ -234,6 +243,10 @@ void declare_keys(Keys& keys, TreeOptions& o,
             "texel-size perspective factor: scale of the farthest trees");
   keys.real("trees.darken_max", o.darken_max, 0, 1, "", "4.3",
             "random blend towards the next darker colour (paper: 0-30 %)");
+  keys.real_auto(
+      "trees.min_width_px", o.min_width_px, 1, 100, "px", "-",
+      "the narrowest a foreground tree is drawn, in output pixels, however small the "
+      "picture: brush, padding and spacing grow together; auto = as scaled (animate: 4)");
   keys.real("trees.footprint_min_facing", o.footprint_min_facing, 0.05, 1, "", "4.3",
             "a tree's footprint is foreshortened by the facing, down to this, so the forest is "
             "even on the surface (1: an image-space disc)");

@@ -1,6 +1,7 @@
 // Forest textures (paper §4.3 "Forest textures", Algorithm 2, Fig. 15).
 #pragma once
 #include <array>
+#include <optional>
 #include <vector>
 
 #include "core/keys.h"
@@ -21,7 +22,15 @@ struct TreeOptions {
   // the surface's facing (down to this): trees stand closer there in the picture, so the forest
   // is even on the surface (Fig. 15), not in the image.
   double footprint_min_facing = 0.5;
+  // The narrowest a foreground tree is drawn, in output pixels, however small the picture:
+  // below it the brush, padding and spacing grow together (at_least_wide). Unset: as scaled.
+  std::optional<double> min_width_px;
 };
+
+// Options whose foreground brush is at least `min_width_px` wide: brush, padding and spacing
+// scaled by one factor, so the forest keeps its proportions with fewer, larger trees. A tree
+// two pixels wide is pixel noise, which in a fly-through shimmers as the camera moves.
+TreeOptions at_least_wide(TreeOptions o);
 
 struct TreeSeed {
   float x = 0, y = 0;  // pixel position (the seed pixel's centre)

@@ -190,4 +190,23 @@ TEST(TreeSeeds, DensityCvBeatsJitteredSampling) {
   EXPECT_LT(ours, 0.9 * jit) << ours << " vs " << jit;  // issue "Brushwork": <= 0.9 of jitter
 }
 
+// A minimum width grows the brush, its padding and the spacing by one factor, so the forest
+// keeps its proportions; it leaves trees that are wide enough, and options without one, alone.
+TEST(TreeOptions, AMinimumWidthGrowsTheForestTogether) {
+  TreeOptions o;
+  o.brush_width_px = 2;
+  o.pad_px = 0.75;
+  o.spacing_px = 2.25;
+  EXPECT_EQ(at_least_wide(o).brush_width_px, 2);  // unset: as scaled
+  o.min_width_px = 5;
+  const TreeOptions w = at_least_wide(o);
+  EXPECT_DOUBLE_EQ(w.brush_width_px, 5);
+  EXPECT_DOUBLE_EQ(w.pad_px, 0.75 * 2.5);
+  EXPECT_DOUBLE_EQ(w.spacing_px, 2.25 * 2.5);
+  EXPECT_DOUBLE_EQ(w.perspective, o.perspective);
+  o.min_width_px = 1.5;  // already wider
+  EXPECT_DOUBLE_EQ(at_least_wide(o).brush_width_px, 2);
+  EXPECT_DOUBLE_EQ(at_least_wide(o).spacing_px, 2.25);
+}
+
 }  // namespace panomap
