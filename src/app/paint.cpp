@@ -160,7 +160,6 @@ Strokes stroke_layers(GBuffer& g, const FallField& field, const Image<Class>& cl
   st.tree_records = tree_records(st.seeds, depth01, brush_counts(brushes), c.stroke_colors, c.trees,
                                  c.base.haze(), c.seed);
   st.trees = paint_trees(st.tree_records, brushes, g.width, g.height);
-  st.forest = forest_stats(st.seeds, g, classes, camera.focal_px, c.seed);
   progress.stage("trees");
   tbb::parallel_invoke(  // own layers and occupancy: they run side by side
       [&] {

@@ -297,12 +297,16 @@ Report render_painting(const RenderRequest& rq) {
     st = seeded_layers(g, field, classes, tones, depth01, stats.tone_cuts, s.light.light,
                        seen_seeds(s.surface, s.camera, g, kSeedsPerPixel, c.seed), paint.sky,
                        load_style_brushes(c), c, first);
-    st.forest = forest_stats(st.seeds, g, classes, s.camera.focal_px, c.seed);
     progress.stage("strokes");
   } else {
     std::vector<Stroke> water = water_strokes(g, classes, paint.sky, c.water, c.seed).strokes;
     st = stroke_layers(g, field, classes, tones, depth01, stats.elevation, std::move(water),
                        s.camera, c, progress);
+  }
+  // Forest evenness against jitter (Fig. 15) is a figure for the report only.
+  if (!rq.stats_path.empty()) {
+    st.forest = forest_stats(st.seeds, g, classes, s.camera.focal_px, c.seed);
+    progress.stage("forest_stats");
   }
   paint.trees = std::move(st.trees);
   paint.rock = std::move(st.rock.layer);

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <numeric>
 
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
 #include "core/hash.h"
 
 namespace panomap {
@@ -58,21 +61,22 @@ std::vector<Tree> tree_records(const std::vector<TreeSeed>& seeds, const Image<f
                                const std::array<Palette, kClassCount>& colors, const TreeOptions& o,
                                const Haze& haze, uint64_t seed) {
   // Back to front: far trees first, so near ones overlap them (texel occlusion, principle 3).
-  std::vector<uint32_t> order(seeds.size());
-  std::iota(order.begin(), order.end(), 0u);
-  std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+  // Ids are unique, so the order is total and a parallel sort gives the one answer.
+  std::vector<uint32_t> order;
+  order.reserve(seeds.size());
+  for (uint32_t k = 0; k < uint32_t(seeds.size()); ++k)
+    if (brush_counts[size_t(seeds[k].cls)] > 0) order.push_back(k);
+  tbb::parallel_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
     if (seeds[a].distance != seeds[b].distance) return seeds[a].distance > seeds[b].distance;
     return seeds[a].id < seeds[b].id;
   });
-  std::vector<Tree> trees;
-  trees.reserve(order.size());
-  for (uint32_t k : order) {
-    const TreeSeed& t = seeds[k];
+  std::vector<Tree> trees(order.size());
+  tbb::parallel_for(size_t(0), order.size(), [&](size_t r) {
+    const TreeSeed& t = seeds[order[r]];
     const size_t n = brush_counts[size_t(t.cls)];
-    if (n == 0) continue;
     const float d01 = depth01[depth01.index(int(t.x), int(t.y))];
     const Palette& pal = colors[size_t(t.cls)];
-    Tree tree;
+    Tree& tree = trees[r];
     tree.id = t.id;
     tree.x = t.x;
     tree.y = t.y;
@@ -85,8 +89,7 @@ std::vector<Tree> tree_records(const std::vector<TreeSeed>& seeds, const Image<f
                             float(o.darken_max) * hash_float(seed, t.id, 2)),
                         d01, haze) -
                  tree.lift;
-    trees.push_back(tree);
-  }
+  });
   return trees;
 }
 
