@@ -46,7 +46,7 @@ struct Shot {
 
 // A fly-through's frame is the product at its own size: trees at least kMinTreePx wide, so a
 // moving forest stays trees instead of shimmering pixel noise (issue 19), unless the scene says.
-constexpr double kMinTreePx = 4;
+constexpr double kMinTreePx = 4.5;
 Config animation_config(Config c) {
   if (!c.trees.min_width_px) c.trees.min_width_px = kMinTreePx;
   return c;
@@ -118,8 +118,8 @@ FrameView paint_frame(const Shot& shot, const Camera& cam, const Light& light, c
   Strokes st;
   if (shot.coherent) {
     const std::vector<SeenSeed> seeds = seen_seeds(shot.surface, cam, g, kSeedsPerPixel, c.seed);
-    st = seeded_layers(g, field, classes, tones, depth01, shot.stats.tone_cuts, light, seeds,
-                       paint.sky, shot.brushes, c, winners);
+    st = seeded_layers(g, field, classes, tones, depth01, shot.stats.tone_cuts, light, shot.surface,
+                       cam, seeds, paint.sky, shot.brushes, c, winners);
   } else {
     std::vector<Stroke> water = water_strokes(g, classes, paint.sky, c.water, c.seed).strokes;
     Progress quiet(true);

@@ -178,9 +178,9 @@ Strokes stroke_layers(GBuffer& g, const FallField& field, const Image<Class>& cl
 
 Strokes seeded_layers(const GBuffer& g, const FallField& field, const Image<Class>& classes,
                       const ToneResult& tones, const Image<float>& depth01, const ToneCuts& cuts,
-                      const Light& light, const std::vector<SeenSeed>& seeds,
-                      const Image<Rgba8>& sky, const Brushes& brushes, const Config& c,
-                      SeedWinners& winners) {
+                      const Light& light, const Surface& surface, const Camera& camera,
+                      const std::vector<SeenSeed>& seeds, const Image<Rgba8>& sky,
+                      const Brushes& brushes, const Config& c, SeedWinners& winners) {
   if (winners.light && (winners.light->azimuth_deg != light.azimuth_deg ||
                         winners.light->altitude_deg != light.altitude_deg))
     for (SeedLooks* l : {&winners.trees, &winners.rock, &winners.snow})
@@ -206,8 +206,8 @@ Strokes seeded_layers(const GBuffer& g, const FallField& field, const Image<Clas
     SeedLooks& won = k == Class::rock ? winners.rock : winners.snow;
     SeedLooks painted;
     StrokeSet set =
-        seeded_strokes(k, seeds, won, painted, field, g, tones.tone, cuts, depth01, b.size(),
-                       c.stroke_colors[size_t(k)], k == Class::rock ? c.rock : c.snow,
+        seeded_strokes(k, seeds, won, painted, surface, camera, field, g, tones.tone, cuts, depth01,
+                       b.size(), c.stroke_colors[size_t(k)], k == Class::rock ? c.rock : c.snow,
                        c.base.haze(), c.seed, c.cliff_length_px);
     won = std::move(painted);
     return cliff_layer(k, std::move(set), b, g, classes);

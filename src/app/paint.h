@@ -114,9 +114,9 @@ struct SeedWinners {
 // The water strokes come from water seeds too, coloured as the still's (`sky` gives the range).
 Strokes seeded_layers(const GBuffer& g, const FallField& field, const Image<Class>& classes,
                       const ToneResult& tones, const Image<float>& depth01, const ToneCuts& cuts,
-                      const Light& light, const std::vector<SeenSeed>& seeds,
-                      const Image<Rgba8>& sky, const Brushes& brushes, const Config& c,
-                      SeedWinners& winners);
+                      const Light& light, const Surface& surface, const Camera& camera,
+                      const std::vector<SeenSeed>& seeds, const Image<Rgba8>& sky,
+                      const Brushes& brushes, const Config& c, SeedWinners& winners);
 // fall_lines, trees and strokes in the report.
 void add_stroke_reports(Json& j, const Strokes& st);
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <numeric>
 
 #include "core/hash.h"
@@ -81,9 +82,14 @@ std::vector<SeenSeed> seen_seeds(const Surface& S, const Camera& cam, const GBuf
         const float t = float(std::sqrt(dot(e, e)));
         if (t - g.distance[p] > 2 * g.jump_per_px * g.distance[p]) continue;
         const size_t nearest = uv.y < 0.5f ? (uv.x < 0.5f ? a : b) : (uv.x < 0.5f ? d : c);
-        out.push_back(
-            {float(k) + offset,
-             {{float(x), float(y)}, uint32_t(p), cell * kPerCell + k, w, t, S.classes[nearest]}});
+        out.push_back({float(k) + offset,
+                       {{float(x), float(y)},
+                        uint32_t(p),
+                        cell * kPerCell + k,
+                        w,
+                        {float(i) + uv.x, float(j) + uv.y},
+                        t,
+                        S.classes[nearest]}});
       }
     }
   });
@@ -153,18 +159,21 @@ void SeedLooks::sort() {
 }
 
 std::vector<SeenSeed> winners_first(const std::vector<SeenSeed>& seeds,
-                                    const std::vector<uint64_t>& previous) {
-  std::vector<SeenSeed> out = seeds;
-  std::stable_partition(out.begin(), out.end(), [&](const SeenSeed& s) {
-    return std::binary_search(previous.begin(), previous.end(), s.id);
-  });
+                                    const std::vector<uint64_t>& previous,
+                                    const std::function<bool(Class)>& of_class) {
+  std::vector<SeenSeed> out, rest;
+  for (const SeenSeed& s : seeds) {
+    if (of_class && !of_class(s.cls)) continue;
+    (std::binary_search(previous.begin(), previous.end(), s.id) ? out : rest).push_back(s);
+  }
+  out.insert(out.end(), rest.begin(), rest.end());
   return out;
 }
 
 std::vector<TreeSeed> seeded_trees(const std::vector<SeenSeed>& all, const SeedLooks& previous,
                                    const GBuffer& g, const ToneCuts& cuts,
                                    const Image<float>& depth01, const TreeOptions& o, float keep) {
-  const std::vector<SeenSeed> seeds = winners_first(all, previous.ids());
+  const std::vector<SeenSeed> seeds = winners_first(all, previous.ids(), is_forest);
   auto stood = [&](uint64_t id) { return previous.find(id) != nullptr; };
   // Algorithm 2's test in continuous image coordinates: a seed is refused when it lies in an
   // earlier tree's footprint ellipse. On a pixel raster the outcome of a near conflict would
@@ -226,31 +235,209 @@ std::vector<TreeSeed> seeded_trees(const std::vector<SeenSeed>& all, const SeedL
   return out;
 }
 
+namespace {
+
+// Bilinear weights of grid point q in its cell (clamped to the grid).
+struct GridCell {
+  int i, j;
+  float u, v;
+};
+GridCell grid_cell(const Surface& S, Vec2 q) {
+  const int i = std::clamp(int(std::floor(q.x)), 0, S.width - 2);
+  const int j = std::clamp(int(std::floor(q.y)), 0, S.height - 2);
+  return {i, j, std::clamp(q.x - float(i), 0.0f, 1.0f), std::clamp(q.y - float(j), 0.0f, 1.0f)};
+}
+template <typename T, typename F>
+T grid_bilerp(const Surface& S, const GridCell& c, F&& at) {
+  return (at(S.index(c.i, c.j)) * (1 - c.u) + at(S.index(c.i + 1, c.j)) * c.u) * (1 - c.v) +
+         (at(S.index(c.i, c.j + 1)) * (1 - c.u) + at(S.index(c.i + 1, c.j + 1)) * c.u) * c.v;
+}
+
+// The unit downhill direction at grid point q, in grid steps per metre (x along i, y along j),
+// from central differences of the exaggerated elevation at the cell's corners, bilinear.
+// False where the slope is below 1e-4 (flat: the direction is noise, as in the G-buffer).
+bool downhill(const Surface& S, Vec2 q, Vec2& dir) {
+  const GridCell c = grid_cell(S, q);
+  auto slope = [&](size_t v) {
+    const int i = int(v % size_t(S.width)), j = int(v / size_t(S.width));
+    const int i0 = std::max(0, i - 1), i1 = std::min(S.width - 1, i + 1);
+    const int j0 = std::max(0, j - 1), j1 = std::min(S.height - 1, j + 1);
+    return Vec2{float((S.elevation[S.index(i1, j)] - S.elevation[S.index(i0, j)]) /
+                      (double(i1 - i0) * S.dx)),
+                float((S.elevation[S.index(i, j1)] - S.elevation[S.index(i, j0)]) /
+                      (double(j1 - j0) * S.dy))};
+  };
+  const Vec2 gm = grid_bilerp<Vec2>(S, c, slope);
+  const float len = length(gm);
+  if (len < 1e-4f) return false;
+  dir = {float(-gm.x / len / S.dx), float(-gm.y / len / S.dy)};
+  return true;
+}
+
+}  // namespace
+
+void surface_fall_line(const Surface& S, Vec2 q, Class cls, double length_m, double step_m,
+                       const std::function<bool(Vec2)>& visit) {
+  if (!visit(q) || S.width < 2 || S.height < 2 || step_m <= 0) return;
+  const float h = float(step_m);
+  auto on = [&](Vec2 p) {
+    if (p.x < 0 || p.y < 0 || p.x > float(S.width - 1) || p.y > float(S.height - 1)) return false;
+    const size_t v = S.index(int(p.x + 0.5f), int(p.y + 0.5f));
+    return S.classes[v] == cls && S.state[v] != CellState::outside;
+  };
+  const int steps = int(std::ceil(length_m / step_m));
+  for (int k = 0; k < steps; ++k) {
+    Vec2 k1, k2, k3, k4;
+    if (!downhill(S, q, k1) || !downhill(S, q + k1 * (h / 2), k2) ||
+        !downhill(S, q + k2 * (h / 2), k3) || !downhill(S, q + k3 * h, k4))
+      return;
+    q = q + (k1 + k2 * 2 + k3 * 2 + k4) * (h / 6);
+    if (!on(q) || !visit(q)) return;
+  }
+}
+
+std::vector<Vec2> surface_fall_line(const Surface& S, Vec2 start, Class cls, double length_m,
+                                    double step_m) {
+  std::vector<Vec2> line;
+  surface_fall_line(S, start, cls, length_m, step_m, [&](Vec2 q) {
+    line.push_back(q);
+    return true;
+  });
+  return line;
+}
+
+bool LineProjection::add(Vec2 grid) {
+  if (int(pos.size()) >= cap_px) return false;
+  const Vec3 w = grid_bilerp<Vec3>(S, grid_cell(S, grid), [&](size_t v) { return S.position[v]; });
+  double x = 0, y = 0;
+  if (!cam.project(to_d(w), x, y)) return false;
+  const int px = int(std::floor(x)), py = int(std::floor(y));
+  if (px < 0 || py < 0 || px >= g.width || py >= g.height) return false;
+  const size_t p = g.flags.index(px, py);
+  if (!g.is_terrain(p)) return false;
+  const Vec3d e = to_d(w) - cam.eye;
+  if (float(std::sqrt(dot(e, e))) - g.distance[p] > 2 * g.jump_per_px * g.distance[p]) return false;
+  const Vec2 cur{float(x), float(y)};
+  if (pos.empty()) {
+    pos.push_back(last_ = cur);
+    return true;
+  }
+  // Points every pixel of arc length, as the image-space paths step.
+  const Vec2 d = cur - last_;
+  const float seg = length(d);
+  float at = 1 - carry_;
+  while (at <= seg && int(pos.size()) < cap_px) {
+    pos.push_back(last_ + d * (at / seg));
+    at += 1;
+  }
+  carry_ = seg - (at - 1);
+  last_ = cur;
+  return int(pos.size()) < cap_px;
+}
+
+std::vector<Vec2> project_surface_line(const Surface& S, const std::vector<Vec2>& line,
+                                       const Camera& cam, const GBuffer& g, int cap_px) {
+  LineProjection lp{S, cam, g, cap_px};
+  for (Vec2 q : line)
+    if (!lp.add(q)) break;
+  return std::move(lp.pos);
+}
+
+namespace {
+
+// Occupancy in continuous image coordinates (§4.3's footprints as discs of the stroke's
+// width less its overlap): on a pixel raster a near conflict flips as the strokes move by
+// fractions of a pixel, and the stroke comes and goes; continuous, it flips only when the two
+// strokes' own geometry crosses. Two discs of pixels conflict where they share a pixel, about
+// where their lens holds a pixel's area: at a reach of r1 + r2 less about half a pixel (and
+// 0.56 for two single pixels, whose conflict area is one pixel), which keeps the raster's
+// density. No hysteresis: with the last frame's winners first, the footprints a stroke meets
+// are the ones it met, so a still camera repeats its strokes exactly; a smaller reach between
+// strokes that stood would lengthen them frame after frame.
+class DiscOccupancy {
+ public:
+  DiscOccupancy(int width, int height, float reach)
+      : cell_(std::max(1.0f, 2 * reach)),
+        gw_(int(std::ceil(float(width) / cell_)) + 1),
+        gh_(int(std::ceil(float(height) / cell_)) + 1),
+        grid_(size_t(gw_) * size_t(gh_)) {}
+  bool free(Vec2 p, float r) const {
+    const int cx = cell_x(p.x), cy = cell_y(p.y);
+    for (int y = std::max(0, cy - 1); y <= std::min(gh_ - 1, cy + 1); ++y)
+      for (int x = std::max(0, cx - 1); x <= std::min(gw_ - 1, cx + 1); ++x)
+        for (uint32_t k : grid_[size_t(y) * size_t(gw_) + size_t(x)]) {
+          const Disc& d = discs_[k];
+          const float reach = std::max(0.56f, r + d.r - 0.45f);
+          const Vec2 e = p - d.c;
+          if (dot(e, e) < reach * reach) return false;
+        }
+    return true;
+  }
+  void add(Vec2 p, float r) {
+    grid_[size_t(cell_y(p.y)) * size_t(gw_) + size_t(cell_x(p.x))].push_back(
+        uint32_t(discs_.size()));
+    discs_.push_back({p, r});
+  }
+
+ private:
+  struct Disc {
+    Vec2 c;
+    float r;
+  };
+  int cell_x(float x) const { return std::clamp(int(x / cell_), 0, gw_ - 1); }
+  int cell_y(float y) const { return std::clamp(int(y / cell_), 0, gh_ - 1); }
+  float cell_;
+  int gw_, gh_;
+  std::vector<std::vector<uint32_t>> grid_;
+  std::vector<Disc> discs_;
+};
+
+}  // namespace
+
 StrokeSet seeded_strokes(Class cls, const std::vector<SeenSeed>& all, const SeedLooks& previous,
-                         SeedLooks& painted, const FallField& field, const GBuffer& g,
-                         const Image<uint8_t>& tone, const ToneCuts& cuts,
-                         const Image<float>& depth01, size_t brush_count, const Palette& colors,
-                         const StrokeOptions& o, const Haze& haze, uint64_t seed, int cap_px) {
+                         SeedLooks& painted, const Surface& surface, const Camera& camera,
+                         const FallField& field, const GBuffer& g, const Image<uint8_t>& tone,
+                         const ToneCuts& cuts, const Image<float>& depth01, size_t brush_count,
+                         const Palette& colors, const StrokeOptions& o, const Haze& haze,
+                         uint64_t seed, int cap_px) {
   StrokeSet out;
   if (brush_count == 0 || o.widths_px.empty()) return out;
   const StrokeContext c{cls, field, g, tone, depth01, brush_count, colors, o, haze, seed};
-  Image<uint32_t> occupancy(g.width, g.height, 0);
+  float widest = 1;
+  for (double w : o.widths_px) widest = std::max(widest, float(w - o.overlap_px));
+  DiscOccupancy occupancy(g.width, g.height, widest / 2);
   std::vector<uint8_t> drawn;
-  std::vector<Vec2> pos;
-  uint32_t owner = 0;
   painted.looks.clear();
-  for (const SeenSeed& s : winners_first(all, previous.ids())) {
-    if (s.cls != cls || field.class_at(s.pixel) != cls || occupancy[s.pixel]) continue;
-    // This frame's fall line from the seed, from its exact position, so the stroke moves with
-    // the terrain by fractions of a pixel.
-    pos.assign(1, s.pos);
-    Vec2 p = s.pos;
-    int px = int(s.pixel % uint32_t(g.width)), py = int(s.pixel / uint32_t(g.width));
-    while (int(pos.size()) < cap_px && advance(field, g, cls, p, px, py)) pos.push_back(p);
+  const double cell_m = std::min(surface.dx, surface.dy);
+  uint32_t owner = 0;
+  for (const SeenSeed& s : winners_first(all, previous.ids(), [&](Class k) { return k == cls; })) {
+    if (s.cls != cls || field.class_at(s.pixel) != cls) continue;
+    const float r = std::max(0.5f, float(stroke_width(o, seed, s.id) - o.overlap_px) / 2);
+    if (!occupancy.free(s.pos, 0.45f)) continue;  // the seed lies under a stroke
+    // The fall line on the surface, twice cap_px at the seed's distance (foreshortened, it
+    // projects shorter; the cap applies in the picture), in steps of a quarter cell (or half
+    // a pixel, where cells are smaller).
+    const double m_per_px = double(s.distance) / camera.focal_px;
+    LineProjection lp{surface, camera, g, cap_px};
+    surface_fall_line(surface, s.grid, cls, 2 * cap_px * m_per_px,
+                      std::max(0.25 * cell_m, 0.5 * m_per_px), [&](Vec2 q) { return lp.add(q); });
+    std::vector<Vec2> pos = std::move(lp.pos);
+    if (pos.empty()) continue;
+    pos[0] = s.pos;
+    // A stroke never blocks itself: test every point first, drop the specks, then mark.
+    drawn.assign(pos.size(), 0);
+    for (size_t i = 0; i < pos.size(); ++i) drawn[i] = occupancy.free(pos[i], r);
+    drop_specks(drawn, o.min_run_px);
+    ++owner;
+    for (size_t i = 0; i < pos.size(); ++i)
+      if (drawn[i]) {
+        occupancy.add(pos[i], r);
+        out.footprints.push_back({pos[i].x, pos[i].y, r, owner});
+      }
     const SeedTone* was = previous.find(s.id);
     const SeedTone look = was && was->tone != kNoTone ? *was : seed_tone(s, g, cuts);
     const size_t before = out.strokes.size();
-    add_stroke(c, pos, s.pixel, s.id, ++owner, occupancy, drawn, out, look.tone);
+    append_stroke(c, std::move(pos), drawn, s.pixel, s.id, out, look.tone, look.shade ? 1 : 0);
     if (out.strokes.size() > before) painted.looks.push_back({s.id, look});
   }
   painted.sort();
@@ -264,7 +451,8 @@ StrokeSet seeded_water(const std::vector<SeenSeed>& all, const std::vector<uint6
   if (tones.pixels == 0) return out;
   const int half = std::max(1, int(std::lround(o.row_spacing_px / 2)));
   Image<uint8_t> taken(g.width, g.height, 0);  // rows of earlier dashes
-  for (const SeenSeed& s : winners_first(all, previous)) {
+  for (const SeenSeed& s :
+       winners_first(all, previous, [](Class k) { return k == Class::water; })) {
     if (s.cls != Class::water) continue;
     const float len =
         float(o.min_length_px + (o.max_length_px - o.min_length_px) * hash_float(seed, s.id, 8));

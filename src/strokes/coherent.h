@@ -7,6 +7,7 @@
 // seed's id.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "render/gbuffer.h"
@@ -30,6 +31,7 @@ struct SeenSeed {
   uint32_t pixel;  // G-buffer pixel under it
   uint64_t id;     // stable: the DEM cell and the seed's rank in it
   Vec3 world;      // the point on the surface
+  Vec2 grid;       // and where it lies on the DEM grid (vertex coordinates)
   float distance;  // from the eye, metres
   Class cls;       // of its nearest DEM vertex: the seed's own, whatever pixel it falls in
 };
@@ -66,9 +68,11 @@ std::vector<SeenSeed> seen_seeds(const Surface& surface, const Camera& camera, c
 // The seeds that won in the previous frame go first, in their order, then the others: a seed
 // keeps its tree or stroke until its own conflicts change, and a conflict that flips does not
 // cascade down the order. `previous` holds sorted ids; with the previous frame's own winners
-// the order gives that frame's set again, so a still camera repeats its frame exactly.
+// the order gives that frame's set again, so a still camera repeats its frame exactly. Only
+// the seeds whose class passes `of_class` (all, when it is empty).
 std::vector<SeenSeed> winners_first(const std::vector<SeenSeed>& seeds,
-                                    const std::vector<uint64_t>& previous);
+                                    const std::vector<uint64_t>& previous,
+                                    const std::function<bool(Class)>& of_class = {});
 
 // Algorithm 2's occupancy on seeds, in continuous image coordinates: in priority order
 // (winners_first of `previous`, the last frame's trees), a seed whose own class is a forest
@@ -82,15 +86,50 @@ std::vector<TreeSeed> seeded_trees(const std::vector<SeenSeed>& seeds, const See
                                    const Image<float>& depth01, const TreeOptions& options,
                                    float keep = 0.8f);
 
+// A fall line on the surface itself (§4.3's fall line, as a line of the terrain): from the
+// DEM grid point `start`, down the exaggerated elevation's steepest descent (RK4, bilinear
+// gradient), for `length_m` metres of map distance in steps of `step_m`, while it stays in
+// class `cls` (nearest vertex) and on the terrain. Grid points (vertex coordinates), from the
+// start. Its projection in any view runs along that view's projected gradient, the paper's
+// image-space field, but it is the same line of the terrain in every frame.
+std::vector<Vec2> surface_fall_line(const Surface& surface, Vec2 start, Class cls, double length_m,
+                                    double step_m);
+
+// The line's picture: its grid points on the surface projected by `camera`, up to the first
+// one that leaves the picture or is hidden (farther than the G-buffer's depth by its
+// continuity rule), resampled every pixel of arc length from the first, at most `cap_px`.
+std::vector<Vec2> project_surface_line(const Surface& surface, const std::vector<Vec2>& line,
+                                       const Camera& camera, const GBuffer& g, int cap_px);
+// project_surface_line one point at a time: add() takes the next grid point and says whether
+// the line goes on (false once a point is hidden or off the picture, or `pos` holds cap_px).
+struct LineProjection {
+  LineProjection(const Surface& surface, const Camera& camera, const GBuffer& gbuffer, int cap)
+      : S(surface), cam(camera), g(gbuffer), cap_px(cap) {}
+  const Surface& S;
+  const Camera& cam;
+  const GBuffer& g;
+  int cap_px;
+  std::vector<Vec2> pos;
+  bool add(Vec2 grid);
+
+ private:
+  Vec2 last_{};
+  float carry_ = 0;  // arc length past the last point kept
+};
+
 // Cliff or snow strokes from seeds (§4.3): from each seed of the class, in priority order
-// (winners_first of `previous`), the fall line of this frame's field is traced to `cap_px`;
-// occupancy, specks and colours as in skeletal_strokes, keyed to the seed's id. `painted`
-// gets the strokes' seeds and looks.
+// (winners_first of `previous`), the surface fall line (surface_fall_line; long enough for
+// `cap_px` at the seed's distance) projected into this frame; occupancy, specks and colours as
+// in skeletal_strokes, keyed to the seed's id, but the footprints are discs in continuous
+// image coordinates. A stroke so keeps its shape on the terrain as the camera moves, and its
+// place while its own conflicts hold. `painted` gets the strokes' seeds and
+// looks.
 StrokeSet seeded_strokes(Class cls, const std::vector<SeenSeed>& seeds, const SeedLooks& previous,
-                         SeedLooks& painted, const FallField& field, const GBuffer& g,
-                         const Image<uint8_t>& tone, const ToneCuts& cuts,
-                         const Image<float>& depth01, size_t brush_count, const Palette& colors,
-                         const StrokeOptions& options, const Haze& haze, uint64_t seed, int cap_px);
+                         SeedLooks& painted, const Surface& surface, const Camera& camera,
+                         const FallField& field, const GBuffer& g, const Image<uint8_t>& tone,
+                         const ToneCuts& cuts, const Image<float>& depth01, size_t brush_count,
+                         const Palette& colors, const StrokeOptions& options, const Haze& haze,
+                         uint64_t seed, int cap_px);
 
 // Water strokes from seeds (§4.3 "Water"): from each water seed, in priority order
 // (winners_first of `previous`), a horizontal dash of the still's lengths centred on it, kept

@@ -21,12 +21,11 @@ struct Hills {
   Camera a, b;
   GBuffer ga, gb;
 };
-Hills hills() {
+Hills hills(Class cls = Class::evergreen) {
   Hills h;
   const Terrain t = synthetic_terrain(
       120, 120, 30,
-      [](double x, double y) { return 300 + 120 * std::sin(x / 400) * std::cos(y / 500); },
-      Class::evergreen);
+      [](double x, double y) { return 300 + 120 * std::sin(x / 400) * std::cos(y / 500); }, cls);
   h.surface = build_surface(t, flat_options(0));
   h.scene = std::make_unique<TerrainScene>(h.surface);
   CameraOptions co;
@@ -124,6 +123,125 @@ TEST(SeededTrees, ATurnKeepsTheTrees) {
       const float dx = (tb[i].x - tb[j].x) / r, dy = (tb[i].y - tb[j].y) / ry;
       const bool both_stood = was.find(tb[i].id) && was.find(tb[j].id);
       ASSERT_GT(dx * dx + dy * dy, both_stood ? 0.8f * 0.8f : 1.0f) << i << " in " << j;
+    }
+}
+
+}  // namespace panomap
+
+namespace panomap {
+using namespace test;
+
+// A plane falling to the east (grid +i) at a slope of 0.2: its fall line is the row itself, in
+// steps of step_m metres, and it stops where the class does.
+TEST(SurfaceFallLine, RunsDownTheSlopeAndStopsAtTheClassEdge) {
+  Terrain t = synthetic_terrain(
+      60, 40, 30, [](double x, double) { return 1000 - 0.2 * x; }, Class::rock);
+  for (int j = 0; j < t.classes.height(); ++j)
+    for (int i = 45; i < t.classes.width(); ++i) t.classes(i, j) = Class::grass;
+  const Surface s = build_surface(t, flat_options(0));
+  const std::vector<Vec2> line = surface_fall_line(s, {10.25f, 20.5f}, Class::rock, 600, 7.5);
+  ASSERT_GT(line.size(), 10u);
+  EXPECT_FLOAT_EQ(line[0].x, 10.25f);
+  for (size_t k = 1; k < line.size(); ++k) {
+    EXPECT_NEAR(line[k].y, 20.5f, 1e-3) << k;                     // straight down the slope
+    EXPECT_NEAR(line[k].x - line[k - 1].x, 7.5 / 30, 1e-3) << k;  // a step is step_m
+  }
+  // 600 m is 20 cells: the line would reach x = 30.25; a shorter one is cut by nothing here.
+  EXPECT_NEAR(line.back().x, 30.25f, 1e-2);
+  // Started near the grass, it stops at the last rock vertex (nearest-vertex class).
+  const std::vector<Vec2> cut = surface_fall_line(s, {40.0f, 20.5f}, Class::rock, 600, 7.5);
+  EXPECT_LT(cut.back().x, 44.5f);
+  EXPECT_GT(cut.back().x, 44.0f);
+  // A flat surface has no fall line: only the start.
+  Terrain flat = synthetic_terrain(
+      20, 20, 30, [](double, double) { return 500; }, Class::rock);
+  EXPECT_EQ(
+      surface_fall_line(build_surface(flat, flat_options(0)), {5, 5}, Class::rock, 300, 7.5).size(),
+      1u);
+}
+
+// Issue 19: a stroke is a line of the terrain. The same surface line projected into two frames
+// a degree of heading apart gives two paths, a pixel of arc length per step (a chord of at most
+// a pixel), and the
+// first frame's path carried to the second by its surface points lies on the second's.
+TEST(SurfaceFallLine, ItsPictureMovesWithTheTerrain) {
+  const Hills h = hills();
+  // A long line from a point near the middle of the picture.
+  const std::vector<Vec2> line =
+      surface_fall_line(h.surface, {60.3f, 70.6f}, Class::evergreen, 3000, 5);
+  ASSERT_GT(line.size(), 20u);
+  const std::vector<Vec2> pa = project_surface_line(h.surface, line, h.a, h.ga, 1000);
+  const std::vector<Vec2> pb = project_surface_line(h.surface, line, h.b, h.gb, 1000);
+  ASSERT_GT(pa.size(), 10u);
+  ASSERT_GT(pb.size(), 10u);
+  for (const auto* p : {&pa, &pb})
+    for (size_t k = 1; k < p->size(); ++k) {
+      EXPECT_LE(length((*p)[k] - (*p)[k - 1]), 1.0001f) << k;
+      EXPECT_GT(length((*p)[k] - (*p)[k - 1]), 0.7f) << k;
+    }
+  // Each grid point projects onto b's path: its distance to b's polyline is a small fraction
+  // of a pixel (the polyline's chords of a curved projection).
+  auto to_path = [&](Vec2 q) {
+    float best = 1e9f;
+    for (size_t k = 1; k < pb.size(); ++k) {
+      const Vec2 d = pb[k] - pb[k - 1];
+      const float u = std::clamp(dot(q - pb[k - 1], d) / dot(d, d), 0.0f, 1.0f);
+      best = std::min(best, length(q - (pb[k - 1] + d * u)));
+    }
+    return best;
+  };
+  int checked = 0;
+  for (size_t k = 0; k < line.size(); ++k) {
+    const std::vector<Vec2> one = project_surface_line(h.surface, {line[k]}, h.b, h.gb, 2);
+    if (one.empty()) break;
+    const std::vector<Vec2> upto(line.begin(), line.begin() + long(k) + 1);
+    if (project_surface_line(h.surface, upto, h.b, h.gb, 1000).size() >= pb.size()) break;
+    EXPECT_LT(to_path(one[0]), 0.05f) << k;
+    ++checked;
+  }
+  EXPECT_GT(checked, 5);
+}
+
+// Issue 19: the cliff strokes of a frame a degree of heading later are the same strokes, in
+// continuous occupancy with the last frame's winners first; none stands on an earlier one.
+TEST(SeededStrokes, ATurnKeepsTheStrokes) {
+  Hills h = hills(Class::rock);
+  const Image<float> depth01(320, 200, 0.5f);
+  const Image<uint8_t> tone(320, 200, kMedium);
+  ToneCuts cuts;
+  Palette colors;
+  StrokeOptions o;
+  o.widths_px = {2, 3};
+  o.overlap_px = 1;
+  o.min_run_px = 3;
+  auto frame = [&](const Camera& cam, GBuffer& g, const SeedLooks& previous, SeedLooks& painted) {
+    const FallField field = fall_field(g.gradient, g, g.classes, 1);
+    return seeded_strokes(Class::rock, seen_seeds(h.surface, cam, g, 0.5, 7), previous, painted,
+                          h.surface, cam, field, g, tone, cuts, depth01, 1, colors, o, Haze{}, 7,
+                          20);
+  };
+  SeedLooks wa, again, wb, fresh;
+  const StrokeSet a = frame(h.a, h.ga, {}, wa);
+  ASSERT_GT(a.strokes.size(), 300u);
+  // The same frame again, its winners first: the same strokes.
+  EXPECT_EQ(frame(h.a, h.ga, wa, again).strokes.size(), a.strokes.size());
+  EXPECT_EQ(again.ids(), wa.ids());
+  const StrokeSet b = frame(h.b, h.gb, wa, wb);
+  const StrokeSet c = frame(h.b, h.gb, {}, fresh);
+  auto kept = [&](const SeedLooks& next) {
+    size_t n = 0;
+    for (uint64_t id : wa.ids()) n += next.find(id) != nullptr;
+    return n;
+  };
+  EXPECT_GT(double(kept(wb)), 0.95 * double(wa.looks.size())) << kept(wb);
+  EXPECT_LE(kept(fresh), kept(wb));
+  // Footprints of different strokes keep their reach: no stroke is drawn over an earlier one.
+  for (size_t i = 0; i < std::min<size_t>(b.footprints.size(), 3000); ++i)
+    for (size_t j = 0; j < i; ++j) {
+      const Footprint &p = b.footprints[i], &q = b.footprints[j];
+      if (p.id == q.id) continue;
+      const float d = std::hypot(p.x - q.x, p.y - q.y);
+      ASSERT_GE(d, std::max(0.56f, p.r + q.r - 0.45f) - 1e-4f) << i << " on " << j;
     }
 }
 

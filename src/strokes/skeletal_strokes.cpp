@@ -42,7 +42,14 @@ struct Disc {
   }
 };
 
-// Visible runs shorter than min_run are specks: dropped, so their footprints stay free.
+}  // namespace
+
+double stroke_width(const StrokeOptions& o, uint64_t seed, uint64_t key) {
+  return std::max(
+      1.0, o.widths_px[std::min(o.widths_px.size() - 1,
+                                size_t(hash_float(seed, key, 1) * float(o.widths_px.size())))]);
+}
+
 void drop_specks(std::vector<uint8_t>& drawn, double min_run) {
   for (size_t i = 0; i < drawn.size();) {
     if (!drawn[i]) {
@@ -55,6 +62,8 @@ void drop_specks(std::vector<uint8_t>& drawn, double min_run) {
     i = j;
   }
 }
+
+namespace {
 
 std::vector<std::pair<uint32_t, uint32_t>> runs_of(const std::vector<uint8_t>& drawn) {
   std::vector<std::pair<uint32_t, uint32_t>> runs;
@@ -73,9 +82,7 @@ void add_stroke(const StrokeContext& c, std::vector<Vec2> pos, uint32_t origin, 
                 StrokeSet& out, uint8_t origin_tone) {
   const StrokeOptions& o = c.options;
   const uint64_t seed = c.seed;
-  const double w = std::max(
-      1.0, o.widths_px[std::min(o.widths_px.size() - 1,
-                                size_t(hash_float(seed, key, 1) * float(o.widths_px.size())))]);
+  const double w = stroke_width(o, seed, key);
   const double fw = std::max(1.0, w - o.overlap_px);
   const Disc disc{occupancy, float(fw), float(fw / 2), int(std::ceil(float(fw / 2)))};
   // Occupancy: test the footprint at each point against earlier strokes (a stroke never
@@ -102,9 +109,18 @@ void add_stroke(const StrokeContext& c, std::vector<Vec2> pos, uint32_t origin, 
     });
     out.footprints.push_back({pos[i].x, pos[i].y, fw <= 1 ? 0.0f : disc.fr, owner});
   }
+  append_stroke(c, std::move(pos), drawn, origin, key, out, origin_tone);
+}
+
+void append_stroke(const StrokeContext& c, std::vector<Vec2> pos, const std::vector<uint8_t>& drawn,
+                   uint32_t origin, uint64_t key, StrokeSet& out, uint8_t origin_tone,
+                   int origin_shade) {
+  const StrokeOptions& o = c.options;
+  const uint64_t seed = c.seed;
+  const double w = stroke_width(o, seed, key);
   if (std::find(drawn.begin(), drawn.end(), 1) == drawn.end()) return;
   const float d01 = c.depth01[origin];
-  const bool shade = c.g.in_shade(origin);
+  const bool shade = origin_shade < 0 ? c.g.in_shade(origin) : origin_shade > 0;
   // The origin's tone, moved one step lighter or darker for a share of the strokes.
   const float jitter = hash_float(seed, key, 4);
   const int step = jitter < o.tone_jitter / 2 ? -1 : jitter < o.tone_jitter ? 1 : 0;

@@ -64,6 +64,16 @@ struct StrokeContext {
 void add_stroke(const StrokeContext& c, std::vector<Vec2> pos, uint32_t origin, uint64_t key,
                 uint32_t owner, Image<uint32_t>& occupancy, std::vector<uint8_t>& drawn,
                 StrokeSet& out, uint8_t origin_tone = kNoTone);
+// add_stroke's last step: the stroke along `pos`, drawn where `drawn` is set (nothing when
+// none is), appended to `out` with its width, brush and colour keyed to `key`. Light or shade
+// is the origin's, or `origin_shade` (0 light, 1 shade) when given.
+void append_stroke(const StrokeContext& c, std::vector<Vec2> pos, const std::vector<uint8_t>& drawn,
+                   uint32_t origin, uint64_t key, StrokeSet& out, uint8_t origin_tone = kNoTone,
+                   int origin_shade = -1);
+// A stroke's width, pixels: one of the options' widths, keyed to `key`.
+double stroke_width(const StrokeOptions& o, uint64_t seed, uint64_t key);
+// Visible runs shorter than min_run are specks: dropped, so their footprints stay free.
+void drop_specks(std::vector<uint8_t>& drawn, double min_run);
 
 struct WaterOptions {
   double row_spacing_px = 10;  // at the reference width

@@ -249,7 +249,7 @@ void declare_keys(Keys& keys, TreeOptions& o,
   keys.real_auto(
       "trees.min_width_px", o.min_width_px, 1, 100, "px", "-",
       "the narrowest a foreground tree is drawn, in output pixels, however small the "
-      "picture: brush, padding and spacing grow together; auto = as scaled (animate: 4)");
+      "picture: brush, padding and spacing grow together; auto = as scaled (animate: 4.5)");
   keys.real("trees.footprint_min_facing", o.footprint_min_facing, 0.05, 1, "", "4.3",
             "a tree's footprint is foreshortened by the facing, down to this, so the forest is "
             "even on the surface (1: an image-space disc)");
