@@ -289,8 +289,10 @@ Report render_painting(const RenderRequest& rq) {
   paint.sky = sky_layer(g, s.camera, c.base.sky, stats.horizon_row, s.frame_filled, {},
                         exact16 ? &base.exact : nullptr);
   progress.stage("base");
-  if (layers)
+  if (layers) {
     write_gbuffer_layers(rq.layers_dir, g, std::move(g.normal), classes, tones.tone, depth01);
+    progress.stage("gbuffer_layers");  // its own line, not the next stage's
+  }
   Strokes st;
   if (rq.coherent) {  // seeds on the surface, as a fly-through paints them (issue 19)
     SeedWinners first;

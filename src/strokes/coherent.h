@@ -3,8 +3,8 @@
 // frame's image. Each frame projects them, culls the hidden ones with its depth, and runs the
 // paper's occupancy tests in a fixed order, so the same seed wins the same conflict frame
 // after frame; the trees and strokes are then the still's (Algorithm 2's footprints, §4.3's
-// skeletal strokes along that frame's fall lines), their colour, brush and width keyed to the
-// seed's id.
+// skeletal strokes, along the surface's own fall lines as this frame projects them), their
+// colour, brush and width keyed to the seed's id.
 #pragma once
 #include <cstdint>
 #include <functional>
