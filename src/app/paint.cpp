@@ -149,8 +149,8 @@ PictureStats picture_stats(const GBuffer& g, const Image<Class>& classes, const 
 
 Strokes stroke_layers(GBuffer& g, const FallField& field, const Image<Class>& classes,
                       const ToneResult& tones, const Image<float>& depth01,
-                      const ElevationRanges& elevation, std::vector<Stroke> water,
-                      const Camera& camera, const Config& c, Progress& progress) {
+                      const ElevationRanges& elevation, std::vector<Stroke> water, const Config& c,
+                      Progress& progress) {
   Strokes st;
   st.lines = fall_lines(field, std::move(g.elevation), g, fall_line_options(c), elevation);
   progress.stage("fall_lines");

@@ -99,8 +99,8 @@ PictureStats picture_stats(const GBuffer& g, const Image<Class>& classes, const 
 // and the water strokes given (in the G-buffer's pixels). Consumes the elevation channel.
 Strokes stroke_layers(GBuffer& g, const FallField& field, const Image<Class>& classes,
                       const ToneResult& tones, const Image<float>& depth01,
-                      const ElevationRanges& elevation, std::vector<Stroke> water,
-                      const Camera& camera, const Config& c, Progress& progress);
+                      const ElevationRanges& elevation, std::vector<Stroke> water, const Config& c,
+                      Progress& progress);
 // The same layers from surface seeds (issue 19: strokes that stay on the terrain): trees and
 // cliff and snow strokes from the seeds the frame sees, in their fixed order; no fall lines
 // are traced but the strokes' own.

@@ -104,7 +104,7 @@ TilePainting paint_tile(const TiledView& v, const PrePass& pre, const TileGrid& 
                         v.frame_filled ? Image<uint8_t>() : beyond_in(pre, g), nullptr);
   progress.stage("base");
   Strokes st = stroke_layers(g, field, classes, tones, depth01, pre.stats.elevation,
-                             water_in(pre.water, w), v.camera, c, progress);
+                             water_in(pre.water, w), c, progress);
   const PixelWindow own{tile.x0 - w.x0, tile.y0 - w.y0, tile.width, tile.height};
   TilePainting out{Image<Rgba8>(tile.width, tile.height),
                    painting_tally(g, classes, tones, st, v.camera.focal_px, c.seed, own)};

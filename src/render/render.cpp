@@ -18,22 +18,6 @@ namespace {
 
 constexpr int kTile = 4;  // 4x4 pixel packets for rtcIntersect16
 
-struct Interp {
-  int i0, j0;
-  float a, b;  // fractions within the cell
-};
-Interp cell_of(const Surface& s, float gx, float gy) {
-  int i0 = std::clamp(int(std::floor(gx)), 0, s.width - 2);
-  int j0 = std::clamp(int(std::floor(gy)), 0, s.height - 2);
-  return {i0, j0, std::clamp(gx - float(i0), 0.0f, 1.0f), std::clamp(gy - float(j0), 0.0f, 1.0f)};
-}
-template <typename T, typename F>
-T bilerp(const Surface& s, const Interp& c, F&& at) {
-  T v00 = at(s.index(c.i0, c.j0)), v10 = at(s.index(c.i0 + 1, c.j0));
-  T v01 = at(s.index(c.i0, c.j0 + 1)), v11 = at(s.index(c.i0 + 1, c.j0 + 1));
-  return (v00 * (1 - c.a) + v10 * c.a) * (1 - c.b) + (v01 * (1 - c.a) + v11 * c.a) * c.b;
-}
-
 // Lane k of a 16-wide ray packet.
 void set_ray(RTCRay16& r, int k, Vec3 o, Vec3 d, float tfar) {
   r.org_x[k] = o.x;

@@ -237,37 +237,16 @@ std::vector<TreeSeed> seeded_trees(const std::vector<SeenSeed>& all, const SeedL
 
 namespace {
 
-// Bilinear weights of grid point q in its cell (clamped to the grid).
-struct GridCell {
-  int i, j;
-  float u, v;
-};
-GridCell grid_cell(const Surface& S, Vec2 q) {
-  const int i = std::clamp(int(std::floor(q.x)), 0, S.width - 2);
-  const int j = std::clamp(int(std::floor(q.y)), 0, S.height - 2);
-  return {i, j, std::clamp(q.x - float(i), 0.0f, 1.0f), std::clamp(q.y - float(j), 0.0f, 1.0f)};
-}
-template <typename T, typename F>
-T grid_bilerp(const Surface& S, const GridCell& c, F&& at) {
-  return (at(S.index(c.i, c.j)) * (1 - c.u) + at(S.index(c.i + 1, c.j)) * c.u) * (1 - c.v) +
-         (at(S.index(c.i, c.j + 1)) * (1 - c.u) + at(S.index(c.i + 1, c.j + 1)) * c.u) * c.v;
-}
-
 // The unit downhill direction at grid point q, in grid steps per metre (x along i, y along j),
-// from central differences of the exaggerated elevation at the cell's corners, bilinear.
-// False where the slope is below 1e-4 (flat: the direction is noise, as in the G-buffer).
+// from the flat gradient at the cell's corners, bilinear (its +y is north, -j). False where
+// the slope is below 1e-4 (flat: the direction is noise, as in the G-buffer).
 bool downhill(const Surface& S, Vec2 q, Vec2& dir) {
-  const GridCell c = grid_cell(S, q);
   auto slope = [&](size_t v) {
-    const int i = int(v % size_t(S.width)), j = int(v / size_t(S.width));
-    const int i0 = std::max(0, i - 1), i1 = std::min(S.width - 1, i + 1);
-    const int j0 = std::max(0, j - 1), j1 = std::min(S.height - 1, j + 1);
-    return Vec2{float((S.elevation[S.index(i1, j)] - S.elevation[S.index(i0, j)]) /
-                      (double(i1 - i0) * S.dx)),
-                float((S.elevation[S.index(i, j1)] - S.elevation[S.index(i, j0)]) /
-                      (double(j1 - j0) * S.dy))};
+    const Vec3 g = flat_gradient(S.elevation, S.width, S.height, S.dx, S.dy,
+                                 int(v % size_t(S.width)), int(v / size_t(S.width)));
+    return Vec2{g.x, -g.y};
   };
-  const Vec2 gm = grid_bilerp<Vec2>(S, c, slope);
+  const Vec2 gm = bilerp<Vec2>(S, cell_of(S, q.x, q.y), slope);
   const float len = length(gm);
   if (len < 1e-4f) return false;
   dir = {float(-gm.x / len / S.dx), float(-gm.y / len / S.dy)};
@@ -308,7 +287,8 @@ std::vector<Vec2> surface_fall_line(const Surface& S, Vec2 start, Class cls, dou
 
 bool LineProjection::add(Vec2 grid) {
   if (int(pos.size()) >= cap_px) return false;
-  const Vec3 w = grid_bilerp<Vec3>(S, grid_cell(S, grid), [&](size_t v) { return S.position[v]; });
+  const Vec3 w =
+      bilerp<Vec3>(S, cell_of(S, grid.x, grid.y), [&](size_t v) { return S.position[v]; });
   double x = 0, y = 0;
   if (!cam.project(to_d(w), x, y)) return false;
   const int px = int(std::floor(x)), py = int(std::floor(y));
@@ -411,7 +391,7 @@ StrokeSet seeded_strokes(Class cls, const std::vector<SeenSeed>& all, const Seed
   const double cell_m = std::min(surface.dx, surface.dy);
   uint32_t owner = 0;
   for (const SeenSeed& s : winners_first(all, previous.ids(), [&](Class k) { return k == cls; })) {
-    if (s.cls != cls || field.class_at(s.pixel) != cls) continue;
+    if (field.class_at(s.pixel) != cls) continue;
     const float r = std::max(0.5f, float(stroke_width(o, seed, s.id) - o.overlap_px) / 2);
     if (!occupancy.free(s.pos, 0.45f)) continue;  // the seed lies under a stroke
     // The fall line on the surface, twice cap_px at the seed's distance (foreshortened, it

@@ -48,17 +48,19 @@ double BaseBend::x_of_arc(double s) const {
   return x;
 }
 
+Vec3 flat_gradient(const std::vector<float>& e, int w, int h, double dx, double dy, int i, int j) {
+  int ia = std::max(0, i - 1), ib = std::min(w - 1, i + 1);
+  int ja = std::max(0, j - 1), jb = std::min(h - 1, j + 1);
+  // rows run north to south, so +y (north) is -j
+  double hx = (e[size_t(j) * w + ib] - e[size_t(j) * w + ia]) / ((ib - ia) * dx);
+  double hy = (e[size_t(ja) * w + i] - e[size_t(jb) * w + i]) / ((jb - ja) * dy);
+  return {float(hx), float(hy), float(hx * hx + hy * hy)};
+}
+
 std::vector<Vec3> flat_gradients(const std::vector<float>& e, int w, int h, double dx, double dy) {
   std::vector<Vec3> g(e.size());
   tbb::parallel_for(0, h, [&](int j) {
-    for (int i = 0; i < w; ++i) {
-      int ia = std::max(0, i - 1), ib = std::min(w - 1, i + 1);
-      int ja = std::max(0, j - 1), jb = std::min(h - 1, j + 1);
-      // rows run north to south, so +y (north) is -j
-      double hx = (e[size_t(j) * w + ib] - e[size_t(j) * w + ia]) / ((ib - ia) * dx);
-      double hy = (e[size_t(ja) * w + i] - e[size_t(jb) * w + i]) / ((jb - ja) * dy);
-      g[size_t(j) * w + i] = {float(hx), float(hy), float(hx * hx + hy * hy)};
-    }
+    for (int i = 0; i < w; ++i) g[size_t(j) * w + i] = flat_gradient(e, w, h, dx, dy, i, j);
   });
   return g;
 }

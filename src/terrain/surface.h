@@ -1,6 +1,8 @@
 // The preliminary stage's geometry (paper §4.1): vertical exaggeration, first-order
 // derivatives, the curved base plane, per-vertex normals. Value in, value out.
 #pragma once
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "core/keys.h"
@@ -63,8 +65,30 @@ Surface build_surface(const Terrain& terrain, const SurfaceOptions& options);
 // frame a view without building the whole surface (used to choose the heading).
 std::vector<Vec3> framing_points(const Terrain& terrain, const SurfaceOptions& options, int step);
 
-// The paper's first-order derivatives: central differences in metres per metre on the
-// exaggerated heights, g = (h'x, h'y, h'x^2 + h'y^2), the uphill tangent (notes §1.1).
+// A point of the grid (vertex coordinates) as its cell and the fractions within it, clamped
+// to the grid; bilerp interpolates a per-vertex value `at(vertex index)` there.
+struct Interp {
+  int i0, j0;
+  float a, b;  // fractions within the cell
+};
+inline Interp cell_of(const Surface& s, float gx, float gy) {
+  int i0 = std::clamp(int(std::floor(gx)), 0, s.width - 2);
+  int j0 = std::clamp(int(std::floor(gy)), 0, s.height - 2);
+  return {i0, j0, std::clamp(gx - float(i0), 0.0f, 1.0f), std::clamp(gy - float(j0), 0.0f, 1.0f)};
+}
+template <typename T, typename F>
+T bilerp(const Surface& s, const Interp& c, F&& at) {
+  T v00 = at(s.index(c.i0, c.j0)), v10 = at(s.index(c.i0 + 1, c.j0));
+  T v01 = at(s.index(c.i0, c.j0 + 1)), v11 = at(s.index(c.i0 + 1, c.j0 + 1));
+  return (v00 * (1 - c.a) + v10 * c.a) * (1 - c.b) + (v01 * (1 - c.a) + v11 * c.a) * c.b;
+}
+
+// The paper's first-order derivatives at vertex (i, j): central differences (one-sided at the
+// edges) in metres per metre on the exaggerated heights, g = (h'x, h'y, h'x^2 + h'y^2), the
+// uphill tangent (notes §1.1); +y is north, so -j.
+Vec3 flat_gradient(const std::vector<float>& elevation, int width, int height, double dx, double dy,
+                   int i, int j);
+// flat_gradient at every vertex.
 std::vector<Vec3> flat_gradients(const std::vector<float>& elevation, int width, int height,
                                  double dx, double dy);
 // Per-vertex normals: the average of the unit normals of the 8 triangles around each vertex.
