@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
       return smooth(0.05, across) * streak * grain;
     };
     write(dir + "/berann/cliff_" + std::to_string(k + 1) + ".png", 128, 16, cover,
-          rimmed(cover, 0.2, 0.7, [=](double u, double v) {
+          rimmed(cover, 0.2, 0.5, [=](double u, double v) {
             return std::min(1.0, 0.95 + 0.05 * std::sin(v * 31 + k * 2.3) * std::sin(u * 5 + k));
           }));
   }
@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
       return smooth(0.06, taper * 0.48 - std::abs(v - 0.5));
     };
     write(dir + "/niehues/cliff_" + std::to_string(k + 1) + ".png", 128, 16, cover,
-          rimmed(cover, 0.2, 0.66, [](double, double) { return 1.0; }));
+          rimmed(cover, 0.2, 0.45, [](double, double) { return 1.0; }));
   }
   // Snow strokes: soft, broad, feathered, with a shaded edge that models the snow.
   for (int k = 0; k < 2; ++k) {
@@ -143,7 +143,7 @@ int main(int argc, char** argv) {
       return smooth(0.15, across) * (0.85 + 0.15 * std::sin(u * 13 + k * 2.1));
     };
     write(dir + "/snow_" + std::to_string(k + 1) + ".png", 128, 16, cover,
-          rimmed(cover, 0.2, 0.82, [](double, double) { return 1.0; }));
+          rimmed(cover, 0.2, 0.72, [](double, double) { return 1.0; }));
   }
   return 0;
 }
