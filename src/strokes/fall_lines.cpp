@@ -56,7 +56,7 @@ void box_line(const Vec2* in, const uint8_t* lab, const float* dist, Vec2* out, 
       Vec2 sum{0, 0};
       for (int d = -radius; d <= radius; ++d) {
         const int j = a + d;
-        if (j < 0 || j >= n || (lab[j] & 0x7f) != (l & 0x7f)) continue;
+        if (j < 0 || j >= n || (lab[j] & FallField::kClass) != (l & FallField::kClass)) continue;
         const float ta = dist[a], tb = dist[j];
         if (std::abs(ta - tb) <= jump * std::min(ta, tb) * float(std::abs(d))) sum = sum + in[j];
       }
@@ -112,6 +112,43 @@ void box_columns(const Image<Vec2>& rows, const Image<uint8_t>& label, const GBu
   });
 }
 
+// Sets kClean where the 5x5 pixels around (all inside the window) share the pixel's class,
+// with no edge and a defined direction: rows first (the 5 pixels of the row), then columns.
+void mark_clean(FallField& f) {
+  const int W = f.width, H = f.height;
+  auto good = [&](size_t i) {
+    const uint8_t l = f.label[i];
+    return l != 0 && !(l & FallField::kEdge) && (f.dir[i][0] != 0 || f.dir[i][1] != 0);
+  };
+  Image<uint8_t> row(W, H, 0);
+  tbb::parallel_for(0, H, [&](int y) {
+    for (int x = 2; x + 2 < W; ++x) {
+      const size_t i = row.index(x, y);
+      bool ok = good(i);
+      for (int d = -2; ok && d <= 2; ++d)
+        ok = f.label[i + size_t(d)] == f.label[i] && good(i + size_t(d));
+      row[i] = ok;
+    }
+  });
+  // Columns into `col` first: the labels must not change while neighbours still read them.
+  Image<uint8_t> col(W, H, 0);
+  tbb::parallel_for(2, std::max(2, H - 2), [&](int y) {
+    for (int x = 2; x + 2 < W; ++x) {
+      const size_t i = row.index(x, y);
+      bool ok = row[i];
+      for (int d = -2; ok && d <= 2; ++d) {
+        const size_t j = row.index(x, y + d);
+        ok = row[j] && f.label[j] == f.label[i];
+      }
+      col[i] = ok;
+    }
+  });
+  tbb::parallel_for(0, H, [&](int y) {
+    for (size_t i = col.index(0, y), e = i + size_t(W); i < e; ++i)
+      if (col[i]) f.label[i] |= FallField::kClean;
+  });
+}
+
 }  // namespace
 
 FallField fall_field(Image<Vec2> gradient, const GBuffer& g, const Image<Class>& classes,
@@ -134,8 +171,11 @@ FallField fall_field(Image<Vec2> gradient, const GBuffer& g, const Image<Class>&
     box_columns(tmp, f.label, g, radius, cur);
   }
   f.dir = Image<std::array<int16_t, 2>>(W, H);
-  for (size_t i = 0; i < cur.size(); ++i)
-    f.dir[i] = {int16_t(std::lround(cur[i].x * 32767)), int16_t(std::lround(cur[i].y * 32767))};
+  tbb::parallel_for(0, H, [&](int y) {
+    for (size_t i = f.dir.index(0, y), e = i + size_t(W); i < e; ++i)
+      f.dir[i] = {int16_t(std::lround(cur[i].x * 32767)), int16_t(std::lround(cur[i].y * 32767))};
+  });
+  mark_clean(f);
   return f;
 }
 
@@ -143,6 +183,9 @@ namespace {
 
 // Class- and depth-masked bilinear sample of the field (notes A1): only neighbours of the
 // path's class on the surface of the current pixel contribute.
+// Masked = false is for steps from a kClean pixel, whose taps are all valid: the same sums in
+// the same order without the tests, so the same path.
+template <bool Masked>
 bool sample(const FallField& f, const GBuffer& g, uint8_t cls, size_t home, Vec2 q, Vec2& out) {
   const float fx = q.x - 0.5f, fy = q.y - 0.5f;
   const int x0 = int(std::floor(fx)), y0 = int(std::floor(fy));
@@ -152,13 +195,17 @@ bool sample(const FallField& f, const GBuffer& g, uint8_t cls, size_t home, Vec2
   float wsum = 0;
   for (int k = 0; k < 4; ++k) {
     const int x = x0 + (k & 1), y = y0 + (k >> 1);
-    if (x < 0 || y < 0 || x >= f.width || y >= f.height) continue;
+    if constexpr (Masked) {
+      if (x < 0 || y < 0 || x >= f.width || y >= f.height) continue;
+    }
     const size_t j = size_t(y) * size_t(f.width) + size_t(x);
-    const uint8_t lab = f.label[j];
-    if ((lab & 0x7f) != cls) continue;
-    if (((lab & FallField::kEdge) | home_edge) && !g.continuous(home, j, 2)) continue;
     const Vec2 d = f.direction(j);
-    if (d.x == 0 && d.y == 0) continue;
+    if constexpr (Masked) {
+      const uint8_t lab = f.label[j];
+      if ((lab & FallField::kClass) != cls) continue;
+      if (((lab & FallField::kEdge) | home_edge) && !g.continuous(home, j, 2)) continue;
+      if (d.x == 0 && d.y == 0) continue;
+    }
     const float w = ((k & 1) ? ax : 1 - ax) * ((k >> 1) ? ay : 1 - ay);
     sum = sum + d * w;
     wsum += w;
@@ -172,33 +219,48 @@ bool sample(const FallField& f, const GBuffer& g, uint8_t cls, size_t home, Vec2
 
 }  // namespace
 
-bool advance(const FallField& f, const GBuffer& g, Class cls_, Vec2& pos, int& px, int& py) {
+namespace {
+
+template <bool Masked>
+bool advance_in(const FallField& f, const GBuffer& g, uint8_t cls, Vec2& pos, int& px, int& py) {
   const size_t home = size_t(py) * size_t(f.width) + size_t(px);
-  const uint8_t cls = uint8_t(cls_);
   // RK4 on the unit field with an L-infinity step: the dominant axis advances exactly one
   // pixel per step (notes A2), so parallel neighbours stay one pixel apart instead of
   // drifting into each other, which keeps pruned paths long at generic angles; and every
-  // step lands in an 8-neighbour, so a path is a chain with no repeated pixel.
+  // step lands in an 8-neighbour, so a path is a chain with no repeated pixel. The taps of
+  // such a step lie within 2 pixels of home, which is what kClean vouches for.
   Vec2 k1, k2, k3, k4;
-  if (!sample(f, g, cls, home, pos, k1)) return false;
+  if (!sample<Masked>(f, g, cls, home, pos, k1)) return false;
   const float h = 1.0f / std::max(std::abs(k1.x), std::abs(k1.y));
-  if (!sample(f, g, cls, home, pos + k1 * (0.5f * h), k2)) return false;
-  if (!sample(f, g, cls, home, pos + k2 * (0.5f * h), k3)) return false;
-  if (!sample(f, g, cls, home, pos + k3 * h, k4)) return false;
+  if (!sample<Masked>(f, g, cls, home, pos + k1 * (0.5f * h), k2)) return false;
+  if (!sample<Masked>(f, g, cls, home, pos + k2 * (0.5f * h), k3)) return false;
+  if (!sample<Masked>(f, g, cls, home, pos + k3 * h, k4)) return false;
   const Vec2 v = (k1 + k2 * 2 + k3 * 2 + k4) * (1.0f / 6);
   const float m = std::max(std::abs(v.x), std::abs(v.y));
   if (length(v) < 0.3f || m <= 0) return false;  // pit or saddle: the field folds back
   pos = pos + v * (1.0f / m);
   const int nx = int(std::floor(pos.x)), ny = int(std::floor(pos.y));
-  if (nx < 0 || ny < 0 || nx >= f.width || ny >= f.height) return false;
   if (nx == px && ny == py) return false;
-  const size_t j = size_t(ny) * size_t(f.width) + size_t(nx);
-  const uint8_t lab = f.label[j];
-  if ((lab & 0x7f) != cls) return false;
-  if (((lab | f.label[home]) & FallField::kEdge) && !g.continuous(home, j, 1.5f)) return false;
+  if constexpr (Masked) {
+    if (nx < 0 || ny < 0 || nx >= f.width || ny >= f.height) return false;
+    const size_t j = size_t(ny) * size_t(f.width) + size_t(nx);
+    const uint8_t lab = f.label[j];
+    if ((lab & FallField::kClass) != cls) return false;
+    if (((lab | f.label[home]) & FallField::kEdge) && !g.continuous(home, j, 1.5f)) return false;
+  }
   px = nx;
   py = ny;
   return true;
+}
+
+}  // namespace
+
+bool advance(const FallField& f, const GBuffer& g, Class cls_, Vec2& pos, int& px, int& py) {
+  const uint8_t cls = uint8_t(cls_);
+  const uint8_t home = f.label[size_t(py) * size_t(f.width) + size_t(px)];
+  return (home & ~FallField::kEdge) == (cls | FallField::kClean)
+             ? advance_in<false>(f, g, cls, pos, px, py)
+             : advance_in<true>(f, g, cls, pos, px, py);
 }
 
 namespace {
@@ -219,7 +281,7 @@ ElevationRanges elevation_ranges(const FallField& f, const Image<float>& elevati
       [&](const tbb::blocked_range<int>& r, Range acc) {
         for (int y = r.begin(); y < r.end(); ++y)
           for (size_t i = size_t(y) * size_t(W), e = i + size_t(W); i < e; ++i) {
-            auto& [l, h] = acc[f.label[i] & 0x7f];
+            auto& [l, h] = acc[f.label[i] & FallField::kClass];
             l = std::min(l, elevation[i]);
             h = std::max(h, elevation[i]);
           }
@@ -279,7 +341,7 @@ Task trace_block(const FallField& f, const GBuffer& g, const Image<float>& eleva
     for (int y = bl.y0; y < bl.y1; ++y)
       for (size_t i = size_t(y) * size_t(W) + size_t(bl.x0), e = i + size_t(bl.x1 - bl.x0); i < e;
            ++i)
-        if ((f.label[i] & 0x7f) == code) fn(uint32_t(i));
+        if ((f.label[i] & FallField::kClass) == code) fn(uint32_t(i));
   };
   each([&](uint32_t i) { count[size_t(bucket(i)) + 1]++; });
   for (int b = 0; b < nb; ++b) count[size_t(b) + 1] += count[size_t(b)];

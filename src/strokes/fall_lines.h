@@ -20,9 +20,11 @@ struct FallField {
   Image<std::array<int16_t, 2>> dir;  // unit direction x 32767, (0,0) where undefined
   // Class code per pixel (0 for sky), with kEdge set where an 8-neighbour lies across a
   // depth discontinuity: only there does sampling need the distance test (the hot path).
+  // kClean is set where the 5x5 pixels around hold the same class, no edge and a defined
+  // direction: every tap an RK4 step from there can reach is valid, so it needs no mask.
   Image<uint8_t> label;
-  static constexpr uint8_t kEdge = 0x80;
-  Class class_at(size_t i) const { return Class(label[i] & ~kEdge); }
+  static constexpr uint8_t kEdge = 0x80, kClean = 0x40, kClass = 0x3f;
+  Class class_at(size_t i) const { return Class(label[i] & kClass); }
   Vec2 direction(size_t i) const {
     return {float(dir[i][0]) * (1.0f / 32767), float(dir[i][1]) * (1.0f / 32767)};
   }

@@ -180,4 +180,33 @@ TEST(FallLines, SeamsCutFewPaths) {
   EXPECT_EQ(b.pixels, a.pixels);
 }
 
+TEST(FallLines, CleanMarksChangeNothingButTheSpeed) {
+  // kClean lets a step skip the masks; it must vouch only for pixels whose 5x5 neighbourhood is
+  // one class with defined directions, and the paths must be those of the masked steps.
+  GBuffer g = wavy_gbuffer(180, 140);
+  FallField f = fall_field(g.gradient, g, g.classes, 2);
+  int clean = 0;
+  for (int y = 0; y < f.height; ++y)
+    for (int x = 0; x < f.width; ++x) {
+      if (!(f.label(x, y) & FallField::kClean)) continue;
+      ++clean;
+      for (int dy = -2; dy <= 2; ++dy)
+        for (int dx = -2; dx <= 2; ++dx) {
+          ASSERT_TRUE(f.label.contains(x + dx, y + dy));
+          ASSERT_EQ(f.class_at(f.label.index(x + dx, y + dy)), f.class_at(f.label.index(x, y)));
+        }
+    }
+  EXPECT_GT(clean, f.width * f.height / 2);  // most of the picture takes the fast step
+  EXPECT_FALSE(f.label(0, 0) & FallField::kClean);
+  FallField masked = f;
+  for (size_t i = 0; i < masked.label.size(); ++i) masked.label[i] &= ~FallField::kClean;
+  const FallLines a = fall_lines(f, g.elevation, g, caps(50));
+  const FallLines b = fall_lines(masked, g.elevation, g, caps(50));
+  EXPECT_EQ(a.pixels, b.pixels);
+  EXPECT_EQ(a.offset, b.offset);
+  for (size_t k = 0; k < a.count(); k += 7)
+    EXPECT_EQ(path_positions(f, g, a.path(k)).back().x,
+              path_positions(masked, g, a.path(k)).back().x);
+}
+
 }  // namespace panomap
