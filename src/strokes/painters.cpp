@@ -114,9 +114,6 @@ struct BrushIntegral {
     return (s[k] * (1 - fx) + s[k + 1] * fx) * (1 - fy) +
            (s[k + r] * (1 - fx) + s[k + r + 1] * fx) * fy;
   }
-  double box(const std::vector<double>& s, double x0, double y0, double x1, double y1) const {
-    return at(s, w, h, x1, y1) - at(s, w, h, x0, y1) - at(s, w, h, x1, y0) + at(s, w, h, x0, y0);
-  }
 };
 
 }  // namespace
@@ -193,20 +190,37 @@ Image<Rgba8> paint_trees(const std::vector<Tree>& trees,
       in_band[size_t(band)].push_back(k);
   tbb::parallel_for(0, bands, [&](int band) {
     const int by0 = band * kBand, by1 = std::min(H, by0 + kBand);
+    // The tables at the pixel corners of one corner row, for alpha and alpha x tone: each
+    // corner is shared by four pixels, so it is looked up once.
+    std::vector<double> top_a, top_s, bot_a, bot_s;
     for (uint32_t k : in_band[size_t(band)]) {
       const Stamp& st = stamps[k];
       const BrushIntegral& b = *st.brush;
       // Texels per pixel, and the pixel's area in texels.
       const double sx = b.w / double(st.bw), sy = b.h / double(st.bh), area = sx * sy;
-      for (int y = std::max(by0, st.iy0); y < std::min(by1, st.iy1); ++y) {
-        const double ty0 = (y - st.y0) * sy, ty1 = ty0 + sy;
-        for (int x = st.ix0; x < st.ix1; ++x) {
-          const double tx0 = (x - st.x0) * sx, tx1 = tx0 + sx;
-          const double a = b.box(b.alpha, tx0, ty0, tx1, ty1);
-          if (a <= 0.004 * area) continue;
-          const float tone = float(b.box(b.shade, tx0, ty0, tx1, ty1) / a);
-          paint_over(layer(x, y), st.col * tone + st.lift, float(a / area));
+      const int ya = std::max(by0, st.iy0), yb = std::min(by1, st.iy1);
+      const size_t n = size_t(st.ix1 - st.ix0) + 1;
+      auto corners = [&](int y, std::vector<double>& ca, std::vector<double>& cs) {
+        ca.resize(n);
+        cs.resize(n);
+        const double ty = (y - st.y0) * sy;
+        for (size_t i = 0; i < n; ++i) {
+          const double tx = (st.ix0 + int(i) - st.x0) * sx;
+          ca[i] = BrushIntegral::at(b.alpha, b.w, b.h, tx, ty);
+          cs[i] = BrushIntegral::at(b.shade, b.w, b.h, tx, ty);
         }
+      };
+      if (ya < yb) corners(ya, top_a, top_s);
+      for (int y = ya; y < yb; ++y) {
+        corners(y + 1, bot_a, bot_s);
+        for (size_t i = 0; i + 1 < n; ++i) {
+          const double a = bot_a[i + 1] - bot_a[i] - top_a[i + 1] + top_a[i];
+          if (a <= 0.004 * area) continue;
+          const double sh = bot_s[i + 1] - bot_s[i] - top_s[i + 1] + top_s[i];
+          paint_over(layer(st.ix0 + int(i), y), st.col * float(sh / a) + st.lift, float(a / area));
+        }
+        std::swap(top_a, bot_a);
+        std::swap(top_s, bot_s);
       }
     }
   });
