@@ -18,7 +18,8 @@ namespace {
 // its share of the stroke's area and is spread over the pixels its small square covers, so a
 // stroke a pixel or two wide is area-sampled, as a vector renderer covers it, not aliased.
 struct Scratch {
-  Image<float> alpha, tone;
+  Image<float> alpha, tone;  // the band's rows: picture row y0 + r is row r
+  int y0 = 0;
   std::vector<uint32_t> touched;
   // A sample stands for a square half a pixel wide around p: its paint goes to the pixels that
   // square overlaps, by the overlap.
@@ -34,21 +35,35 @@ struct Scratch {
     if (fx < 1 && fy < 1) add(x0 + 1, y0 + 1, a * (1 - fx) * (1 - fy), t);
   }
   void add(int x, int y, float a, float t) {
-    if (a <= 0 || !alpha.contains(x, y)) return;
-    const size_t i = alpha.index(x, y);
+    if (a <= 0 || !alpha.contains(x, y - y0)) return;
+    const size_t i = alpha.index(x, y - y0);
     if (alpha[i] == 0) touched.push_back(uint32_t(i));
     alpha[i] += a;
     tone[i] += a * t;
   }
   void flush(Image<Rgba8>& layer, Rgb col) {
+    const size_t offset = size_t(y0) * size_t(alpha.width());
     for (uint32_t i : touched) {
       const float a = std::min(1.0f, alpha[i]);
-      if (a >= 0.5f / 255) paint_over(layer[i], col * (tone[i] / alpha[i]), a);
+      if (a >= 0.5f / 255) paint_over(layer[offset + i], col * (tone[i] / alpha[i]), a);
       alpha[i] = tone[i] = 0;
     }
     touched.clear();
   }
 };
+
+// The step from path point i to the next (the last point repeats the step before it).
+Vec2 step_of(const std::vector<Vec2>& pos, size_t i) {
+  const Vec2 a = pos[i];
+  const Vec2 nb = i + 1 < pos.size() ? pos[i + 1] : (i > 0 ? a + (a - pos[i - 1]) : a + Vec2{0, 1});
+  return nb - a;
+}
+
+// How far from a path point, in rows, its samples can paint: half its step along, the half
+// width across, and the pixel a sample's square spreads into.
+float point_reach(float step, float half_width) {
+  return 0.5f * step + half_width + 1.5f;
+}
 
 void paint_skeletal(const Stroke& st, const Brush& b, std::vector<uint8_t>& drawn,
                     Scratch& scratch) {
@@ -62,13 +77,14 @@ void paint_skeletal(const Stroke& st, const Brush& b, std::vector<uint8_t>& draw
   // Samples about half a pixel apart across, at their centres, each for its share of the width.
   const int across = std::max(1, int(std::ceil(w / 0.5f)));
   const float step_o = w / float(across);
+  const float band0 = float(scratch.y0), band1 = float(scratch.y0 + scratch.alpha.height());
   for (size_t i = 0; i < pos.size(); ++i) {
     if (!drawn[i]) continue;
     const Vec2 a = pos[i];
-    const Vec2 nb =
-        i + 1 < pos.size() ? pos[i + 1] : (i > 0 ? a + (a - pos[i - 1]) : a + Vec2{0, 1});
-    const Vec2 seg = nb - a;
+    const Vec2 seg = step_of(pos, i);
     const float sl = std::max(1e-3f, length(seg));
+    const float reach = point_reach(sl, hw);
+    if (a.y + reach < band0 || a.y - reach >= band1) continue;  // no sample in the band
     const Vec2 t = seg * (1.0f / sl), n{-t.y, t.x};
     // Cover from half a step behind to half a step ahead, so runs are continuous.
     const int along = std::max(1, int(std::ceil(sl / 0.5f)));
@@ -121,13 +137,34 @@ struct BrushIntegral {
 Image<Rgba8> paint_strokes(const std::vector<Stroke>& strokes, const std::vector<Brush>& brushes,
                            int W, int H) {
   Image<Rgba8> layer(W, H);
-  Scratch scratch{Image<float>(W, H, 0.0f), Image<float>(W, H, 0.0f), {}};
-  std::vector<uint8_t> drawn;
-  for (const Stroke& st : strokes) {
+  // Row bands in parallel: each takes, in record order, the strokes that reach into it and
+  // accumulates only its own rows, so every pixel sums the same samples in the same order and
+  // sees the same strokes composited in the same order as one serial pass.
+  constexpr int kBand = 64;
+  const int bands = (H + kBand - 1) / kBand;
+  std::vector<std::vector<uint32_t>> in_band(size_t(std::max(0, bands)));
+  for (uint32_t k = 0; k < strokes.size(); ++k) {
+    const Stroke& st = strokes[k];
     if (st.path.empty() || st.brush >= brushes.size()) continue;
-    paint_skeletal(st, brushes[st.brush], drawn, scratch);
-    scratch.flush(layer, st.color);
+    float lo = 1e30f, hi = -1e30f;
+    for (size_t i = 0; i < st.path.size(); ++i) {
+      const float r = point_reach(std::max(1e-3f, length(step_of(st.path, i))), st.width / 2);
+      lo = std::min(lo, st.path[i].y - r), hi = std::max(hi, st.path[i].y + r);
+    }
+    const int b0 = std::clamp(int(std::floor(lo / kBand)), 0, bands - 1);
+    const int b1 = std::clamp(int(std::floor(hi / kBand)), 0, bands - 1);
+    for (int b = b0; b <= b1; ++b) in_band[size_t(b)].push_back(k);
   }
+  tbb::parallel_for(0, bands, [&](int band) {
+    const int y0 = band * kBand, h = std::min(H, y0 + kBand) - y0;
+    Scratch scratch{Image<float>(W, h, 0.0f), Image<float>(W, h, 0.0f), y0, {}};
+    std::vector<uint8_t> drawn;
+    for (uint32_t k : in_band[size_t(band)]) {
+      const Stroke& st = strokes[k];
+      paint_skeletal(st, brushes[st.brush], drawn, scratch);
+      scratch.flush(layer, st.color);
+    }
+  });
   return layer;
 }
 

@@ -1,6 +1,7 @@
 #include "strokes/skeletal_strokes.h"
 
 #include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
@@ -150,12 +151,20 @@ StrokeSet skeletal_strokes(Class cls, const FallLines& lines, const FallField& f
   const StrokeContext c{cls, field, g, tone, depth01, brush_count, colors, o, haze, seed};
   Image<uint32_t> occupancy(lines.width, lines.height, 0);  // owning stroke id, 0 = free
   std::vector<uint8_t> drawn;
-  for (size_t k = 0; k < lines.count(); ++k) {
-    auto path = lines.path(k);
-    if (field.class_at(path[0]) != cls) continue;
+  // The class's paths, longest first, their positions re-traced in parallel (each is its own);
+  // the occupancy test that follows is the serial part, as it depends on the order.
+  std::vector<uint32_t> mine;
+  for (size_t k = 0; k < lines.count(); ++k)
+    if (field.class_at(lines.path(k)[0]) == cls) mine.push_back(uint32_t(k));
+  std::vector<std::vector<Vec2>> positions(mine.size());
+  tbb::parallel_for(size_t(0), mine.size(), [&](size_t j) {
+    positions[j] = path_positions(field, g, lines.path(mine[j]));
+  });
+  for (size_t j = 0; j < mine.size(); ++j) {
+    const uint32_t origin = lines.path(mine[j])[0];
     // Random choices keyed to the origin's picture pixel: the same in any tile.
-    add_stroke(c, path_positions(field, g, path), path[0], g.picture_index(path[0]),
-               uint32_t(k + 1), occupancy, drawn, out);
+    add_stroke(c, std::move(positions[j]), origin, g.picture_index(origin), mine[j] + 1, occupancy,
+               drawn, out);
   }
   return out;
 }
