@@ -144,6 +144,9 @@ int main(int argc, char** argv) {
     };
     write(dir + "/snow_" + std::to_string(k + 1) + ".png", 128, 16, cover,
           rimmed(cover, 0.2, 0.72, [](double, double) { return 1.0; }));
+    // Niehues: the same stroke with a crisper, darker edge, as his cliff lines.
+    write(dir + "/niehues/snow_" + std::to_string(k + 1) + ".png", 128, 16, cover,
+          rimmed(cover, 0.2, 0.6, [](double, double) { return 1.0; }));
   }
   return 0;
 }
