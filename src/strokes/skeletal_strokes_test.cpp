@@ -253,4 +253,48 @@ TEST(SkeletalStrokes, BrushToneGivesACoreAndAnEdge) {
   EXPECT_EQ(l(30, 24).a, 0);
 }
 
+// The painter works in row bands of 64: a stroke across a band's edge must paint as it does
+// anywhere else. Crossing strokes, curved and overlapping, are painted, then the same strokes
+// 16 rows lower (the band edges elsewhere on them): every pixel must match its shifted twin,
+// up to the float rounding of the shifted positions (a sample lost at a band's edge would
+// take a pixel's alpha down by far more).
+TEST(SkeletalStrokes, RowBandsLeaveNoSeam) {
+  std::vector<Stroke> strokes;
+  for (int k = 0; k < 6; ++k) {
+    Stroke st;
+    st.id = uint64_t(k + 1);
+    st.cls = Class::rock;
+    // Mostly along the rows, waving across the band edges at rows 64 and 128, so that the
+    // width, across, is what reaches over an edge.
+    for (int i = 0; i < 120; ++i) {
+      const float t = float(i);
+      st.path.push_back(
+          {30.0f + t * 1.1f + 0.37f,
+           40.0f + 30.0f * float(k % 3) + 12.0f * std::sin(t / 9.0f + float(k)) + 0.21f});
+    }
+    st.runs = {{0u, 50u}, {60u, 120u}};
+    st.width = 3.0f + 1.5f * float(k);
+    st.opacity = 0.8f;
+    st.color = Rgb{0.2f + 0.1f * float(k), 0.5f, 0.7f};
+    strokes.push_back(st);
+  }
+  std::vector<Stroke> lower = strokes;
+  for (Stroke& st : lower)
+    for (Vec2& p : st.path) p.y += 16;
+  const Image<Rgba8> a = paint_strokes(strokes, {ridge_brush()}, 200, 240);
+  const Image<Rgba8> b = paint_strokes(lower, {ridge_brush()}, 200, 256);
+  int painted = 0, worst = 0;
+  for (int y = 0; y < 240; ++y)
+    for (int x = 0; x < 200; ++x) {
+      const Rgba8 p = a(x, y), q = b(x, y + 16);
+      painted += p.a > 0;
+      for (int d : {p.r - q.r, p.g - q.g, p.b - q.b, p.a - q.a})
+        worst = std::max(worst, std::abs(d));
+    }
+  EXPECT_GT(painted, 2000);
+  EXPECT_LE(worst, 2);
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 200; ++x) ASSERT_EQ(b(x, y).a, 0);
+}
+
 }  // namespace panomap
