@@ -113,7 +113,9 @@ void box_columns(const Image<Vec2>& rows, const Image<uint8_t>& label, const GBu
 }
 
 // Sets kClean where the 5x5 pixels around (all inside the window) share the pixel's class,
-// with no edge and a defined direction: rows first (the 5 pixels of the row), then columns.
+// with no edge and a defined direction. Rows first: `row` holds the label where the row's 5
+// pixels are all good and alike, else 0; then a pixel is clean where its column's 5 entries
+// of `row` are one nonzero label (the pass reads `row` only, so it may write the labels).
 void mark_clean(FallField& f) {
   const int W = f.width, H = f.height;
   auto good = [&](size_t i) {
@@ -124,28 +126,19 @@ void mark_clean(FallField& f) {
   tbb::parallel_for(0, H, [&](int y) {
     for (int x = 2; x + 2 < W; ++x) {
       const size_t i = row.index(x, y);
-      bool ok = good(i);
+      bool ok = true;
       for (int d = -2; ok && d <= 2; ++d)
         ok = f.label[i + size_t(d)] == f.label[i] && good(i + size_t(d));
-      row[i] = ok;
+      row[i] = ok ? f.label[i] : 0;
     }
   });
-  // Columns into `col` first: the labels must not change while neighbours still read them.
-  Image<uint8_t> col(W, H, 0);
   tbb::parallel_for(2, std::max(2, H - 2), [&](int y) {
     for (int x = 2; x + 2 < W; ++x) {
       const size_t i = row.index(x, y);
-      bool ok = row[i];
-      for (int d = -2; ok && d <= 2; ++d) {
-        const size_t j = row.index(x, y + d);
-        ok = row[j] && f.label[j] == f.label[i];
-      }
-      col[i] = ok;
+      bool ok = row[i] != 0;
+      for (int d = -2; ok && d <= 2; ++d) ok = row[row.index(x, y + d)] == row[i];
+      if (ok) f.label[i] |= FallField::kClean;
     }
-  });
-  tbb::parallel_for(0, H, [&](int y) {
-    for (size_t i = col.index(0, y), e = i + size_t(W); i < e; ++i)
-      if (col[i]) f.label[i] |= FallField::kClean;
   });
 }
 
@@ -258,7 +251,7 @@ bool advance_in(const FallField& f, const GBuffer& g, uint8_t cls, Vec2& pos, in
 bool advance(const FallField& f, const GBuffer& g, Class cls_, Vec2& pos, int& px, int& py) {
   const uint8_t cls = uint8_t(cls_);
   const uint8_t home = f.label[size_t(py) * size_t(f.width) + size_t(px)];
-  return (home & ~FallField::kEdge) == (cls | FallField::kClean)
+  return home == (cls | FallField::kClean)  // clean implies no edge
              ? advance_in<false>(f, g, cls, pos, px, py)
              : advance_in<true>(f, g, cls, pos, px, py);
 }
