@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <string>
 #include <vector>
@@ -46,7 +47,10 @@ void write(const std::string& path, int w, int h, std::function<double(double, d
   OIIO::ImageSpec spec(w, h, 4, OIIO::TypeDesc::UINT8);
   spec.alpha_channel = 3;
   spec.attribute("oiio:UnassociatedAlpha", 1);  // grey tone and alpha stored independently
-  out->open(path, spec);
+  if (!out || !out->open(path, spec)) {
+    std::fprintf(stderr, "make_brushes: cannot write %s (does its folder exist?)\n", path.c_str());
+    std::exit(2);
+  }
   out->write_image(OIIO::TypeDesc::UINT8, px.data());
   out->close();
   std::printf("%s\n", path.c_str());
@@ -139,14 +143,17 @@ int main(int argc, char** argv) {
   for (int k = 0; k < 2; ++k) {
     auto cover = [=](double u, double v) {
       double taper = std::pow(std::sin(kPi * u), 0.3);
-      double across = taper * 0.5 - std::abs(v - 0.5);
-      return smooth(0.15, across) * (0.85 + 0.15 * std::sin(u * 13 + k * 2.1));
+      // Opaque within the feathered edge, the paint's unevenness in the tone: at a preview's
+      // width of a pixel or two, a translucent body let the smooth base show through and
+      // halved the strokes' contrast.
+      return smooth(0.1, taper * 0.5 - std::abs(v - 0.5));
     };
+    auto uneven = [=](double u, double) { return 0.96 + 0.04 * std::sin(u * 13 + k * 2.1); };
     write(dir + "/snow_" + std::to_string(k + 1) + ".png", 128, 16, cover,
-          rimmed(cover, 0.2, 0.72, [](double, double) { return 1.0; }));
+          rimmed(cover, 0.2, 0.8, uneven));
     // Niehues: the same stroke with a crisper, darker edge, as his cliff lines.
     write(dir + "/niehues/snow_" + std::to_string(k + 1) + ".png", 128, 16, cover,
-          rimmed(cover, 0.2, 0.6, [](double, double) { return 1.0; }));
+          rimmed(cover, 0.2, 0.6, uneven));
   }
   return 0;
 }

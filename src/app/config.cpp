@@ -172,7 +172,10 @@ void apply_set(Config& c, const std::string& a) {
 
 Config at_output_size(Config c) {
   // Every pixel key, as each stage declares it (size, offset or whole length), once.
-  PixelScaler scaler(c.width / kReferenceWidth);
+  const double scale = c.width / kReferenceWidth;
+  c.rock = at_least_wide(c.rock, scale);
+  c.snow = at_least_wide(c.snow, scale);
+  PixelScaler scaler(scale);
   registry::declare_all(scaler, c);
   c.water.max_length_px = std::max(c.water.min_length_px, c.water.max_length_px);
   c.trees = at_least_wide(c.trees);

@@ -177,6 +177,7 @@ TEST(Keys, PixelKeysFollowTheOutputWidth) {
   c.base.silhouette.width_px = 2;  // a quarter would be 0.5 px: kept at 1
   c.cliff_length_px = 70;
   c.smoothing_radius_px = 3;  // px but not a size at the reference width
+  c.rock.min_width_px = 0;    // the scaling alone (the minimum: the next test)
   const Config o = at_output_size(c);
   EXPECT_DOUBLE_EQ(o.trees.spacing_px, 2);
   EXPECT_DOUBLE_EQ(o.trees.pad_px, 0.5);
@@ -187,6 +188,26 @@ TEST(Keys, PixelKeysFollowTheOutputWidth) {
   ASSERT_EQ(o.rock.widths_px.size(), c.rock.widths_px.size());
   for (size_t i = 0; i < c.rock.widths_px.size(); ++i)
     EXPECT_DOUBLE_EQ(o.rock.widths_px[i], std::max(1.0, c.rock.widths_px[i] / 4));
+}
+
+// Below the stroke's min_width_px, the widths and the overlap grow by one factor from the
+// scaled ones, so the narrowest stroke is min_width_px wide; above it nothing changes.
+TEST(Keys, StrokesStopNarrowingAtTheirMinimumWidth) {
+  Config c = default_config();
+  c.rock.widths_px = {3, 4, 6};
+  c.rock.overlap_px = 1;
+  c.rock.min_width_px = 1.5;
+  c.width = int(kReferenceWidth / 4);  // narrowest 0.75 px as scaled: doubled to 1.5
+  Config o = at_output_size(c);
+  ASSERT_EQ(o.rock.widths_px.size(), 3u);
+  EXPECT_NEAR(o.rock.widths_px[0], 1.5, 1e-9);
+  EXPECT_NEAR(o.rock.widths_px[1], 2.0, 1e-9);
+  EXPECT_NEAR(o.rock.widths_px[2], 3.0, 1e-9);
+  EXPECT_NEAR(o.rock.overlap_px, 0.5, 1e-9);
+  c.width = int(kReferenceWidth);  // narrowest 3 px: as declared
+  o = at_output_size(c);
+  EXPECT_DOUBLE_EQ(o.rock.widths_px[0], 3);
+  EXPECT_DOUBLE_EQ(o.rock.overlap_px, 1);
 }
 
 }  // namespace panomap

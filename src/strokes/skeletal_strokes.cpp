@@ -273,6 +273,16 @@ double mean_visible_length_px(const std::vector<Stroke>& strokes) {
   return n ? total / double(n) : 0;
 }
 
+StrokeOptions at_least_wide(StrokeOptions o, double scale) {
+  if (o.widths_px.empty()) return o;
+  const double narrowest = *std::min_element(o.widths_px.begin(), o.widths_px.end()) * scale;
+  if (narrowest <= 0 || narrowest >= o.min_width_px) return o;
+  const double k = o.min_width_px / narrowest;
+  for (double& w : o.widths_px) w *= k;
+  o.overlap_px *= k;
+  return o;
+}
+
 void declare_keys(Keys& keys, Class cls, StrokeOptions& o, std::vector<std::string>& brushes,
                   Palette& colors) {
   const std::string n(class_name(cls));
@@ -280,6 +290,10 @@ void declare_keys(Keys& keys, Class cls, StrokeOptions& o, std::vector<std::stri
               n + " stroke widths, one picked at random (paper: 3-6)");
   keys.pixels(n + ".overlap_px", o.overlap_px, 0, 50, PixelScale::offset, "4.3",
               n + " stroke overlap");
+  keys.real(n + ".min_width_px", o.min_width_px, 0, 50, "px", "-",
+            "the narrowest a " + n +
+                " stroke is drawn, in output pixels, however small the picture: widths and "
+                "overlap grow together");
   keys.pixels(n + ".min_run_px", o.min_run_px, 0, 100, PixelScale::size, "4.3",
               "visible runs shorter than this are dropped");
   keys.real(n + ".darken_max", o.darken_max, 0, 1, "", "4.3",

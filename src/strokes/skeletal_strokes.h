@@ -23,7 +23,16 @@ struct StrokeOptions {
   // same fall line to this length (0 = the pruned length), still subject to occupancy, so
   // strokes read as long brushwork instead of stopping at every merge.
   int extend_to_px = 0;
+  // The narrowest a stroke is drawn, in output pixels, however small the picture: below it
+  // the widths and the overlap grow together (at_least_wide). A stroke under a pixel and a
+  // half wide is a blur of its core and rim with the base, not a brushstroke.
+  double min_width_px = 0;
 };
+
+// Options at the reference width, to be drawn `scale` times as wide, whose narrowest stroke is
+// then at least `min_width_px` wide: widths and overlap grown by one factor before the scaling,
+// so small pictures keep the brushwork's proportions with fewer, wider strokes.
+StrokeOptions at_least_wide(StrokeOptions o, double scale);
 
 // Paths are processed longest first. At each path point the occupancy footprint, a disc of
 // diameter max(1, width - overlap), is tested: where it is free it is marked and that part of
