@@ -74,6 +74,19 @@ TEST(Vector, StrokeOutlineHasTheStrokesWidthAndOnlyItsVisibleRuns) {
   EXPECT_NEAR(polygon_area(stroke_outline(st, brush_profile(thin))[1]), 21 * 2, 3);
 }
 
+// A rimmed brush's profile: the core's tone, the rim's, and the mean over both that a rimless
+// (narrow) stroke is filled with, as the raster painter paints it (Brush::tone_across).
+TEST(Vector, BrushProfileHasTheMeanToneForRimlessStrokes) {
+  Brush b = solid_brush(32, 8, false);
+  for (int x = 0; x < 32; ++x) b.tone(x, 0) = b.tone(x, 7) = 0.5f;  // a rim of 1/8 each side
+  const BrushProfile pr = brush_profile(b);
+  EXPECT_GT(pr.rim, 0);
+  EXPECT_GT(pr.core_tone, 0.95);  // the tone is sampled bilinearly, so a little blurred
+  EXPECT_LT(pr.rim_tone, 0.6);
+  EXPECT_NEAR(pr.mean_tone, 0.875, 0.01);
+  EXPECT_NEAR(pr.mean_tone, b.tone_across(0.5f), 0.01);
+}
+
 TEST(Vector, TreeSymbolKeepsTheBrushesCoverageAndMeanTone) {
   const TreeSymbol s = tree_symbol(solid_brush(20, 40, true));
   EXPECT_NEAR(polygon_area(s.silhouette), 2.0, 0.05);  // unit width, aspect 2

@@ -15,12 +15,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979;
 
-double h01(int a, int b) {
-  unsigned x = unsigned(a) * 374761393u + unsigned(b) * 668265263u;
-  x = (x ^ (x >> 13)) * 1274126177u;
-  return double(x ^ (x >> 16)) / 4294967296.0;
-}
-
 // coverage(u, v) in [0,1] with u across, v down (both 0..1); tone(u, v) multiplies colour.
 void write(const std::string& path, int w, int h, std::function<double(double, double)> cover,
            std::function<double(double, double)> tone) {
@@ -117,18 +111,19 @@ int main(int argc, char** argv) {
   };
   for (int k = 0; k < 3; ++k) {
     auto cover = [=](double u, double v) {
-      // Full width over most of the length, tapering at the ends (more on brush 3).
+      // Full width over most of the length, tapering at the ends (more on brush 3). The body
+      // is opaque, as the snow's: a translucent one let the smooth base show through and
+      // halved the strokes' contrast.
       double taper = std::pow(std::sin(kPi * u), 0.2 + 0.1 * k) * (1 - 0.1 * k * u);
-      double across = taper * 0.5 - std::abs(v - 0.5);
-      // Streaks and grain vary the paint, but the body stays mostly opaque.
-      double streak = 0.86 + 0.14 * std::sin(v * 23 + k * 1.7) * std::sin(u * 9 + k);
-      double grain = 0.9 + 0.1 * h01(int(u * 128), int(v * 16) + 31 * k);
-      return smooth(0.05, across) * streak * grain;
+      return smooth(0.05, taper * 0.5 - std::abs(v - 0.5));
+    };
+    // A faint streak of drier paint along the core. (Stronger streaks and grain, in the tone
+    // or the alpha, are what one vector path cannot carry: the SVG would drift from the PNG.)
+    auto streak = [=](double u, double v) {
+      return std::min(1.0, 0.95 + 0.05 * std::sin(v * 31 + k * 2.3) * std::sin(u * 5 + k));
     };
     write(dir + "/berann/cliff_" + std::to_string(k + 1) + ".png", 128, 16, cover,
-          rimmed(cover, 0.2, 0.5, [=](double u, double v) {
-            return std::min(1.0, 0.95 + 0.05 * std::sin(v * 31 + k * 2.3) * std::sin(u * 5 + k));
-          }));
+          rimmed(cover, 0.2, 0.5, streak));
   }
   // Niehues cliff strokes: simple, uniform lines with a crisp darker edge.
   for (int k = 0; k < 2; ++k) {
@@ -150,7 +145,7 @@ int main(int argc, char** argv) {
     };
     auto uneven = [=](double u, double) { return 0.96 + 0.04 * std::sin(u * 13 + k * 2.1); };
     write(dir + "/snow_" + std::to_string(k + 1) + ".png", 128, 16, cover,
-          rimmed(cover, 0.2, 0.8, uneven));
+          rimmed(cover, 0.2, 0.76, uneven));
     // Niehues: the same stroke with a crisper, darker edge, as his cliff lines.
     write(dir + "/niehues/snow_" + std::to_string(k + 1) + ".png", 128, 16, cover,
           rimmed(cover, 0.2, 0.6, uneven));

@@ -147,8 +147,9 @@ void strokes(cairo_t* cr, const std::vector<Stroke>& set, const std::vector<Brus
     if (st.brush >= profiles.size()) continue;
     const BrushProfile& pr = profiles[st.brush];
     const double opacity = st.opacity * pr.mean_alpha;
-    if (pr.rim <= 0) {
-      fill_rings(cr, stroke_outline(st, pr), st.color * pr.core_tone, opacity);
+    if (pr.rim <= 0 || st.rimless) {
+      fill_rings(cr, stroke_outline(st, pr), st.color * (st.rimless ? pr.mean_tone : pr.core_tone),
+                 opacity);
       continue;
     }
     // The core, then the rim as the ring between the outline and the core (even-odd): two

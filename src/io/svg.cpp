@@ -81,7 +81,7 @@ void stroke_layer(Out out, const char* name, const std::vector<Stroke>& strokes,
     if (st.brush >= profiles.size()) continue;
     const BrushProfile& pr = profiles[st.brush];
     const float opacity = st.opacity * pr.mean_alpha;
-    if (pr.rim > 0) {  // the core filled, the rim as the stroke under it
+    if (pr.rim > 0 && !st.rimless) {  // the core filled, the rim as the stroke under it
       fmt::format_to(out,
                      "<path class=\"e\" fill=\"{}\" stroke=\"{}\" fill-opacity=\"{:.2f}\" "
                      "stroke-opacity=\"{:.2f}\" stroke-width=\"{:.2f}\" d=\"",
@@ -90,7 +90,7 @@ void stroke_layer(Out out, const char* name, const std::vector<Stroke>& strokes,
       rings(out, stroke_outline(st, pr, true));
     } else {
       fmt::format_to(out, "<path class=\"s\" fill=\"{}\" fill-opacity=\"{:.2f}\" d=\"",
-                     to_hex(st.color * pr.core_tone), opacity);
+                     to_hex(st.color * (st.rimless ? pr.mean_tone : pr.core_tone)), opacity);
       rings(out, stroke_outline(st, pr));
     }
     fmt::format_to(out, "\"/>\n");

@@ -49,6 +49,7 @@ struct BrushProfile {
   float mean_alpha = 1;
   float rim = 0;  // 0: no rim
   float core_tone = 1, rim_tone = 1;
+  float mean_tone = 1;  // over the whole outline: a rimless stroke's (Stroke::rimless)
 };
 BrushProfile brush_profile(const Brush& brush, int samples = 24);
 

@@ -64,6 +64,7 @@ BrushProfile brush_profile(const Brush& b, int samples) {
   }
   p.mean_alpha = n ? float(sum / n) : 0;
   if (core_n) p.core_tone = float(core_sum / core_n);
+  if (core_n + rim_n) p.mean_tone = float((core_sum + rim_sum) / (core_n + rim_n));
   if (rimmed && rim_n && rim_rows) {
     p.rim = float(rim_v / rim_rows);
     p.rim_tone = float(rim_sum / rim_n);

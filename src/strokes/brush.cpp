@@ -23,6 +23,14 @@ float Brush::sample(const Image<float>& im, float u, float v) {
          (im(x0, y1) * (1 - ax) + im(x1, y1) * ax) * ay;
 }
 
+float Brush::tone_across(float u) const {
+  if (tone.empty() || alpha.empty()) return 1;
+  const int x = std::clamp(int(u * float(alpha.width())), 0, alpha.width() - 1);
+  float a = 0, t = 0;
+  for (int y = 0; y < alpha.height(); ++y) a += alpha(x, y), t += alpha(x, y) * tone(x, y);
+  return a > 0 ? t / a : 1;
+}
+
 Brush load_brush(const std::string& path) {
   if (!is_file(path)) throw InputError(path + ": brush image not found");
   OIIO::ImageSpec config;

@@ -15,6 +15,9 @@ struct Brush {
   // Bilinear sample at (u, v) in [0,1]^2 (u across the width, v down the height).
   float alpha_at(float u, float v) const { return sample(alpha, u, v); }
   float tone_at(float u, float v) const { return sample(tone, u, v); }
+  // The alpha-weighted mean tone across the width at u (down the image's column): what a
+  // stroke too narrow to show its core and rim is painted with.
+  float tone_across(float u) const;
   float aspect() const {
     return alpha.width() > 0 ? float(alpha.height()) / float(alpha.width()) : 1;
   }

@@ -93,11 +93,14 @@ void paint_skeletal(const Stroke& st, const Brush& b, std::vector<uint8_t>& draw
       const float s = -0.5f * sl + (float(ks) + 0.5f) * step_s;
       const Vec2 c = a + t * s;
       const float u = (arc[i] + s + 0.5f) / total;
+      const float flat = st.rimless ? std::min(1.0f, b.tone_across(u)) : 1.0f;
       for (int ko = 0; ko < across; ++ko) {
         const float off = -hw + (float(ko) + 0.5f) * step_o;
         const float v = (off + hw) / w;
-        scratch.put(c + n * off, b.alpha_at(u, v) * st.opacity * area,
-                    b.tone.empty() ? 1.0f : std::min(1.0f, b.tone_at(u, v)));
+        const float tone = b.tone.empty() ? 1.0f
+                           : st.rimless   ? flat
+                                          : std::min(1.0f, b.tone_at(u, v));
+        scratch.put(c + n * off, b.alpha_at(u, v) * st.opacity * area, tone);
       }
     }
   }

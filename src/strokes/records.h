@@ -26,6 +26,9 @@ struct Stroke {
   float opacity = 1;   // times the brush's alpha
   float taper_px = 0;  // water: fade at each end, pixels; 0 = the brush's own shape
   uint16_t brush = 0;  // index into the class's brushes (unused for water)
+  // Painted with the brush's mean tone across its width: its rim would be under half a pixel,
+  // which no renderer draws alike, and reads as a darker stroke, not as a rim.
+  bool rimless = false;
   Rgb color{};
 };
 

@@ -133,6 +133,7 @@ void append_stroke(const StrokeContext& c, std::vector<Vec2> pos, const std::vec
   st.runs = runs_of(drawn);
   st.path = std::move(pos);
   st.width = float(w);
+  st.rimless = w < o.rim_min_width_px;
   st.opacity = float(o.opacity);
   st.brush = uint16_t(
       std::min(c.brush_count - 1, size_t(hash_float(seed, key, 2) * float(c.brush_count))));
@@ -294,6 +295,10 @@ void declare_keys(Keys& keys, Class cls, StrokeOptions& o, std::vector<std::stri
             "the narrowest a " + n +
                 " stroke is drawn, in output pixels, however small the picture: widths and "
                 "overlap grow together");
+  keys.real(n + ".rim_min_width_px", o.rim_min_width_px, 0, 50, "px", "-",
+            "narrower " + n +
+                " strokes, in output pixels, are painted in their brush's mean tone across, "
+                "without core and rim");
   keys.pixels(n + ".min_run_px", o.min_run_px, 0, 100, PixelScale::size, "4.3",
               "visible runs shorter than this are dropped");
   keys.real(n + ".darken_max", o.darken_max, 0, 1, "", "4.3",

@@ -27,6 +27,9 @@ struct StrokeOptions {
   // the widths and the overlap grow together (at_least_wide). A stroke under a pixel and a
   // half wide is a blur of its core and rim with the base, not a brushstroke.
   double min_width_px = 0;
+  // Narrower strokes, in output pixels, are painted without their brush's core and rim
+  // (Stroke::rimless): the rim, a fifth of the width, would be under half a pixel.
+  double rim_min_width_px = 2.5;
 };
 
 // Options at the reference width, to be drawn `scale` times as wide, whose narrowest stroke is

@@ -228,20 +228,35 @@ TEST(SkeletalStrokes, ToneJitterGivesLighterAndDarkerStrokes) {
   EXPECT_NEAR(double(half[2]) / total, 0.25, 0.1);
 }
 
-// The painter shades a stroke by its brush's tone: a brush dark along one edge paints that
-// edge darker than the core, in the stroke's own colour. And it covers by area: a straight
-// stroke 8 px wide on pixel boundaries is opaque across its 8 rows and leaves the rest empty.
-TEST(SkeletalStrokes, BrushToneGivesACoreAndAnEdge) {
+namespace {
+
+// A brush dark along one edge (its last two rows, tone 0.5; mean 7/8), and a straight white
+// stroke 8 px wide on it, rows 16 .. 23.
+Brush edged_brush() {
   Brush b;
   b.alpha = Image<float>(32, 8, 1.0f);
   b.tone = Image<float>(32, 8, 1.0f);
   for (int x = 0; x < 32; ++x) b.tone(x, 6) = b.tone(x, 7) = 0.5f;
+  return b;
+}
+Stroke straight_stroke() {
   Stroke st;
   st.cls = Class::rock;
   for (int x = 10; x <= 50; ++x) st.path.push_back({float(x) + 0.5f, 20.0f});
   st.runs = {{0u, uint32_t(st.path.size())}};
-  st.width = 8;  // rows 16 .. 23
+  st.width = 8;
   st.color = Rgb{1, 1, 1};
+  return st;
+}
+
+}  // namespace
+
+// The painter shades a stroke by its brush's tone: a brush dark along one edge paints that
+// edge darker than the core, in the stroke's own colour. And it covers by area: a straight
+// stroke 8 px wide on pixel boundaries is opaque across its 8 rows and leaves the rest empty.
+TEST(SkeletalStrokes, BrushToneGivesACoreAndAnEdge) {
+  const Brush b = edged_brush();
+  const Stroke st = straight_stroke();
   const Image<Rgba8> l = paint_strokes({st}, {b}, 64, 40);
   EXPECT_EQ(l(30, 18).r, 255);  // the core: the colour itself
   EXPECT_EQ(l(30, 18).a, 255);
@@ -251,6 +266,40 @@ TEST(SkeletalStrokes, BrushToneGivesACoreAndAnEdge) {
   EXPECT_EQ(l(30, 16).a, 255);
   EXPECT_EQ(l(30, 15).a, 0);
   EXPECT_EQ(l(30, 24).a, 0);
+}
+
+// A rimless stroke (too narrow for its rim to show) is painted in the brush's mean tone across
+// its width, the same on every row; the same stroke with its rim has a dark edge.
+TEST(SkeletalStrokes, RimlessStrokesTakeTheMeanToneAcross) {
+  const Brush b = edged_brush();
+  EXPECT_NEAR(b.tone_across(0.5f), 0.875f, 1e-6);
+  Stroke st = straight_stroke();
+  st.rimless = true;
+  const Image<Rgba8> flat = paint_strokes({st}, {b}, 64, 40);
+  for (int y = 16; y <= 23; ++y) EXPECT_NEAR(flat(30, y).r, 223, 1) << y;  // 0.875 x 255
+  st.rimless = false;
+  const Image<Rgba8> rimmed = paint_strokes({st}, {b}, 64, 40);
+  EXPECT_LT(rimmed(30, 23).r, 140);
+}
+
+// Strokes narrower than rim_min_width_px are recorded rimless, the others not.
+TEST(SkeletalStrokes, NarrowStrokesAreRecordedRimless) {
+  Slope s = slope(63);
+  Image<uint8_t> tone(200, 160, kMedium);
+  Image<float> d01(200, 160, 0.0f);
+  StrokeOptions o;
+  o.widths_px = {2, 3};
+  o.rim_min_width_px = 2.5;
+  const StrokeSet l =
+      skeletal_strokes(Class::rock, s.lines, s.field, s.g, tone, d01, 1, Palette{}, o, Haze{}, 1);
+  ASSERT_FALSE(l.strokes.empty());
+  int rimless = 0;
+  for (const Stroke& st : l.strokes) {
+    EXPECT_EQ(st.rimless, st.width < 2.5f) << st.width;
+    rimless += st.rimless;
+  }
+  EXPECT_GT(rimless, 0);
+  EXPECT_LT(rimless, int(l.strokes.size()));
 }
 
 // The painter works in row bands of 64: a stroke across a band's edge must paint as it does
