@@ -181,7 +181,10 @@ namespace {
 template <bool Masked>
 bool sample(const FallField& f, const GBuffer& g, uint8_t cls, size_t home, Vec2 q, Vec2& out) {
   const float fx = q.x - 0.5f, fy = q.y - 0.5f;
-  const int x0 = int(std::floor(fx)), y0 = int(std::floor(fy));
+  // From a kClean pixel (x, y >= 2) fx and fy are positive, where truncation is floor: the
+  // same taps without the floor's cost on the hot path.
+  const int x0 = Masked ? int(std::floor(fx)) : int(fx),
+            y0 = Masked ? int(std::floor(fy)) : int(fy);
   const float ax = fx - float(x0), ay = fy - float(y0);
   const uint8_t home_edge = f.label[home] & FallField::kEdge;
   Vec2 sum{0, 0};
@@ -203,7 +206,9 @@ bool sample(const FallField& f, const GBuffer& g, uint8_t cls, size_t home, Vec2
     sum = sum + d * w;
     wsum += w;
   }
-  if (wsum <= 1e-6f) return false;
+  if constexpr (Masked) {
+    if (wsum <= 1e-6f) return false;  // unmasked, the four weights sum to 1
+  }
   const float l = length(sum);
   if (l < 1e-6f) return false;
   out = sum * (1.0f / l);
@@ -232,7 +237,8 @@ bool advance_in(const FallField& f, const GBuffer& g, uint8_t cls, Vec2& pos, in
   const float m = std::max(std::abs(v.x), std::abs(v.y));
   if (length(v) < 0.3f || m <= 0) return false;  // pit or saddle: the field folds back
   pos = pos + v * (1.0f / m);
-  const int nx = int(std::floor(pos.x)), ny = int(std::floor(pos.y));
+  const int nx = Masked ? int(std::floor(pos.x)) : int(pos.x),  // positive where clean
+      ny = Masked ? int(std::floor(pos.y)) : int(pos.y);
   if (nx == px && ny == py) return false;
   if constexpr (Masked) {
     if (nx < 0 || ny < 0 || nx >= f.width || ny >= f.height) return false;
