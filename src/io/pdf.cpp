@@ -148,8 +148,7 @@ void strokes(cairo_t* cr, const std::vector<Stroke>& set, const std::vector<Brus
     const BrushProfile& pr = profiles[st.brush];
     const double opacity = st.opacity * pr.mean_alpha;
     if (pr.rim <= 0 || st.rimless) {
-      fill_rings(cr, stroke_outline(st, pr), st.color * (st.rimless ? pr.mean_tone : pr.core_tone),
-                 opacity);
+      fill_rings(cr, stroke_outline(st, pr), st.color * fill_tone(pr, st), opacity);
       continue;
     }
     // The core, then the rim as the ring between the outline and the core (even-odd): two

@@ -90,7 +90,7 @@ void stroke_layer(Out out, const char* name, const std::vector<Stroke>& strokes,
       rings(out, stroke_outline(st, pr, true));
     } else {
       fmt::format_to(out, "<path class=\"s\" fill=\"{}\" fill-opacity=\"{:.2f}\" d=\"",
-                     to_hex(st.color * (st.rimless ? pr.mean_tone : pr.core_tone)), opacity);
+                     to_hex(st.color * fill_tone(pr, st)), opacity);
       rings(out, stroke_outline(st, pr));
     }
     fmt::format_to(out, "\"/>\n");

@@ -52,6 +52,11 @@ struct BrushProfile {
   float mean_tone = 1;  // over the whole outline: a rimless stroke's (Stroke::rimless)
 };
 BrushProfile brush_profile(const Brush& brush, int samples = 24);
+// The tone a stroke's one fill takes where it has no rim: the core's, or over the whole
+// outline for a rimless stroke.
+inline float fill_tone(const BrushProfile& p, const Stroke& st) {
+  return st.rimless ? p.mean_tone : p.core_tone;
+}
 
 // A rock or snow stroke's outline: one ring per visible run, the brush's profile laid along the
 // whole path's arc length as the raster painter lays it. With core = true, the outline of the

@@ -97,9 +97,8 @@ void paint_skeletal(const Stroke& st, const Brush& b, std::vector<uint8_t>& draw
       for (int ko = 0; ko < across; ++ko) {
         const float off = -hw + (float(ko) + 0.5f) * step_o;
         const float v = (off + hw) / w;
-        const float tone = b.tone.empty() ? 1.0f
-                           : st.rimless   ? flat
-                                          : std::min(1.0f, b.tone_at(u, v));
+        // tone_across is 1 for a brush without tone, as tone is here.
+        const float tone = st.rimless || b.tone.empty() ? flat : std::min(1.0f, b.tone_at(u, v));
         scratch.put(c + n * off, b.alpha_at(u, v) * st.opacity * area, tone);
       }
     }
