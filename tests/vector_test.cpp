@@ -7,6 +7,9 @@
 #include "cli_util.h"
 #include "io/image_io.h"
 #include "io/vector.h"
+#include "labels/text.h"
+#include "strokes/brush.h"
+#include "strokes/painters.h"
 
 namespace panomap {
 using namespace test;
@@ -74,6 +77,54 @@ TEST(Vector, StrokeOutlineHasTheStrokesWidthAndOnlyItsVisibleRuns) {
   EXPECT_NEAR(polygon_area(stroke_outline(st, brush_profile(thin))[1]), 21 * 2, 3);
 }
 
+// A shipped rock or snow brush's SVG stroke, drawn by librsvg, against the raster painter's,
+// pixel by pixel over the stroke, down to the narrowest rimmed stroke (2.5 px). A fixed
+// quarter-pixel outline simplification narrowed a 2.5 px stroke's core by a third in its
+// middle while its tapered ends kept the area: 7.7-11.5 DN at 2.5 px, 8.9 for Niehues' cliff
+// brush at 8 px.
+TEST(Vector, SvgStrokeMatchesTheRasterStroke) {
+  const int W = 200, H = 60;
+  const Image<Rgba8> sky(W, H, Rgba8{255, 255, 255, 255}), base(W, H, Rgba8{90, 110, 80, 255});
+  const Image<uint8_t> water_mask(W, H, 0);
+  const std::vector<Stroke> none;
+  const std::vector<Tree> no_trees;
+  const std::array<std::vector<Brush>, kClassCount> no_tree_brushes{};
+  const std::vector<LabelRecord> labels;
+  const std::string dir = fresh_dir("svg_stroke");
+  for (const char* f : {"berann/cliff_1.png", "berann/cliff_3.png", "snow_1.png",
+                        "niehues/cliff_1.png", "niehues/snow_2.png"}) {
+    const std::vector<Brush> brushes{load_brush(std::string(PANOMAP_SOURCE_DIR) + "/brushes/" + f)};
+    for (float w : {2.5f, 4.0f, 8.0f}) {
+      std::vector<Stroke> strokes;  // a row of them, each at its own sub-pixel offset
+      for (int k = 0; k < 12; ++k) {
+        Stroke st;
+        for (int i = 0; i < 30; ++i)
+          st.path.push_back({10.5f + 15.37f * float(k) + 0.1f * float(i), 10.5f + 1.3f * float(i)});
+        st.runs = {{0u, 30u}};
+        st.width = w;
+        st.color = {0.9f, 0.92f, 1.0f};
+        strokes.push_back(std::move(st));
+      }
+      write_svg(dir + "/s.svg", {W, H, 0, sky, base, none, water_mask, none, brushes, strokes,
+                                 brushes, no_trees, no_tree_brushes, nullptr, labels});
+      ASSERT_EQ(std::system(("rsvg-convert " + dir + "/s.svg -o " + dir + "/s.png").c_str()), 0);
+      const Image<Rgba8> svg = read_rgba(dir + "/s.png"),
+                         layer = paint_strokes(strokes, brushes, W, H);
+      Image<Rgba8> png = base;
+      std::vector<uint8_t> mask(png.size());
+      for (size_t i = 0; i < png.size(); ++i) {
+        paint_over(png[i], Rgb{layer[i].r / 255.f, layer[i].g / 255.f, layer[i].b / 255.f},
+                   layer[i].a / 255.f);
+        mask[i] = layer[i].a > 0;
+      }
+      const double on = mean_difference(png, svg, mask).second;
+      // The raster's splat softens a rim by about a pixel that librsvg draws crisp: the
+      // wider a rimmed stroke, the more of that stays, as in the map (SvgLayersCountsAndFidelity).
+      EXPECT_LE(on, w < 3 ? 7.5 : 8.5) << f << " at " << w << " px: mean DN over the stroke";
+    }
+  }
+}
+
 // A rimmed brush's profile: the core's tone, the rim's, and the mean over both that a rimless
 // (narrow) stroke is filled with, as the raster painter paints it (Brush::tone_across).
 TEST(Vector, BrushProfileHasTheMeanToneForRimlessStrokes) {
@@ -87,6 +138,19 @@ TEST(Vector, BrushProfileHasTheMeanToneForRimlessStrokes) {
   EXPECT_NEAR(pr.mean_tone, b.tone_across(0.5f), 0.01);
 }
 
+// A brush opaque in its body with a soft edge: its half-alpha outline, filled opaque, lays the
+// paint the raster painter lays (the edge's paint outside the outline balances what the outline
+// lacks inside); the mean alpha within the outline would lay 8 % less.
+TEST(Vector, BrushProfileOpacityKeepsTheBrushsPaint) {
+  Brush b = solid_brush(32, 16, false);
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 32; ++x) b.alpha(x, y) = b.alpha(x, 15 - y) = (float(y) + 0.5f) / 4;
+  const BrushProfile pr = brush_profile(b);
+  EXPECT_NEAR(pr.hi[12] - pr.lo[12], 0.75, 0.03);                    // rows 2-13 reach half alpha
+  EXPECT_NEAR(pr.mean_alpha * (pr.hi[12] - pr.lo[12]), 0.75, 0.02);  // the paint: 12 rows of 16
+  EXPECT_LE(pr.mean_alpha, 1);
+}
+
 TEST(Vector, TreeSymbolKeepsTheBrushesCoverageAndMeanTone) {
   const TreeSymbol s = tree_symbol(solid_brush(20, 40, true));
   EXPECT_NEAR(polygon_area(s.silhouette), 2.0, 0.05);  // unit width, aspect 2
@@ -96,6 +160,44 @@ TEST(Vector, TreeSymbolKeepsTheBrushesCoverageAndMeanTone) {
   // Light half at full colour, dark half under the overlay: the mean is the brush's.
   EXPECT_NEAR(s.darkening * 1.0, s.mean_tone, 0.02);
   EXPECT_NEAR(s.shade_opacity, 0.5, 0.05);  // (1 - 0.75 / 1) / 0.5
+}
+
+// A summit mark is its colour on a halo, in the SVG as in the PNG (which strokes the halo
+// first). Sizes are Niehues' at 1600 px, where a halo stroked over the fill left the triangle
+// hollow.
+TEST(Vector, SvgMarkIsFilledOverItsHalo) {
+  const int W = 40, H = 40;
+  const Image<Rgba8> sky(W, H, Rgba8{255, 255, 255, 255}), base(W, H, Rgba8{120, 160, 90, 255});
+  const Image<uint8_t> water_mask(W, H, 0);
+  LabelRecord r;
+  r.text = {"", "", "Noto Sans", 10, 8};
+  r.x0 = 2, r.y0 = 2, r.x1 = 4, r.y1 = 4;
+  r.ax = 20, r.ay = 20;
+  r.mark = LabelMark::triangle;
+  r.mark_px = 6.3;
+  r.color = {0.1f, 0.1f, 0.12f};
+  r.halo_color = {1, 1, 1};
+  r.halo_px = 1.64, r.halo_opacity = 1;
+  const std::vector<Stroke> none;
+  const std::vector<Brush> no_brushes;
+  const std::vector<Tree> no_trees;
+  const std::array<std::vector<Brush>, kClassCount> no_tree_brushes{};
+  const std::vector<LabelRecord> labels{r};
+  const std::string dir = fresh_dir("svg_mark");
+  write_svg(dir + "/m.svg", {W, H, 0, sky, base, none, water_mask, none, no_brushes, none,
+                             no_brushes, no_trees, no_tree_brushes, nullptr, labels});
+  ASSERT_EQ(std::system(("rsvg-convert " + dir + "/m.svg -o " + dir + "/m.png").c_str()), 0);
+  const Image<Rgba8> svg = read_rgba(dir + "/m.png"), png = paint_labels(labels, W, H);
+  // Pixels near the mark's colour (the base is lighter), in each.
+  int dark_svg = 0, dark_png = 0;
+  for (int y = 10; y < 30; ++y)
+    for (int x = 10; x < 30; ++x) {
+      const Rgba8 s = svg(x, y), p = png(x, y);
+      dark_svg += s.r + s.g + s.b < 3 * 80;
+      dark_png += p.a > 128 && p.r + p.g + p.b < 3 * 80;
+    }
+  EXPECT_GE(dark_png, 8);
+  EXPECT_NEAR(dark_svg, dark_png, 0.25 * dark_png);
 }
 
 // Where the rock, snow or water layer of a run's --layers folder paints.
@@ -122,7 +224,7 @@ void expect_matches_painting(const std::string& dir, const std::string& renderin
   testing::Test::RecordProperty(name + " mean_dn_strokes", std::to_string(on_strokes));
 }
 
-// The SVG has the seven layers in painting order, one path per stroke, one <use> per tree, one
+// The SVG has the seven layers in painting order, one object per stroke, one <use> per tree, one
 // <text> per placed name; librsvg draws it close to the PNG painting (at the issue's 1600 x 1000).
 TEST(Vector, SvgLayersCountsAndFidelity) {
   const std::string dir = fresh_dir("svg");
@@ -144,9 +246,12 @@ TEST(Vector, SvgLayersCountsAndFidelity) {
   EXPECT_EQ(L[0]["image"], 1);
   EXPECT_EQ(L[1]["image"], 1);
   EXPECT_EQ(L[2]["path"], stats["strokes"]["water"]["count"]);
-  EXPECT_EQ(L[3]["path"], stats["strokes"]["rock"]["count"]);
-  EXPECT_EQ(L[4]["path"], stats["strokes"]["snow"]["count"]);
-  EXPECT_GT(L[3]["path"].get<int>(), 100);
+  // One object per stroke: a path, or a group of the rim's path and the core's.
+  EXPECT_EQ(L[3]["objects"], stats["strokes"]["rock"]["count"]);
+  EXPECT_EQ(L[4]["objects"], stats["strokes"]["snow"]["count"]);
+  EXPECT_GT(L[3]["objects"].get<int>(), 100);
+  EXPECT_GE(L[3]["path"], L[3]["objects"]);
+  EXPECT_LE(L[3]["path"], 2 * L[3]["objects"].get<int>());
   EXPECT_EQ(L[5]["use"], stats["trees"]["count"]);
   int placed = 0;
   for (const auto& l : stats["labels"]) placed += l["placed"].get<bool>();
@@ -182,6 +287,18 @@ TEST(Vector, PdfHasThePrintPageSizeAndRealText) {
   EXPECT_NE(command_output("pdftotext " + dir + "/map.pdf -").find("Mount Rainier"),
             std::string::npos);
   EXPECT_NE(command_output("pdffonts " + dir + "/map.pdf").find("Noto"), std::string::npos);
+}
+
+// Niehues' crisper rims and brighter snow, in the SVG as in the PNG painting (the bounds of
+// the vector output issue, which the test above holds Berann's style to).
+TEST(Vector, NiehuesSvgMatchesThePainting) {
+  const std::string dir = fresh_dir("svg_niehues");
+  CliRun r =
+      run("render " + repo_data("mt_rainier_srtm3.tif") +
+          " --style niehues --size 1600x1000 --quiet -o " + dir + "/map.svg --layers " + dir);
+  ASSERT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
+  ASSERT_EQ(std::system(("rsvg-convert " + dir + "/map.svg -o " + dir + "/rsvg.png").c_str()), 0);
+  expect_matches_painting(dir, dir + "/rsvg.png");
 }
 
 // The PDF shows the same picture: Cairo's own rasteriser (pdftocairo) draws it within the SVG's

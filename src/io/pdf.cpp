@@ -84,6 +84,7 @@ void attach_jpeg(cairo_surface_t* s, int quality) {
   auto out = OIIO::ImageOutput::create("jpg");
   OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::UINT8);
   spec.attribute("Compression", "jpeg:" + std::to_string(quality));
+  spec.attribute("jpeg:subsampling", "4:4:4");
   if (!out) throw InternalError("OpenImageIO has no JPEG writer");
   if (!out->set_ioproxy(&proxy) || !out->open("layer.jpg", spec) ||
       !out->write_image(OIIO::TypeDesc::UINT8, rgb.data()) || !out->close())
@@ -152,8 +153,8 @@ void strokes(cairo_t* cr, const std::vector<Stroke>& set, const std::vector<Brus
       continue;
     }
     // The core, then the rim as the ring between the outline and the core (even-odd): two
-    // fills that do not overlap, as the raster painter lays them (a stroke under the core, as
-    // in the SVG, costs Cairo's PDF writer a fifth of a second per thousand strokes more).
+    // fills that do not overlap, exact at any opacity without a transparency group per stroke
+    // (and poppler draws it closer to the painting than the core over the whole outline).
     const std::vector<Ring> core = stroke_outline(st, pr, true);
     fill_rings(cr, core, st.color * pr.core_tone, opacity);
     add_rings(cr, stroke_outline(st, pr));

@@ -71,7 +71,8 @@ void image_layer(Out out, const char* name, const Image<Rgba8>& img, int w, int 
                  w, h, png_data_uri(img));
 }
 
-// Rock or snow strokes: one filled outline each, its colour and its brush's mean alpha.
+// Rock or snow strokes: one filled outline each (a group of rim and core where the brush has
+// a rim), its colour and its brush's mean alpha.
 void stroke_layer(Out out, const char* name, const std::vector<Stroke>& strokes,
                   const std::vector<Brush>& brushes) {
   std::vector<BrushProfile> profiles;
@@ -81,18 +82,21 @@ void stroke_layer(Out out, const char* name, const std::vector<Stroke>& strokes,
     if (st.brush >= profiles.size()) continue;
     const BrushProfile& pr = profiles[st.brush];
     const float opacity = st.opacity * pr.mean_alpha;
-    if (pr.rim > 0 && !st.rimless) {  // the core filled, the rim as the stroke under it
-      fmt::format_to(out,
-                     "<path class=\"e\" fill=\"{}\" stroke=\"{}\" fill-opacity=\"{:.2f}\" "
-                     "stroke-opacity=\"{:.2f}\" stroke-width=\"{:.2f}\" d=\"",
-                     to_hex(st.color * pr.core_tone), to_hex(st.color * pr.rim_tone), opacity,
-                     opacity, 2 * pr.rim * st.width);
-      rings(out, stroke_outline(st, pr, true));
-    } else {
-      fmt::format_to(out, "<path class=\"s\" fill=\"{}\" fill-opacity=\"{:.2f}\" d=\"",
-                     to_hex(st.color * fill_tone(pr, st)), opacity);
+    if (pr.rim > 0 && !st.rimless) {
+      // One group at the stroke's opacity: the whole outline in the rim's tone, the core over
+      // it. (The rim as a stroke under the core reached past the brush's tapered tips, and as
+      // an even-odd ring beside the core it left an antialiased seam: 1-2 DN each.)
+      fmt::format_to(out, "<g class=\"k\" opacity=\"{:.2f}\"><path fill=\"{}\" d=\"", opacity,
+                     to_hex(st.color * pr.rim_tone));
       rings(out, stroke_outline(st, pr));
+      fmt::format_to(out, "\"/><path fill=\"{}\" d=\"", to_hex(st.color * pr.core_tone));
+      rings(out, stroke_outline(st, pr, true));
+      fmt::format_to(out, "\"/></g>\n");
+      continue;
     }
+    fmt::format_to(out, "<path class=\"s\" fill=\"{}\" fill-opacity=\"{:.2f}\" d=\"",
+                   to_hex(st.color * fill_tone(pr, st)), opacity);
+    rings(out, stroke_outline(st, pr));
     fmt::format_to(out, "\"/>\n");
   }
   fmt::format_to(out, "</g>\n");
@@ -191,9 +195,9 @@ void write_svg(const std::string& path, const VectorPainting& p) {
                  "xmlns:xlink=\"http://www.w3.org/1999/xlink\" "
                  "xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" "
                  "width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\">\n<defs>\n"
-                 "<style>.s{{stroke:none}}.e{{paint-order:stroke;stroke-linejoin:round}}"
+                 "<style>.s{{stroke:none}}.k path{{stroke:none}}"
                  ".l{{fill:none;stroke-linecap:round}}"
-                 ".m{{stroke-linejoin:round}}"
+                 ".m{{stroke-linejoin:round;paint-order:stroke}}"
                  ".t{{text-anchor:middle;stroke-linejoin:round;paint-order:stroke}}</style>\n",
                  p.width, p.height);
   std::array<std::vector<TreeSymbol>, kClassCount> symbols;

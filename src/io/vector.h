@@ -39,15 +39,16 @@ struct VectorPainting {
 using Ring = std::vector<Vec2>;
 
 // How a brush covers its strip along a skeletal stroke: at each of `samples` steps along u,
-// the [lo, hi] of v where its alpha reaches half its peak, and its mean alpha there. A brush
-// whose tone is darker along its edges (a core and a rim) also gives its core's [lo, hi], the
-// rim's mean thickness in v and the two mean tones, so that one vector path draws it: the core
-// filled, the rim as the path's stroke underneath (paint-order: stroke).
+// the [lo, hi] of v where its alpha reaches half its peak, and the opacity at which that
+// outline lays the brush's paint (mean_alpha). A brush whose tone is darker along its edges (a
+// core and a rim) also gives its core's [lo, hi], the rim's mean thickness in v and the two
+// mean tones, so that two fills draw it: the whole outline in the rim's tone and the core over
+// it (or beside it, as a ring).
 struct BrushProfile {
   std::vector<float> lo, hi;
   std::vector<float> core_lo, core_hi;  // = lo, hi without a rim
-  float mean_alpha = 1;
-  float rim = 0;  // 0: no rim
+  float mean_alpha = 1;  // the brush's whole alpha over the outline's area, at most 1
+  float rim = 0;         // 0: no rim
   float core_tone = 1, rim_tone = 1;
   float mean_tone = 1;  // over the whole outline: a rimless stroke's (Stroke::rimless)
 };

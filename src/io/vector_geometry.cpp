@@ -36,10 +36,10 @@ BrushProfile brush_profile(const Brush& b, int samples) {
     int first = -1, last = -1, c0 = -1, c1 = -1;
     for (int j = 0; j < kAcross; ++j) {
       const float v = (j + 0.5f) / kAcross, a = b.alpha_at(u, v);
+      sum += a;
       if (a < threshold) continue;
       if (first < 0) first = j;
       last = j;
-      sum += a;
       ++n;
       const float t = b.tone_at(u, v);
       if (rimmed && t < core_cut) {
@@ -62,7 +62,9 @@ BrushProfile brush_profile(const Brush& b, int samples) {
       ++rim_rows;
     }
   }
-  p.mean_alpha = n ? float(sum / n) : 0;
+  // The brush's whole alpha over the outline's area: the half-alpha outline at this opacity
+  // lays the same ink as the raster painter (its soft edge outside balances the part inside).
+  p.mean_alpha = n ? std::min(1.0f, float(sum / n)) : 0;
   if (core_n) p.core_tone = float(core_sum / core_n);
   if (core_n + rim_n) p.mean_tone = float((core_sum + rim_sum) / (core_n + rim_n));
   if (rimmed && rim_n && rim_rows) {
@@ -152,8 +154,11 @@ std::vector<Ring> stroke_outline(const Stroke& st, const BrushProfile& profile, 
     for (uint32_t i = first; i < last; ++i) add(pos[i], tangent(i).first, arc[i]);
     auto [t1, sl1] = tangent(last - 1);
     add(pos[last - 1] + t1 * (0.5f * sl1), t1, arc[last - 1] + 0.5f * sl1);
-    Ring ring = simplify(left, 0.25f);
-    const Ring r = simplify(right, 0.25f);
+    // Within a fiftieth of the width (a quarter pixel at most): the cut is always inward at a
+    // bend or the brush's taper, and a fixed quarter pixel took a third off a 1.5 px core.
+    const float tol = std::clamp(0.02f * w, 0.02f, 0.25f);
+    Ring ring = simplify(left, tol);
+    const Ring r = simplify(right, tol);
     ring.insert(ring.end(), r.rbegin(), r.rend());
     out.push_back(std::move(ring));
   }

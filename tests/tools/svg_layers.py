@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Prints, as JSON, what an SVG from `panomap render -o map.svg` holds: its Inkscape layers in
-order, and per layer its images, paths, uses and texts (the vector tests compare them with
---stats). Exits 1 when the file does not parse as XML."""
+order, and per layer its images, paths, uses and texts, and its objects (its own children: a
+stroke is one, a path or a group of rim and core; the vector tests compare them with --stats). Exits 1 when the file does not parse as XML."""
 import json
 import sys
 import xml.etree.ElementTree as ET
@@ -20,5 +20,5 @@ for g in root.findall(SVG + "g"):
         continue
     count = lambda tag: sum(1 for _ in g.iter(SVG + tag))
     layers.append({"label": g.get(INK + "label"), "image": count("image"), "path": count("path"),
-                   "use": count("use"), "text": count("text")})
+                   "use": count("use"), "text": count("text"), "objects": len(list(g))})
 print(json.dumps({"width": root.get("width"), "height": root.get("height"), "layers": layers}))
