@@ -84,6 +84,7 @@ void attach_jpeg(cairo_surface_t* s, int quality) {
   auto out = OIIO::ImageOutput::create("jpg");
   OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::UINT8);
   spec.attribute("Compression", "jpeg:" + std::to_string(quality));
+  // Full-resolution colour: 4:2:0 blurred the trees' colour into the ground's.
   spec.attribute("jpeg:subsampling", "4:4:4");
   if (!out) throw InternalError("OpenImageIO has no JPEG writer");
   if (!out->set_ioproxy(&proxy) || !out->open("layer.jpg", spec) ||

@@ -72,7 +72,7 @@ void image_layer(Out out, const char* name, const Image<Rgba8>& img, int w, int 
 }
 
 // Rock or snow strokes: one filled outline each (a group of rim and core where the brush has
-// a rim), its colour and its brush's mean alpha.
+// a rim), in its colour at the opacity that lays its brush's paint.
 void stroke_layer(Out out, const char* name, const std::vector<Stroke>& strokes,
                   const std::vector<Brush>& brushes) {
   std::vector<BrushProfile> profiles;
@@ -85,7 +85,8 @@ void stroke_layer(Out out, const char* name, const std::vector<Stroke>& strokes,
     if (pr.rim > 0 && !st.rimless) {
       // One group at the stroke's opacity: the whole outline in the rim's tone, the core over
       // it. (The rim as a stroke under the core reached past the brush's tapered tips, and as
-      // an even-odd ring beside the core it left an antialiased seam: 1-2 DN each.)
+      // an even-odd ring beside the core it left an antialiased seam: 2.6 and 1.6 DN over
+      // Niehues's stroke pixels at 1600.)
       fmt::format_to(out, "<g class=\"k\" opacity=\"{:.2f}\"><path fill=\"{}\" d=\"", opacity,
                      to_hex(st.color * pr.rim_tone));
       rings(out, stroke_outline(st, pr));
