@@ -55,6 +55,23 @@ std::pair<double, double> mean_difference(const Image<Rgba8>& a, const Image<Rgb
   return {all / double(a.size()), n_in ? in / double(n_in) : 0};
 }
 
+// A small painting of only `base`, `strokes` (as rock) and `labels`, written as SVG into `dir`
+// and drawn by librsvg.
+Image<Rgba8> svg_drawn(const std::string& dir, const Image<Rgba8>& base,
+                       const std::vector<Stroke>& strokes, const std::vector<Brush>& brushes,
+                       const std::vector<LabelRecord>& labels) {
+  const int W = base.width(), H = base.height();
+  const Image<Rgba8> sky(W, H, Rgba8{255, 255, 255, 255});
+  const Image<uint8_t> water_mask(W, H, 0);
+  const std::vector<Stroke> none;
+  const std::vector<Tree> no_trees;
+  const std::array<std::vector<Brush>, kClassCount> no_tree_brushes{};
+  write_svg(dir + "/s.svg", {W, H, 0, sky, base, none, water_mask, strokes, brushes, none, brushes,
+                             no_trees, no_tree_brushes, nullptr, labels});
+  EXPECT_EQ(std::system(("rsvg-convert " + dir + "/s.svg -o " + dir + "/s.png").c_str()), 0);
+  return read_rgba(dir + "/s.png");
+}
+
 }  // namespace
 
 TEST(Vector, StrokeOutlineHasTheStrokesWidthAndOnlyItsVisibleRuns) {
@@ -84,12 +101,7 @@ TEST(Vector, StrokeOutlineHasTheStrokesWidthAndOnlyItsVisibleRuns) {
 // brush at 8 px.
 TEST(Vector, SvgStrokeMatchesTheRasterStroke) {
   const int W = 200, H = 60;
-  const Image<Rgba8> sky(W, H, Rgba8{255, 255, 255, 255}), base(W, H, Rgba8{90, 110, 80, 255});
-  const Image<uint8_t> water_mask(W, H, 0);
-  const std::vector<Stroke> none;
-  const std::vector<Tree> no_trees;
-  const std::array<std::vector<Brush>, kClassCount> no_tree_brushes{};
-  const std::vector<LabelRecord> labels;
+  const Image<Rgba8> base(W, H, Rgba8{90, 110, 80, 255});
   const std::string dir = fresh_dir("svg_stroke");
   for (const char* f : {"berann/cliff_1.png", "berann/cliff_3.png", "snow_1.png",
                         "niehues/cliff_1.png", "niehues/snow_2.png"}) {
@@ -105,10 +117,7 @@ TEST(Vector, SvgStrokeMatchesTheRasterStroke) {
         st.color = {0.9f, 0.92f, 1.0f};
         strokes.push_back(std::move(st));
       }
-      write_svg(dir + "/s.svg", {W, H, 0, sky, base, none, water_mask, none, brushes, strokes,
-                                 brushes, no_trees, no_tree_brushes, nullptr, labels});
-      ASSERT_EQ(std::system(("rsvg-convert " + dir + "/s.svg -o " + dir + "/s.png").c_str()), 0);
-      const Image<Rgba8> svg = read_rgba(dir + "/s.png"),
+      const Image<Rgba8> svg = svg_drawn(dir, base, strokes, brushes, {}),
                          layer = paint_strokes(strokes, brushes, W, H);
       Image<Rgba8> png = base;
       std::vector<uint8_t> mask(png.size());
@@ -167,8 +176,6 @@ TEST(Vector, TreeSymbolKeepsTheBrushesCoverageAndMeanTone) {
 // hollow.
 TEST(Vector, SvgMarkIsFilledOverItsHalo) {
   const int W = 40, H = 40;
-  const Image<Rgba8> sky(W, H, Rgba8{255, 255, 255, 255}), base(W, H, Rgba8{120, 160, 90, 255});
-  const Image<uint8_t> water_mask(W, H, 0);
   LabelRecord r;
   r.text = {"", "", "Noto Sans", 10, 8};
   r.x0 = 2, r.y0 = 2, r.x1 = 4, r.y1 = 4;
@@ -178,16 +185,10 @@ TEST(Vector, SvgMarkIsFilledOverItsHalo) {
   r.color = {0.1f, 0.1f, 0.12f};
   r.halo_color = {1, 1, 1};
   r.halo_px = 1.64, r.halo_opacity = 1;
-  const std::vector<Stroke> none;
-  const std::vector<Brush> no_brushes;
-  const std::vector<Tree> no_trees;
-  const std::array<std::vector<Brush>, kClassCount> no_tree_brushes{};
   const std::vector<LabelRecord> labels{r};
-  const std::string dir = fresh_dir("svg_mark");
-  write_svg(dir + "/m.svg", {W, H, 0, sky, base, none, water_mask, none, no_brushes, none,
-                             no_brushes, no_trees, no_tree_brushes, nullptr, labels});
-  ASSERT_EQ(std::system(("rsvg-convert " + dir + "/m.svg -o " + dir + "/m.png").c_str()), 0);
-  const Image<Rgba8> svg = read_rgba(dir + "/m.png"), png = paint_labels(labels, W, H);
+  const Image<Rgba8> svg = svg_drawn(fresh_dir("svg_mark"), Image<Rgba8>(W, H, {120, 160, 90, 255}),
+                                     {}, {}, labels),
+                     png = paint_labels(labels, W, H);
   // Pixels near the mark's colour (the base is lighter), in each.
   int dark_svg = 0, dark_png = 0;
   for (int y = 10; y < 30; ++y)

@@ -143,13 +143,12 @@ void fill_rings(cairo_t* cr, const std::vector<Ring>& rings, Rgb c, double alpha
 }
 
 void strokes(cairo_t* cr, const std::vector<Stroke>& set, const std::vector<Brush>& brushes) {
-  std::vector<BrushProfile> profiles;
-  for (const Brush& b : brushes) profiles.push_back(brush_profile(b));
+  const std::vector<BrushProfile> profiles = brush_profiles(brushes);
   for (const Stroke& st : set) {
     if (st.brush >= profiles.size()) continue;
     const BrushProfile& pr = profiles[st.brush];
     const double opacity = st.opacity * pr.mean_alpha;
-    if (pr.rim <= 0 || st.rimless) {
+    if (!has_rim(pr, st)) {
       fill_rings(cr, stroke_outline(st, pr), st.color * fill_tone(pr, st), opacity);
       continue;
     }

@@ -75,19 +75,18 @@ void image_layer(Out out, const char* name, const Image<Rgba8>& img, int w, int 
 // a rim), in its colour at the opacity that lays its brush's paint.
 void stroke_layer(Out out, const char* name, const std::vector<Stroke>& strokes,
                   const std::vector<Brush>& brushes) {
-  std::vector<BrushProfile> profiles;
-  for (const Brush& b : brushes) profiles.push_back(brush_profile(b));
+  const std::vector<BrushProfile> profiles = brush_profiles(brushes);
   open_layer(out, name);
   for (const Stroke& st : strokes) {
     if (st.brush >= profiles.size()) continue;
     const BrushProfile& pr = profiles[st.brush];
     const float opacity = st.opacity * pr.mean_alpha;
-    if (pr.rim > 0 && !st.rimless) {
+    if (has_rim(pr, st)) {
       // One group at the stroke's opacity: the whole outline in the rim's tone, the core over
       // it. (The rim as a stroke under the core reached past the brush's tapered tips, and as
       // an even-odd ring beside the core it left an antialiased seam: 2.6 and 1.6 DN over
       // Niehues's stroke pixels at 1600.)
-      fmt::format_to(out, "<g class=\"k\" opacity=\"{:.2f}\"><path fill=\"{}\" d=\"", opacity,
+      fmt::format_to(out, "<g opacity=\"{:.2f}\"><path fill=\"{}\" d=\"", opacity,
                      to_hex(st.color * pr.rim_tone));
       rings(out, stroke_outline(st, pr));
       fmt::format_to(out, "\"/><path fill=\"{}\" d=\"", to_hex(st.color * pr.core_tone));
@@ -196,7 +195,7 @@ void write_svg(const std::string& path, const VectorPainting& p) {
                  "xmlns:xlink=\"http://www.w3.org/1999/xlink\" "
                  "xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" "
                  "width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\">\n<defs>\n"
-                 "<style>.s{{stroke:none}}.k path{{stroke:none}}"
+                 "<style>.s{{stroke:none}}"
                  ".l{{fill:none;stroke-linecap:round}}"
                  ".m{{stroke-linejoin:round;paint-order:stroke}}"
                  ".t{{text-anchor:middle;stroke-linejoin:round;paint-order:stroke}}</style>\n",

@@ -53,6 +53,11 @@ struct BrushProfile {
   float mean_tone = 1;  // over the whole outline: a rimless stroke's (Stroke::rimless)
 };
 BrushProfile brush_profile(const Brush& brush, int samples = 24);
+std::vector<BrushProfile> brush_profiles(const std::vector<Brush>& brushes);
+// Whether a stroke is drawn as rim and core: its brush has a rim and the stroke is wide enough.
+inline bool has_rim(const BrushProfile& p, const Stroke& st) {
+  return p.rim > 0 && !st.rimless;
+}
 // The tone a stroke's one fill takes where it has no rim: the core's, or over the whole
 // outline for a rimless stroke.
 inline float fill_tone(const BrushProfile& p, const Stroke& st) {

@@ -77,6 +77,12 @@ BrushProfile brush_profile(const Brush& b, int samples) {
   return p;
 }
 
+std::vector<BrushProfile> brush_profiles(const std::vector<Brush>& brushes) {
+  std::vector<BrushProfile> out;
+  for (const Brush& b : brushes) out.push_back(brush_profile(b));
+  return out;
+}
+
 namespace {
 
 // A profile's [lo, hi] at u, linearly between its samples.

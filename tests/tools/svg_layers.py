@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Prints, as JSON, what an SVG from `panomap render -o map.svg` holds: its Inkscape layers in
 order, and per layer its images, paths, uses and texts, and its objects (its own children: a
-stroke is one, a path or a group of rim and core; the vector tests compare them with --stats). Exits 1 when the file does not parse as XML."""
+stroke is one, a path or a group of rim and core; the vector tests compare them with
+--stats). Exits 1 when the file does not parse as XML."""
 import json
 import sys
 import xml.etree.ElementTree as ET
