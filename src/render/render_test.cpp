@@ -236,4 +236,38 @@ TEST(TerrainScene, OutlivesTheSurfaceItWasBuiltFrom) {
   EXPECT_NO_THROW(scene->check_device("the test"));
 }
 
+// The surface is closed: a ray aimed exactly at an edge two triangles share, from any side,
+// hits it, the edges between the scene's 128-cell tiles included. Embree's fast traversal
+// let 14 % of these rays through; in the painting that was 50-220 pinholes of sky at 1600 x
+// 1000 on each shared DEM. (Aimed exactly at a vertex, a ray may still slip through.)
+TEST(TerrainScene, RaysAtSharedEdgesHitTheSurface) {
+  // Slopes under 20 degrees and rays above 25: a ray that reaches the surface crosses it,
+  // never merely grazes a ridge.
+  Terrain t = synthetic_terrain(260, 140, 30, [](double x, double y) {
+    return 800 + 40 * std::sin(x * 0.003) * std::cos(y * 0.0025) +
+           5 * std::sin(x * 0.02 + y * 0.015);
+  });
+  const Surface s = build_surface(t, flat_options());
+  const TerrainScene scene(s);
+  const auto at = [&](int i, int j) { return s.position[size_t(j) * 260 + size_t(i)]; };
+  const Vec3 from[] = {normalize(Vec3{0.3f, -0.8f, 0.45f}), normalize(Vec3{-0.7f, 0.2f, 0.4f}),
+                       normalize(Vec3{0.05f, 0.6f, 0.8f}), normalize(Vec3{0.5f, 0.5f, 0.45f})};
+  int rays = 0, missed = 0;
+  for (int j = 2; j < 138; ++j)
+    for (int i = 2; i < 258; ++i) {
+      const Vec3 p = at(i, j);
+      // The midpoints of the cell's two axis edges and of its two diagonals (one of them is
+      // the edge between its triangles, the other lies inside one).
+      for (const Vec3 target :
+           {(p + at(i + 1, j)) * 0.5f, (p + at(i, j + 1)) * 0.5f, (p + at(i + 1, j + 1)) * 0.5f,
+            (at(i + 1, j) + at(i, j + 1)) * 0.5f})
+        for (const Vec3 d : from) {
+          ++rays;
+          // It may hit nearer terrain in front, never nothing.
+          missed += scene.intersect(target + d * 3000.0f, d * -1.0f).t < 0;
+        }
+    }
+  EXPECT_EQ(missed, 0) << "of " << rays << " rays";
+}
+
 }  // namespace panomap
