@@ -115,6 +115,7 @@ TEST(Vector, SvgStrokeMatchesTheRasterStroke) {
         st.runs = {{0u, 30u}};
         st.width = w;
         st.color = {0.9f, 0.92f, 1.0f};
+        if (k % 2) st.color = {0.45f, 0.46f, 0.5f}, st.lift = {0.4f, 0.42f, 0.45f};  // far: hazed
         strokes.push_back(std::move(st));
       }
       const Image<Rgba8> svg = svg_drawn(dir, base, strokes, brushes, {}),

@@ -149,18 +149,18 @@ void strokes(cairo_t* cr, const std::vector<Stroke>& set, const std::vector<Brus
     const BrushProfile& pr = profiles[st.brush];
     const double opacity = st.opacity * pr.mean_alpha;
     if (!has_rim(pr, st)) {
-      fill_rings(cr, stroke_outline(st, pr), st.color * fill_tone(pr, st), opacity);
+      fill_rings(cr, stroke_outline(st, pr), painted(st, fill_tone(pr, st)), opacity);
       continue;
     }
     // The core, then the rim as the ring between the outline and the core (even-odd): two
     // fills that do not overlap, exact at any opacity without a transparency group per stroke
     // (and poppler draws it closer to the painting than the core over the whole outline).
     const std::vector<Ring> core = stroke_outline(st, pr, true);
-    fill_rings(cr, core, st.color * pr.core_tone, opacity);
+    fill_rings(cr, core, painted(st, pr.core_tone), opacity);
     add_rings(cr, stroke_outline(st, pr));
     add_rings(cr, core);
     cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);
-    const Rgb rim = st.color * pr.rim_tone;
+    const Rgb rim = painted(st, pr.rim_tone);
     cairo_set_source_rgba(cr, rim.r, rim.g, rim.b, opacity);
     cairo_fill(cr);
     cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
@@ -185,7 +185,7 @@ void write_pdf(const std::string& path, const VectorPainting& p) {
     cairo_paint(cr);
     // Water strokes, clipped to the water as the raster painter clips them.
     cairo_push_group(cr);
-    for (const Stroke& st : p.water) fill_rings(cr, water_outline(st), st.color, st.opacity);
+    for (const Stroke& st : p.water) fill_rings(cr, water_outline(st), painted(st, 1), st.opacity);
     cairo_pop_group_to_source(cr);
     CairoSurfacePtr mask = to_cairo_mask(p.water_mask);
     mask_pixels(cr, mask.get());

@@ -87,15 +87,15 @@ void stroke_layer(Out out, const char* name, const std::vector<Stroke>& strokes,
       // an even-odd ring beside the core it left an antialiased seam: 2.6 and 1.6 DN over
       // Niehues's stroke pixels at 1600.)
       fmt::format_to(out, "<g opacity=\"{:.2f}\"><path fill=\"{}\" d=\"", opacity,
-                     to_hex(st.color * pr.rim_tone));
+                     to_hex(painted(st, pr.rim_tone)));
       rings(out, stroke_outline(st, pr));
-      fmt::format_to(out, "\"/><path fill=\"{}\" d=\"", to_hex(st.color * pr.core_tone));
+      fmt::format_to(out, "\"/><path fill=\"{}\" d=\"", to_hex(painted(st, pr.core_tone)));
       rings(out, stroke_outline(st, pr, true));
       fmt::format_to(out, "\"/></g>\n");
       continue;
     }
     fmt::format_to(out, "<path class=\"s\" fill=\"{}\" fill-opacity=\"{:.2f}\" d=\"",
-                   to_hex(st.color * fill_tone(pr, st)), opacity);
+                   to_hex(painted(st, fill_tone(pr, st))), opacity);
     rings(out, stroke_outline(st, pr));
     fmt::format_to(out, "\"/>\n");
   }
@@ -224,7 +224,7 @@ void write_svg(const std::string& path, const VectorPainting& p) {
   fmt::format_to(out, "<g mask=\"url(#water_mask)\">\n");
   for (const Stroke& st : p.water) {
     fmt::format_to(out, "<path class=\"s\" fill=\"{}\" fill-opacity=\"{:.2f}\" d=\"",
-                   to_hex(st.color), st.opacity);
+                   to_hex(painted(st, 1)), st.opacity);
     rings(out, water_outline(st));
     fmt::format_to(out, "\"/>\n");
   }

@@ -29,7 +29,10 @@ struct Stroke {
   // Painted with the brush's mean tone across its width: its rim would be under half a pixel,
   // which no renderer draws alike, and reads as a darker stroke, not as a rim.
   bool rimless = false;
+  // Painted colour = color x the brush's tone + lift, as for a tree: the haze is split off, so
+  // a far stroke's rim fades into it with the core instead of staying a dark outline (§4.2).
   Rgb color{};
+  Rgb lift{};
 };
 
 // An accepted occupancy footprint: a disc of radius r around (x, y), owned by stroke `id`

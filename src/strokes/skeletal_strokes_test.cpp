@@ -282,6 +282,47 @@ TEST(SkeletalStrokes, RimlessStrokesTakeTheMeanToneAcross) {
   EXPECT_LT(rimmed(30, 23).r, 140);
 }
 
+// Strokes take the base's aerial perspective, their brush's shading with them (§4.2): with
+// full strength and no darkening, a far stroke is the haze colour in its core and in its
+// rim, and a near one keeps its palette colour. (The rim faded with the core only in colour,
+// not in value: far cliffs were drawn as dark outlines in the haze.)
+TEST(SkeletalStrokes, FarStrokesFadeIntoTheHazeRimAndAll) {
+  Slope s = slope(63);
+  Image<uint8_t> tone(200, 160, kMedium);
+  Palette colors;
+  for (auto& shade : colors.c)
+    for (auto& t : shade) t = {Rgb{0, 0, 1}, Rgb{0, 0, 1}};
+  StrokeOptions o;
+  o.widths_px = {8};
+  o.darken_max = 0;
+  o.tone_jitter = 0;
+  const Haze haze{{1.0, 0.0}, Rgb{1, 0, 0}};
+  for (float d : {0.0f, 1.0f}) {
+    const Image<float> d01(200, 160, d);
+    const StrokeSet set =
+        skeletal_strokes(Class::rock, s.lines, s.field, s.g, tone, d01, 1, colors, o, haze, 3);
+    ASSERT_FALSE(set.strokes.empty());
+    const Rgb want = d > 0 ? Rgb{1, 0, 0} : Rgb{0, 0, 1};
+    for (const Stroke& st : set.strokes)
+      for (float t : {1.0f, 0.5f}) {  // the core, and a rim at half its tone
+        const Rgb c = st.color * t + st.lift;
+        if (d > 0 || t == 1) {
+          EXPECT_NEAR(std::abs(c.r - want.r) + std::abs(c.g - want.g) + std::abs(c.b - want.b), 0,
+                      1e-5)
+              << d << " " << t;
+        }
+      }
+  }
+  // The painter lays colour x tone + lift: the dark edge of a stroke all lift is no darker.
+  Stroke st = straight_stroke();
+  st.color = Rgb{0, 0, 0};
+  st.lift = Rgb{1, 0, 0};
+  const Image<Rgba8> l = paint_strokes({st}, {edged_brush()}, 64, 40);
+  EXPECT_EQ(l(30, 18).r, 255);
+  EXPECT_EQ(l(30, 23).r, 255);  // the edge row, tone 0.5
+  EXPECT_EQ(l(30, 23).b, 0);
+}
+
 // Strokes narrower than rim_min_width_px are recorded rimless, the others not.
 TEST(SkeletalStrokes, NarrowStrokesAreRecordedRimless) {
   Slope s = slope(63);
