@@ -68,7 +68,7 @@ TerrainScene::TerrainScene(const Surface& s) : width_(s.width), height_(s.height
   scene_ = rtcNewScene(device_);
   // Robust traversal: the fast one lets rays through the edges two triangles share, which
   // left 50-220 pinholes of sky in a 1600 x 1000 painting of each shared DEM. It costs the
-  // G-buffer about 7 % (2.79 -> 2.98 s for the Rainier poster).
+  // G-buffer 2-4 % (BM_SceneAndGBuffer A/B, 2.79 -> 2.89 s).
   rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);
   // Embree may read 16 bytes from the last vertex: pad the shared buffer.
