@@ -63,10 +63,6 @@ inline bool has_rim(const BrushProfile& p, const Stroke& st) {
 inline float fill_tone(const BrushProfile& p, const Stroke& st) {
   return st.rimless ? p.mean_tone : p.core_tone;
 }
-// A stroke's paint where its brush has this tone (Stroke::lift).
-inline Rgb painted(const Stroke& st, float tone) {
-  return st.color * tone + st.lift;
-}
 
 // A rock or snow stroke's outline: one ring per visible run, the brush's profile laid along the
 // whole path's arc length as the raster painter lays it. With core = true, the outline of the

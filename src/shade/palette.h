@@ -72,5 +72,15 @@ struct Haze {
 inline Rgb aerial(Rgb c, float t, const Haze& h) {
   return aerial(c, t, h.aerial, h.colour);
 }
+// Aerial perspective is affine in the colour: split into the part a brush's tone scales and
+// the constant lift (the haze a black brush takes), painted = colour x tone + lift fades the
+// brush's shading with distance, not only its colour (§4.2).
+struct HazedColour {
+  Rgb color, lift;
+};
+inline HazedColour aerial_split(Rgb c, float t, const Haze& h) {
+  const Rgb lift = aerial(Rgb{0, 0, 0}, t, h);
+  return {aerial(c, t, h) - lift, lift};
+}
 
 }  // namespace panomap

@@ -41,11 +41,11 @@ struct Scratch {
     alpha[i] += a;
     tone[i] += a * t;
   }
-  void flush(Image<Rgba8>& layer, Rgb col, Rgb lift) {
+  void flush(Image<Rgba8>& layer, const Stroke& st) {
     const size_t offset = size_t(y0) * size_t(alpha.width());
     for (uint32_t i : touched) {
       const float a = std::min(1.0f, alpha[i]);
-      if (a >= 0.5f / 255) paint_over(layer[offset + i], col * (tone[i] / alpha[i]) + lift, a);
+      if (a >= 0.5f / 255) paint_over(layer[offset + i], painted(st, tone[i] / alpha[i]), a);
       alpha[i] = tone[i] = 0;
     }
     touched.clear();
@@ -164,7 +164,7 @@ Image<Rgba8> paint_strokes(const std::vector<Stroke>& strokes, const std::vector
     for (uint32_t k : in_band[size_t(band)]) {
       const Stroke& st = strokes[k];
       paint_skeletal(st, brushes[st.brush], drawn, scratch);
-      scratch.flush(layer, st.color, st.lift);
+      scratch.flush(layer, st);
     }
   });
   return layer;
@@ -189,7 +189,7 @@ Image<Rgba8> paint_water(const std::vector<Stroke>& strokes, const Image<uint8_t
         const float s = float(xx - x) + 0.5f;
         const float a_end = std::min({1.0f, s / st.taper_px, (float(xe - x) - s) / st.taper_px});
         const uint8_t a = to_u8(st.opacity * a_end * across);
-        if (a > 0) paint_over(layer[j], st.color + st.lift, float(a) / 255.0f);
+        if (a > 0) paint_over(layer[j], painted(st, 1), float(a) / 255.0f);
       }
     }
   }

@@ -29,11 +29,15 @@ struct Stroke {
   // Painted with the brush's mean tone across its width: its rim would be under half a pixel,
   // which no renderer draws alike, and reads as a darker stroke, not as a rim.
   bool rimless = false;
-  // Painted colour = color x the brush's tone + lift, as for a tree: the haze is split off, so
-  // a far stroke's rim fades into it with the core instead of staying a dark outline (§4.2).
+  // Painted colour = color x the brush's tone + lift (aerial_split), as for a tree: a far
+  // stroke's rim fades into the haze with its core instead of staying a dark outline (§4.2).
   Rgb color{};
   Rgb lift{};
 };
+// A stroke's paint where its brush has this tone.
+inline Rgb painted(const Stroke& st, float tone) {
+  return st.color * tone + st.lift;
+}
 
 // An accepted occupancy footprint: a disc of radius r around (x, y), owned by stroke `id`
 // (the stroke's index in its set, 1-based).
@@ -55,9 +59,8 @@ struct Tree {
   float distance = 0;  // ray distance, metres
   Class cls = Class::none;
   uint16_t brush = 0;  // index into the class's brushes
-  // Painted colour = color x the brush's tone + lift. Aerial perspective is affine in the
-  // colour, so splitting off its constant part (the haze a black tree would take) fades the
-  // brush's shading with distance too, not only its colour (§4.2).
+  // Painted colour = color x the brush's tone + lift (aerial_split): the brush's shading fades
+  // with distance too, not only its colour (§4.2).
   Rgb color{};
   Rgb lift{};
 };

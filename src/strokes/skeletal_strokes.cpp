@@ -137,11 +137,12 @@ void append_stroke(const StrokeContext& c, std::vector<Vec2> pos, const std::vec
   st.opacity = float(o.opacity);
   st.brush = uint16_t(
       std::min(c.brush_count - 1, size_t(hash_float(seed, key, 2) * float(c.brush_count))));
-  st.lift = aerial(Rgb{0, 0, 0}, d01, c.haze);
-  st.color = aerial(mix(c.colors.at(shade, tn, d01), c.colors.next_darker(shade, tn, d01),
-                        float(o.darken_max) * hash_float(seed, key, 3)),
-                    d01, c.haze) -
-             st.lift;
+  const HazedColour hc =
+      aerial_split(mix(c.colors.at(shade, tn, d01), c.colors.next_darker(shade, tn, d01),
+                       float(o.darken_max) * hash_float(seed, key, 3)),
+                   d01, c.haze);
+  st.color = hc.color;
+  st.lift = hc.lift;
   out.strokes.push_back(std::move(st));
 }
 

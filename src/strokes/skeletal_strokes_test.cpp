@@ -305,7 +305,7 @@ TEST(SkeletalStrokes, FarStrokesFadeIntoTheHazeRimAndAll) {
     const Rgb want = d > 0 ? Rgb{1, 0, 0} : Rgb{0, 0, 1};
     for (const Stroke& st : set.strokes)
       for (float t : {1.0f, 0.5f}) {  // the core, and a rim at half its tone
-        const Rgb c = st.color * t + st.lift;
+        const Rgb c = painted(st, t);
         if (d > 0 || t == 1) {
           EXPECT_NEAR(std::abs(c.r - want.r) + std::abs(c.g - want.g) + std::abs(c.b - want.b), 0,
                       1e-5)

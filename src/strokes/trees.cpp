@@ -84,11 +84,12 @@ std::vector<Tree> tree_records(const std::vector<TreeSeed>& seeds, const Image<f
     tree.distance = t.distance;
     tree.cls = t.cls;
     tree.brush = uint16_t(std::min(n - 1, size_t(hash_float(seed, t.id, 1) * float(n))));
-    tree.lift = aerial(Rgb{0, 0, 0}, d01, haze);
-    tree.color = aerial(mix(pal.at(t.shade, t.tone, d01), pal.next_darker(t.shade, t.tone, d01),
-                            float(o.darken_max) * hash_float(seed, t.id, 2)),
-                        d01, haze) -
-                 tree.lift;
+    const HazedColour c =
+        aerial_split(mix(pal.at(t.shade, t.tone, d01), pal.next_darker(t.shade, t.tone, d01),
+                         float(o.darken_max) * hash_float(seed, t.id, 2)),
+                     d01, haze);
+    tree.color = c.color;
+    tree.lift = c.lift;
   });
   return trees;
 }
