@@ -26,11 +26,11 @@ inline std::string slurp(const std::string& p) {
   return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
 }
 
-inline CliRun run(const std::string& args) {
+// Runs `binary args`, its output and error captured.
+inline CliRun run_binary(const std::string& binary, const std::string& args) {
   const std::string dir = temp_dir();
   const std::string o = dir + "/stdout.txt", e = dir + "/stderr.txt";
-  const std::string cmd =
-      std::string(PANOMAP_BINARY) + " " + args + " >" + o + " 2>" + e + " </dev/null";
+  const std::string cmd = binary + " " + args + " >" + o + " 2>" + e + " </dev/null";
   int status = std::system(cmd.c_str());
   CliRun r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -38,6 +38,10 @@ inline CliRun run(const std::string& args) {
   std::istringstream es(slurp(e));
   for (std::string line; std::getline(es, line);) r.err.push_back(line);
   return r;
+}
+
+inline CliRun run(const std::string& args) {
+  return run_binary(PANOMAP_BINARY, args);
 }
 
 inline std::string fresh_dir(const std::string& name) {

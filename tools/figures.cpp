@@ -14,7 +14,9 @@
 //   grass_hard_edges  share of grass pixels in base.png with a grass 4-neighbour of the same
 //                     light/shade set more than dE76 3 away: the steps of posterised tones
 //   texture.CLASS     high-pass L* std (pixel minus its 7x7 mean) over the class's pixels in
-//                     final.png, divided by the same in base.png
+//                     final.png, divided by the same in base.png laid over sky.png, as the
+//                     final is painted (read alone, base.png's transparent sky is black, and
+//                     along the skyline the 7x7 mean took that black in)
 //
 // Usage: panomap_figures LAYERS_DIR   (prints one JSON object)
 #include <OpenImageIO/imageio.h>
@@ -90,6 +92,24 @@ double highpass_std(const std::vector<double>& L, int w, int h, const std::vecto
   return std::sqrt(std::max(0.0, s2 / n - (s / n) * (s / n)));
 }
 
+// `top` (RGBA, straight alpha) over `under` (RGB or RGBA), as the compositor lays the base on
+// the sky; sizes must match.
+Plane over(const Plane& top, const Plane& under) {
+  if (top.w != under.w || top.h != under.h || top.c < 4 || under.c < 3) {
+    std::fprintf(stderr, "panomap_figures: base.png (RGBA) and sky.png differ in size\n");
+    std::exit(2);
+  }
+  Plane out{top.w, top.h, 3, std::vector<float>(size_t(top.w) * top.h * 3)};
+  for (int y = 0; y < top.h; ++y)
+    for (int x = 0; x < top.w; ++x) {
+      const float a = top.at(x, y, 3);
+      for (int ch = 0; ch < 3; ++ch)
+        out.v[(size_t(y) * top.w + x) * 3 + ch] =
+            top.at(x, y, ch) * a + under.at(x, y, ch) * (1 - a);
+    }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -101,6 +121,7 @@ int main(int argc, char** argv) {
   const Plane depth = read(dir + "/depth.tif"), cls = read(dir + "/class.tif");
   const Plane fin = read(dir + "/final.png"), base = read(dir + "/base.png");
   const Plane shade = read(dir + "/shade.png");  // 80/255 in shade, 1 in light, 0 sky
+  const Plane base_on_sky = over(base, read(dir + "/sky.png"));
   const int w = depth.w, h = depth.h;
   auto terrain = [&](int x, int y) { return depth.at(x, y) > 0; };
 
@@ -172,7 +193,7 @@ int main(int argc, char** argv) {
   const double contrast = nn && nf && cn > 0 ? (cf / nf) / (cn / nn) : 0;
 
   // Texture per class.
-  const std::vector<double> Lb = lightness(base);
+  const std::vector<double> Lb = lightness(base_on_sky);
   std::printf(
       "{\"frame_fill\": %.3f, \"horizon_delta_e\": %.2f, \"far_near_contrast\": %.3f, "
       "\"terrain_share\": %.3f",
