@@ -123,10 +123,17 @@ Json stroke_json(const Stroke& s) {
   Json path = Json::array(), runs = Json::array();
   for (Vec2 p : s.path) path.push_back({p.x, p.y});
   for (auto [a, b] : s.runs) runs.push_back({a, b});
-  return {
-      {"id", s.id},           {"class", int(s.cls)},  {"path", path},           {"runs", runs},
-      {"width", s.width},     {"opacity", s.opacity}, {"taper_px", s.taper_px}, {"brush", s.brush},
-      {"color", rgb(s.color)}};
+  return {{"id", s.id},
+          {"class", int(s.cls)},
+          {"path", path},
+          {"runs", runs},
+          {"width", s.width},
+          {"opacity", s.opacity},
+          {"taper_px", s.taper_px},
+          {"brush", s.brush},
+          {"color", rgb(s.color)},
+          {"lift", rgb(s.lift)},
+          {"rimless", s.rimless}};
 }
 Stroke stroke_of(const Json& j) {
   Stroke s;
@@ -139,6 +146,8 @@ Stroke stroke_of(const Json& j) {
   s.taper_px = j.at("taper_px");
   s.brush = j.at("brush");
   s.color = rgb_of(j.at("color"));
+  s.lift = rgb_of(j.at("lift"));
+  s.rimless = j.at("rimless");
   return s;
 }
 
