@@ -7,7 +7,22 @@
 
 namespace panomap {
 
+void huge_pages(void* data, size_t bytes) {
+#ifdef MADV_HUGEPAGE
+  // The 2 MB-aligned inside of the block: there the kernel may map huge pages, one fault and
+  // one TLB entry for 512 small pages (the stages walk whole pictures, often down columns).
+  constexpr uintptr_t huge = uintptr_t(2) << 20;
+  const uintptr_t begin = (uintptr_t(data) + huge - 1) / huge * huge;
+  const uintptr_t end = (uintptr_t(data) + bytes) / huge * huge;
+  if (end > begin) (void)madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+  (void)data;
+  (void)bytes;
+#endif
+}
+
 void prefault(void* data, size_t bytes) {
+  huge_pages(data, bytes);
 #ifdef MADV_POPULATE_WRITE
   static const uintptr_t page = uintptr_t(sysconf(_SC_PAGESIZE));
   const uintptr_t begin = (uintptr_t(data) + page - 1) / page * page;

@@ -64,6 +64,8 @@ struct PixelAllocator : std::allocator<T> {
 // (compositing over, occupancy tests), and a read of an untouched page would map the shared
 // zero page only for the write after it to fault again.
 void prefault(void* data, size_t bytes);
+// Advises huge pages for a large block (before its first touch), where the system allows them.
+void huge_pages(void* data, size_t bytes);
 
 template <typename T>
 class Image {
@@ -78,13 +80,15 @@ class Image {
       T* d = data_.data();
       if (is_zero(fill)) {
         if (n * sizeof(T) >= (size_t(8) << 20)) prefault(d, n * sizeof(T));
-      } else if (n <= kChunk)
+      } else if (n <= kChunk) {
         std::fill(d, d + n, fill);
-      else
+      } else {
+        if (n * sizeof(T) >= (size_t(8) << 20)) huge_pages(d, n * sizeof(T));
         tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kChunk),
                           [&](const tbb::blocked_range<size_t>& r) {
                             std::fill(d + r.begin(), d + r.end(), fill);
                           });
+      }
     } else {
       data_.assign(n, fill);
     }

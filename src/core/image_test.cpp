@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <string>
+
 #include "core/color.h"
 #include "core/hash.h"
 #include "core/vec.h"
@@ -39,6 +42,33 @@ TEST(Image, FillHoldsForSmallAndPosterSizedRasters) {
       Image<Rgba8> copy = red;
       EXPECT_EQ(copy, red);
     }
+}
+
+// Huge pages where the system hands them out on request: a poster-sized raster's pages are
+// then 2 MB each, one fault and one TLB entry where there were 512.
+size_t anon_huge_kb() {
+  std::ifstream f("/proc/self/smaps_rollup");
+  for (std::string line; std::getline(f, line);)
+    if (line.rfind("AnonHugePages:", 0) == 0) return std::stoul(line.substr(14));
+  return 0;
+}
+
+TEST(Image, PosterSizedRastersAskForHugePages) {
+  std::ifstream thp("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string mode;
+  std::getline(thp, mode);
+  if (mode.find("[madvise]") == std::string::npos)
+    GTEST_SKIP() << "transparent huge pages are not on request here: " << mode;
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer's allocator maps its own pages";
+#endif
+  for (const float fill : {0.0f, 1.0f}) {  // prefaulted, and filled in parallel
+    const size_t before = anon_huge_kb();
+    Image<float> im(4096, 4096, fill);  // 64 MB
+    // At least one: the kernel falls back to small pages where memory is fragmented.
+    EXPECT_GE(anon_huge_kb(), before + 2048) << "fill " << fill;
+    EXPECT_EQ(im[im.size() / 2], fill);
+  }
 }
 
 TEST(Hash, DeterministicAndUniform) {
