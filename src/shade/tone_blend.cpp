@@ -32,9 +32,11 @@ void store(RgbaF& p, Rgb c) {
 
 // One line (a row or a column), blended from its copy: a pixel with another tone of its set
 // within r, or a pixel the other pass blended, takes the mean of its set's pixels within r.
-// Window sums come from prefix sums per set present in the line, so the cost does not grow
-// with r (at print size r is 27 px). `marks` (may be null) are the other pass's; `blended`
-// (may be null) records this pass's.
+// Window sums come from prefix sums over each set's own pixels in line order (the line's
+// prefix sums with the other sets' pixels, which add nothing, left out), and a window's ends
+// are found by two cursors per set that only move forward: O(n) a line, whatever r (at print
+// size r is 27 px) and however many sets the line crosses. `marks` (may be null) are the other
+// pass's; `blended` (may be null) records this pass's.
 class LineBlend {
  public:
   template <typename Px>
@@ -45,47 +47,56 @@ class LineBlend {
     for (int j = 0; j < n; ++j)
       if (sets[j] != kNoSet && slot_[sets[j]] < 0) slot_[sets[j]] = m++;
     if (m == 0) return;
-    const size_t N = size_t(n) + 1;
-    count_.assign(size_t(m) * N, 0);
-    same_.assign(size_t(m) * 3 * N, 0);
-    sum_.assign(size_t(m) * 3 * N, 0.0);
+    // The members of each set, in line order: set s holds pos_[first_[s] .. first_[s + 1]).
+    first_.assign(size_t(m) + 1, 0);
+    for (int j = 0; j < n; ++j)
+      if (sets[j] != kNoSet) ++first_[size_t(slot_[sets[j]]) + 1];
+    for (int s = 0; s < m; ++s) first_[size_t(s) + 1] += first_[size_t(s)];
+    pos_.resize(first_[size_t(m)]);
+    fill_ = first_;
+    for (int j = 0; j < n; ++j)
+      if (sets[j] != kNoSet) pos_[fill_[size_t(slot_[sets[j]])]++] = j;
+    // Prefix sums per set, one entry more than its members, at first_[s] + s.
+    const size_t P = pos_.size() + size_t(m);
+    same_.assign(3 * P, 0);
+    sum_.assign(3 * P, 0.0);
     for (int s = 0; s < m; ++s) {
-      int32_t* c = &count_[size_t(s) * N];
-      int32_t* t = &same_[size_t(s) * 3 * N];
-      double* v = &sum_[size_t(s) * 3 * N];
-      for (int j = 0; j < n; ++j) {
-        const bool in = sets[j] != kNoSet && slot_[sets[j]] == s;
-        c[j + 1] = c[j] + in;
-        for (int k = 0; k < 3; ++k) {
-          t[size_t(k) * N + size_t(j) + 1] =
-              t[size_t(k) * N + size_t(j)] + (in && tones[j] == k && !(marks && marks[j]));
-        }
-        const Rgb p = in ? load(copy[j]) : Rgb{0, 0, 0};
-        v[size_t(j) + 1] = v[j] + p.r;
-        v[N + size_t(j) + 1] = v[N + size_t(j)] + p.g;
-        v[2 * N + size_t(j) + 1] = v[2 * N + size_t(j)] + p.b;
+      const size_t o = first_[size_t(s)] + size_t(s);
+      for (size_t q = first_[size_t(s)], i = o; q < first_[size_t(s) + 1]; ++q, ++i) {
+        const int j = pos_[q];
+        for (size_t k = 0; k < 3; ++k)
+          same_[k * P + i + 1] = same_[k * P + i] + (tones[j] == k && !(marks && marks[j]));
+        const Rgb p = load(copy[j]);
+        sum_[i + 1] = sum_[i] + p.r;
+        sum_[P + i + 1] = sum_[P + i] + p.g;
+        sum_[2 * P + i + 1] = sum_[2 * P + i] + p.b;
       }
     }
+    lo_ = first_;  // per set, its first member at or after the window's start
+    hi_ = first_;  // and after its end
     for (int k = 0; k < n; ++k) {
       if (sets[k] == kNoSet || tones[k] > 2) continue;
-      const size_t s = size_t(slot_[sets[k]]);
-      const size_t lo = size_t(std::max(0, k - r)), hi = size_t(std::min(n, k + r + 1));
-      const int32_t* c = &count_[s * N];
-      const int32_t* t = &same_[(s * 3 + tones[k]) * N];
-      const int32_t all = c[hi] - c[lo];
-      if (all == t[hi] - t[lo]) continue;  // nothing else of its set nearby
-      const double* v = &sum_[s * 3 * N];
+      const size_t s = size_t(slot_[sets[k]]), end = first_[s + 1];
+      const int lo = k - r, hi = k + r + 1;
+      while (lo_[s] < end && pos_[lo_[s]] < lo) ++lo_[s];
+      while (hi_[s] < end && pos_[hi_[s]] < hi) ++hi_[s];
+      const size_t a = lo_[s] + s, b = hi_[s] + s;  // prefix indices
+      const size_t tk = size_t(tones[k]) * P;
+      const int32_t all = int32_t(b - a);
+      if (all == same_[tk + b] - same_[tk + a]) continue;  // nothing else of its set nearby
       const double inv = 1.0 / all;
       store(out[size_t(k) * stride],
-            Rgb{float((v[hi] - v[lo]) * inv), float((v[N + hi] - v[N + lo]) * inv),
-                float((v[2 * N + hi] - v[2 * N + lo]) * inv)});
+            Rgb{float((sum_[b] - sum_[a]) * inv), float((sum_[P + b] - sum_[P + a]) * inv),
+                float((sum_[2 * P + b] - sum_[2 * P + a]) * inv)});
       if (blended) blended[k] = 1;
     }
   }
 
  private:
   std::array<int, 256> slot_;
-  std::vector<int32_t> count_, same_;
+  std::vector<size_t> first_, fill_, lo_, hi_;
+  std::vector<int> pos_;
+  std::vector<int32_t> same_;
   std::vector<double> sum_;
 };
 
