@@ -118,8 +118,9 @@ FrameView paint_frame(const Shot& shot, const Camera& cam, const Light& light, c
   Strokes st;
   if (shot.coherent) {
     const std::vector<SeenSeed> seeds = seen_seeds(shot.surface, cam, g, kSeedsPerPixel, c.seed);
-    st = seeded_layers(g, field, classes, tones, depth01, shot.stats.tone_cuts, light, shot.surface,
-                       cam, seeds, paint.sky, shot.brushes, c, winners);
+    st =
+        seeded_layers(g, field, classes, tones, depth01, shot.stats.elevation, shot.stats.tone_cuts,
+                      light, shot.surface, cam, seeds, paint.sky, shot.brushes, c, winners);
   } else {
     std::vector<Stroke> water = water_strokes(g, classes, paint.sky, c.water, c.seed).strokes;
     Progress quiet(true);

@@ -77,14 +77,23 @@ StrokeLayer cliff_layer(Class k, StrokeSet set, const std::vector<Brush>& b, con
   return out;
 }
 
+// The snow's heights for its low cast (§3.2), in the picture's elevation range of snow;
+// empty when the style has no low cast.
+Image<uint8_t> low_cast_height(const FallField& field, const Image<float>& elevation,
+                               const ElevationRanges& ranges, const Config& c) {
+  if (c.snow.low_cast_strength <= 0) return {};
+  return class_height(field, elevation, Class::snow, ranges[size_t(Class::snow)]);
+}
+
 // Cliff or snow strokes (§4.3): records along the fall lines, then painted.
 StrokeLayer cliff_or_snow(Class k, const FallLines& lines, const FallField& field, const GBuffer& g,
                           const Image<Class>& classes, const ToneResult& tones,
-                          const Image<float>& depth01, const Brushes& brushes, const Config& c) {
+                          const Image<float>& depth01, const Image<uint8_t>& height,
+                          const Brushes& brushes, const Config& c) {
   const std::vector<Brush>& b = brushes[size_t(k)];
   StrokeSet set = skeletal_strokes(k, lines, field, g, tones.tone, depth01, b.size(),
                                    c.stroke_colors[size_t(k)], k == Class::rock ? c.rock : c.snow,
-                                   c.base.haze(), c.seed);
+                                   c.base.haze(), c.seed, height.empty() ? nullptr : &height);
   return cliff_layer(k, std::move(set), b, g, classes);
 }
 
@@ -152,6 +161,7 @@ Strokes stroke_layers(GBuffer& g, const FallField& field, const Image<Class>& cl
                       const ElevationRanges& elevation, std::vector<Stroke> water, const Config& c,
                       Progress& progress) {
   Strokes st;
+  const Image<uint8_t> snow_height = low_cast_height(field, g.elevation, elevation, c);
   st.lines = fall_lines(field, std::move(g.elevation), g, fall_line_options(c), elevation);
   progress.stage("fall_lines");
   st.brushes = load_style_brushes(c);
@@ -164,11 +174,11 @@ Strokes stroke_layers(GBuffer& g, const FallField& field, const Image<Class>& cl
   tbb::parallel_invoke(  // own layers and occupancy: they run side by side
       [&] {
         st.rock =
-            cliff_or_snow(Class::rock, st.lines, field, g, classes, tones, depth01, brushes, c);
+            cliff_or_snow(Class::rock, st.lines, field, g, classes, tones, depth01, {}, brushes, c);
       },
       [&] {
-        st.snow =
-            cliff_or_snow(Class::snow, st.lines, field, g, classes, tones, depth01, brushes, c);
+        st.snow = cliff_or_snow(Class::snow, st.lines, field, g, classes, tones, depth01,
+                                snow_height, brushes, c);
       });
   progress.stage("strokes");
   st.water = water_layer(g, classes, std::move(water));
@@ -177,8 +187,9 @@ Strokes stroke_layers(GBuffer& g, const FallField& field, const Image<Class>& cl
 }
 
 Strokes seeded_layers(const GBuffer& g, const FallField& field, const Image<Class>& classes,
-                      const ToneResult& tones, const Image<float>& depth01, const ToneCuts& cuts,
-                      const Light& light, const Surface& surface, const Camera& camera,
+                      const ToneResult& tones, const Image<float>& depth01,
+                      const ElevationRanges& elevation, const ToneCuts& cuts, const Light& light,
+                      const Surface& surface, const Camera& camera,
                       const std::vector<SeenSeed>& seeds, const Image<Rgba8>& sky,
                       const Brushes& brushes, const Config& c, SeedWinners& winners) {
   if (winners.light && (winners.light->azimuth_deg != light.azimuth_deg ||
@@ -201,14 +212,17 @@ Strokes seeded_layers(const GBuffer& g, const FallField& field, const Image<Clas
   st.tree_records = tree_records(st.seeds, depth01, brush_counts(brushes), c.stroke_colors, c.trees,
                                  c.base.haze(), c.seed);
   st.trees = paint_trees(st.tree_records, brushes, g.width, g.height);
+  const Image<uint8_t> snow_height = low_cast_height(field, g.elevation, elevation, c);
   auto cliffs = [&](Class k) {
     const std::vector<Brush>& b = brushes[size_t(k)];
+    const Image<uint8_t>* height =
+        k == Class::snow && !snow_height.empty() ? &snow_height : nullptr;
     SeedLooks& won = k == Class::rock ? winners.rock : winners.snow;
     SeedLooks painted;
     StrokeSet set =
         seeded_strokes(k, seeds, won, painted, surface, camera, field, g, tones.tone, cuts, depth01,
                        b.size(), c.stroke_colors[size_t(k)], k == Class::rock ? c.rock : c.snow,
-                       c.base.haze(), c.seed, c.cliff_length_px);
+                       c.base.haze(), c.seed, c.cliff_length_px, height);
     won = std::move(painted);
     return cliff_layer(k, std::move(set), b, g, classes);
   };

@@ -112,9 +112,11 @@ struct SeedWinners {
   std::optional<Light> light;  // the looks' light: another light forgets them
 };
 // The water strokes come from water seeds too, coloured as the still's (`sky` gives the range).
+// `elevation` (the shot's, as `cuts`) sets the snow's low cast.
 Strokes seeded_layers(const GBuffer& g, const FallField& field, const Image<Class>& classes,
-                      const ToneResult& tones, const Image<float>& depth01, const ToneCuts& cuts,
-                      const Light& light, const Surface& surface, const Camera& camera,
+                      const ToneResult& tones, const Image<float>& depth01,
+                      const ElevationRanges& elevation, const ToneCuts& cuts, const Light& light,
+                      const Surface& surface, const Camera& camera,
                       const std::vector<SeenSeed>& seeds, const Image<Rgba8>& sky,
                       const Brushes& brushes, const Config& c, SeedWinners& winners);
 // fall_lines, trees and strokes in the report.

@@ -296,9 +296,10 @@ Report render_painting(const RenderRequest& rq) {
   Strokes st;
   if (rq.coherent) {  // seeds on the surface, as a fly-through paints them (issue 19)
     SeedWinners first;
-    st = seeded_layers(g, field, classes, tones, depth01, stats.tone_cuts, s.light.light, s.surface,
-                       s.camera, seen_seeds(s.surface, s.camera, g, kSeedsPerPixel, c.seed),
-                       paint.sky, load_style_brushes(c), c, first);
+    st = seeded_layers(g, field, classes, tones, depth01, stats.elevation, stats.tone_cuts,
+                       s.light.light, s.surface, s.camera,
+                       seen_seeds(s.surface, s.camera, g, kSeedsPerPixel, c.seed), paint.sky,
+                       load_style_brushes(c), c, first);
     progress.stage("strokes");
   } else {
     std::vector<Stroke> water = water_strokes(g, classes, paint.sky, c.water, c.seed).strokes;

@@ -137,10 +137,14 @@ void append_stroke(const StrokeContext& c, std::vector<Vec2> pos, const std::vec
   st.opacity = float(o.opacity);
   st.brush = uint16_t(
       std::min(c.brush_count - 1, size_t(hash_float(seed, key, 2) * float(c.brush_count))));
-  const HazedColour hc =
-      aerial_split(mix(c.colors.at(shade, tn, d01), c.colors.next_darker(shade, tn, d01),
-                       float(o.darken_max) * hash_float(seed, key, 3)),
-                   d01, c.haze);
+  Rgb colour = mix(c.colors.at(shade, tn, d01), c.colors.next_darker(shade, tn, d01),
+                   float(o.darken_max) * hash_float(seed, key, 3));
+  if (!shade && c.height && o.low_cast_strength > 0) {
+    const float low = clamp01(1.0f - float((*c.height)[origin]) / 255.0f / float(o.low_cast_span));
+    const Rgb tint = mix(Rgb{1, 1, 1}, o.low_cast, float(o.low_cast_strength) * low);
+    colour = {colour.r * tint.r, colour.g * tint.g, colour.b * tint.b};
+  }
+  const HazedColour hc = aerial_split(colour, d01, c.haze);
   st.color = hc.color;
   st.lift = hc.lift;
   out.strokes.push_back(std::move(st));
@@ -149,10 +153,11 @@ void append_stroke(const StrokeContext& c, std::vector<Vec2> pos, const std::vec
 StrokeSet skeletal_strokes(Class cls, const FallLines& lines, const FallField& field,
                            const GBuffer& g, const Image<uint8_t>& tone,
                            const Image<float>& depth01, size_t brush_count, const Palette& colors,
-                           const StrokeOptions& o, const Haze& haze, uint64_t seed) {
+                           const StrokeOptions& o, const Haze& haze, uint64_t seed,
+                           const Image<uint8_t>* height) {
   StrokeSet out;
   if (brush_count == 0 || o.widths_px.empty()) return out;
-  const StrokeContext c{cls, field, g, tone, depth01, brush_count, colors, o, haze, seed};
+  const StrokeContext c{cls, field, g, tone, depth01, brush_count, colors, o, haze, seed, height};
   Image<uint32_t> occupancy(lines.width, lines.height, 0);  // owning stroke id, 0 = free
   std::vector<uint8_t> drawn;
   // The class's paths, longest first, their positions re-traced in parallel (each is its own);
@@ -171,6 +176,19 @@ StrokeSet skeletal_strokes(Class cls, const FallLines& lines, const FallField& f
                drawn, out);
   }
   return out;
+}
+
+Image<uint8_t> class_height(const FallField& field, const Image<float>& elevation, Class cls,
+                            std::pair<float, float> range) {
+  Image<uint8_t> h(field.width, field.height, 255);
+  const auto [lo, hi] = range;
+  const float scale = hi > lo ? 255.0f / (hi - lo) : 0.0f;
+  tbb::parallel_for(0, field.height, [&](int y) {
+    for (size_t i = h.index(0, y), e = i + size_t(field.width); i < e; ++i)
+      if (field.class_at(i) == cls)
+        h[i] = uint8_t(std::lround(std::clamp((elevation[i] - lo) * scale, 0.0f, 255.0f)));
+  });
+  return h;
 }
 
 WaterTones water_tones(const GBuffer& g, const Image<Class>& classes, const Image<Rgba8>& sky) {
@@ -311,6 +329,15 @@ void declare_keys(Keys& keys, Class cls, StrokeOptions& o, std::vector<std::stri
             "share of strokes a tone lighter or darker than their origin (half each)");
   keys.paths(n + ".brushes", brushes, "4.3", n + " stroke brushes (skeletal strokes)");
   keys.palette("strokes." + n, colors, n + " stroke colours");
+  if (cls != Class::snow) return;
+  keys.color(n + ".low_cast", o.low_cast, "3.2",
+             "the cast of lit snow strokes low down (Berann: \"yellow or pink\" in lower areas, "
+             "pure white high up)");
+  keys.real(n + ".low_cast_strength", o.low_cast_strength, 0, 1, "", "3.2",
+            "how much of the low cast the lowest lit snow strokes take (0: none)");
+  keys.real(n + ".low_cast_span", o.low_cast_span, 0.01, 1, "", "3.2",
+            "share of the snow's elevation range, from its lowest point, over which the cast "
+            "fades out");
 }
 
 void declare_keys(Keys& keys, WaterOptions& o) {

@@ -30,6 +30,14 @@ struct StrokeOptions {
   // Narrower strokes, in output pixels, are painted without their brush's core and rim
   // (Stroke::rimless): the rim, a fifth of the width, would be under half a pixel.
   double rim_min_width_px = 2.5;
+  // Berann's snow (§3.2) "is pure white only in light and for higher mountain ranges. In lower
+  // areas, it often has a yellow or a pink cast": a lit stroke's colour is multiplied by
+  // mix(white, low_cast, low_cast_strength x lowness), lowness falling from 1 at the class's
+  // lowest point to 0 at low_cast_span of its elevation range (the picture's, so tiles and
+  // frames agree). Shade keeps its own colours.
+  Rgb low_cast{1, 1, 1};
+  double low_cast_strength = 0;
+  double low_cast_span = 0.5;
 };
 
 // Options at the reference width, to be drawn `scale` times as wide, whose narrowest stroke is
@@ -51,10 +59,18 @@ double mean_visible_length_px(const std::vector<Stroke>& strokes);
 // The length of one stroke's visible runs, pixels along its path.
 double visible_length_px(const Stroke& stroke);
 
+// `height` (may be null: no low cast) is the class's class_height.
 StrokeSet skeletal_strokes(Class cls, const FallLines& lines, const FallField& field,
                            const GBuffer& g, const Image<uint8_t>& tone,
                            const Image<float>& depth01, size_t brush_count, const Palette& colors,
-                           const StrokeOptions& options, const Haze& haze, uint64_t seed);
+                           const StrokeOptions& options, const Haze& haze, uint64_t seed,
+                           const Image<uint8_t>* height = nullptr);
+
+// Where the field holds `cls`, the pixel's place in the class's elevation range `range` (0 at
+// its lowest, 255 at its highest); 255 elsewhere, so a stroke from another class's pixel takes
+// no cast. What the low cast reads, computed while the G-buffer's elevation is still there.
+Image<uint8_t> class_height(const FallField& field, const Image<float>& elevation, Class cls,
+                            std::pair<float, float> range);
 
 // What one stroke's choices read (skeletal_strokes and, issue 19, seeded_strokes).
 struct StrokeContext {
@@ -68,6 +84,7 @@ struct StrokeContext {
   const StrokeOptions& options;
   const Haze& haze;
   uint64_t seed;
+  const Image<uint8_t>* height = nullptr;  // class_height, for the low cast; null: none
 };
 // One stroke along the positions `pos` from the G-buffer pixel `origin`: its footprints tested
 // and marked in `occupancy` as `owner`, the extension, the specks dropped, and (if any of it

@@ -286,16 +286,27 @@ TEST(SkeletalStrokes, RimlessStrokesTakeTheMeanToneAcross) {
 // full strength and no darkening, a far stroke is the haze colour in its core and in its
 // rim, and a near one keeps its palette colour. (The rim faded with the core only in colour,
 // not in value: far cliffs were drawn as dark outlines in the haze.)
+// Every tone, near and far, in light and shade, one colour.
+Palette one_colour(Rgb c) {
+  Palette p;
+  for (auto& shade : p.c)
+    for (auto& t : shade) t = {c, c};
+  return p;
+}
+// Strokes of one width, each its origin's own tone, undarkened.
+StrokeOptions plain_strokes(double width_px) {
+  StrokeOptions o;
+  o.widths_px = {width_px};
+  o.darken_max = 0;
+  o.tone_jitter = 0;
+  return o;
+}
+
 TEST(SkeletalStrokes, FarStrokesFadeIntoTheHazeRimAndAll) {
   Slope s = slope(63);
   Image<uint8_t> tone(200, 160, kMedium);
-  Palette colors;
-  for (auto& shade : colors.c)
-    for (auto& t : shade) t = {Rgb{0, 0, 1}, Rgb{0, 0, 1}};
-  StrokeOptions o;
-  o.widths_px = {8};
-  o.darken_max = 0;
-  o.tone_jitter = 0;
+  const Palette colors = one_colour(Rgb{0, 0, 1});
+  const StrokeOptions o = plain_strokes(8);
   const Haze haze{{1.0, 0.0}, Rgb{1, 0, 0}};
   for (float d : {0.0f, 1.0f}) {
     const Image<float> d01(200, 160, d);
@@ -385,6 +396,50 @@ TEST(SkeletalStrokes, RowBandsLeaveNoSeam) {
   EXPECT_LE(worst, 2);
   for (int y = 0; y < 16; ++y)
     for (int x = 0; x < 200; ++x) ASSERT_EQ(b(x, y).a, 0);
+}
+
+}  // namespace panomap
+
+namespace panomap {
+
+// Berann's snow is white high up and takes a cast low down, in light only (§3.2): each lit
+// stroke is tinted by mix(white, low_cast, strength x lowness), lowness from its origin's
+// height in the class's range; shade keeps its colours, and no heights means no cast.
+TEST(SkeletalStrokes, LitStrokesLowDownTakeTheLowCast) {
+  Slope s = slope(63);
+  const Image<uint8_t> tone(200, 160, kMedium);
+  const Image<float> d01(200, 160, 0.0f);
+  const Palette colors = one_colour(Rgb{1, 1, 1});
+  StrokeOptions o = plain_strokes(6);
+  o.low_cast = {1, 0.5f, 0};
+  o.low_cast_strength = 1;
+  o.low_cast_span = 1;
+  const Haze none{{0.0, 0.0}, Rgb{1, 1, 1}};
+  const auto range = elevation_ranges(s.field, s.g.elevation)[size_t(Class::rock)];
+  const Image<uint8_t> height = class_height(s.field, s.g.elevation, Class::rock, range);
+  const StrokeSet lit = skeletal_strokes(Class::rock, s.lines, s.field, s.g, tone, d01, 1, colors,
+                                         o, none, 3, &height);
+  ASSERT_GT(lit.strokes.size(), 10u);
+  float lowest = 1, highest = 0;
+  for (const Stroke& st : lit.strokes) {
+    const float low = 1.0f - float(height[st.id]) / 255;
+    EXPECT_NEAR(st.color.r, 1.0f, 1e-5);
+    EXPECT_NEAR(st.color.g, 1.0f - 0.5f * low, 1e-5);
+    EXPECT_NEAR(st.color.b, 1.0f - low, 1e-5);
+    lowest = std::min(lowest, st.color.b);
+    highest = std::max(highest, st.color.b);
+  }
+  EXPECT_LT(lowest, 0.3f);  // the strokes span the range: warm low down, white high up
+  EXPECT_GT(highest, 0.7f);
+  for (const Stroke& st :
+       skeletal_strokes(Class::rock, s.lines, s.field, s.g, tone, d01, 1, colors, o, none, 3)
+           .strokes)
+    EXPECT_NEAR(st.color.b, 1.0f, 1e-5);  // no heights, no cast
+  for (size_t i = 0; i < s.g.flags.size(); ++i) s.g.flags[i] |= kShade;
+  for (const Stroke& st : skeletal_strokes(Class::rock, s.lines, s.field, s.g, tone, d01, 1, colors,
+                                           o, none, 3, &height)
+                              .strokes)
+    EXPECT_NEAR(st.color.b, 1.0f, 1e-5);  // in shade, none
 }
 
 }  // namespace panomap
