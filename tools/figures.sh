@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The finish and brushwork figures (tools/figures.cpp) at 1600x1000, default settings, over the
 # bundled real DEMs. Usage: tools/figures.sh [BUILD_DIR] [extra render flags...]
+# SIZE=5284x3587 tools/figures.sh gives the README's poster-size figures.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build/release}
@@ -11,7 +12,7 @@ render() {  # name, then the DEM and its flags
   local name=$1
   shift
   mkdir -p "$out/$name"
-  "$build/panomap" render "$@" --size 1600x1000 --quiet --layers "$out/$name" "${extra[@]}" -o "$out/$name/p.png"
+  "$build/panomap" render "$@" --size "${SIZE:-1600x1000}" --quiet --layers "$out/$name" "${extra[@]}" -o "$out/$name/p.png"
   printf '%-10s %s\n' "$name" "$("$build/panomap_figures" "$out/$name")"
 }
 extra=("$@")
