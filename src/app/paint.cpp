@@ -88,12 +88,12 @@ Image<uint8_t> low_cast_height(const FallField& field, const Image<float>& eleva
 // Cliff or snow strokes (§4.3): records along the fall lines, then painted.
 StrokeLayer cliff_or_snow(Class k, const FallLines& lines, const FallField& field, const GBuffer& g,
                           const Image<Class>& classes, const ToneResult& tones,
-                          const Image<float>& depth01, const Image<uint8_t>& height,
+                          const Image<float>& depth01, const Image<uint8_t>* height,
                           const Brushes& brushes, const Config& c) {
   const std::vector<Brush>& b = brushes[size_t(k)];
   StrokeSet set = skeletal_strokes(k, lines, field, g, tones.tone, depth01, b.size(),
                                    c.stroke_colors[size_t(k)], k == Class::rock ? c.rock : c.snow,
-                                   c.base.haze(), c.seed, height.empty() ? nullptr : &height);
+                                   c.base.haze(), c.seed, height);
   return cliff_layer(k, std::move(set), b, g, classes);
 }
 
@@ -162,6 +162,7 @@ Strokes stroke_layers(GBuffer& g, const FallField& field, const Image<Class>& cl
                       Progress& progress) {
   Strokes st;
   const Image<uint8_t> snow_height = low_cast_height(field, g.elevation, elevation, c);
+  const Image<uint8_t>* snow_cast = snow_height.empty() ? nullptr : &snow_height;
   st.lines = fall_lines(field, std::move(g.elevation), g, fall_line_options(c), elevation);
   progress.stage("fall_lines");
   st.brushes = load_style_brushes(c);
@@ -173,12 +174,12 @@ Strokes stroke_layers(GBuffer& g, const FallField& field, const Image<Class>& cl
   progress.stage("trees");
   tbb::parallel_invoke(  // own layers and occupancy: they run side by side
       [&] {
-        st.rock =
-            cliff_or_snow(Class::rock, st.lines, field, g, classes, tones, depth01, {}, brushes, c);
+        st.rock = cliff_or_snow(Class::rock, st.lines, field, g, classes, tones, depth01, nullptr,
+                                brushes, c);
       },
       [&] {
-        st.snow = cliff_or_snow(Class::snow, st.lines, field, g, classes, tones, depth01,
-                                snow_height, brushes, c);
+        st.snow = cliff_or_snow(Class::snow, st.lines, field, g, classes, tones, depth01, snow_cast,
+                                brushes, c);
       });
   progress.stage("strokes");
   st.water = water_layer(g, classes, std::move(water));
@@ -213,16 +214,15 @@ Strokes seeded_layers(const GBuffer& g, const FallField& field, const Image<Clas
                                  c.base.haze(), c.seed);
   st.trees = paint_trees(st.tree_records, brushes, g.width, g.height);
   const Image<uint8_t> snow_height = low_cast_height(field, g.elevation, elevation, c);
+  const Image<uint8_t>* snow_cast = snow_height.empty() ? nullptr : &snow_height;
   auto cliffs = [&](Class k) {
     const std::vector<Brush>& b = brushes[size_t(k)];
-    const Image<uint8_t>* height =
-        k == Class::snow && !snow_height.empty() ? &snow_height : nullptr;
     SeedLooks& won = k == Class::rock ? winners.rock : winners.snow;
     SeedLooks painted;
-    StrokeSet set =
-        seeded_strokes(k, seeds, won, painted, surface, camera, field, g, tones.tone, cuts, depth01,
-                       b.size(), c.stroke_colors[size_t(k)], k == Class::rock ? c.rock : c.snow,
-                       c.base.haze(), c.seed, c.cliff_length_px, height);
+    StrokeSet set = seeded_strokes(k, seeds, won, painted, surface, camera, field, g, tones.tone,
+                                   cuts, depth01, b.size(), c.stroke_colors[size_t(k)],
+                                   k == Class::rock ? c.rock : c.snow, c.base.haze(), c.seed,
+                                   c.cliff_length_px, k == Class::snow ? snow_cast : nullptr);
     won = std::move(painted);
     return cliff_layer(k, std::move(set), b, g, classes);
   };
