@@ -95,7 +95,8 @@ TEST(Vector, StrokeOutlineHasTheStrokesWidthAndOnlyItsVisibleRuns) {
 }
 
 // A shipped rock or snow brush's SVG stroke, drawn by librsvg, against the raster painter's,
-// pixel by pixel over the stroke, down to the narrowest rimmed stroke (2.5 px). A fixed
+// pixel by pixel over the stroke, down to the narrowest rimmed stroke (2.5 px), with and
+// without a lit rim. A fixed
 // quarter-pixel outline simplification narrowed a 2.5 px stroke's core by a third in its
 // middle while its tapered ends kept the area: 7.7-11.5 DN at 2.5 px, 8.9 for Niehues' cliff
 // brush at 8 px.
@@ -116,6 +117,7 @@ TEST(Vector, SvgStrokeMatchesTheRasterStroke) {
         st.width = w;
         st.color = {0.9f, 0.92f, 1.0f};
         if (k % 2) st.color = {0.45f, 0.46f, 0.5f}, st.lift = {0.4f, 0.42f, 0.45f};  // far: hazed
+        if (k % 3 == 1) st.lit_side = k % 2 ? 1.8f : -1.8f;  // a lit rim, on either side
         strokes.push_back(std::move(st));
       }
       const Image<Rgba8> svg = svg_drawn(dir, base, strokes, brushes, {}),
@@ -248,12 +250,13 @@ TEST(Vector, SvgLayersCountsAndFidelity) {
   EXPECT_EQ(L[0]["image"], 1);
   EXPECT_EQ(L[1]["image"], 1);
   EXPECT_EQ(L[2]["path"], stats["strokes"]["water"]["count"]);
-  // One object per stroke: a path, or a group of the rim's path and the core's.
+  // One object per stroke: a path, or a group of the rim's path, the lit rim's (if it has
+  // one) and the core's.
   EXPECT_EQ(L[3]["objects"], stats["strokes"]["rock"]["count"]);
   EXPECT_EQ(L[4]["objects"], stats["strokes"]["snow"]["count"]);
   EXPECT_GT(L[3]["objects"].get<int>(), 100);
   EXPECT_GE(L[3]["path"], L[3]["objects"]);
-  EXPECT_LE(L[3]["path"], 2 * L[3]["objects"].get<int>());
+  EXPECT_LE(L[3]["path"], 3 * L[3]["objects"].get<int>());
   EXPECT_EQ(L[5]["use"], stats["trees"]["count"]);
   int placed = 0;
   for (const auto& l : stats["labels"]) placed += l["placed"].get<bool>();

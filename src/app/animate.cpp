@@ -124,8 +124,8 @@ FrameView paint_frame(const Shot& shot, const Camera& cam, const Light& light, c
   } else {
     std::vector<Stroke> water = water_strokes(g, classes, paint.sky, c.water, c.seed).strokes;
     Progress quiet(true);
-    st = stroke_layers(g, field, classes, tones, depth01, shot.stats.elevation, std::move(water), c,
-                       quiet);
+    st = stroke_layers(g, field, classes, tones, depth01, shot.stats.elevation, std::move(water),
+                       light_in_picture(light, cam), c, quiet);
   }
   paint.trees = std::move(st.trees);
   paint.rock = std::move(st.rock.layer);

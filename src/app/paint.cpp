@@ -89,11 +89,11 @@ Image<uint8_t> low_cast_height(const FallField& field, const Image<float>& eleva
 StrokeLayer cliff_or_snow(Class k, const FallLines& lines, const FallField& field, const GBuffer& g,
                           const Image<Class>& classes, const ToneResult& tones,
                           const Image<float>& depth01, const Image<uint8_t>* height,
-                          const Brushes& brushes, const Config& c) {
+                          Vec2 toward_light, const Brushes& brushes, const Config& c) {
   const std::vector<Brush>& b = brushes[size_t(k)];
   StrokeSet set = skeletal_strokes(k, lines, field, g, tones.tone, depth01, b.size(),
                                    c.stroke_colors[size_t(k)], k == Class::rock ? c.rock : c.snow,
-                                   c.base.haze(), c.seed, height);
+                                   c.base.haze(), c.seed, height, toward_light);
   return cliff_layer(k, std::move(set), b, g, classes);
 }
 
@@ -158,8 +158,8 @@ PictureStats picture_stats(const GBuffer& g, const Image<Class>& classes, const 
 
 Strokes stroke_layers(GBuffer& g, const FallField& field, const Image<Class>& classes,
                       const ToneResult& tones, const Image<float>& depth01,
-                      const ElevationRanges& elevation, std::vector<Stroke> water, const Config& c,
-                      Progress& progress) {
+                      const ElevationRanges& elevation, std::vector<Stroke> water,
+                      Vec2 toward_light, const Config& c, Progress& progress) {
   Strokes st;
   const Image<uint8_t> snow_height = low_cast_height(field, g.elevation, elevation, c);
   const Image<uint8_t>* snow_cast = snow_height.empty() ? nullptr : &snow_height;
@@ -175,11 +175,11 @@ Strokes stroke_layers(GBuffer& g, const FallField& field, const Image<Class>& cl
   tbb::parallel_invoke(  // own layers and occupancy: they run side by side
       [&] {
         st.rock = cliff_or_snow(Class::rock, st.lines, field, g, classes, tones, depth01, nullptr,
-                                brushes, c);
+                                toward_light, brushes, c);
       },
       [&] {
         st.snow = cliff_or_snow(Class::snow, st.lines, field, g, classes, tones, depth01, snow_cast,
-                                brushes, c);
+                                toward_light, brushes, c);
       });
   progress.stage("strokes");
   st.water = water_layer(g, classes, std::move(water));
@@ -215,14 +215,15 @@ Strokes seeded_layers(const GBuffer& g, const FallField& field, const Image<Clas
   st.trees = paint_trees(st.tree_records, brushes, g.width, g.height);
   const Image<uint8_t> snow_height = low_cast_height(field, g.elevation, elevation, c);
   const Image<uint8_t>* snow_cast = snow_height.empty() ? nullptr : &snow_height;
+  const Vec2 toward = light_in_picture(light, camera);
   auto cliffs = [&](Class k) {
     const std::vector<Brush>& b = brushes[size_t(k)];
     SeedLooks& won = k == Class::rock ? winners.rock : winners.snow;
     SeedLooks painted;
-    StrokeSet set = seeded_strokes(k, seeds, won, painted, surface, camera, field, g, tones.tone,
-                                   cuts, depth01, b.size(), c.stroke_colors[size_t(k)],
-                                   k == Class::rock ? c.rock : c.snow, c.base.haze(), c.seed,
-                                   c.cliff_length_px, k == Class::snow ? snow_cast : nullptr);
+    StrokeSet set = seeded_strokes(
+        k, seeds, won, painted, surface, camera, field, g, tones.tone, cuts, depth01, b.size(),
+        c.stroke_colors[size_t(k)], k == Class::rock ? c.rock : c.snow, c.base.haze(), c.seed,
+        c.cliff_length_px, k == Class::snow ? snow_cast : nullptr, toward);
     won = std::move(painted);
     return cliff_layer(k, std::move(set), b, g, classes);
   };

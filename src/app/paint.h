@@ -96,11 +96,12 @@ struct PictureStats {
 PictureStats picture_stats(const GBuffer& g, const Image<Class>& classes, const FallField& field);
 
 // The stroke stages (§4.3) on a G-buffer's field: fall lines, trees, cliff and snow strokes,
-// and the water strokes given (in the G-buffer's pixels). Consumes the elevation channel.
+// and the water strokes given (in the G-buffer's pixels); `toward_light` is light_in_picture,
+// for the strokes' lit rims. Consumes the elevation channel.
 Strokes stroke_layers(GBuffer& g, const FallField& field, const Image<Class>& classes,
                       const ToneResult& tones, const Image<float>& depth01,
-                      const ElevationRanges& elevation, std::vector<Stroke> water, const Config& c,
-                      Progress& progress);
+                      const ElevationRanges& elevation, std::vector<Stroke> water,
+                      Vec2 toward_light, const Config& c, Progress& progress);
 // The same layers from surface seeds (issue 19: strokes that stay on the terrain): trees and
 // cliff and snow strokes from the seeds the frame sees, in their fixed order; no fall lines
 // are traced but the strokes' own.

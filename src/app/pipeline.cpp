@@ -303,8 +303,8 @@ Report render_painting(const RenderRequest& rq) {
     progress.stage("strokes");
   } else {
     std::vector<Stroke> water = water_strokes(g, classes, paint.sky, c.water, c.seed).strokes;
-    st = stroke_layers(g, field, classes, tones, depth01, stats.elevation, std::move(water), c,
-                       progress);
+    st = stroke_layers(g, field, classes, tones, depth01, stats.elevation, std::move(water),
+                       light_in_picture(s.light.light, s.camera), c, progress);
   }
   // Forest evenness against jitter (Fig. 15) is a figure for the report only.
   if (!rq.stats_path.empty()) {

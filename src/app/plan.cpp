@@ -133,7 +133,8 @@ Json stroke_json(const Stroke& s) {
           {"brush", s.brush},
           {"color", rgb(s.color)},
           {"lift", rgb(s.lift)},
-          {"rimless", s.rimless}};
+          {"rimless", s.rimless},
+          {"lit_side", s.lit_side}};
 }
 Stroke stroke_of(const Json& j) {
   Stroke s;
@@ -148,6 +149,7 @@ Stroke stroke_of(const Json& j) {
   s.color = rgb_of(j.at("color"));
   s.lift = rgb_of(j.at("lift"));
   s.rimless = j.at("rimless");
+  s.lit_side = j.at("lit_side");
   return s;
 }
 

@@ -24,6 +24,7 @@ TEST(Plan, WaterStrokesComeBackWithEveryFieldThePaintersRead) {
   s.taper_px = 4;
   s.brush = 1;
   s.rimless = true;
+  s.lit_side = -1.25f;
   s.color = {0.25f, 0.5f, 0.75f};
   s.lift = {0.125f, 0.0625f, 0.03125f};
   p.shared.water = {s};
@@ -48,6 +49,7 @@ TEST(Plan, WaterStrokesComeBackWithEveryFieldThePaintersRead) {
   EXPECT_EQ(t.taper_px, s.taper_px);
   EXPECT_EQ(t.brush, s.brush);
   EXPECT_EQ(t.rimless, s.rimless);
+  EXPECT_EQ(t.lit_side, s.lit_side);
   EXPECT_EQ(t.color.r, s.color.r);
   EXPECT_EQ(t.color.b, s.color.b);
   EXPECT_EQ(t.lift.r, s.lift.r);

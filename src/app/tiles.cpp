@@ -103,8 +103,9 @@ TilePainting paint_tile(const TiledView& v, const PrePass& pre, const TileGrid& 
   paint.sky = sky_layer(g, v.camera, c.base.sky, pre.stats.horizon_row, v.frame_filled,
                         v.frame_filled ? Image<uint8_t>() : beyond_in(pre, g), nullptr);
   progress.stage("base");
-  Strokes st = stroke_layers(g, field, classes, tones, depth01, pre.stats.elevation,
-                             water_in(pre.water, w), c, progress);
+  Strokes st =
+      stroke_layers(g, field, classes, tones, depth01, pre.stats.elevation, water_in(pre.water, w),
+                    light_in_picture(v.light, v.camera), c, progress);
   const PixelWindow own{tile.x0 - w.x0, tile.y0 - w.y0, tile.width, tile.height};
   TilePainting out{Image<Rgba8>(tile.width, tile.height),
                    painting_tally(g, classes, tones, st, v.camera.focal_px, c.seed, own)};

@@ -157,13 +157,24 @@ void strokes(cairo_t* cr, const std::vector<Stroke>& set, const std::vector<Brus
     // (and poppler draws it closer to the painting than the core over the whole outline).
     const std::vector<Ring> core = stroke_outline(st, pr, true);
     fill_rings(cr, core, painted(st, pr.core_tone), opacity);
-    add_rings(cr, stroke_outline(st, pr));
-    add_rings(cr, core);
-    cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);
-    const Rgb rim = painted(st, pr.rim_tone);
-    cairo_set_source_rgba(cr, rim.r, rim.g, rim.b, opacity);
-    cairo_fill(cr);
-    cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
+    auto ring = [&](const BrushProfile& p, const std::vector<Ring>& inner, float tone) {
+      add_rings(cr, stroke_outline(st, p));
+      add_rings(cr, inner);
+      cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);
+      const Rgb c = painted(st, tone);
+      cairo_set_source_rgba(cr, c.r, c.g, c.b, opacity);
+      cairo_fill(cr);
+      cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
+    };
+    if (!has_lit_rim(pr, st)) {
+      ring(pr, core, pr.rim_tone);
+      continue;
+    }
+    // Each side's rim as its own ring: the halves meet on the core's centre line, inside it.
+    const BrushProfile lit = half_profile(pr, st.lit_side > 0),
+                       dark = half_profile(pr, st.lit_side < 0);
+    ring(dark, stroke_outline(st, dark, true), pr.rim_tone);
+    ring(lit, stroke_outline(st, lit, true), lit_rim_tone(pr, st));
   }
 }
 

@@ -89,6 +89,11 @@ void stroke_layer(Out out, const char* name, const std::vector<Stroke>& strokes,
       fmt::format_to(out, "<g opacity=\"{:.2f}\"><path fill=\"{}\" d=\"", opacity,
                      to_hex(painted(st, pr.rim_tone)));
       rings(out, stroke_outline(st, pr));
+      if (has_lit_rim(pr, st)) {  // the lit side's half, which the core then covers but its rim
+        fmt::format_to(out, "\"/><path fill=\"{}\" d=\"",
+                       to_hex(painted(st, lit_rim_tone(pr, st))));
+        rings(out, stroke_outline(st, half_profile(pr, st.lit_side > 0)));
+      }
       fmt::format_to(out, "\"/><path fill=\"{}\" d=\"", to_hex(painted(st, pr.core_tone)));
       rings(out, stroke_outline(st, pr, true));
       fmt::format_to(out, "\"/></g>\n");

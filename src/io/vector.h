@@ -58,6 +58,17 @@ std::vector<BrushProfile> brush_profiles(const std::vector<Brush>& brushes);
 inline bool has_rim(const BrushProfile& p, const Stroke& st) {
   return p.rim > 0 && !st.rimless;
 }
+// Whether a rimmed stroke has a lit rim (Stroke::lit_side), drawn as its own band.
+inline bool has_lit_rim(const BrushProfile& p, const Stroke& st) {
+  return has_rim(p, st) && st.lit_side != 0;
+}
+// The half of a rimmed profile on one side of its core's centre line (upper: v above it, the
+// side of the path's normal): its outline and core outline bound that side's rim as a ring.
+BrushProfile half_profile(const BrushProfile& p, bool upper);
+// The tone a lit rim is drawn in: lit_tone of the rim's mean tone.
+inline float lit_rim_tone(const BrushProfile& p, const Stroke& st) {
+  return lit_tone(p.rim_tone, p.core_tone, std::abs(st.lit_side));
+}
 // The tone a stroke's one fill takes where it has no rim: the core's, or over the whole
 // outline for a rimless stroke.
 inline float fill_tone(const BrushProfile& p, const Stroke& st) {

@@ -77,6 +77,16 @@ BrushProfile brush_profile(const Brush& b, int samples) {
   return p;
 }
 
+BrushProfile half_profile(const BrushProfile& p, bool upper) {
+  BrushProfile h = p;
+  for (size_t k = 0; k < p.lo.size(); ++k) {
+    const float mid = (p.core_lo[k] + p.core_hi[k]) / 2;
+    (upper ? h.lo[k] : h.hi[k]) = mid;
+    (upper ? h.core_lo[k] : h.core_hi[k]) = mid;
+  }
+  return h;
+}
+
 std::vector<BrushProfile> brush_profiles(const std::vector<Brush>& brushes) {
   std::vector<BrushProfile> out;
   for (const Brush& b : brushes) out.push_back(brush_profile(b));

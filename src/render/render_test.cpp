@@ -177,6 +177,23 @@ TEST(Light, AutomaticLightBalancesShade) {
   EXPECT_LT(c.light.azimuth_deg, 360);
 }
 
+// The light's direction in the picture: looking north, a light from the west lies to the left
+// and one from the east to the right, mirrored, and up the picture, as it is above the horizon.
+TEST(Light, DirectionInThePictureIsOnTheLightsSide) {
+  Terrain t = synthetic_terrain(40, 40, 50, [](double, double) { return 1000.0; });
+  const Rig r = rig(t, 0, 35);
+  const Vec2 west = light_in_picture(Light{270, 35}, r.camera);
+  const Vec2 east = light_in_picture(Light{90, 35}, r.camera);
+  EXPECT_NEAR(length(west), 1, 1e-5);
+  EXPECT_LT(west.x, -0.5);
+  EXPECT_GT(east.x, 0.5);
+  EXPECT_LT(west.y, 0);  // up the picture (y down)
+  EXPECT_NEAR(west.x, -east.x, 1e-5);
+  EXPECT_LT(light_in_picture(Light{315, 35}, r.camera).x, 0);
+  // Turned to face east, the light from the north is on the left.
+  EXPECT_LT(light_in_picture(Light{0, 35}, rig(t, 90, 35).camera).x, -0.5);
+}
+
 }  // namespace panomap
 
 namespace panomap {

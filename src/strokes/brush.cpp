@@ -31,6 +31,19 @@ float Brush::tone_across(float u) const {
   return a > 0 ? t / a : 1;
 }
 
+float core_tone_of(const Brush& b) {
+  if (b.tone.empty() || b.alpha.empty()) return 1;
+  float peak = 0, lo = 1e9f, hi = -1e9f;
+  for (size_t i = 0; i < b.alpha.size(); ++i) peak = std::max(peak, b.alpha[i]);
+  for (size_t i = 0; i < b.alpha.size(); ++i)
+    if (b.alpha[i] >= 0.5f * peak) lo = std::min(lo, b.tone[i]), hi = std::max(hi, b.tone[i]);
+  double sum = 0;
+  int n = 0;
+  for (size_t i = 0; i < b.alpha.size(); ++i)
+    if (b.alpha[i] >= 0.5f * peak && b.tone[i] >= (lo + hi) / 2) sum += b.tone[i], ++n;
+  return n && peak > 0 ? float(sum / n) : 1;
+}
+
 Brush load_brush(const std::string& path) {
   if (!is_file(path)) throw InputError(path + ": brush image not found");
   OIIO::ImageSpec config;
@@ -59,6 +72,7 @@ Brush load_brush(const std::string& path) {
         b.alpha(x, y) = std::clamp(lum, 0.0f, 1.0f);
       }
     }
+  b.core_tone = core_tone_of(b);
   return b;
 }
 

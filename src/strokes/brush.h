@@ -12,6 +12,10 @@ struct Brush {
   Image<float> alpha;  // 0..1
   Image<float> tone;   // multiplies the stroke colour
   std::string path;
+  // The tone of its core: the mean over the texels of half its peak alpha or more whose tone
+  // is nearer their highest than their lowest (core_tone_of). What a lit rim is mirrored
+  // above (lit_tone).
+  float core_tone = 1;
   // Bilinear sample at (u, v) in [0,1]^2 (u across the width, v down the height).
   float alpha_at(float u, float v) const { return sample(alpha, u, v); }
   float tone_at(float u, float v) const { return sample(tone, u, v); }
@@ -25,6 +29,9 @@ struct Brush {
  private:
   static float sample(const Image<float>& im, float u, float v);
 };
+
+// The core tone of a brush's alpha and tone (Brush::core_tone); 1 without tone.
+float core_tone_of(const Brush& b);
 
 // Reads an image as a brush: its alpha channel (or its luminance if it has none) as alpha,
 // its luminance as tone. Throws InputError naming the file.

@@ -379,10 +379,12 @@ StrokeSet seeded_strokes(Class cls, const std::vector<SeenSeed>& all, const Seed
                          const FallField& field, const GBuffer& g, const Image<uint8_t>& tone,
                          const ToneCuts& cuts, const Image<float>& depth01, size_t brush_count,
                          const Palette& colors, const StrokeOptions& o, const Haze& haze,
-                         uint64_t seed, int cap_px, const Image<uint8_t>* height) {
+                         uint64_t seed, int cap_px, const Image<uint8_t>* height,
+                         Vec2 toward_light) {
   StrokeSet out;
   if (brush_count == 0 || o.widths_px.empty()) return out;
-  const StrokeContext c{cls, field, g, tone, depth01, brush_count, colors, o, haze, seed, height};
+  const StrokeContext c{cls,    field, g,    tone, depth01, brush_count,
+                        colors, o,     haze, seed, height,  toward_light};
   float widest = 1;
   for (double w : o.widths_px) widest = std::max(widest, float(w - o.overlap_px));
   DiscOccupancy occupancy(g.width, g.height, widest / 2);

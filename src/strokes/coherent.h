@@ -129,7 +129,8 @@ StrokeSet seeded_strokes(Class cls, const std::vector<SeenSeed>& seeds, const Se
                          const FallField& field, const GBuffer& g, const Image<uint8_t>& tone,
                          const ToneCuts& cuts, const Image<float>& depth01, size_t brush_count,
                          const Palette& colors, const StrokeOptions& options, const Haze& haze,
-                         uint64_t seed, int cap_px, const Image<uint8_t>* height = nullptr);
+                         uint64_t seed, int cap_px, const Image<uint8_t>* height = nullptr,
+                         Vec2 toward_light = {});
 
 // Water strokes from seeds (§4.3 "Water"): from each water seed, in priority order
 // (winners_first of `previous`), a horizontal dash of the still's lengths centred on it, kept

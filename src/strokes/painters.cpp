@@ -98,7 +98,8 @@ void paint_skeletal(const Stroke& st, const Brush& b, std::vector<uint8_t>& draw
         const float off = -hw + (float(ko) + 0.5f) * step_o;
         const float v = (off + hw) / w;
         // tone_across is 1 for a brush without tone, as tone is here.
-        const float tone = st.rimless || b.tone.empty() ? flat : std::min(1.0f, b.tone_at(u, v));
+        float tone = st.rimless || b.tone.empty() ? flat : std::min(1.0f, b.tone_at(u, v));
+        if ((v - 0.5f) * st.lit_side > 0) tone = lit_tone(tone, b.core_tone, std::abs(st.lit_side));
         scratch.put(c + n * off, b.alpha_at(u, v) * st.opacity * area, tone);
       }
     }

@@ -2,6 +2,7 @@
 // The painters (painters.h) turn these records into the raster layers; vector output, tiles
 // and animation read the same records. Every random choice is keyed to the record's id.
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -29,14 +30,26 @@ struct Stroke {
   // Painted with the brush's mean tone across its width: its rim would be under half a pixel,
   // which no renderer draws alike, and reads as a darker stroke, not as a rim.
   bool rimless = false;
+  // Which rim is lit, and how much (StrokeOptions::lit_rim): > 0 the rim on the side of the
+  // path's normal (-t.y, t.x) for its direction t (the brush's v > 1/2), < 0 the other; its
+  // tone is lifted by |lit_side| (lit_tone, 0..2). 0: both rims dark.
+  float lit_side = 0;
   // Painted colour = color x the brush's tone + lift (aerial_split), as for a tree: a far
   // stroke's rim fades into the haze with its core instead of staying a dark outline (§4.2).
   Rgb color{};
   Rgb lift{};
 };
+// The tone of a lit rim where the brush has tone t and its core `core`: t raised by `lift`
+// times its depth below the core (0: t itself, 1: the core's tone, 2: as far above the core as
+// t was below it). The core and anything lighter keep their tone.
+inline float lit_tone(float t, float core, float lift) {
+  return t + lift * std::max(0.0f, core - t);
+}
 // A stroke's paint where its brush has this tone.
+// A lit rim's tone may pass 1: its paint stops at white.
 inline Rgb painted(const Stroke& st, float tone) {
-  return st.color * tone + st.lift;
+  const Rgb c = st.color * tone + st.lift;
+  return {std::min(1.0f, c.r), std::min(1.0f, c.g), std::min(1.0f, c.b)};
 }
 
 // An accepted occupancy footprint: a disc of radius r around (x, y), owned by stroke `id`

@@ -134,6 +134,17 @@ void append_stroke(const StrokeContext& c, std::vector<Vec2> pos, const std::vec
   st.path = std::move(pos);
   st.width = float(w);
   st.rimless = w < o.rim_min_width_px;
+  // The side of the stroke's chord that faces the light in the picture gets the highlight: the
+  // rim lifted to the core and lit_rim of its depth above it. A stroke that runs nearly along
+  // the light fades to both rims dark, so no stroke's lit side flips from one frame of a
+  // fly-through to the next. Shade has no direct light.
+  const Vec2 chord = st.path.back() - st.path.front();
+  const float chord_len = length(chord);
+  if (!shade && !st.rimless && o.lit_rim > 0 && chord_len > 0) {
+    const float facing = dot(Vec2{-chord.y, chord.x}, c.toward_light) / chord_len;
+    const float f = std::clamp(std::abs(facing) / 0.35f, 0.0f, 1.0f);
+    st.lit_side = std::copysign(float(1 + o.lit_rim) * f * f * (3 - 2 * f), facing);
+  }
   st.opacity = float(o.opacity);
   st.brush = uint16_t(
       std::min(c.brush_count - 1, size_t(hash_float(seed, key, 2) * float(c.brush_count))));
@@ -154,10 +165,11 @@ StrokeSet skeletal_strokes(Class cls, const FallLines& lines, const FallField& f
                            const GBuffer& g, const Image<uint8_t>& tone,
                            const Image<float>& depth01, size_t brush_count, const Palette& colors,
                            const StrokeOptions& o, const Haze& haze, uint64_t seed,
-                           const Image<uint8_t>* height) {
+                           const Image<uint8_t>* height, Vec2 toward_light) {
   StrokeSet out;
   if (brush_count == 0 || o.widths_px.empty()) return out;
-  const StrokeContext c{cls, field, g, tone, depth01, brush_count, colors, o, haze, seed, height};
+  const StrokeContext c{cls,    field, g,    tone, depth01, brush_count,
+                        colors, o,     haze, seed, height,  toward_light};
   Image<uint32_t> occupancy(lines.width, lines.height, 0);  // owning stroke id, 0 = free
   std::vector<uint8_t> drawn;
   // The class's paths, longest first, their positions re-traced in parallel (each is its own);
@@ -327,6 +339,10 @@ void declare_keys(Keys& keys, Class cls, StrokeOptions& o, std::vector<std::stri
   keys.real(n + ".opacity", o.opacity, 0, 1, "", "4.3", n + " stroke opacity");
   keys.real(n + ".tone_jitter", o.tone_jitter, 0, 1, "", "4.3",
             "share of strokes a tone lighter or darker than their origin (half each)");
+  keys.real(n + ".lit_rim", o.lit_rim, 0, 1, "", "3.2",
+            "a lit " + n +
+                " stroke's rim on the side towards the light as a highlight: as far above the "
+                "brush's core as this share of the rim's depth below it (0: both rims dark)");
   keys.paths(n + ".brushes", brushes, "4.3", n + " stroke brushes (skeletal strokes)");
   keys.palette("strokes." + n, colors, n + " stroke colours");
   if (cls != Class::snow) return;

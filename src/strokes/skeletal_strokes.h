@@ -30,6 +30,12 @@ struct StrokeOptions {
   // Narrower strokes, in output pixels, are painted without their brush's core and rim
   // (Stroke::rimless): the rim, a fifth of the width, would be under half a pixel.
   double rim_min_width_px = 2.5;
+  // A lit stroke's rim on the side towards the light in the picture is a highlight, not a dark
+  // edge: lifted to the brush's core and this share of the rim's depth below the core above it
+  // (Stroke::lit_side). The paper's cliff strokes are "warm brown strokes with peach and
+  // yellow highlights" (§3.2): each reads as a rib lit from one side. 0: both rims dark.
+  // Strokes in shade keep both rims dark.
+  double lit_rim = 0;
   // Berann's snow (§3.2) "is pure white only in light and for higher mountain ranges. In lower
   // areas, it often has a yellow or a pink cast": a lit stroke's colour is multiplied by
   // mix(white, low_cast, low_cast_strength x lowness), lowness falling from 1 at the class's
@@ -59,12 +65,13 @@ double mean_visible_length_px(const std::vector<Stroke>& strokes);
 // The length of one stroke's visible runs, pixels along its path.
 double visible_length_px(const Stroke& stroke);
 
-// `height` (may be null: no low cast) is the class's class_height.
+// `height` (may be null: no low cast) is the class's class_height; `toward_light` is
+// light_in_picture, which sets each lit stroke's lit_side (with options.lit_rim).
 StrokeSet skeletal_strokes(Class cls, const FallLines& lines, const FallField& field,
                            const GBuffer& g, const Image<uint8_t>& tone,
                            const Image<float>& depth01, size_t brush_count, const Palette& colors,
                            const StrokeOptions& options, const Haze& haze, uint64_t seed,
-                           const Image<uint8_t>* height = nullptr);
+                           const Image<uint8_t>* height = nullptr, Vec2 toward_light = {});
 
 // Where the field holds `cls`, the pixel's place in the class's elevation range `range` (0 at
 // its lowest, 255 at its highest); 255 elsewhere, so a stroke from another class's pixel takes
@@ -85,6 +92,7 @@ struct StrokeContext {
   const Haze& haze;
   uint64_t seed;
   const Image<uint8_t>* height = nullptr;  // class_height, for the low cast; null: none
+  Vec2 toward_light{};                     // light_in_picture, for the lit rims; {0, 0}: none
 };
 // One stroke along the positions `pos` from the G-buffer pixel `origin`: its footprints tested
 // and marked in `occupancy` as `owner`, the extension, the specks dropped, and (if any of it

@@ -268,6 +268,48 @@ TEST(SkeletalStrokes, BrushToneGivesACoreAndAnEdge) {
   EXPECT_EQ(l(30, 24).a, 0);
 }
 
+// A lit rim (§3.2 "highlights"): the dark edge on the side the stroke's lit_side names is
+// lifted by |lit_side| times its depth below the core, here 1.8 x 0.5 above 0.5; on the other
+// side (no rim in this brush) nothing changes, and the core keeps its tone.
+TEST(SkeletalStrokes, LitRimIsLiftedAboveTheCoreOnItsSide) {
+  Brush b = edged_brush();
+  b.core_tone = core_tone_of(b);
+  EXPECT_FLOAT_EQ(b.core_tone, 1);
+  Stroke st = straight_stroke();  // along +x: its normal (-t.y, t.x) is +y, the dark edge's side
+  st.color = Rgb{0.5f, 0.5f, 0.5f};
+  const Image<Rgba8> dark = paint_strokes({st}, {b}, 64, 40);
+  st.lit_side = 1.8f;
+  const Image<Rgba8> lit = paint_strokes({st}, {b}, 64, 40);
+  st.lit_side = -1.8f;
+  const Image<Rgba8> other = paint_strokes({st}, {b}, 64, 40);
+  EXPECT_NEAR(dark(30, 23).r, 64, 2);
+  EXPECT_NEAR(lit(30, 23).r, 179, 2);  // (0.5 + 1.8 x 0.5) x 0.5
+  EXPECT_NEAR(lit(30, 18).r, 128, 1);  // the core
+  for (int y = 14; y < 26; ++y) {
+    EXPECT_EQ(other(30, y).r, dark(30, y).r) << y;
+    EXPECT_EQ(lit(30, y).a, dark(30, y).a) << y;  // the same coverage
+  }
+  // A lit rim's paint stops at white.
+  st.color = Rgb{1, 1, 1};
+  st.lit_side = 2;
+  EXPECT_EQ(paint_strokes({st}, {b}, 64, 40)(30, 23).r, 255);
+}
+
+// The core tone a lit rim is lifted towards: the mean over the brush's opaque texels nearer
+// its highest tone than its lowest.
+TEST(SkeletalStrokes, CoreToneIsTheMeanOfTheLighterTexels) {
+  Brush b = edged_brush();
+  for (int x = 0; x < 32; ++x)
+    for (int y = 0; y < 6; ++y) b.tone(x, y) = y % 2 ? 0.8f : 0.9f;  // a core of 0.85, rim 0.5
+  EXPECT_NEAR(core_tone_of(b), 0.85, 1e-5);
+  for (int x = 0; x < 32; ++x) b.alpha(x, 0) = b.alpha(x, 1) = 0.1f;  // faint: not counted
+  EXPECT_NEAR(core_tone_of(b), 0.85, 1e-5);
+  for (int x = 0; x < 32; ++x) b.tone(x, 2) = b.tone(x, 3) = 0.9f;
+  EXPECT_NEAR(core_tone_of(b), (3 * 0.9 + 0.8) / 4, 1e-5);  // rows 2-5
+  b.tone = Image<float>();
+  EXPECT_FLOAT_EQ(core_tone_of(b), 1);
+}
+
 // A rimless stroke (too narrow for its rim to show) is painted in the brush's mean tone across
 // its width, the same on every row; the same stroke with its rim has a dark edge.
 TEST(SkeletalStrokes, RimlessStrokesTakeTheMeanToneAcross) {
@@ -440,6 +482,54 @@ TEST(SkeletalStrokes, LitStrokesLowDownTakeTheLowCast) {
                                            o, none, 3, &height)
                               .strokes)
     EXPECT_NEAR(st.color.b, 1.0f, 1e-5);  // in shade, none
+}
+
+// Which rim is lit follows the light in the picture: strokes running down a slope, the light
+// from the left, light their left rim (the normal (-t.y, t.x) of a downward path is -x), from
+// the right the other; a light along the strokes lights neither rim, nor does lit_rim 0, nor
+// shade.
+TEST(SkeletalStrokes, LitSideFacesTheLight) {
+  Slope s = slope(90);
+  Image<uint8_t> tone(200, 160, kMedium);
+  Image<float> d01(200, 160, 0.0f);
+  StrokeOptions o = plain_strokes(8);
+  o.lit_rim = 0.8;
+  auto strokes = [&](Vec2 light, const GBuffer& g) {
+    return skeletal_strokes(Class::rock, s.lines, s.field, g, tone, d01, 1, Palette{}, o, Haze{}, 1,
+                            nullptr, light)
+        .strokes;
+  };
+  auto sides = [&](Vec2 light, const GBuffer& g) {
+    std::vector<float> v;
+    for (const Stroke& st : strokes(light, g)) v.push_back(st.lit_side);
+    return v;
+  };
+  const std::vector<float> left = sides({-1, 0}, s.g), right = sides({1, 0}, s.g);
+  ASSERT_GT(left.size(), 10u);
+  for (float f : left) EXPECT_NEAR(f, 1.8f, 1e-4);
+  for (float f : right) EXPECT_NEAR(f, -1.8f, 1e-4);
+  for (float f : sides({0, -1}, s.g)) EXPECT_EQ(f, 0);
+  GBuffer shade = s.g;
+  for (size_t i = 0; i < shade.flags.size(); ++i) shade.flags[i] |= kShade;
+  for (float f : sides({-1, 0}, shade)) EXPECT_EQ(f, 0);
+  o.lit_rim = 0;
+  for (float f : sides({-1, 0}, s.g)) EXPECT_EQ(f, 0);
+  // Painted with a brush dark along both edges, each stroke's left rim is the light one.
+  o.lit_rim = 0.8;
+  Brush rims = edged_brush();
+  for (int x = 0; x < 32; ++x) rims.tone(x, 0) = rims.tone(x, 1) = 0.5f;
+  rims.core_tone = core_tone_of(rims);
+  int n = 0;
+  for (Stroke st : strokes({-1, 0}, s.g)) {
+    if (st.path.size() < 20 || st.path.front().x < 10 || st.path.front().x > 190) continue;
+    st.color = Rgb{0.5f, 0.5f, 0.5f};
+    const Image<Rgba8> l = paint_strokes({st}, {rims}, 200, 160);
+    const Vec2 p = st.path[st.path.size() / 2];  // its rims are 2 px wide, from 2 to 4 px out
+    const int y = int(p.y);
+    EXPECT_GT(l(int(p.x - 3), y).r, l(int(p.x + 3), y).r + 60) << p.x << " " << p.y;
+    ++n;
+  }
+  EXPECT_GT(n, 3);
 }
 
 }  // namespace panomap

@@ -6,6 +6,13 @@
 #include "render/render.h"
 
 namespace panomap {
+
+Vec2 light_in_picture(const Light& light, const Camera& camera) {
+  const Vec2 d = camera.project_direction(camera.target, light.direction());
+  const float l = length(d);
+  return l > 1e-9f ? d * (1.0f / l) : Vec2{0, 0};
+}
+
 namespace {
 
 // Dominant gradient direction of the plan gradients (structure tensor), as a compass azimuth,

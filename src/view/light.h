@@ -35,6 +35,11 @@ struct LightChoice {
 LightChoice choose_light(const TerrainScene& scene, const Surface& surface, const Camera& camera,
                          const LightOptions& options);
 
+// The light's direction in the picture: the unit image-plane direction (y down) towards the
+// light, at the camera's target, so every tile of a picture gets the same one. {0, 0} when
+// the light lies along the line of sight. What the strokes' lit rims read (§3.2, §4.3).
+Vec2 light_in_picture(const Light& light, const Camera& camera);
+
 // Scene keys of the light (light.*).
 void declare_keys(Keys& keys, LightOptions& o);
 
