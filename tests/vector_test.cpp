@@ -174,6 +174,50 @@ TEST(Vector, TreeSymbolKeepsTheBrushesCoverageAndMeanTone) {
   EXPECT_NEAR(s.shade_opacity, 0.5, 0.05);  // (1 - 0.75 / 1) / 0.5
 }
 
+// A tree lit from the right in the picture (Tree::mirrored) is drawn as the mirrored symbol:
+// in librsvg's picture, as in the raster, its right half is the lighter one.
+TEST(Vector, SvgMirroredTreeIsLitFromTheRight) {
+  const int W = 80, H = 60;
+  const Image<Rgba8> white(W, H, Rgba8{255, 255, 255, 255});
+  const Image<uint8_t> water_mask(W, H, 0);
+  const std::vector<Stroke> none;
+  const std::vector<Brush> no_brushes;
+  const std::vector<LabelRecord> no_labels;
+  std::array<std::vector<Brush>, kClassCount> tree_brushes{};
+  tree_brushes[size_t(Class::evergreen)] = {solid_brush(20, 40, true)};
+  std::vector<Tree> trees(2);
+  for (int k = 0; k < 2; ++k) {
+    trees[size_t(k)].x = 20 + 40 * k;
+    trees[size_t(k)].y = 50;
+    trees[size_t(k)].width = 16;
+    trees[size_t(k)].cls = Class::evergreen;
+    trees[size_t(k)].color = {0.9f, 0.9f, 0.9f};
+  }
+  trees[1].mirrored = true;
+  const std::string dir = fresh_dir("svg_mirrored_tree");
+  write_svg(dir + "/t.svg", {W, H, 0, white, white, none, water_mask, none, no_brushes, none,
+                             no_brushes, trees, tree_brushes, nullptr, no_labels});
+  ASSERT_EQ(std::system(("rsvg-convert " + dir + "/t.svg -o " + dir + "/t.png").c_str()), 0);
+  const Image<Rgba8> svg = read_rgba(dir + "/t.png");
+  const Image<Rgba8> raster = paint_trees(trees, tree_brushes, W, H);
+  for (int k = 0; k < 2; ++k) {
+    const int cx = 20 + 40 * k;
+    double svg_l = 0, svg_r = 0, ras_l = 0, ras_r = 0;
+    for (int y = 20; y < 48; ++y)
+      for (int d = 1; d < 7; ++d) {
+        svg_l += svg(cx - d, y).g, svg_r += svg(cx + d - 1, y).g;
+        ras_l += raster(cx - d, y).g, ras_r += raster(cx + d - 1, y).g;
+      }
+    if (k == 0) {
+      EXPECT_GT(svg_l, svg_r * 1.3);
+      EXPECT_GT(ras_l, ras_r * 1.3);
+    } else {
+      EXPECT_GT(svg_r, svg_l * 1.3);
+      EXPECT_GT(ras_r, ras_l * 1.3);
+    }
+  }
+}
+
 // A summit mark is its colour on a halo, in the SVG as in the PNG (which strokes the halo
 // first). Sizes are Niehues' at 1600 px, where a halo stroked over the fill left the triangle
 // hollow.

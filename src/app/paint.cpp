@@ -169,7 +169,7 @@ Strokes stroke_layers(GBuffer& g, const FallField& field, const Image<Class>& cl
   const Brushes& brushes = st.brushes;
   st.seeds = tree_seeds(st.lines, g, classes, tones.tone, depth01, c.trees);
   st.tree_records = tree_records(st.seeds, depth01, brush_counts(brushes), c.stroke_colors, c.trees,
-                                 c.base.haze(), c.seed);
+                                 c.base.haze(), c.seed, toward_light);
   st.trees = paint_trees(st.tree_records, brushes, g.width, g.height);
   progress.stage("trees");
   tbb::parallel_invoke(  // own layers and occupancy: they run side by side
@@ -210,12 +210,12 @@ Strokes seeded_layers(const GBuffer& g, const FallField& field, const Image<Clas
   winners.trees.looks.clear();
   for (const TreeSeed& t : st.seeds) winners.trees.looks.push_back({t.id, {t.tone, t.shade}});
   winners.trees.sort();
+  const Vec2 toward = light_in_picture(light, camera);
   st.tree_records = tree_records(st.seeds, depth01, brush_counts(brushes), c.stroke_colors, c.trees,
-                                 c.base.haze(), c.seed);
+                                 c.base.haze(), c.seed, toward);
   st.trees = paint_trees(st.tree_records, brushes, g.width, g.height);
   const Image<uint8_t> snow_height = low_cast_height(field, g.elevation, elevation, c);
   const Image<uint8_t>* snow_cast = snow_height.empty() ? nullptr : &snow_height;
-  const Vec2 toward = light_in_picture(light, camera);
   auto cliffs = [&](Class k) {
     const std::vector<Brush>& b = brushes[size_t(k)];
     SeedLooks& won = k == Class::rock ? winners.rock : winners.snow;

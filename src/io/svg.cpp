@@ -134,10 +134,12 @@ void tree_layer(Out out, const VectorPainting& p,
     const float aspect = p.tree_brushes[size_t(t.cls)][t.brush].aspect();
     const TreeSymbol& sym = set[t.brush];
     const Rgb c = (t.color * sym.mean_tone + t.lift) * (1.0f / std::max(0.05f, sym.darkening));
+    // The symbol's unit box from the tree's left edge, or, mirrored, back from its right.
+    const float sx = t.mirrored ? -t.width : t.width;
     fmt::format_to(out,
                    "<use href=\"#t{}_{}\" transform=\"matrix({:.2f} 0 0 {:.2f} {:.1f} {:.1f})\" "
                    "color=\"{}\"/>\n",
-                   int(t.cls), t.brush, t.width, t.width, t.x - t.width / 2, t.y - t.width * aspect,
+                   int(t.cls), t.brush, sx, t.width, t.x - sx / 2, t.y - t.width * aspect,
                    to_hex(Rgb{clamp01(c.r), clamp01(c.g), clamp01(c.b)}));
   }
   fmt::format_to(out, "</g>\n");

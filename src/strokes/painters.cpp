@@ -208,6 +208,7 @@ Image<Rgba8> paint_trees(const std::vector<Tree>& trees,
     Rgb col, lift;
     float x0, y0, bw, bh;
     int ix0, iy0, ix1, iy1;
+    bool mirrored;
   };
   std::vector<Stamp> stamps;
   stamps.reserve(trees.size());
@@ -220,7 +221,7 @@ Image<Rgba8> paint_trees(const std::vector<Tree>& trees,
     const int ix1 = std::min(W, int(std::ceil(x0 + bw))), iy1 = std::min(H, int(std::ceil(t.y)));
     if (ix0 < ix1 && iy0 < iy1)
       stamps.push_back({&integrals[size_t(t.cls)][t.brush], t.color, t.lift, x0, y0, bw, bh, ix0,
-                        iy0, ix1, iy1});
+                        iy0, ix1, iy1, t.mirrored});
   }
   constexpr int kBand = 32;
   const int bands = (H + kBand - 1) / kBand;
@@ -238,6 +239,9 @@ Image<Rgba8> paint_trees(const std::vector<Tree>& trees,
       const BrushIntegral& b = *st.brush;
       // Texels per pixel, and the pixel's area in texels.
       const double sx = b.w / double(st.bw), sy = b.h / double(st.bh), area = sx * sy;
+      // Mirrored, the table is read from its right edge: a pixel's integral is taken between
+      // corners in decreasing order, so it comes out negated.
+      const double sign = st.mirrored ? -1 : 1;
       const int ya = std::max(by0, st.iy0), yb = std::min(by1, st.iy1);
       const size_t n = size_t(st.ix1 - st.ix0) + 1;
       auto corners = [&](int y, std::vector<double>& ca, std::vector<double>& cs) {
@@ -245,7 +249,7 @@ Image<Rgba8> paint_trees(const std::vector<Tree>& trees,
         cs.resize(n);
         const double ty = (y - st.y0) * sy;
         for (size_t i = 0; i < n; ++i) {
-          const double tx = (st.ix0 + int(i) - st.x0) * sx;
+          const double tx0 = (st.ix0 + int(i) - st.x0) * sx, tx = st.mirrored ? b.w - tx0 : tx0;
           ca[i] = BrushIntegral::at(b.alpha, b.w, b.h, tx, ty);
           cs[i] = BrushIntegral::at(b.shade, b.w, b.h, tx, ty);
         }
@@ -254,9 +258,9 @@ Image<Rgba8> paint_trees(const std::vector<Tree>& trees,
       for (int y = ya; y < yb; ++y) {
         corners(y + 1, bot_a, bot_s);
         for (size_t i = 0; i + 1 < n; ++i) {
-          const double a = bot_a[i + 1] - bot_a[i] - top_a[i + 1] + top_a[i];
+          const double a = sign * (bot_a[i + 1] - bot_a[i] - top_a[i + 1] + top_a[i]);
           if (a <= 0.004 * area) continue;
-          const double sh = bot_s[i + 1] - bot_s[i] - top_s[i + 1] + top_s[i];
+          const double sh = sign * (bot_s[i + 1] - bot_s[i] - top_s[i + 1] + top_s[i]);
           paint_over(layer(st.ix0 + int(i), y), st.col * float(sh / a) + st.lift, float(a / area));
         }
         std::swap(top_a, bot_a);

@@ -72,6 +72,9 @@ struct Tree {
   float distance = 0;  // ray distance, metres
   Class cls = Class::none;
   uint16_t brush = 0;  // index into the class's brushes
+  // The brush flipped left to right. Tree brushes are drawn lit from the left; a tree whose
+  // light comes from the right in the picture is mirrored (tree_records).
+  bool mirrored = false;
   // Painted colour = color x the brush's tone + lift (aerial_split): the brush's shading fades
   // with distance too, not only its colour (§4.2).
   Rgb color{};

@@ -59,7 +59,7 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
 std::vector<Tree> tree_records(const std::vector<TreeSeed>& seeds, const Image<float>& depth01,
                                const std::array<size_t, kClassCount>& brush_counts,
                                const std::array<Palette, kClassCount>& colors, const TreeOptions& o,
-                               const Haze& haze, uint64_t seed) {
+                               const Haze& haze, uint64_t seed, Vec2 toward_light) {
   // Back to front: far trees first, so near ones overlap them (texel occlusion, principle 3).
   // Ids are unique, so the order is total and a parallel sort gives the one answer.
   std::vector<uint32_t> order;
@@ -84,6 +84,7 @@ std::vector<Tree> tree_records(const std::vector<TreeSeed>& seeds, const Image<f
     tree.distance = t.distance;
     tree.cls = t.cls;
     tree.brush = uint16_t(std::min(n - 1, size_t(hash_float(seed, t.id, 1) * float(n))));
+    tree.mirrored = toward_light.x > 0.3f * (hash_float(seed, t.id, 3) - 0.5f);
     const HazedColour c =
         aerial_split(mix(pal.at(t.shade, t.tone, d01), pal.next_darker(t.shade, t.tone, d01),
                          float(o.darken_max) * hash_float(seed, t.id, 2)),

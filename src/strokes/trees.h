@@ -74,10 +74,14 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
 // The trees to paint, back to front: per seed one of its class's brush_counts brushes and a
 // colour from the class's 12 tree colours (darkened at random, faded by aerial perspective),
 // each keyed to the seed's id (its picture pixel). Seeds of a class without brushes are left out.
+// The brushes are drawn lit from the left: with `toward_light` (light_in_picture) pointing to
+// the right a tree is mirrored, each at its own threshold within 0.15 of straight up or down,
+// so that in a fly-through whose light swings across the picture the trees turn one by one.
 std::vector<Tree> tree_records(const std::vector<TreeSeed>& seeds, const Image<float>& depth01,
                                const std::array<size_t, kClassCount>& brush_counts,
                                const std::array<Palette, kClassCount>& colors,
-                               const TreeOptions& options, const Haze& haze, uint64_t seed);
+                               const TreeOptions& options, const Haze& haze, uint64_t seed,
+                               Vec2 toward_light);
 
 // Coefficient of variation of trees per square metre of rendered surface across the deciles
 // of dot(-ray, n) over forest pixels (issue: density_cv; notes A15).

@@ -1,4 +1,5 @@
 #include "strokes/trees.h"
+#include "strokes/brush.h"
 #include "strokes/painters.h"
 
 #include <gtest/gtest.h>
@@ -95,14 +96,16 @@ TEST(TreeSeeds, SameTreesLayerForOneAndTwoThreads) {
   {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
     auto s = tree_seeds(f.lines, f.g, f.g.classes, f.tone, f.depth01, o);
-    a = paint_trees(tree_records(s, f.depth01, {0, 0, 0, 0, 1, 2, 0}, colors, o, Haze{}, 1),
-                    brushes, 160, 120);
+    a = paint_trees(
+        tree_records(s, f.depth01, {0, 0, 0, 0, 1, 2, 0}, colors, o, Haze{}, 1, {-1, 0}), brushes,
+        160, 120);
   }
   {
     tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
     auto s = tree_seeds(f.lines, f.g, f.g.classes, f.tone, f.depth01, o);
-    c = paint_trees(tree_records(s, f.depth01, {0, 0, 0, 0, 1, 2, 0}, colors, o, Haze{}, 1),
-                    brushes, 160, 120);
+    c = paint_trees(
+        tree_records(s, f.depth01, {0, 0, 0, 0, 1, 2, 0}, colors, o, Haze{}, 1, {-1, 0}), brushes,
+        160, 120);
   }
   EXPECT_EQ(a, c);
 }
@@ -132,7 +135,8 @@ TEST(TreeSeeds, FarTreesFadeIntoTheHaze) {
   seeds[1].distance = 2;
   seeds[1].index = 1;
   const Image<Rgba8> l = paint_trees(
-      tree_records(seeds, f.depth01, {0, 0, 0, 0, 1, 1, 0}, colors, o, haze, 1), brushes, 160, 120);
+      tree_records(seeds, f.depth01, {0, 0, 0, 0, 1, 1, 0}, colors, o, haze, 1, {-1, 0}), brushes,
+      160, 120);
   const Rgba8 near = l(80, 117), far = l(80, 6);
   EXPECT_EQ(near.a, 255);
   EXPECT_LT(near.r, 10);
@@ -144,7 +148,8 @@ TEST(TreeSeeds, FarTreesFadeIntoTheHaze) {
   b.tone = Image<float>(4, 8, 0.5f);
   brushes[size_t(Class::evergreen)] = {b};
   const Image<Rgba8> d = paint_trees(
-      tree_records(seeds, f.depth01, {0, 0, 0, 0, 1, 1, 0}, colors, o, haze, 1), brushes, 160, 120);
+      tree_records(seeds, f.depth01, {0, 0, 0, 0, 1, 1, 0}, colors, o, haze, 1, {-1, 0}), brushes,
+      160, 120);
   EXPECT_LT(d(80, 117).b, 140);
   EXPECT_NEAR(d(80, 6).r, far.r, 12);
   EXPECT_LT(d(80, 6).b, 40);
@@ -207,6 +212,58 @@ TEST(TreeOptions, AMinimumWidthGrowsTheForestTogether) {
   o.min_width_px = 1.5;  // already wider
   EXPECT_DOUBLE_EQ(at_least_wide(o).brush_width_px, 2);
   EXPECT_DOUBLE_EQ(at_least_wide(o).spacing_px, 2.25);
+}
+
+// The tree brushes are drawn lit from the left (§3.2: light from the front-left, principle 7):
+// a tree whose light comes from the right in the picture is mirrored, painted as the exact
+// mirror image of the unmirrored tree, and the switch goes tree by tree near straight up.
+TEST(TreeSeeds, TreesLitFromTheRightAreMirrored) {
+  std::vector<TreeSeed> seeds;
+  for (int k = 0; k < 400; ++k) {
+    TreeSeed t{float(k % 20) * 8 + 4.5f, float(k / 20) * 6 + 10.5f};
+    t.cls = Class::evergreen;
+    t.distance = 1;
+    t.id = uint64_t(k) * 7919;
+    seeds.push_back(t);
+  }
+  const Image<float> d01(160, 140, 0.0f);
+  const std::array<Palette, kClassCount> colors{};
+  const TreeOptions o;
+  auto mirrored = [&](Vec2 light) {
+    int n = 0;
+    for (const Tree& t :
+         tree_records(seeds, d01, {0, 0, 0, 0, 1, 1, 0}, colors, o, Haze{}, 1, light))
+      n += t.mirrored;
+    return n;
+  };
+  EXPECT_EQ(mirrored({-1, 0}), 0);
+  EXPECT_EQ(mirrored({1, 0}), 400);
+  EXPECT_EQ(mirrored({-0.6f, -0.8f}), 0);
+  EXPECT_NEAR(mirrored({0, -1}), 200, 40);  // straight up: each at its own threshold
+  EXPECT_LT(mirrored({-0.05f, -1}), mirrored({0.05f, -1}));
+
+  // The shipped tree brush, lighter on its left, painted both ways about x = 30.
+  std::array<std::vector<Brush>, kClassCount> brushes;
+  brushes[size_t(Class::evergreen)] = {
+      load_brush(std::string(PANOMAP_SOURCE_DIR) + "/brushes/berann/tree_1.png")};
+  Tree t;
+  t.x = 30;
+  t.y = 40;
+  t.width = 8;
+  t.cls = Class::evergreen;
+  t.color = {0.8f, 0.8f, 0.8f};
+  const Image<Rgba8> plain = paint_trees({t}, brushes, 60, 50);
+  t.mirrored = true;
+  const Image<Rgba8> flipped = paint_trees({t}, brushes, 60, 50);
+  double left = 0, right = 0;
+  for (int y = 0; y < 50; ++y)
+    for (int x = 0; x < 60; ++x) {
+      const Rgba8 a = plain(x, y), b = flipped(59 - x, y);
+      EXPECT_NEAR(a.a, b.a, 1) << x << " " << y;
+      EXPECT_NEAR(a.g, b.g, 1) << x << " " << y;
+      if (a.a > 200) (x < 30 ? left : right) += a.g;
+    }
+  EXPECT_GT(left, right * 1.05);  // unmirrored, the lit side is the left
 }
 
 }  // namespace panomap
