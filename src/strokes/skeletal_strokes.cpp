@@ -136,8 +136,8 @@ void append_stroke(const StrokeContext& c, std::vector<Vec2> pos, const std::vec
   st.rimless = w < o.rim_min_width_px;
   // The side of the stroke's chord that faces the light in the picture gets the highlight: the
   // rim lifted to the core and lit_rim of its depth above it. A stroke that runs nearly along
-  // the light fades to both rims dark, so no stroke's lit side flips from one frame of a
-  // fly-through to the next. Shade has no direct light.
+  // the light fades to both rims dark, so a stroke a fly-through turns across the light
+  // changes its lit side over several frames, not in one. Shade has no direct light.
   const Vec2 chord = st.path.back() - st.path.front();
   const float chord_len = length(chord);
   if (!shade && !st.rimless && o.lit_rim > 0 && chord_len > 0) {
