@@ -89,7 +89,7 @@ void stroke_layer(Out out, const char* name, const std::vector<Stroke>& strokes,
       fmt::format_to(out, "<g opacity=\"{:.2f}\"><path fill=\"{}\" d=\"", opacity,
                      to_hex(painted(st, pr.rim_tone)));
       rings(out, stroke_outline(st, pr));
-      if (has_lit_rim(pr, st)) {  // the lit side's half, which the core then covers but its rim
+      if (has_lit_rim(pr, st)) {  // the lit side's half: its rim shows beside the core over it
         fmt::format_to(out, "\"/><path fill=\"{}\" d=\"",
                        to_hex(painted(st, lit_rim_tone(pr, st))));
         rings(out, stroke_outline(st, half_profile(pr, st.lit_side > 0)));

@@ -13,8 +13,8 @@ struct Brush {
   Image<float> tone;   // multiplies the stroke colour
   std::string path;
   // The tone of its core: the mean over the texels of half its peak alpha or more whose tone
-  // is nearer their highest than their lowest (core_tone_of). What a lit rim is mirrored
-  // above (lit_tone).
+  // is nearer their highest than their lowest (core_tone_of). What a lit rim is lifted to and
+  // past (lit_tone).
   float core_tone = 1;
   // Bilinear sample at (u, v) in [0,1]^2 (u across the width, v down the height).
   float alpha_at(float u, float v) const { return sample(alpha, u, v); }

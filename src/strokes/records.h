@@ -45,8 +45,8 @@ struct Stroke {
 inline float lit_tone(float t, float core, float lift) {
   return t + lift * std::max(0.0f, core - t);
 }
-// A stroke's paint where its brush has this tone.
-// A lit rim's tone may pass 1: its paint stops at white.
+// A stroke's paint where its brush has this tone. A lit rim's tone may pass 1: its paint stops
+// at white.
 inline Rgb painted(const Stroke& st, float tone) {
   const Rgb c = st.color * tone + st.lift;
   return {std::min(1.0f, c.r), std::min(1.0f, c.g), std::min(1.0f, c.b)};
