@@ -5,8 +5,15 @@
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <functional>
+#include <optional>
 #include <utility>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "core/check.h"
 
@@ -104,6 +111,114 @@ bool advance(const FallField& f, const GBuffer& g, Class cls_, Vec2& pos, int& p
 
 namespace {
 
+// Four lanes of floats or ints (GCC/Clang vector extensions; SSE2 on baseline x86-64).
+using F4 = float __attribute__((vector_size(16)));
+using I4 = int32_t __attribute__((vector_size(16)));
+
+F4 select(I4 take_b, F4 a, F4 b) {  // per lane: take_b ? b : a
+  return F4(((I4)b & take_b) | ((I4)a & ~take_b));
+}
+F4 abs4(F4 a) {
+  return F4((I4)a & I4{0x7fffffff, 0x7fffffff, 0x7fffffff, 0x7fffffff});
+}
+// As std::max: b only where a < b.
+F4 max4(F4 a, F4 b) {
+  return select(a < b, a, b);
+}
+F4 sqrt4(F4 a) {  // correctly rounded, as std::sqrt
+#if defined(__SSE2__)
+  return F4(_mm_sqrt_ps(__m128(a)));
+#else
+  for (int l = 0; l < 4; ++l) a[l] = std::sqrt(a[l]);
+  return a;
+#endif
+}
+
+// sample<false> in four lanes: the same operations in the same order, so the same bits.
+// A lane that fails (ok = 0) returns (1, 0), which keeps its later taps near home.
+I4 sample4(const FallField& f, F4 qx, F4 qy, F4& ox, F4& oy) {
+  const F4 fx = qx - 0.5f, fy = qy - 0.5f;
+  const I4 x0 = __builtin_convertvector(fx, I4), y0 = __builtin_convertvector(fy, I4);
+  const F4 ax = fx - __builtin_convertvector(x0, F4), ay = fy - __builtin_convertvector(y0, F4);
+  // The four taps of each lane as [x0 y0 x1 y1] pairs of int16, two pixels a load.
+  const size_t W = size_t(f.width);
+  std::array<F4, 4> dx, dy;  // per tap k, across the lanes
+#if defined(__SSE2__)
+  for (int r = 0; r < 2; ++r) {
+    __m128i row[4];
+    for (int l = 0; l < 4; ++l)
+      row[l] = _mm_loadl_epi64(
+          reinterpret_cast<const __m128i*>(&f.dir[size_t(y0[l] + r) * W + size_t(x0[l])]));
+    const __m128i a = _mm_unpacklo_epi64(row[0], row[1]), b = _mm_unpacklo_epi64(row[2], row[3]);
+    const __m128i lo = _mm_unpacklo_epi16(a, b), hi = _mm_unpackhi_epi16(a, b);
+    const __m128i t0 = _mm_unpacklo_epi16(lo, hi), t1 = _mm_unpackhi_epi16(lo, hi);
+    // t0 = [x0 of lanes 0-3, y0 of lanes 0-3], t1 the same for the right-hand pixel.
+    auto widen = [](__m128i v, bool high) {  // four int16 to float, sign-extended
+      const __m128i w = high ? _mm_unpackhi_epi16(v, v) : _mm_unpacklo_epi16(v, v);
+      return F4(_mm_cvtepi32_ps(_mm_srai_epi32(w, 16)));
+    };
+    dx[size_t(2 * r)] = widen(t0, false);
+    dy[size_t(2 * r)] = widen(t0, true);
+    dx[size_t(2 * r + 1)] = widen(t1, false);
+    dy[size_t(2 * r + 1)] = widen(t1, true);
+  }
+#else
+  for (int k = 0; k < 4; ++k)
+    for (int l = 0; l < 4; ++l) {
+      const auto& d = f.dir[size_t(y0[l] + (k >> 1)) * W + size_t(x0[l] + (k & 1))];
+      dx[size_t(k)][l] = float(d[0]);
+      dy[size_t(k)][l] = float(d[1]);
+    }
+#endif
+  F4 sx{0, 0, 0, 0}, sy{0, 0, 0, 0};
+  for (int k = 0; k < 4; ++k) {
+    const F4 w = ((k & 1) ? ax : 1.0f - ax) * ((k >> 1) ? ay : 1.0f - ay);
+    sx = sx + (dx[size_t(k)] * (1.0f / 32767)) * w;
+    sy = sy + (dy[size_t(k)] * (1.0f / 32767)) * w;
+  }
+  const F4 l = sqrt4(sx * sx + sy * sy);
+  const I4 ok = l >= 1e-6f;
+  const F4 inv = 1.0f / select(ok, F4{1, 1, 1, 1}, l);
+  ox = select(ok, F4{1, 1, 1, 1}, sx * inv);
+  oy = select(ok, F4{0, 0, 0, 0}, sy * inv);
+  return ok;
+}
+
+}  // namespace
+
+uint32_t advance_lanes(const FallField& f, std::array<Vec2, 4>& pos, std::array<int, 4>& px,
+                       std::array<int, 4>& py) {
+  F4 x, y;
+  for (int l = 0; l < 4; ++l) {
+    x[l] = pos[size_t(l)].x;
+    y[l] = pos[size_t(l)].y;
+  }
+  F4 k1x, k1y, k2x, k2y, k3x, k3y, k4x, k4y;
+  I4 ok = sample4(f, x, y, k1x, k1y);
+  const F4 h = 1.0f / max4(abs4(k1x), abs4(k1y)), hh = 0.5f * h;
+  ok &= sample4(f, x + k1x * hh, y + k1y * hh, k2x, k2y);
+  ok &= sample4(f, x + k2x * hh, y + k2y * hh, k3x, k3y);
+  ok &= sample4(f, x + k3x * h, y + k3y * h, k4x, k4y);
+  const F4 vx = (k1x + k2x * 2.0f + k3x * 2.0f + k4x) * (1.0f / 6),
+           vy = (k1y + k2y * 2.0f + k3y * 2.0f + k4y) * (1.0f / 6);
+  const F4 m = max4(abs4(vx), abs4(vy));
+  ok &= (sqrt4(vx * vx + vy * vy) >= 0.3f) & (m > 0);
+  const F4 inv = 1.0f / m, nx = x + vx * inv, ny = y + vy * inv;
+  uint32_t moved = 0;
+  for (int l = 0; l < 4; ++l) {
+    if (!ok[l]) continue;
+    const int qx = int(nx[l]), qy = int(ny[l]);  // positive where clean
+    if (qx == px[size_t(l)] && qy == py[size_t(l)]) continue;
+    pos[size_t(l)] = {nx[l], ny[l]};
+    px[size_t(l)] = qx;
+    py[size_t(l)] = qy;
+    moved |= 1u << l;
+  }
+  return moved;
+}
+
+namespace {
+
 constexpr uint32_t kNone = 0xffffffffu;
 
 }  // namespace
@@ -160,65 +275,168 @@ struct Task {
   std::vector<uint32_t> pixels, start, len, exit;
 };
 
-// Upstream first: a stable counting sort of the block's pixels of the class into elevation
-// buckets, highest first; each unclaimed pixel starts a path that claims pixels downhill.
-Task trace_block(const FallField& f, const GBuffer& g, const Image<float>& elevation, Class cls,
-                 std::pair<float, float> range, Block bl, const FallLineOptions& o,
-                 Image<uint8_t>& claimed) {
-  const int W = f.width;
-  const uint8_t code = uint8_t(cls);
-  const int cap = o.max_length[size_t(cls)];
-  const int nb = std::max(1, o.elevation_buckets);
-  const auto [lo, hi] = range;
-  const float sc = hi > lo ? float(nb) / (hi - lo) : 0.0f;
-  auto bucket = [&](uint32_t i) {
-    // Clamped: a tile's pixels may lie outside the picture's range, taken from the pre-pass.
-    return nb - 1 - std::clamp(int((elevation[i] - lo) * sc), 0, nb - 1);
-  };
-  std::vector<uint32_t> count(size_t(nb) + 1, 0);
-  auto each = [&](auto&& fn) {
-    for (int y = bl.y0; y < bl.y1; ++y)
-      for (size_t i = size_t(y) * size_t(W) + size_t(bl.x0), e = i + size_t(bl.x1 - bl.x0); i < e;
-           ++i)
-        if ((f.label[i] & FallField::kClass) == code) fn(uint32_t(i));
-  };
-  each([&](uint32_t i) { count[size_t(bucket(i)) + 1]++; });
-  for (int b = 0; b < nb; ++b) count[size_t(b) + 1] += count[size_t(b)];
-  std::vector<uint32_t> order(count[size_t(nb)]);
-  each([&](uint32_t i) { order[count[size_t(bucket(i))]++] = i; });
-
-  Task t;
-  for (uint32_t p : order) {
-    if (claimed[p]) continue;
-    claimed[p] = 1;
-    t.start.push_back(uint32_t(t.pixels.size()));
-    t.pixels.push_back(p);
-    uint32_t n = 1, exit = kNone;
-    int px = int(p % uint32_t(W)), py = int(p / uint32_t(W));
-    Vec2 pos{float(px) + 0.5f, float(py) + 0.5f};
-    while (int(n) < cap && advance(f, g, cls, pos, px, py)) {
-      const uint32_t q = uint32_t(py) * uint32_t(W) + uint32_t(px);
-      if (!bl.contains(px, py)) {  // leaves the block: join across the seam later
-        exit = q;
-        break;
-      }
-      if (claimed[q]) break;
-      claimed[q] = 1;
-      t.pixels.push_back(q);
-      ++n;
-    }
-    t.len.push_back(n);
-    t.exit.push_back(exit);
+// One (class, block) task traced upstream first: a stable counting sort of the block's pixels
+// of the class into elevation buckets, highest first; each unclaimed pixel starts a path that
+// claims pixels downhill until it meets a claimed one, leaves the class, stalls or hits the cap.
+class BlockTracer {
+ public:
+  BlockTracer(const FallField& f, const GBuffer& g, const Image<float>& elevation, Class cls,
+              std::pair<float, float> range, Block bl, const FallLineOptions& o,
+              Image<uint8_t>& claimed, Task& out)
+      : f_(f),
+        g_(g),
+        cls_(cls),
+        code_(uint8_t(cls)),
+        bl_(bl),
+        cap_(o.max_length[size_t(cls)]),
+        claimed_(claimed),
+        t_(out) {
+    const int W = f.width, nb = std::max(1, o.elevation_buckets);
+    const float lo = range.first, hi = range.second;
+    const float sc = hi > lo ? float(nb) / (hi - lo) : 0.0f;
+    auto bucket = [&](uint32_t i) {
+      // Clamped: a tile's pixels may lie outside the picture's range, taken from the pre-pass.
+      return nb - 1 - std::clamp(int((elevation[i] - lo) * sc), 0, nb - 1);
+    };
+    std::vector<uint32_t> count(size_t(nb) + 1, 0);
+    auto each = [&](auto&& fn) {
+      for (int y = bl.y0; y < bl.y1; ++y)
+        for (size_t i = size_t(y) * size_t(W) + size_t(bl.x0), e = i + size_t(bl.x1 - bl.x0); i < e;
+             ++i)
+          if ((f.label[i] & FallField::kClass) == code_) fn(uint32_t(i));
+    };
+    each([&](uint32_t i) { count[size_t(bucket(i)) + 1]++; });
+    for (int b = 0; b < nb; ++b) count[size_t(b) + 1] += count[size_t(b)];
+    order_.resize(count[size_t(nb)]);
+    each([&](uint32_t i) { order_[count[size_t(bucket(i))]++] = i; });
+    t_.pixels.reserve(order_.size());  // paths claim the class's pixels of the block, no more
   }
-  return t;
+
+  // Starts the next path at the next unclaimed pixel in the order; false when none is left.
+  bool start() {
+    while (next_ < order_.size() && claimed_[order_[next_]]) ++next_;
+    if (next_ == order_.size()) return false;
+    const uint32_t p = order_[next_++];
+    claimed_[p] = 1;
+    t_.start.push_back(uint32_t(t_.pixels.size()));
+    t_.pixels.push_back(p);
+    n_ = 1;
+    exit_ = kNone;
+    px = int(p % uint32_t(f_.width));
+    py = int(p / uint32_t(f_.width));
+    pos = {float(px) + 0.5f, float(py) + 0.5f};
+    return true;
+  }
+  bool capped() const { return int(n_) >= cap_; }
+  // A step from a clean pixel takes no masks, so it can run in a lane of four.
+  bool clean() const {
+    return f_.label[size_t(py) * size_t(f_.width) + size_t(px)] == (code_ | FallField::kClean);
+  }
+  bool step() { return advance(f_, g_, cls_, pos, px, py); }
+  // After a step to (px, py): claims it; false where the path ends.
+  bool arrive() {
+    const uint32_t q = uint32_t(py) * uint32_t(f_.width) + uint32_t(px);
+    if (!bl_.contains(px, py)) {  // leaves the block: join across the seam later
+      exit_ = q;
+      return false;
+    }
+    if (claimed_[q]) return false;
+    claimed_[q] = 1;
+    t_.pixels.push_back(q);
+    ++n_;
+    return true;
+  }
+  void finish() {
+    t_.len.push_back(n_);
+    t_.exit.push_back(exit_);
+  }
+
+  Vec2 pos;
+  int px = 0, py = 0;
+
+ private:
+  const FallField& f_;
+  const GBuffer& g_;
+  Class cls_;
+  uint8_t code_;
+  Block bl_;
+  int cap_;
+  Image<uint8_t>& claimed_;
+  Task& t_;
+  std::vector<uint32_t> order_;
+  size_t next_ = 0;
+  uint32_t n_ = 0, exit_ = kNone;
+};
+
+// The tasks [first, last) traced four at a time, one path of each in a lane, so that four
+// independent chains of dependent samples overlap (the step is latency bound). Each task is
+// traced exactly as on its own: its paths do not depend on the lanes.
+void trace_tasks(const FallField& f, size_t first, size_t last,
+                 const std::function<BlockTracer(size_t)>& tracer) {
+  std::array<std::optional<BlockTracer>, 4> lane;
+  size_t next = first;
+  auto refill = [&](size_t l) {  // the lane's next path, from its task or the next ones
+    while (true) {
+      if (lane[l] && lane[l]->start()) return;
+      if (next == last) {
+        lane[l].reset();
+        return;
+      }
+      lane[l].emplace(tracer(next++));
+    }
+  };
+  for (size_t l = 0; l < 4; ++l) refill(l);
+  std::array<Vec2, 4> pos;
+  std::array<int, 4> px, py;
+  while (lane[0] || lane[1] || lane[2] || lane[3]) {
+    uint32_t in_lane = 0;
+    for (size_t l = 0; l < 4; ++l) {
+      BlockTracer* t = lane[l] ? &*lane[l] : nullptr;
+      if (t && !t->capped() && t->clean()) {
+        in_lane |= 1u << l;
+        pos[l] = t->pos;
+        px[l] = t->px;
+        py[l] = t->py;
+      } else if (t && !t->capped() && t->step() && t->arrive()) {
+        continue;  // a masked step, taken on its own
+      } else if (t) {
+        t->finish();
+        refill(l);
+      }
+    }
+    if (!in_lane) continue;
+    for (size_t l = 0; l < 4; ++l)  // idle lanes repeat a busy one's step
+      if (!(in_lane >> l & 1)) {
+        const size_t b = size_t(std::countr_zero(in_lane));
+        pos[l] = pos[b];
+        px[l] = px[b];
+        py[l] = py[b];
+      }
+    const uint32_t moved = advance_lanes(f, pos, px, py);
+    for (size_t l = 0; l < 4; ++l) {
+      if (!(in_lane >> l & 1)) continue;
+      BlockTracer& t = *lane[l];
+      if (moved >> l & 1) {
+        t.pos = pos[l];
+        t.px = px[l];
+        t.py = py[l];
+        if (t.arrive()) continue;
+      }
+      t.finish();
+      refill(l);
+    }
+  }
 }
 
 // A path is a chain of task paths, joined across block seams: a list through `next`, held in
 // flat arrays indexed by the task paths in (class, block, path) order (no allocation per path).
 struct Chains {
   std::vector<size_t> base;  // task ti's paths are base[ti] .. base[ti + 1)
-  std::vector<uint32_t> task, len, exit, next, tail;
-  std::vector<uint8_t> consumed;
+  // Filled in parallel: storage from PixelAllocator, whose fresh pages are zero already.
+  template <typename T>
+  using Array = std::vector<T, PixelAllocator<T>>;
+  Array<uint32_t> task, len, exit, next, tail;
+  Array<uint8_t> consumed;
 };
 
 // Seam joining, in a fixed order (class, block, path): a path that left its block is joined
@@ -235,10 +453,11 @@ Chains join_seams(const std::vector<Task>& tasks, const std::vector<Class>& clas
   c.exit.resize(n);
   c.next.assign(n, kNone);
   c.tail.resize(n);
-  c.consumed.assign(n, 0);
+  c.consumed.resize(n);
   // Origin pixel -> path, for the origins on a block's edge (a pixel starts one path at most).
-  std::vector<std::pair<uint32_t, uint32_t>> seam_origin;
-  for (size_t ti = 0; ti < tasks.size(); ++ti) {
+  // Filled task by task in parallel, each into its own slots and its own list of seam origins.
+  std::vector<std::vector<std::pair<uint32_t, uint32_t>>> seam_of(tasks.size());
+  tbb::parallel_for(size_t(0), tasks.size(), [&](size_t ti) {
     const Task& t = tasks[ti];
     const Block& bl = blocks[ti % nblocks];
     for (size_t k = 0; k < t.len.size(); ++k) {
@@ -249,9 +468,11 @@ Chains join_seams(const std::vector<Task>& tasks, const std::vector<Class>& clas
       c.tail[i] = i;
       const uint32_t origin = t.pixels[t.start[k]];
       if (bl.on_edge(int(origin % uint32_t(W)), int(origin / uint32_t(W))))
-        seam_origin.emplace_back(origin, i);
+        seam_of[ti].emplace_back(origin, i);
     }
-  }
+  });
+  std::vector<std::pair<uint32_t, uint32_t>> seam_origin;
+  for (const auto& v : seam_of) seam_origin.insert(seam_origin.end(), v.begin(), v.end());
   std::sort(seam_origin.begin(), seam_origin.end());
   auto starting_at = [&](uint32_t pixel) {
     auto it = std::lower_bound(seam_origin.begin(), seam_origin.end(),
@@ -294,7 +515,9 @@ void longest_first(const Chains& c, const std::vector<Task>& tasks, FallLines& o
   out.offset.resize(paths + 1);
   out.offset[0] = 0;
   for (size_t j = 0; j < paths; ++j) out.offset[j + 1] = out.offset[j] + c.len[sorted[j]];
-  out.pixels.resize(out.offset.back());
+  out.pixels.resize(out.offset.back());  // zero pages, faulted in by the threads below
+  if (out.pixels.size() * sizeof(uint32_t) >= (size_t(8) << 20))
+    prefault(out.pixels.data(), out.pixels.size() * sizeof(uint32_t));
   tbb::parallel_for(tbb::blocked_range<size_t>(0, paths), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t j = r.begin(); j < r.end(); ++j) {
       uint32_t* dst = out.pixels.data() + out.offset[j];
@@ -322,11 +545,17 @@ FallLines fall_lines(const FallField& f, Image<float> elevation, const GBuffer& 
   const std::vector<Block> blocks = blocks_of(g, std::max(8, o.block_px));
   const size_t nblocks = blocks.size();
   std::vector<Task> tasks(classes.size() * nblocks);
-  tbb::parallel_for(size_t(0), tasks.size(), [&](size_t ti) {
+  const std::function<BlockTracer(size_t)> tracer = [&](size_t ti) {
     const Class cls = classes[ti / nblocks];
-    tasks[ti] =
-        trace_block(f, g, elevation, cls, range[size_t(cls)], blocks[ti % nblocks], o, claimed);
-  });
+    return BlockTracer(f, g, elevation, cls, range[size_t(cls)], blocks[ti % nblocks], o, claimed,
+                       tasks[ti]);
+  };
+  constexpr size_t kTasksPerGroup = 8;
+  tbb::parallel_for(size_t(0), (tasks.size() + kTasksPerGroup - 1) / kTasksPerGroup,
+                    [&](size_t gi) {
+                      trace_tasks(f, gi * kTasksPerGroup,
+                                  std::min(tasks.size(), (gi + 1) * kTasksPerGroup), tracer);
+                    });
   longest_first(join_seams(tasks, classes, blocks, W, o), tasks, out);
   return out;
 }
@@ -355,6 +584,92 @@ std::vector<Vec2> path_positions(const FallField& f, const GBuffer& g,
     pos.push_back(p);
   }
   return pos;
+}
+
+std::vector<std::vector<Vec2>> path_positions(const FallField& f, const GBuffer& g,
+                                              const FallLines& lines,
+                                              std::span<const uint32_t> ids) {
+  std::vector<std::vector<Vec2>> out(ids.size());
+  const uint32_t W = uint32_t(f.width);
+  // Four paths at a time, one in each lane (as the tracing): a step from a clean pixel goes
+  // in a lane, any other on its own. Each path's positions are those of path_positions().
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, ids.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
+        struct Lane {
+          size_t j = 0, k = 0;  // the path (index into ids) and its next element
+          std::span<const uint32_t> path;
+          uint8_t home = 0;  // the class code with kClean, for the fast step
+        };
+        std::array<std::optional<Lane>, 4> lane;
+        size_t next = r.begin();
+        std::array<Vec2, 4> pos;
+        std::array<int, 4> px{}, py{};
+        auto start = [&](size_t l) {  // the lane's next path with more than its origin
+          lane[l].reset();
+          while (next < r.end()) {
+            const size_t j = next++;
+            const std::span<const uint32_t> path = lines.path(ids[j]);
+            std::vector<Vec2>& p = out[j];
+            p.reserve(path.size());
+            if (path.empty()) continue;
+            px[l] = int(path[0] % W);
+            py[l] = int(path[0] / W);
+            pos[l] = {float(px[l]) + 0.5f, float(py[l]) + 0.5f};
+            p.push_back(pos[l]);
+            if (path.size() == 1) continue;
+            lane[l] = Lane{j, 1, path, uint8_t(uint8_t(f.class_at(path[0])) | FallField::kClean)};
+            return;
+          }
+        };
+        // The step to path element k is taken (q = the pixel reached) or replaced by its centre.
+        auto land = [&](size_t l, bool moved) {
+          Lane& ln = *lane[l];
+          const uint32_t want = ln.path[ln.k];
+          if (!moved || uint32_t(py[l]) * W + uint32_t(px[l]) != want) {
+            px[l] = int(want % W);
+            py[l] = int(want / W);
+            pos[l] = {float(px[l]) + 0.5f, float(py[l]) + 0.5f};
+          }
+          out[ln.j].push_back(pos[l]);
+          if (++ln.k == ln.path.size()) start(l);
+        };
+        for (size_t l = 0; l < 4; ++l) start(l);
+        while (lane[0] || lane[1] || lane[2] || lane[3]) {
+          uint32_t in_lane = 0;
+          std::array<Vec2, 4> p = pos;
+          std::array<int, 4> qx = px, qy = py;
+          for (size_t l = 0; l < 4; ++l) {
+            if (!lane[l]) continue;
+            if (f.label[size_t(py[l]) * W + size_t(px[l])] == lane[l]->home) {
+              in_lane |= 1u << l;
+            } else {
+              const Class cls = Class(lane[l]->home & FallField::kClass);
+              const bool moved = advance(f, g, cls, p[l], qx[l], qy[l]);
+              pos[l] = p[l];
+              px[l] = qx[l];
+              py[l] = qy[l];
+              land(l, moved);
+            }
+          }
+          if (!in_lane) continue;
+          const size_t b = size_t(std::countr_zero(in_lane));
+          for (size_t l = 0; l < 4; ++l)  // idle lanes repeat a busy one's step
+            if (!(in_lane >> l & 1)) {
+              p[l] = p[b];
+              qx[l] = qx[b];
+              qy[l] = qy[b];
+            }
+          const uint32_t moved = advance_lanes(f, p, qx, qy);
+          for (size_t l = 0; l < 4; ++l)
+            if (in_lane >> l & 1) {
+              pos[l] = p[l];
+              px[l] = qx[l];
+              py[l] = qy[l];
+              land(l, moved >> l & 1);
+            }
+        }
+      });
+  return out;
 }
 
 Image<uint32_t> path_ids(const FallLines& lines) {

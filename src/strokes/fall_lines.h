@@ -54,7 +54,7 @@ ElevationRanges elevation_ranges(const FallField& field, const Image<float>& ele
 // order. About 4 bytes per stroke pixel (notes §5.1 budget: <= 8).
 struct FallLines {
   int width = 0, height = 0;
-  std::vector<uint32_t> pixels;
+  std::vector<uint32_t, PixelAllocator<uint32_t>> pixels;  // written once, in parallel
   std::vector<uint32_t> offset{0};
   size_t count() const { return offset.size() - 1; }
   std::span<const uint32_t> path(size_t k) const {
@@ -88,9 +88,21 @@ inline FallLines fall_lines(const FallField& field, Image<float> elevation, cons
 // g supplies the depth continuity where the field marks an edge.
 bool advance(const FallField& field, const GBuffer& g, Class cls, Vec2& pos, int& px, int& py);
 
+// advance() from four kClean pixels at once, one in each lane, with the same float operations
+// in the same order as one at a time: the same positions to the bit. Returns the lanes that
+// moved (bit l for lane l); a lane that did not keeps its position.
+uint32_t advance_lanes(const FallField& field, std::array<Vec2, 4>& pos, std::array<int, 4>& px,
+                       std::array<int, 4>& py);
+
 // The continuous positions along a path (re-traced from its origin; same steps as tracing).
 std::vector<Vec2> path_positions(const FallField& field, const GBuffer& g,
                                  std::span<const uint32_t> path);
+
+// The positions of the paths ids (indices into lines), each as path_positions() gives it,
+// traced four at a time in lanes and in parallel.
+std::vector<std::vector<Vec2>> path_positions(const FallField& field, const GBuffer& g,
+                                              const FallLines& lines,
+                                              std::span<const uint32_t> ids);
 
 // Per-pixel path id (0 = none), for the fall_lines_id layer.
 Image<uint32_t> path_ids(const FallLines& lines);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <bit>
 #include <set>
 
 #include "synthetic.h"
@@ -207,6 +208,70 @@ TEST(FallLines, CleanMarksChangeNothingButTheSpeed) {
   for (size_t k = 0; k < a.count(); k += 7)
     EXPECT_EQ(path_positions(f, g, a.path(k)).back().x,
               path_positions(masked, g, a.path(k)).back().x);
+}
+
+TEST(FallLines, FourLanesStepAsOne) {
+  // The lanes must give advance()'s result to the bit, or the paths (and the golden pictures)
+  // would depend on how the steps are grouped. A valley, where the two sides' steps stall
+  // against each other, and converging flow.
+  GBuffer sink = blank_gbuffer(120, 90), wavy = wavy_gbuffer(180, 140);
+  for (int y = 0; y < sink.height; ++y)
+    for (int x = 0; x < sink.width; ++x) sink.gradient(x, y) = {x < 60 ? 1.0f : -1.0f, 0.0f};
+  int stalled = 0, moved_lanes = 0;
+  for (GBuffer* g : {&sink, &wavy}) {
+    const FallField f = fall_field(g->gradient, *g, g->classes, g == &sink ? 0 : 1);
+    std::vector<std::pair<int, int>> clean;
+    for (int y = 0; y < f.height; ++y)
+      for (int x = 0; x < f.width; ++x)
+        if (f.label(x, y) & FallField::kClean) clean.push_back({x, y});
+    ASSERT_GT(clean.size(), 1000u);
+    for (size_t i = 0; i + 4 <= clean.size(); i += 4) {
+      std::array<Vec2, 4> pos;
+      std::array<int, 4> px, py;
+      for (size_t l = 0; l < 4; ++l) {
+        const auto [x, y] = clean[i + l];
+        // Off the pixel centre as well, as inside a path.
+        const float ox = float((i + l) * 37 % 97) / 97, oy = float((i + l) * 53 % 89) / 89;
+        pos[l] = {float(x) + ox, float(y) + oy};
+        px[l] = x;
+        py[l] = y;
+      }
+      std::array<Vec2, 4> lane_pos = pos;
+      std::array<int, 4> lane_px = px, lane_py = py;
+      const uint32_t moved = advance_lanes(f, lane_pos, lane_px, lane_py);
+      for (size_t l = 0; l < 4; ++l) {
+        Vec2 p = pos[l];
+        int x = px[l], y = py[l];
+        const bool one = advance(f, *g, f.class_at(f.label.index(x, y)), p, x, y);
+        ASSERT_EQ(bool(moved >> l & 1), one) << i + l;
+        if (!one) {
+          ++stalled;
+          EXPECT_EQ(lane_pos[l], pos[l]);  // a lane that did not move keeps its place
+          continue;
+        }
+        ++moved_lanes;
+        EXPECT_EQ(std::bit_cast<uint64_t>(lane_pos[l]), std::bit_cast<uint64_t>(p)) << i + l;
+        EXPECT_EQ(lane_px[l], x);
+        EXPECT_EQ(lane_py[l], y);
+      }
+    }
+  }
+  EXPECT_GT(stalled, 0);
+  EXPECT_GT(moved_lanes, 10000);
+}
+
+TEST(FallLines, PositionsInLanesAreThePathsPositions) {
+  GBuffer g = wavy_gbuffer(180, 140);
+  FallField f = fall_field(g.gradient, g, g.classes, 2);
+  FallLineOptions o = caps(50);
+  o.block_px = 32;  // seams, where a re-traced path may leave its traced pixels
+  const FallLines lines = fall_lines(f, g.elevation, g, o);
+  std::vector<uint32_t> ids;
+  for (uint32_t k = 0; k < lines.count(); k += 3) ids.push_back(k);
+  const std::vector<std::vector<Vec2>> all = path_positions(f, g, lines, ids);
+  ASSERT_EQ(all.size(), ids.size());
+  for (size_t j = 0; j < ids.size(); ++j)
+    ASSERT_EQ(all[j], path_positions(f, g, lines.path(ids[j]))) << ids[j];
 }
 
 }  // namespace panomap

@@ -18,7 +18,7 @@ namespace {
 // The occupancy footprint of a stroke point: a disc of diameter fw around pos (one pixel
 // when fw <= 1). fn(x, y) is called for its pixels until it returns false.
 struct Disc {
-  const Image<uint32_t>& occupancy;
+  const Image<uint8_t>& occupancy;
   float fw, fr;
   int fri;
   template <typename Fn>
@@ -79,7 +79,7 @@ std::vector<std::pair<uint32_t, uint32_t>> runs_of(const std::vector<uint8_t>& d
 }  // namespace
 
 void add_stroke(const StrokeContext& c, std::vector<Vec2> pos, uint32_t origin, uint64_t key,
-                uint32_t owner, Image<uint32_t>& occupancy, std::vector<uint8_t>& drawn,
+                uint32_t owner, Image<uint8_t>& occupancy, std::vector<uint8_t>& drawn,
                 StrokeSet& out, uint8_t origin_tone) {
   const StrokeOptions& o = c.options;
   const uint64_t seed = c.seed;
@@ -105,7 +105,7 @@ void add_stroke(const StrokeContext& c, std::vector<Vec2> pos, uint32_t origin, 
   for (size_t i = 0; i < pos.size(); ++i) {
     if (!drawn[i]) continue;
     disc.each(pos[i], [&](int x, int y) {
-      occupancy(x, y) = owner;
+      occupancy(x, y) = 1;
       return true;
     });
     out.footprints.push_back({pos[i].x, pos[i].y, fw <= 1 ? 0.0f : disc.fr, owner});
@@ -170,17 +170,16 @@ StrokeSet skeletal_strokes(Class cls, const FallLines& lines, const FallField& f
   if (brush_count == 0 || o.widths_px.empty()) return out;
   const StrokeContext c{cls,    field, g,    tone, depth01, brush_count,
                         colors, o,     haze, seed, height,  toward_light};
-  Image<uint32_t> occupancy(lines.width, lines.height, 0);  // owning stroke id, 0 = free
+  // Taken or free: a stroke never meets its own marks (it tests before it marks), so the
+  // owner is recorded in the footprints only.
+  Image<uint8_t> occupancy(lines.width, lines.height, 0);
   std::vector<uint8_t> drawn;
   // The class's paths, longest first, their positions re-traced in parallel (each is its own);
   // the occupancy test that follows is the serial part, as it depends on the order.
   std::vector<uint32_t> mine;
   for (size_t k = 0; k < lines.count(); ++k)
     if (field.class_at(lines.path(k)[0]) == cls) mine.push_back(uint32_t(k));
-  std::vector<std::vector<Vec2>> positions(mine.size());
-  tbb::parallel_for(size_t(0), mine.size(), [&](size_t j) {
-    positions[j] = path_positions(field, g, lines.path(mine[j]));
-  });
+  std::vector<std::vector<Vec2>> positions = path_positions(field, g, lines, mine);
   for (size_t j = 0; j < mine.size(); ++j) {
     const uint32_t origin = lines.path(mine[j])[0];
     // Random choices keyed to the origin's picture pixel: the same in any tile.

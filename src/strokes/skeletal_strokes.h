@@ -95,11 +95,11 @@ struct StrokeContext {
   Vec2 toward_light{};                     // light_in_picture, for the lit rims; {0, 0}: none
 };
 // One stroke along the positions `pos` from the G-buffer pixel `origin`: its footprints tested
-// and marked in `occupancy` as `owner`, the extension, the specks dropped, and (if any of it
-// shows) the stroke appended to `out`, its random choices keyed to `key`. `drawn` is scratch.
-// The colour's tone is the origin pixel's, or `origin_tone` when given (a seed's own).
+// and marked in `occupancy` (and recorded as `owner`'s), the extension, the specks dropped, and (if
+// any of it shows) the stroke appended to `out`, its random choices keyed to `key`. `drawn` is
+// scratch. The colour's tone is the origin pixel's, or `origin_tone` when given (a seed's own).
 void add_stroke(const StrokeContext& c, std::vector<Vec2> pos, uint32_t origin, uint64_t key,
-                uint32_t owner, Image<uint32_t>& occupancy, std::vector<uint8_t>& drawn,
+                uint32_t owner, Image<uint8_t>& occupancy, std::vector<uint8_t>& drawn,
                 StrokeSet& out, uint8_t origin_tone = kNoTone);
 // add_stroke's last step: the stroke along `pos`, drawn where `drawn` is set (nothing when
 // none is), appended to `out` with its width, brush and colour keyed to `key`. Light or shade
