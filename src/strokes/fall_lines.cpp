@@ -134,21 +134,69 @@ F4 sqrt4(F4 a) {  // correctly rounded, as std::sqrt
 #endif
 }
 
-// sample<false> in four lanes: the same operations in the same order, so the same bits.
-// A lane that fails (ok = 0) returns (1, 0), which keeps its later taps near home.
-I4 sample4(const FallField& f, F4 qx, F4 qy, F4& ox, F4& oy) {
+// What a masked lane's sample needs: its class code and its home pixel (the step's start).
+struct LaneMasks {
+  uint32_t masked = 0;  // bit l: lane l is not clean and takes sample<true>'s masks
+  const GBuffer* g = nullptr;
+  std::array<uint8_t, 4> cls{};
+  std::array<size_t, 4> home{};
+};
+
+// sample<Masked> in four lanes: the same operations in the same order, so the same bits. A
+// masked tap is weighted 0 instead of skipped: its d x 0 is a zero, which leaves a sum that is
+// never -0 as it was. A lane that fails (ok = 0) returns (1, 0), which keeps its later taps
+// near home.
+I4 sample4(const FallField& f, const LaneMasks& m, F4 qx, F4 qy, F4& ox, F4& oy) {
   const F4 fx = qx - 0.5f, fy = qy - 0.5f;
-  const I4 x0 = __builtin_convertvector(fx, I4), y0 = __builtin_convertvector(fy, I4);
+  // floor, which truncation is where a clean lane's fx and fy are positive
+  const I4 tx = __builtin_convertvector(fx, I4), ty = __builtin_convertvector(fy, I4);
+  const I4 x0 = tx + (__builtin_convertvector(tx, F4) > fx),
+           y0 = ty + (__builtin_convertvector(ty, F4) > fy);
   const F4 ax = fx - __builtin_convertvector(x0, F4), ay = fy - __builtin_convertvector(y0, F4);
+  const int W = f.width, H = f.height;
+  // Per tap k and lane: all ones where the tap counts (always, in a clean lane).
+  std::array<I4, 4> valid;
+  valid.fill(I4{-1, -1, -1, -1});
+  // A masked lane's pixel pair of row y, with zeros outside the picture.
+  std::array<std::array<std::array<int16_t, 2>, 2>, 4> pair{};
+  for (int l = 0; l < 4; ++l) {
+    if (!(m.masked >> l & 1)) continue;
+    const size_t home = m.home[size_t(l)];
+    const uint8_t home_edge = f.label[home] & FallField::kEdge;
+    for (int k = 0; k < 4; ++k) {
+      const int x = x0[l] + (k & 1), y = y0[l] + (k >> 1);
+      bool ok = x >= 0 && y >= 0 && x < W && y < H;
+      if (ok) {
+        const size_t j = size_t(y) * size_t(W) + size_t(x);
+        const uint8_t lab = f.label[j];
+        ok = (lab & FallField::kClass) == m.cls[size_t(l)] &&
+             (!((lab & FallField::kEdge) | home_edge) || m.g->continuous(home, j, 2)) &&
+             (f.dir[j][0] != 0 || f.dir[j][1] != 0);
+      }
+      valid[size_t(k)][l] = ok ? -1 : 0;
+    }
+  }
   // The four taps of each lane as [x0 y0 x1 y1] pairs of int16, two pixels a load.
-  const size_t W = size_t(f.width);
+  const size_t Ws = size_t(W);
   std::array<F4, 4> dx, dy;  // per tap k, across the lanes
 #if defined(__SSE2__)
   for (int r = 0; r < 2; ++r) {
     __m128i row[4];
-    for (int l = 0; l < 4; ++l)
-      row[l] = _mm_loadl_epi64(
-          reinterpret_cast<const __m128i*>(&f.dir[size_t(y0[l] + r) * W + size_t(x0[l])]));
+    for (int l = 0; l < 4; ++l) {
+      const int y = y0[l] + r, x = x0[l];
+      const std::array<int16_t, 2>* src;
+      if (y >= 0 && y < H && x >= 0 && x + 1 < W) {
+        src = &f.dir[size_t(y) * Ws + size_t(x)];
+      } else {  // a masked lane at the picture's edge
+        auto& p = pair[size_t(l)];
+        for (int i = 0; i < 2; ++i)
+          p[size_t(i)] = y >= 0 && y < H && x + i >= 0 && x + i < W
+                             ? f.dir[size_t(y) * Ws + size_t(x + i)]
+                             : std::array<int16_t, 2>{0, 0};
+        src = p.data();
+      }
+      row[l] = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(src));
+    }
     const __m128i a = _mm_unpacklo_epi64(row[0], row[1]), b = _mm_unpacklo_epi64(row[2], row[3]);
     const __m128i lo = _mm_unpacklo_epi16(a, b), hi = _mm_unpackhi_epi16(a, b);
     const __m128i t0 = _mm_unpacklo_epi16(lo, hi), t1 = _mm_unpackhi_epi16(lo, hi);
@@ -163,58 +211,87 @@ I4 sample4(const FallField& f, F4 qx, F4 qy, F4& ox, F4& oy) {
     dy[size_t(2 * r + 1)] = widen(t1, true);
   }
 #else
+  (void)pair;
   for (int k = 0; k < 4; ++k)
     for (int l = 0; l < 4; ++l) {
-      const auto& d = f.dir[size_t(y0[l] + (k >> 1)) * W + size_t(x0[l] + (k & 1))];
+      const int x = x0[l] + (k & 1), y = y0[l] + (k >> 1);
+      const bool in = x >= 0 && y >= 0 && x < W && y < H;
+      const auto d = in ? f.dir[size_t(y) * Ws + size_t(x)] : std::array<int16_t, 2>{0, 0};
       dx[size_t(k)][l] = float(d[0]);
       dy[size_t(k)][l] = float(d[1]);
     }
 #endif
-  F4 sx{0, 0, 0, 0}, sy{0, 0, 0, 0};
+  F4 sx{0, 0, 0, 0}, sy{0, 0, 0, 0}, wsum{0, 0, 0, 0};
   for (int k = 0; k < 4; ++k) {
-    const F4 w = ((k & 1) ? ax : 1.0f - ax) * ((k >> 1) ? ay : 1.0f - ay);
+    const F4 w =
+        F4((I4)(((k & 1) ? ax : 1.0f - ax) * ((k >> 1) ? ay : 1.0f - ay)) & valid[size_t(k)]);
     sx = sx + (dx[size_t(k)] * (1.0f / 32767)) * w;
     sy = sy + (dy[size_t(k)] * (1.0f / 32767)) * w;
+    wsum = wsum + w;
   }
   const F4 l = sqrt4(sx * sx + sy * sy);
-  const I4 ok = l >= 1e-6f;
+  // A clean lane's weights sum to 1, so its test of wsum always passes.
+  const I4 ok = (wsum > 1e-6f) & (l >= 1e-6f);
   const F4 inv = 1.0f / select(ok, F4{1, 1, 1, 1}, l);
   ox = select(ok, F4{1, 1, 1, 1}, sx * inv);
   oy = select(ok, F4{0, 0, 0, 0}, sy * inv);
   return ok;
 }
 
-}  // namespace
-
-uint32_t advance_lanes(const FallField& f, std::array<Vec2, 4>& pos, std::array<int, 4>& px,
-                       std::array<int, 4>& py) {
+// advance_in<Masked> in four lanes.
+uint32_t advance4(const FallField& f, const LaneMasks& m, std::array<Vec2, 4>& pos,
+                  std::array<int, 4>& px, std::array<int, 4>& py) {
   F4 x, y;
   for (int l = 0; l < 4; ++l) {
     x[l] = pos[size_t(l)].x;
     y[l] = pos[size_t(l)].y;
   }
   F4 k1x, k1y, k2x, k2y, k3x, k3y, k4x, k4y;
-  I4 ok = sample4(f, x, y, k1x, k1y);
+  I4 ok = sample4(f, m, x, y, k1x, k1y);
   const F4 h = 1.0f / max4(abs4(k1x), abs4(k1y)), hh = 0.5f * h;
-  ok &= sample4(f, x + k1x * hh, y + k1y * hh, k2x, k2y);
-  ok &= sample4(f, x + k2x * hh, y + k2y * hh, k3x, k3y);
-  ok &= sample4(f, x + k3x * h, y + k3y * h, k4x, k4y);
+  ok &= sample4(f, m, x + k1x * hh, y + k1y * hh, k2x, k2y);
+  ok &= sample4(f, m, x + k2x * hh, y + k2y * hh, k3x, k3y);
+  ok &= sample4(f, m, x + k3x * h, y + k3y * h, k4x, k4y);
   const F4 vx = (k1x + k2x * 2.0f + k3x * 2.0f + k4x) * (1.0f / 6),
            vy = (k1y + k2y * 2.0f + k3y * 2.0f + k4y) * (1.0f / 6);
-  const F4 m = max4(abs4(vx), abs4(vy));
-  ok &= (sqrt4(vx * vx + vy * vy) >= 0.3f) & (m > 0);
-  const F4 inv = 1.0f / m, nx = x + vx * inv, ny = y + vy * inv;
+  const F4 mx = max4(abs4(vx), abs4(vy));
+  ok &= (sqrt4(vx * vx + vy * vy) >= 0.3f) & (mx > 0);
+  const F4 inv = 1.0f / mx, nx = x + vx * inv, ny = y + vy * inv;
   uint32_t moved = 0;
   for (int l = 0; l < 4; ++l) {
     if (!ok[l]) continue;
-    const int qx = int(nx[l]), qy = int(ny[l]);  // positive where clean
+    const bool masked = m.masked >> l & 1;
+    const int qx = masked ? int(std::floor(nx[l])) : int(nx[l]),  // positive where clean
+        qy = masked ? int(std::floor(ny[l])) : int(ny[l]);
     if (qx == px[size_t(l)] && qy == py[size_t(l)]) continue;
+    if (masked) {  // the pixel reached must be on the picture, of the class, on the surface
+      if (qx < 0 || qy < 0 || qx >= f.width || qy >= f.height) continue;
+      const size_t j = size_t(qy) * size_t(f.width) + size_t(qx), home = m.home[size_t(l)];
+      const uint8_t lab = f.label[j];
+      if ((lab & FallField::kClass) != m.cls[size_t(l)]) continue;
+      if (((lab | f.label[home]) & FallField::kEdge) && !m.g->continuous(home, j, 1.5f)) continue;
+    }
     pos[size_t(l)] = {nx[l], ny[l]};
     px[size_t(l)] = qx;
     py[size_t(l)] = qy;
     moved |= 1u << l;
   }
   return moved;
+}
+
+}  // namespace
+
+uint32_t advance_lanes(const FallField& f, const GBuffer& g, std::array<Vec2, 4>& pos,
+                       std::array<int, 4>& px, std::array<int, 4>& py) {
+  LaneMasks m;
+  m.g = &g;
+  for (size_t l = 0; l < 4; ++l) {
+    m.home[l] = size_t(py[l]) * size_t(f.width) + size_t(px[l]);
+    const uint8_t lab = f.label[m.home[l]];
+    m.cls[l] = lab & FallField::kClass;
+    if (!(lab & FallField::kClean)) m.masked |= 1u << l;
+  }
+  return advance4(f, m, pos, px, py);
 }
 
 namespace {
@@ -280,12 +357,10 @@ struct Task {
 // claims pixels downhill until it meets a claimed one, leaves the class, stalls or hits the cap.
 class BlockTracer {
  public:
-  BlockTracer(const FallField& f, const GBuffer& g, const Image<float>& elevation, Class cls,
+  BlockTracer(const FallField& f, const Image<float>& elevation, Class cls,
               std::pair<float, float> range, Block bl, const FallLineOptions& o,
               Image<uint8_t>& claimed, Task& out)
       : f_(f),
-        g_(g),
-        cls_(cls),
         code_(uint8_t(cls)),
         bl_(bl),
         cap_(o.max_length[size_t(cls)]),
@@ -328,11 +403,6 @@ class BlockTracer {
     return true;
   }
   bool capped() const { return int(n_) >= cap_; }
-  // A step from a clean pixel takes no masks, so it can run in a lane of four.
-  bool clean() const {
-    return f_.label[size_t(py) * size_t(f_.width) + size_t(px)] == (code_ | FallField::kClean);
-  }
-  bool step() { return advance(f_, g_, cls_, pos, px, py); }
   // After a step to (px, py): claims it; false where the path ends.
   bool arrive() {
     const uint32_t q = uint32_t(py) * uint32_t(f_.width) + uint32_t(px);
@@ -356,8 +426,6 @@ class BlockTracer {
 
  private:
   const FallField& f_;
-  const GBuffer& g_;
-  Class cls_;
   uint8_t code_;
   Block bl_;
   int cap_;
@@ -371,7 +439,7 @@ class BlockTracer {
 // The tasks [first, last) traced four at a time, one path of each in a lane, so that four
 // independent chains of dependent samples overlap (the step is latency bound). Each task is
 // traced exactly as on its own: its paths do not depend on the lanes.
-void trace_tasks(const FallField& f, size_t first, size_t last,
+void trace_tasks(const FallField& f, const GBuffer& g, size_t first, size_t last,
                  const std::function<BlockTracer(size_t)>& tracer) {
   std::array<std::optional<BlockTracer>, 4> lane;
   size_t next = first;
@@ -391,20 +459,17 @@ void trace_tasks(const FallField& f, size_t first, size_t last,
   while (lane[0] || lane[1] || lane[2] || lane[3]) {
     uint32_t in_lane = 0;
     for (size_t l = 0; l < 4; ++l) {
-      BlockTracer* t = lane[l] ? &*lane[l] : nullptr;
-      if (t && !t->capped() && t->clean()) {
-        in_lane |= 1u << l;
-        pos[l] = t->pos;
-        px[l] = t->px;
-        py[l] = t->py;
-      } else if (t && !t->capped() && t->step() && t->arrive()) {
-        continue;  // a masked step, taken on its own
-      } else if (t) {
-        t->finish();
+      if (lane[l] && lane[l]->capped()) {
+        lane[l]->finish();
         refill(l);
       }
+      if (!lane[l]) continue;
+      in_lane |= 1u << l;
+      pos[l] = lane[l]->pos;
+      px[l] = lane[l]->px;
+      py[l] = lane[l]->py;
     }
-    if (!in_lane) continue;
+    if (!in_lane) break;
     for (size_t l = 0; l < 4; ++l)  // idle lanes repeat a busy one's step
       if (!(in_lane >> l & 1)) {
         const size_t b = size_t(std::countr_zero(in_lane));
@@ -412,7 +477,7 @@ void trace_tasks(const FallField& f, size_t first, size_t last,
         px[l] = px[b];
         py[l] = py[b];
       }
-    const uint32_t moved = advance_lanes(f, pos, px, py);
+    const uint32_t moved = advance_lanes(f, g, pos, px, py);
     for (size_t l = 0; l < 4; ++l) {
       if (!(in_lane >> l & 1)) continue;
       BlockTracer& t = *lane[l];
@@ -547,13 +612,13 @@ FallLines fall_lines(const FallField& f, Image<float> elevation, const GBuffer& 
   std::vector<Task> tasks(classes.size() * nblocks);
   const std::function<BlockTracer(size_t)> tracer = [&](size_t ti) {
     const Class cls = classes[ti / nblocks];
-    return BlockTracer(f, g, elevation, cls, range[size_t(cls)], blocks[ti % nblocks], o, claimed,
+    return BlockTracer(f, elevation, cls, range[size_t(cls)], blocks[ti % nblocks], o, claimed,
                        tasks[ti]);
   };
   constexpr size_t kTasksPerGroup = 8;
   tbb::parallel_for(size_t(0), (tasks.size() + kTasksPerGroup - 1) / kTasksPerGroup,
                     [&](size_t gi) {
-                      trace_tasks(f, gi * kTasksPerGroup,
+                      trace_tasks(f, g, gi * kTasksPerGroup,
                                   std::min(tasks.size(), (gi + 1) * kTasksPerGroup), tracer);
                     });
   longest_first(join_seams(tasks, classes, blocks, W, o), tasks, out);
@@ -591,14 +656,13 @@ std::vector<std::vector<Vec2>> path_positions(const FallField& f, const GBuffer&
                                               std::span<const uint32_t> ids) {
   std::vector<std::vector<Vec2>> out(ids.size());
   const uint32_t W = uint32_t(f.width);
-  // Four paths at a time, one in each lane (as the tracing): a step from a clean pixel goes
-  // in a lane, any other on its own. Each path's positions are those of path_positions().
+  // Four paths at a time, one in each lane (as the tracing). Each path's positions are those
+  // of path_positions().
   tbb::parallel_for(
       tbb::blocked_range<size_t>(0, ids.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
         struct Lane {
           size_t j = 0, k = 0;  // the path (index into ids) and its next element
           std::span<const uint32_t> path;
-          uint8_t home = 0;  // the class code with kClean, for the fast step
         };
         std::array<std::optional<Lane>, 4> lane;
         size_t next = r.begin();
@@ -617,7 +681,7 @@ std::vector<std::vector<Vec2>> path_positions(const FallField& f, const GBuffer&
             pos[l] = {float(px[l]) + 0.5f, float(py[l]) + 0.5f};
             p.push_back(pos[l]);
             if (path.size() == 1) continue;
-            lane[l] = Lane{j, 1, path, uint8_t(uint8_t(f.class_at(path[0])) | FallField::kClean)};
+            lane[l] = Lane{j, 1, path};
             return;
           }
         };
@@ -638,20 +702,8 @@ std::vector<std::vector<Vec2>> path_positions(const FallField& f, const GBuffer&
           uint32_t in_lane = 0;
           std::array<Vec2, 4> p = pos;
           std::array<int, 4> qx = px, qy = py;
-          for (size_t l = 0; l < 4; ++l) {
-            if (!lane[l]) continue;
-            if (f.label[size_t(py[l]) * W + size_t(px[l])] == lane[l]->home) {
-              in_lane |= 1u << l;
-            } else {
-              const Class cls = Class(lane[l]->home & FallField::kClass);
-              const bool moved = advance(f, g, cls, p[l], qx[l], qy[l]);
-              pos[l] = p[l];
-              px[l] = qx[l];
-              py[l] = qy[l];
-              land(l, moved);
-            }
-          }
-          if (!in_lane) continue;
+          for (size_t l = 0; l < 4; ++l)
+            if (lane[l]) in_lane |= 1u << l;
           const size_t b = size_t(std::countr_zero(in_lane));
           for (size_t l = 0; l < 4; ++l)  // idle lanes repeat a busy one's step
             if (!(in_lane >> l & 1)) {
@@ -659,7 +711,7 @@ std::vector<std::vector<Vec2>> path_positions(const FallField& f, const GBuffer&
               qx[l] = qx[b];
               qy[l] = qy[b];
             }
-          const uint32_t moved = advance_lanes(f, p, qx, qy);
+          const uint32_t moved = advance_lanes(f, g, p, qx, qy);
           for (size_t l = 0; l < 4; ++l)
             if (in_lane >> l & 1) {
               pos[l] = p[l];

@@ -88,11 +88,12 @@ inline FallLines fall_lines(const FallField& field, Image<float> elevation, cons
 // g supplies the depth continuity where the field marks an edge.
 bool advance(const FallField& field, const GBuffer& g, Class cls, Vec2& pos, int& px, int& py);
 
-// advance() from four kClean pixels at once, one in each lane, with the same float operations
-// in the same order as one at a time: the same positions to the bit. Returns the lanes that
-// moved (bit l for lane l); a lane that did not keeps its position.
-uint32_t advance_lanes(const FallField& field, std::array<Vec2, 4>& pos, std::array<int, 4>& px,
-                       std::array<int, 4>& py);
+// advance() from four pixels at once, one in each lane, with the same float operations in the
+// same order as one at a time: the same positions to the bit. A lane steps on its home
+// pixel's class, masked where that pixel is not kClean. Returns the lanes that moved (bit l
+// for lane l); a lane that did not keeps its position.
+uint32_t advance_lanes(const FallField& field, const GBuffer& g, std::array<Vec2, 4>& pos,
+                       std::array<int, 4>& px, std::array<int, 4>& py);
 
 // The continuous positions along a path (re-traced from its origin; same steps as tracing).
 std::vector<Vec2> path_positions(const FallField& field, const GBuffer& g,

@@ -213,23 +213,33 @@ TEST(FallLines, CleanMarksChangeNothingButTheSpeed) {
 TEST(FallLines, FourLanesStepAsOne) {
   // The lanes must give advance()'s result to the bit, or the paths (and the golden pictures)
   // would depend on how the steps are grouped. A valley, where the two sides' steps stall
-  // against each other, and converging flow.
-  GBuffer sink = blank_gbuffer(120, 90), wavy = wavy_gbuffer(180, 140);
+  // against each other; converging flow in two classes; and the same on a slope in depth
+  // near the continuity rule's limits, where the masks test it.
+  GBuffer sink = blank_gbuffer(120, 90), wavy = wavy_gbuffer(180, 140), cliff = wavy;
   for (int y = 0; y < sink.height; ++y)
     for (int x = 0; x < sink.width; ++x) sink.gradient(x, y) = {x < 60 ? 1.0f : -1.0f, 0.0f};
-  int stalled = 0, moved_lanes = 0;
-  for (GBuffer* g : {&sink, &wavy}) {
+  for (int y = 30; y < cliff.height; ++y)
+    for (int x = 71; x < cliff.width; ++x)  // 1.2 % a pixel: edges, some taps cut off
+      cliff.distance(x, y) = 1000.0f * std::pow(1.012f, float(x - 70));
+  int stalled = 0, moved_lanes = 0, edges = 0;
+  for (GBuffer* g : {&sink, &wavy, &cliff}) {
     const FallField f = fall_field(g->gradient, *g, g->classes, g == &sink ? 0 : 1);
-    std::vector<std::pair<int, int>> clean;
+    // Every pixel with a class: clean ones, and masked ones at class edges and the border.
+    std::vector<std::pair<int, int>> pixels;
+    size_t masked = 0;
     for (int y = 0; y < f.height; ++y)
       for (int x = 0; x < f.width; ++x)
-        if (f.label(x, y) & FallField::kClean) clean.push_back({x, y});
-    ASSERT_GT(clean.size(), 1000u);
-    for (size_t i = 0; i + 4 <= clean.size(); i += 4) {
+        if (f.label(x, y) & FallField::kClass) {
+          pixels.push_back({x, y});
+          masked += !(f.label(x, y) & FallField::kClean);
+          edges += bool(f.label(x, y) & FallField::kEdge);
+        }
+    ASSERT_GT(masked, 500u);
+    for (size_t i = 0; i + 4 <= pixels.size(); i += 4) {
       std::array<Vec2, 4> pos;
       std::array<int, 4> px, py;
       for (size_t l = 0; l < 4; ++l) {
-        const auto [x, y] = clean[i + l];
+        const auto [x, y] = pixels[i + l];
         // Off the pixel centre as well, as inside a path.
         const float ox = float((i + l) * 37 % 97) / 97, oy = float((i + l) * 53 % 89) / 89;
         pos[l] = {float(x) + ox, float(y) + oy};
@@ -238,7 +248,7 @@ TEST(FallLines, FourLanesStepAsOne) {
       }
       std::array<Vec2, 4> lane_pos = pos;
       std::array<int, 4> lane_px = px, lane_py = py;
-      const uint32_t moved = advance_lanes(f, lane_pos, lane_px, lane_py);
+      const uint32_t moved = advance_lanes(f, *g, lane_pos, lane_px, lane_py);
       for (size_t l = 0; l < 4; ++l) {
         Vec2 p = pos[l];
         int x = px[l], y = py[l];
@@ -250,13 +260,14 @@ TEST(FallLines, FourLanesStepAsOne) {
           continue;
         }
         ++moved_lanes;
-        EXPECT_EQ(std::bit_cast<uint64_t>(lane_pos[l]), std::bit_cast<uint64_t>(p)) << i + l;
+        ASSERT_EQ(std::bit_cast<uint64_t>(lane_pos[l]), std::bit_cast<uint64_t>(p)) << i + l;
         EXPECT_EQ(lane_px[l], x);
         EXPECT_EQ(lane_py[l], y);
       }
     }
   }
   EXPECT_GT(stalled, 0);
+  EXPECT_GT(edges, 100);
   EXPECT_GT(moved_lanes, 10000);
 }
 
