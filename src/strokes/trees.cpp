@@ -70,7 +70,13 @@ std::vector<Tree> tree_records(const std::vector<TreeSeed>& seeds, const Image<f
     if (seeds[a].distance != seeds[b].distance) return seeds[a].distance > seeds[b].distance;
     return seeds[a].id < seeds[b].id;
   });
-  std::vector<Tree> trees(order.size());
+  // Its pages mapped by the threads first: a poster's 27 MB of records, value-initialised on
+  // fresh pages, took one slow fault per 4 KB, serially.
+  std::vector<Tree> trees;
+  trees.reserve(order.size());
+  if (order.size() * sizeof(Tree) >= (size_t(8) << 20))
+    prefault(trees.data(), order.size() * sizeof(Tree));
+  trees.resize(order.size());
   tbb::parallel_for(size_t(0), order.size(), [&](size_t r) {
     const TreeSeed& t = seeds[order[r]];
     const size_t n = brush_counts[size_t(t.cls)];
