@@ -562,7 +562,8 @@ Chains join_seams(const std::vector<Task>& tasks, const std::vector<Class>& clas
 
 // The chains as one flat pixel list, by a counting sort on length: longest first, ties in
 // (class, block, path) order. The pixels are copied in parallel, each path to its own offset.
-void longest_first(const Chains& c, const std::vector<Task>& tasks, FallLines& out) {
+void longest_first(const Chains& c, const std::vector<Task>& tasks,
+                   const std::vector<Class>& classes, size_t nblocks, FallLines& out) {
   const uint32_t n = uint32_t(c.len.size());
   size_t max_len = 0, paths = 0;
   for (uint32_t i = 0; i < n; ++i)
@@ -580,11 +581,13 @@ void longest_first(const Chains& c, const std::vector<Task>& tasks, FallLines& o
   out.offset.resize(paths + 1);
   out.offset[0] = 0;
   for (size_t j = 0; j < paths; ++j) out.offset[j + 1] = out.offset[j] + c.len[sorted[j]];
+  out.cls.resize(paths);
   out.pixels.resize(out.offset.back());  // zero pages, faulted in by the threads below
   if (out.pixels.size() * sizeof(uint32_t) >= (size_t(8) << 20))
     prefault(out.pixels.data(), out.pixels.size() * sizeof(uint32_t));
   tbb::parallel_for(tbb::blocked_range<size_t>(0, paths), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t j = r.begin(); j < r.end(); ++j) {
+      out.cls[j] = classes[c.task[sorted[j]] / nblocks];
       uint32_t* dst = out.pixels.data() + out.offset[j];
       for (uint32_t i = sorted[j]; i != kNone; i = c.next[i]) {
         const Task& t = tasks[c.task[i]];
@@ -621,7 +624,7 @@ FallLines fall_lines(const FallField& f, Image<float> elevation, const GBuffer& 
                       trace_tasks(f, g, gi * kTasksPerGroup,
                                   std::min(tasks.size(), (gi + 1) * kTasksPerGroup), tracer);
                     });
-  longest_first(join_seams(tasks, classes, blocks, W, o), tasks, out);
+  longest_first(join_seams(tasks, classes, blocks, W, o), tasks, classes, nblocks, out);
   return out;
 }
 

@@ -56,6 +56,9 @@ struct FallLines {
   int width = 0, height = 0;
   std::vector<uint32_t, PixelAllocator<uint32_t>> pixels;  // written once, in parallel
   std::vector<uint32_t> offset{0};
+  // Each path's class (its pixels' class), so that a pass over the paths of one class need
+  // not read the picture at each path's origin, in an order that is random in space.
+  std::vector<Class> cls;
   size_t count() const { return offset.size() - 1; }
   std::span<const uint32_t> path(size_t k) const {
     return std::span<const uint32_t>(pixels).subspan(offset[k], offset[k + 1] - offset[k]);

@@ -123,13 +123,21 @@ struct BrushIntegral {
         shade[i] = a * t + shade[i - 1] + shade[i - size_t(w + 1)] - shade[i - size_t(w + 2)];
       }
   }
+  // A fractional texel coordinate on one axis of n texels, clamped: its texel and the
+  // fraction into it.
+  struct Axis {
+    int i;
+    double f;
+  };
+  static Axis axis(double x, int n) {
+    x = std::clamp(x, 0.0, double(n));
+    const int i = std::min(int(x), n - 1);
+    return {i, x - i};
+  }
   // The table at a fractional texel position: bilinear, which is exact for box texels.
-  static double at(const std::vector<double>& s, int w, int h, double x, double y) {
-    x = std::clamp(x, 0.0, double(w));
-    y = std::clamp(y, 0.0, double(h));
-    const int i = std::min(int(x), w - 1), j = std::min(int(y), h - 1);
-    const double fx = x - i, fy = y - j;
-    const size_t r = size_t(w + 1), k = size_t(j) * r + size_t(i);
+  static double at(const std::vector<double>& s, int w, Axis x, Axis y) {
+    const size_t r = size_t(w + 1), k = size_t(y.i) * r + size_t(x.i);
+    const double fx = x.f, fy = y.f;
     return (s[k] * (1 - fx) + s[k + 1] * fx) * (1 - fy) +
            (s[k + r] * (1 - fx) + s[k + r + 1] * fx) * fy;
   }
@@ -234,6 +242,7 @@ Image<Rgba8> paint_trees(const std::vector<Tree>& trees,
     // The tables at the pixel corners of one corner row, for alpha and alpha x tone: each
     // corner is shared by four pixels, so it is looked up once.
     std::vector<double> top_a, top_s, bot_a, bot_s;
+    std::vector<BrushIntegral::Axis> columns;
     for (uint32_t k : in_band[size_t(band)]) {
       const Stamp& st = stamps[k];
       const BrushIntegral& b = *st.brush;
@@ -244,14 +253,19 @@ Image<Rgba8> paint_trees(const std::vector<Tree>& trees,
       const double sign = st.mirrored ? -1 : 1;
       const int ya = std::max(by0, st.iy0), yb = std::min(by1, st.iy1);
       const size_t n = size_t(st.ix1 - st.ix0) + 1;
+      // The corner columns' texel coordinates, the same for every corner row.
+      columns.resize(n);
+      for (size_t i = 0; i < n; ++i) {
+        const double tx0 = (st.ix0 + int(i) - st.x0) * sx, tx = st.mirrored ? b.w - tx0 : tx0;
+        columns[i] = BrushIntegral::axis(tx, b.w);
+      }
       auto corners = [&](int y, std::vector<double>& ca, std::vector<double>& cs) {
         ca.resize(n);
         cs.resize(n);
-        const double ty = (y - st.y0) * sy;
+        const BrushIntegral::Axis ty = BrushIntegral::axis((y - st.y0) * sy, b.h);
         for (size_t i = 0; i < n; ++i) {
-          const double tx0 = (st.ix0 + int(i) - st.x0) * sx, tx = st.mirrored ? b.w - tx0 : tx0;
-          ca[i] = BrushIntegral::at(b.alpha, b.w, b.h, tx, ty);
-          cs[i] = BrushIntegral::at(b.shade, b.w, b.h, tx, ty);
+          ca[i] = BrushIntegral::at(b.alpha, b.w, columns[i], ty);
+          cs[i] = BrushIntegral::at(b.shade, b.w, columns[i], ty);
         }
       };
       if (ya < yb) corners(ya, top_a, top_s);

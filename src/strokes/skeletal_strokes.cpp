@@ -178,7 +178,7 @@ StrokeSet skeletal_strokes(Class cls, const FallLines& lines, const FallField& f
   // the occupancy test that follows is the serial part, as it depends on the order.
   std::vector<uint32_t> mine;
   for (size_t k = 0; k < lines.count(); ++k)
-    if (field.class_at(lines.path(k)[0]) == cls) mine.push_back(uint32_t(k));
+    if (lines.cls[k] == cls) mine.push_back(uint32_t(k));
   std::vector<std::vector<Vec2>> positions = path_positions(field, g, lines, mine);
   for (size_t j = 0; j < mine.size(); ++j) {
     const uint32_t origin = lines.path(mine[j])[0];

@@ -19,7 +19,7 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
   std::vector<TreeSeed> seeds;
   for (size_t k = 0; k < lines.count(); ++k) {
     auto path = lines.path(k);
-    if (!is_forest(classes[path[0]])) continue;
+    if (!is_forest(lines.cls[k])) continue;
     size_t len = 0;
     while (len < path.size()) {
       const uint32_t p = path[len];
