@@ -8,6 +8,7 @@
 namespace panomap {
 
 void huge_pages(void* data, size_t bytes) {
+  if (bytes < kLargeBlock) return;
 #ifdef MADV_HUGEPAGE
   // The 2 MB-aligned inside of the block: there the kernel may map huge pages, one fault and
   // one TLB entry for 512 small pages (the stages walk whole pictures, often down columns).
@@ -22,6 +23,7 @@ void huge_pages(void* data, size_t bytes) {
 }
 
 void prefault(void* data, size_t bytes) {
+  if (bytes < kLargeBlock) return;
   huge_pages(data, bytes);
 #ifdef MADV_POPULATE_WRITE
   static const uintptr_t page = uintptr_t(sysconf(_SC_PAGESIZE));

@@ -62,7 +62,9 @@ struct PixelAllocator : std::allocator<T> {
 // Maps the pages of a fresh block writable in a few system calls spread over the threads,
 // instead of one fault per page later. Stages mostly read a pixel before they write it
 // (compositing over, occupancy tests), and a read of an untouched page would map the shared
-// zero page only for the write after it to fault again.
+// zero page only for the write after it to fault again. Both leave a block under
+// kLargeBlock alone: there the system calls cost more than the faults.
+inline constexpr size_t kLargeBlock = size_t(8) << 20;
 void prefault(void* data, size_t bytes);
 // Advises huge pages for a large block (before its first touch), where the system allows them.
 void huge_pages(void* data, size_t bytes);
@@ -79,11 +81,11 @@ class Image {
       constexpr size_t kChunk = (size_t(1) << 20) / sizeof(T) + 1;
       T* d = data_.data();
       if (is_zero(fill)) {
-        if (n * sizeof(T) >= (size_t(8) << 20)) prefault(d, n * sizeof(T));
+        prefault(d, n * sizeof(T));
       } else if (n <= kChunk) {
         std::fill(d, d + n, fill);
       } else {
-        if (n * sizeof(T) >= (size_t(8) << 20)) huge_pages(d, n * sizeof(T));
+        huge_pages(d, n * sizeof(T));
         tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kChunk),
                           [&](const tbb::blocked_range<size_t>& r) {
                             std::fill(d + r.begin(), d + r.end(), fill);

@@ -296,6 +296,20 @@ uint32_t advance_lanes(const FallField& f, const GBuffer& g, std::array<Vec2, 4>
 
 namespace {
 
+// advance_lanes() for the lanes in `busy` (not 0); an idle lane repeats a busy one's step, and
+// its result is not reported.
+uint32_t advance_busy(const FallField& f, const GBuffer& g, uint32_t busy, std::array<Vec2, 4>& pos,
+                      std::array<int, 4>& px, std::array<int, 4>& py) {
+  const size_t b = size_t(std::countr_zero(busy));
+  for (size_t l = 0; l < 4; ++l)
+    if (!(busy >> l & 1)) {
+      pos[l] = pos[b];
+      px[l] = px[b];
+      py[l] = py[b];
+    }
+  return advance_lanes(f, g, pos, px, py) & busy;
+}
+
 constexpr uint32_t kNone = 0xffffffffu;
 
 }  // namespace
@@ -470,14 +484,7 @@ void trace_tasks(const FallField& f, const GBuffer& g, size_t first, size_t last
       py[l] = lane[l]->py;
     }
     if (!in_lane) break;
-    for (size_t l = 0; l < 4; ++l)  // idle lanes repeat a busy one's step
-      if (!(in_lane >> l & 1)) {
-        const size_t b = size_t(std::countr_zero(in_lane));
-        pos[l] = pos[b];
-        px[l] = px[b];
-        py[l] = py[b];
-      }
-    const uint32_t moved = advance_lanes(f, g, pos, px, py);
+    const uint32_t moved = advance_busy(f, g, in_lane, pos, px, py);
     for (size_t l = 0; l < 4; ++l) {
       if (!(in_lane >> l & 1)) continue;
       BlockTracer& t = *lane[l];
@@ -583,8 +590,7 @@ void longest_first(const Chains& c, const std::vector<Task>& tasks,
   for (size_t j = 0; j < paths; ++j) out.offset[j + 1] = out.offset[j] + c.len[sorted[j]];
   out.cls.resize(paths);
   out.pixels.resize(out.offset.back());  // zero pages, faulted in by the threads below
-  if (out.pixels.size() * sizeof(uint32_t) >= (size_t(8) << 20))
-    prefault(out.pixels.data(), out.pixels.size() * sizeof(uint32_t));
+  prefault(out.pixels.data(), out.pixels.size() * sizeof(uint32_t));
   tbb::parallel_for(tbb::blocked_range<size_t>(0, paths), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t j = r.begin(); j < r.end(); ++j) {
       out.cls[j] = classes[c.task[sorted[j]] / nblocks];
@@ -703,25 +709,12 @@ std::vector<std::vector<Vec2>> path_positions(const FallField& f, const GBuffer&
         for (size_t l = 0; l < 4; ++l) start(l);
         while (lane[0] || lane[1] || lane[2] || lane[3]) {
           uint32_t in_lane = 0;
-          std::array<Vec2, 4> p = pos;
-          std::array<int, 4> qx = px, qy = py;
           for (size_t l = 0; l < 4; ++l)
             if (lane[l]) in_lane |= 1u << l;
-          const size_t b = size_t(std::countr_zero(in_lane));
-          for (size_t l = 0; l < 4; ++l)  // idle lanes repeat a busy one's step
-            if (!(in_lane >> l & 1)) {
-              p[l] = p[b];
-              qx[l] = qx[b];
-              qy[l] = qy[b];
-            }
-          const uint32_t moved = advance_lanes(f, g, p, qx, qy);
+          // A lane that did not move keeps its place, which land() then replaces.
+          const uint32_t moved = advance_busy(f, g, in_lane, pos, px, py);
           for (size_t l = 0; l < 4; ++l)
-            if (in_lane >> l & 1) {
-              pos[l] = p[l];
-              px[l] = qx[l];
-              py[l] = qy[l];
-              land(l, moved >> l & 1);
-            }
+            if (in_lane >> l & 1) land(l, moved >> l & 1);
         }
       });
   return out;

@@ -74,8 +74,7 @@ std::vector<Tree> tree_records(const std::vector<TreeSeed>& seeds, const Image<f
   // fresh pages, took one slow fault per 4 KB, serially.
   std::vector<Tree> trees;
   trees.reserve(order.size());
-  if (order.size() * sizeof(Tree) >= (size_t(8) << 20))
-    prefault(trees.data(), order.size() * sizeof(Tree));
+  prefault(trees.data(), order.size() * sizeof(Tree));
   trees.resize(order.size());
   tbb::parallel_for(size_t(0), order.size(), [&](size_t r) {
     const TreeSeed& t = seeds[order[r]];
