@@ -1,6 +1,6 @@
 // Per-stage benchmarks on the Rainier DEM (1201 x 1201) at 5284 x 3587:
-// BVH + G-buffer (target <= 5 s), base shading (<= 0.5 s), fall lines (<= 3 s), names for 500
-// features (<= 0.3 s), and kernels.
+// BVH + G-buffer (target <= 5 s), base shading (<= 0.5 s), fall lines (<= 3 s), the trees' walk
+// and painting, names for 500 features (<= 0.3 s), and kernels.
 #include <benchmark/benchmark.h>
 #include <spdlog/spdlog.h>
 
@@ -19,6 +19,9 @@
 #include "shade/tone.h"
 #include "shade/tone_blend.h"
 #include "strokes/fall_lines.h"
+#include "strokes/painters.h"
+#include "strokes/trees.h"
+#include "view/light.h"
 
 namespace {
 using namespace panomap;
@@ -84,6 +87,59 @@ void BM_FallLines(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_FallLines)->Unit(benchmark::kMillisecond)->Apply(panomap::bench::median_of_3);
+
+// The poster's fall lines, tones and depth once, for the tree stage's two halves.
+struct Forest {
+  FallLines lines;
+  ToneResult tones;
+  Image<float> depth01;
+  Config c;
+  Forest() {
+    Poster& p = poster();
+    c = p.config;
+    c.width = p.camera.width;
+    c = at_output_size(c);
+    const int radius = one_cell_px(p.camera, std::sqrt(p.terrain.dx * p.terrain.dy));
+    FallField f = fall_field(p.g.gradient, p.g, p.g.classes, radius);
+    lines = fall_lines(f, p.g.elevation, p.g, fall_line_options(c));
+    tones = tone(p.g, p.g.classes);
+    depth01 = normalised_distance(p.g);
+  }
+};
+Forest& forest() {
+  static Forest f;
+  return f;
+}
+
+// Algorithm 2's walk along the forest's fall lines: serial, as each path sees the trees
+// placed before it.
+void BM_TreeSeeds(benchmark::State& state) {
+  Poster& p = poster();
+  Forest& f = forest();
+  for (auto _ : state) {
+    auto seeds = tree_seeds(f.lines, p.g, p.g.classes, f.tones.tone, f.depth01, f.c.trees);
+    benchmark::DoNotOptimize(seeds.data());
+  }
+}
+BENCHMARK(BM_TreeSeeds)->Unit(benchmark::kMillisecond)->Apply(panomap::bench::median_of_3);
+
+// The trees' records and their painting from the brushes' summed-area tables.
+void BM_PaintTrees(benchmark::State& state) {
+  Poster& p = poster();
+  Forest& f = forest();
+  const auto seeds = tree_seeds(f.lines, p.g, p.g.classes, f.tones.tone, f.depth01, f.c.trees);
+  const Brushes brushes = load_style_brushes(f.c);
+  std::array<size_t, kClassCount> counts{};
+  for (size_t k = 0; k < kClassCount; ++k) counts[k] = brushes[k].size();
+  const Vec2 toward_light = light_in_picture(p.light, p.camera);
+  for (auto _ : state) {
+    auto records = tree_records(seeds, f.depth01, counts, f.c.stroke_colors, f.c.trees,
+                                f.c.base.haze(), f.c.seed, toward_light);
+    Image<Rgba8> layer = paint_trees(records, brushes, p.g.width, p.g.height);
+    benchmark::DoNotOptimize(layer.data());
+  }
+}
+BENCHMARK(BM_PaintTrees)->Unit(benchmark::kMillisecond)->Apply(panomap::bench::median_of_3);
 
 // The labels stage for 500 features spread over the DEM: visibility rays, shaping, placement
 // and the painted layer.

@@ -167,12 +167,16 @@ Strokes stroke_layers(GBuffer& g, const FallField& field, const Image<Class>& cl
   progress.stage("fall_lines");
   st.brushes = load_style_brushes(c);
   const Brushes& brushes = st.brushes;
-  st.seeds = tree_seeds(st.lines, g, classes, tones.tone, depth01, c.trees);
-  st.tree_records = tree_records(st.seeds, depth01, brush_counts(brushes), c.stroke_colors, c.trees,
-                                 c.base.haze(), c.seed, toward_light);
-  st.trees = paint_trees(st.tree_records, brushes, g.width, g.height);
-  progress.stage("trees");
-  tbb::parallel_invoke(  // own layers and occupancy: they run side by side
+  // The trees, the cliffs and the snow each read the fall lines and write only their own
+  // layer and occupancy, so they run side by side: the serial part of each (Algorithm 2's
+  // walk, the strokes' occupancy passes) then overlaps the others' parallel work.
+  tbb::parallel_invoke(
+      [&] {
+        st.seeds = tree_seeds(st.lines, g, classes, tones.tone, depth01, c.trees);
+        st.tree_records = tree_records(st.seeds, depth01, brush_counts(brushes), c.stroke_colors,
+                                       c.trees, c.base.haze(), c.seed, toward_light);
+        st.trees = paint_trees(st.tree_records, brushes, g.width, g.height);
+      },
       [&] {
         st.rock = cliff_or_snow(Class::rock, st.lines, field, g, classes, tones, depth01, nullptr,
                                 toward_light, brushes, c);
@@ -206,14 +210,16 @@ Strokes seeded_layers(const GBuffer& g, const FallField& field, const Image<Clas
     std::sort(v.begin(), v.end());
     return v;
   };
-  st.seeds = seeded_trees(seeds, winners.trees, g, cuts, depth01, c.trees);
-  winners.trees.looks.clear();
-  for (const TreeSeed& t : st.seeds) winners.trees.looks.push_back({t.id, {t.tone, t.shade}});
-  winners.trees.sort();
   const Vec2 toward = light_in_picture(light, camera);
-  st.tree_records = tree_records(st.seeds, depth01, brush_counts(brushes), c.stroke_colors, c.trees,
-                                 c.base.haze(), c.seed, toward);
-  st.trees = paint_trees(st.tree_records, brushes, g.width, g.height);
+  auto trees = [&] {
+    st.seeds = seeded_trees(seeds, winners.trees, g, cuts, depth01, c.trees);
+    winners.trees.looks.clear();
+    for (const TreeSeed& t : st.seeds) winners.trees.looks.push_back({t.id, {t.tone, t.shade}});
+    winners.trees.sort();
+    st.tree_records = tree_records(st.seeds, depth01, brush_counts(brushes), c.stroke_colors,
+                                   c.trees, c.base.haze(), c.seed, toward);
+    st.trees = paint_trees(st.tree_records, brushes, g.width, g.height);
+  };
   const Image<uint8_t> snow_height = low_cast_height(field, g.elevation, elevation, c);
   const Image<uint8_t>* snow_cast = snow_height.empty() ? nullptr : &snow_height;
   auto cliffs = [&](Class k) {
@@ -227,8 +233,9 @@ Strokes seeded_layers(const GBuffer& g, const FallField& field, const Image<Clas
     won = std::move(painted);
     return cliff_layer(k, std::move(set), b, g, classes);
   };
-  tbb::parallel_invoke([&] { st.rock = cliffs(Class::rock); },
-                       [&] { st.snow = cliffs(Class::snow); });
+  // Each writes its own layer and its own winners: side by side, as in stroke_layers.
+  tbb::parallel_invoke(
+      trees, [&] { st.rock = cliffs(Class::rock); }, [&] { st.snow = cliffs(Class::snow); });
   StrokeSet water =
       seeded_water(seeds, winners.water, g, water_tones(g, classes, sky), c.water, c.seed);
   winners.water = ids(water.strokes);

@@ -16,8 +16,8 @@ namespace {
 double weight(const std::string& n) {
   static const std::map<std::string, double> w = {
       {"dem", .06},     {"classes", .01},   {"surface", .03}, {"bvh", .02},       {"light", .01},
-      {"gbuffer", .23}, {"smoothing", .03}, {"base", .04},    {"fall_lines", .2}, {"trees", .09},
-      {"strokes", .16}, {"water", .01},     {"compose", .03}, {"write", .08}};
+      {"gbuffer", .23}, {"smoothing", .03}, {"base", .04},    {"fall_lines", .2}, {"strokes", .25},
+      {"water", .01},   {"compose", .03},   {"write", .08}};
   auto it = w.find(n);
   return it == w.end() ? 0.0 : it->second;
 }

@@ -44,12 +44,17 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
       seeds.push_back(t);
       const float ry = tree_footprint_ry(o, r, g.facing[p]);
       const int ri = int(std::ceil(r)), rj = int(std::ceil(ry));
-      for (int dy = -rj; dy <= rj; ++dy)
-        for (int dx = -ri; dx <= ri; ++dx) {
-          if (float(dx * dx) / (r * r) + float(dy * dy) / (ry * ry) > 1) continue;
-          int xx = x + dx, yy = y + dy;
-          if (xx >= 0 && yy >= 0 && xx < W && yy < H) used(xx, yy) = 1;
-        }
+      for (int dy = -rj; dy <= rj; ++dy) {
+        const int yy = y + dy;
+        if (yy < 0 || yy >= H) continue;
+        // The footprint's row is the run |dx| <= m, since the test grows with |dx|: marked as
+        // one run, with the same test at each |dx| as pixel by pixel.
+        const float fy = float(dy * dy) / (ry * ry);
+        int m = -1;
+        while (m < ri && !(float((m + 1) * (m + 1)) / (r * r) + fy > 1)) ++m;
+        const int xa = std::max(0, x - m), xb = std::min(W - 1, x + m);
+        if (m >= 0 && xa <= xb) std::fill_n(&used(xa, yy), xb - xa + 1, uint8_t(1));
+      }
       len += size_t(tree_stride(o, s, g.facing[p]));
     }
   }
