@@ -129,12 +129,10 @@ void BM_PaintTrees(benchmark::State& state) {
   Forest& f = forest();
   const auto seeds = tree_seeds(f.lines, p.g, p.g.classes, f.tones.tone, f.depth01, f.c.trees);
   const Brushes brushes = load_style_brushes(f.c);
-  std::array<size_t, kClassCount> counts{};
-  for (size_t k = 0; k < kClassCount; ++k) counts[k] = brushes[k].size();
   const Vec2 toward_light = light_in_picture(p.light, p.camera);
   for (auto _ : state) {
-    auto records = tree_records(seeds, f.depth01, counts, f.c.stroke_colors, f.c.trees,
-                                f.c.base.haze(), f.c.seed, toward_light);
+    auto records = tree_records(seeds, f.depth01, brush_counts(brushes), f.c.stroke_colors,
+                                f.c.trees, f.c.base.haze(), f.c.seed, toward_light);
     Image<Rgba8> layer = paint_trees(records, brushes, p.g.width, p.g.height);
     benchmark::DoNotOptimize(layer.data());
   }

@@ -29,13 +29,13 @@ Brushes load_style_brushes(const Config& c) {
   return b;
 }
 
-namespace {
-
 std::array<size_t, kClassCount> brush_counts(const Brushes& b) {
   std::array<size_t, kClassCount> n{};
   for (size_t k = 0; k < n.size(); ++k) n[k] = b[k].size();
   return n;
 }
+
+namespace {
 
 // The exact base over the sky, unquantised where the sky is a gradient (a sky image is 8-bit
 // already): the bottom of the 16-bit painting.

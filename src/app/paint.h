@@ -33,6 +33,8 @@ inline int or_auto(int value, int automatic) {
 using Brushes = std::array<std::vector<Brush>, kClassCount>;
 // The style's brush images per class (an InputError naming a file that does not load).
 Brushes load_style_brushes(const Config& c);
+// How many brushes each class has (tree_records picks among them).
+std::array<size_t, kClassCount> brush_counts(const Brushes& b);
 
 // Base colours with their shore lines (issue "Coasts and islands") and silhouettes (paper
 // §4.2, principle 4); `exact` also keeps them unquantised, for the 16-bit painting.
