@@ -13,6 +13,9 @@
 //   snow_shade_b      mean CIELAB b* of snow pixels in shade in final.png (bluish: below 0)
 //   grass_hard_edges  share of grass pixels in base.png with a grass 4-neighbour of the same
 //                     light/shade set more than dE76 3 away: the steps of posterised tones
+//                     (shrub_hard_edges: the same for the desert's shrub, also strokeless);
+//                     pixels within 2 px of water are left out: the shore line drawn there is
+//                     a line, not a tone step
 //   texture.CLASS     high-pass L* std (pixel minus its 7x7 mean) over the class's pixels in
 //                     final.png, divided by the same in base.png laid over sky.png, as the
 //                     final is painted (read alone, base.png's transparent sky is black, and
@@ -198,8 +201,9 @@ int main(int argc, char** argv) {
       "{\"frame_fill\": %.3f, \"horizon_delta_e\": %.2f, \"far_near_contrast\": %.3f, "
       "\"terrain_share\": %.3f",
       frame_fill, nde ? de / nde : 0.0, contrast, double(ds.size()) / (double(w) * h));
-  const char* names[] = {"none", "water", "snow", "rock", "evergreen", "deciduous", "grass"};
-  for (int k = 1; k < 7; ++k) {
+  const char* names[] = {"none",      "water",     "snow",  "rock",
+                         "evergreen", "deciduous", "grass", "shrub"};
+  for (int k = 1; k < 8; ++k) {
     std::vector<uint8_t> mask(size_t(w) * h, 0);
     int64_t n = 0;
     for (int y = 0; y < h; ++y)
@@ -219,25 +223,35 @@ int main(int argc, char** argv) {
         ++b_n;
       }
   if (b_n >= 100) std::printf(", \"snow_shade_b\": %.2f", b_sum / double(b_n));
-  // Posterised grass: steps between neighbours of one class and light/shade set.
-  int64_t g_n = 0, g_hard = 0;
-  auto grass = [&](int x, int y) {
-    return terrain(x, y) && int(std::lround(cls.at(x, y) * 255)) == 6;
-  };
-  for (int y = 0; y + 1 < h; ++y)
-    for (int x = 0; x + 1 < w; ++x) {
-      if (!grass(x, y)) continue;
-      ++g_n;
-      const auto a = lab(base.at(x, y, 0), base.at(x, y, 1), base.at(x, y, 2));
-      bool hard = false;
-      for (auto [xx, yy] : {std::pair{x + 1, y}, std::pair{x, y + 1}}) {
-        if (!grass(xx, yy) || (shade.at(x, y) < 0.5f) != (shade.at(xx, yy) < 0.5f)) continue;
-        const auto b = lab(base.at(xx, yy, 0), base.at(xx, yy, 1), base.at(xx, yy, 2));
-        hard |= std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]) > 3;
+  // Posterised grass (and shrub): steps between neighbours of one class and light/shade set.
+  for (int k : {6, 7}) {
+    int64_t g_n = 0, g_hard = 0;
+    auto code = [&](int x, int y) { return int(std::lround(cls.at(x, y) * 255)); };
+    auto shore = [&](int x, int y) {
+      for (int dy = -2; dy <= 2; ++dy)
+        for (int dx = -2; dx <= 2; ++dx) {
+          const int xx = std::clamp(x + dx, 0, w - 1), yy = std::clamp(y + dy, 0, h - 1);
+          if (terrain(xx, yy) && code(xx, yy) == 1) return true;
+        }
+      return false;
+    };
+    auto open = [&](int x, int y) { return terrain(x, y) && code(x, y) == k && !shore(x, y); };
+    for (int y = 0; y + 1 < h; ++y)
+      for (int x = 0; x + 1 < w; ++x) {
+        if (!open(x, y)) continue;
+        ++g_n;
+        const auto a = lab(base.at(x, y, 0), base.at(x, y, 1), base.at(x, y, 2));
+        bool hard = false;
+        for (auto [xx, yy] : {std::pair{x + 1, y}, std::pair{x, y + 1}}) {
+          if (!open(xx, yy) || (shade.at(x, y) < 0.5f) != (shade.at(xx, yy) < 0.5f)) continue;
+          const auto b = lab(base.at(xx, yy, 0), base.at(xx, yy, 1), base.at(xx, yy, 2));
+          hard |= std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]) > 3;
+        }
+        g_hard += hard;
       }
-      g_hard += hard;
-    }
-  if (g_n >= 1000) std::printf(", \"grass_hard_edges\": %.4f", double(g_hard) / double(g_n));
+    if (g_n >= 1000)
+      std::printf(", \"%s_hard_edges\": %.4f", names[k], double(g_hard) / double(g_n));
+  }
   std::printf("}\n");
   return 0;
 }

@@ -36,7 +36,7 @@ void apply_codes(Config& c, const toml::table& t, const Origin& o) {
           fmt::format("{}: key '{}': expected a whole-number land-cover code", at.where(), key));
     auto s = v.as_string();
     std::optional<Class> cls = s ? class_from_name(s->get()) : std::nullopt;
-    if (!cls) bad(at, key, "a class name (water, snow, rock, evergreen, deciduous, grass)", v);
+    if (!cls) bad(at, key, "a class name (" + class_name_list() + ")", v);
     codes[int(code)] = *cls;
   }
   c.landcover.codes = codes;
@@ -204,7 +204,7 @@ std::vector<KeyDoc> documented_keys() {
   for (const Param& p : reg.all())
     out.push_back({p.key, p.type, p.unit, p.get(), p.section, p.meaning});
   out.push_back({"landcover.codes.<code>", "class name", "", "NLCD table", "4.1",
-                 "land-cover code -> class (water, snow, rock, evergreen, deciduous, grass)"});
+                 "land-cover code -> class (" + class_name_list() + ")"});
   return out;
 }
 

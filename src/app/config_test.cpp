@@ -79,6 +79,28 @@ TEST(Config, StyleStartsFromAnother) {
   EXPECT_EQ(c.base.silhouette.mode, SilhouetteMode::line);
 }
 
+// Desert scrub is dry ground (NLCD 52 is its own class, not grass): in both shipped styles,
+// its colours are warm (red over green; far in shade every class goes to the haze's blue), and
+// its lit tones are warmer than grass's, so a shrubland never paints as a meadow.
+TEST(Config, ShippedStylesPaintShrubAsDryGround) {
+  for (const char* style : {"berann", "niehues"}) {
+    Config c;
+    apply_file(c, resolve_style(style));
+    const Palette& shrub = c.base.colors[size_t(Class::shrub)];
+    const Palette& grass = c.base.colors[size_t(Class::grass)];
+    for (int shade = 0; shade < 2; ++shade)
+      for (int tone = 0; tone < 3; ++tone)
+        for (int far = 0; far < 2; ++far) {
+          const Rgb s = shrub.c[size_t(shade)][size_t(tone)][size_t(far)];
+          const Rgb g = grass.c[size_t(shade)][size_t(tone)][size_t(far)];
+          if (!(shade && far)) EXPECT_GE(s.r, s.g) << style << " shrub " << to_hex(s);
+          if (!shade) EXPECT_GT(s.r / s.g, g.r / g.g) << style << " " << to_hex(s) << " vs grass";
+        }
+  }
+  EXPECT_EQ(nlcd_table().codes.at(52), Class::shrub);
+  EXPECT_EQ(nlcd_table().codes.at(71), Class::grass);
+}
+
 TEST(Config, SceneDocIsUpToDate) {
   std::ifstream f(std::string(PANOMAP_SOURCE_DIR) + "/docs/scene.md");
   std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());

@@ -19,7 +19,8 @@ LandcoverTable nlcd_table() {
   t.codes[42] = Class::evergreen;
   t.codes[43] = Class::deciduous;  // mixed forest: painted as deciduous (its broadleaf part
                                    // is what sets it apart from pure evergreen stands)
-  for (int c : {52, 71, 81, 82, 90, 95}) t.codes[c] = Class::grass;
+  t.codes[52] = Class::shrub;      // shrub/scrub: the desert's dry open ground, not a meadow
+  for (int c : {71, 81, 82, 90, 95}) t.codes[c] = Class::grass;
   for (int c : {21, 22, 23, 24})
     t.codes[c] = Class::grass;  // developed: open ground at map
                                 // scale, painted as grass
@@ -154,7 +155,8 @@ void declare_keys(Keys& keys, LandcoverTable& o) {
                {"rock", std::optional(Class::rock)},
                {"evergreen", std::optional(Class::evergreen)},
                {"deciduous", std::optional(Class::deciduous)},
-               {"grass", std::optional(Class::grass)}},
+               {"grass", std::optional(Class::grass)},
+               {"shrub", std::optional(Class::shrub)}},
               "4.1", "class for land-cover codes not in landcover.codes (auto = classifier)");
 }
 
