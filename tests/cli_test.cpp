@@ -213,6 +213,33 @@ TEST(Cli, UnknownLandcoverCodesWarnAndPaint) {
   EXPECT_NE(r.err[0].find("77"), std::string::npos) << r.err[0];
 }
 
+// An ESA WorldCover raster: with its legend named, its codes are classes (no warning, tree
+// cover and shrubland where they lie); read as NLCD, the same codes are unknown and said so.
+TEST(Cli, WorldCoverLegendMapsItsCodes) {
+  TiffSpec lc;
+  lc.gt = {-113.24, 0.004, 0, 37.51, 0, -0.004};
+  lc.epsg = 4326;
+  lc.width = lc.height = 100;
+  lc.values.assign(10000, 10.0f);  // tree cover
+  for (int y = 0; y < 100; ++y)
+    for (int x = 50; x < 100; ++x) lc.values[size_t(y * 100 + x)] = 20;  // shrubland
+  const std::string dir = fresh_dir("worldcover"), path = write_tiff("wc.tif", lc);
+  CliRun r = run("render " + kZion + " --landcover " + path +
+                 " --set landcover.legend=worldcover --set classify.cliff_slope_deg=90 --size "
+                 "160x110 --stats " +
+                 dir + "/s.json -o " + dir + "/p.png --quiet");
+  ASSERT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
+  EXPECT_TRUE(r.err.empty()) << r.err[0];
+  const auto j = nlohmann::json::parse(slurp(dir + "/s.json"));
+  EXPECT_GT(j["classes"]["evergreen"].get<double>(), 0.4);
+  EXPECT_GT(j["classes"]["shrub"].get<double>(), 0.4);
+  r = run("render " + kZion + " --landcover " + path + " --size 160x110 -o " + dir +
+          "/q.png --quiet");
+  EXPECT_EQ(r.code, 0);
+  ASSERT_EQ(r.err.size(), 1u);
+  EXPECT_NE(r.err[0].find("landcover.codes"), std::string::npos) << r.err[0];
+}
+
 TEST(Cli, StatsValidateAgainstTheSchema) {
   const std::string dir = fresh_dir("stats");
   CliRun r = run("render " + kZion + " --landcover " + repo_data("zion_nlcd2011.tif") +

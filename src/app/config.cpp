@@ -22,7 +22,9 @@ using registry::Origin;
 using registry::Param;
 using registry::Registry;
 
-void apply_codes(Config& c, const toml::table& t, const Origin& o) {
+// A scene's [landcover.codes]: with a legend named beside it they amend the legend's table;
+// without one they are the whole legend, as for a product panomap does not know.
+void apply_codes(Config& c, const toml::table& t, const Origin& o, bool amend) {
   std::map<int, Class> codes;
   for (auto&& [k, v] : t) {
     Origin at = o;
@@ -39,21 +41,39 @@ void apply_codes(Config& c, const toml::table& t, const Origin& o) {
     if (!cls) bad(at, key, "a class name (" + class_name_list() + ")", v);
     codes[int(code)] = *cls;
   }
-  c.landcover.codes = codes;
+  if (!amend) {
+    c.landcover.codes.clear();
+    c.landcover.legend = Legend::none;
+  }
+  for (auto& [code, cls] : codes) c.landcover.codes[code] = cls;
+}
+
+// landcover.legend: its table replaces the codes (a later landcover.codes amends it).
+void set_legend(Config& c, const Param& p, const toml::node& v, const Origin& o) {
+  p.set(v, o);
+  c.landcover.codes = legend_table(c.landcover.legend).codes;
 }
 
 void walk(Config& c, Registry& reg, const toml::table& t, const std::string& prefix,
           const Origin& o) {
+  // The legend first, whatever the keys' order: the codes beside it amend its table.
+  const toml::node* legend = prefix == "landcover" ? t.get("legend") : nullptr;
+  if (legend) {
+    Origin at = o;
+    at.line = int(legend->source().begin.line);
+    set_legend(c, *reg.find("landcover.legend"), *legend, at);
+  }
   for (auto&& [k, v] : t) {
     const std::string key =
         prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     Origin at = o;
     at.line = int(v.source().begin.line);
     if (key == "base" && prefix.empty()) continue;  // handled by apply_file
+    if (key == "landcover.legend") continue;        // set above
     if (key == "landcover.codes") {
       auto tt = v.as_table();
       if (!tt) bad(at, key, "a table of code = \"class\"", v);
-      apply_codes(c, *tt, at);
+      apply_codes(c, *tt, at, legend != nullptr);
       continue;
     }
     if (const Param* p = reg.find(key)) {
@@ -159,14 +179,13 @@ void apply_set(Config& c, const std::string& a) {
   if (key.rfind("landcover.codes.", 0) == 0) {
     toml::table one;
     one.insert(key.substr(16), v);
-    Config copy = c;
-    apply_codes(copy, one, o);
-    for (auto& [k, cls] : copy.landcover.codes) c.landcover.codes[k] = cls;
+    apply_codes(c, one, o, true);
     return;
   }
   const Param* p = reg.find(key);
   if (!p)
     throw InputError(fmt::format("--set {}: unknown key; see docs/scene.md for the keys", key));
+  if (key == "landcover.legend") return set_legend(c, *p, v, o);
   p->set(v, o);
 }
 
@@ -203,8 +222,9 @@ std::vector<KeyDoc> documented_keys() {
   std::vector<KeyDoc> out;
   for (const Param& p : reg.all())
     out.push_back({p.key, p.type, p.unit, p.get(), p.section, p.meaning});
-  out.push_back({"landcover.codes.<code>", "class name", "", "NLCD table", "4.1",
-                 "land-cover code -> class (" + class_name_list() + ")"});
+  out.push_back({"landcover.codes.<code>", "class name", "", "the legend's", "4.1",
+                 "land-cover code -> class (" + class_name_list() +
+                     "); beside landcover.legend they amend it, alone they are the whole table"});
   return out;
 }
 

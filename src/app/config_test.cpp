@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <set>
+#include <tuple>
 
 #include "gdal_fixtures.h"
 
@@ -93,12 +94,60 @@ TEST(Config, ShippedStylesPaintShrubAsDryGround) {
         for (int far = 0; far < 2; ++far) {
           const Rgb s = shrub.c[size_t(shade)][size_t(tone)][size_t(far)];
           const Rgb g = grass.c[size_t(shade)][size_t(tone)][size_t(far)];
-          if (!(shade && far)) EXPECT_GE(s.r, s.g) << style << " shrub " << to_hex(s);
-          if (!shade) EXPECT_GT(s.r / s.g, g.r / g.g) << style << " " << to_hex(s) << " vs grass";
+          if (!(shade && far)) {
+            EXPECT_GE(s.r, s.g) << style << " shrub " << to_hex(s);
+          }
+          if (!shade) {
+            EXPECT_GT(s.r / s.g, g.r / g.g) << style << " " << to_hex(s) << " vs grass";
+          }
         }
   }
   EXPECT_EQ(nlcd_table().codes.at(52), Class::shrub);
   EXPECT_EQ(nlcd_table().codes.at(71), Class::grass);
+}
+
+// The land-cover products panomap knows, and how a scene's codes combine with them.
+TEST(Config, LandcoverLegends) {
+  Config c = default_config();
+  EXPECT_EQ(c.landcover.legend, Legend::nlcd);
+  apply_set(c, "landcover.legend=worldcover");
+  EXPECT_EQ(c.landcover.codes.at(10), Class::evergreen);
+  EXPECT_EQ(c.landcover.codes.at(20), Class::shrub);
+  EXPECT_EQ(c.landcover.codes.at(60), Class::rock);
+  EXPECT_EQ(c.landcover.codes.at(70), Class::snow);
+  EXPECT_EQ(c.landcover.codes.at(80), Class::water);
+  EXPECT_FALSE(c.landcover.codes.count(42));  // NLCD's codes are gone
+  apply_set(c, "landcover.legend=corine");
+  // The raster's grid codes and the level-3 codes name the same classes.
+  for (auto [grid, level3, cls] : {std::tuple{1, 111, Class::grass},
+                                   {24, 312, Class::evergreen},
+                                   {29, 324, Class::shrub},
+                                   {31, 332, Class::rock},
+                                   {34, 335, Class::snow},
+                                   {44, 523, Class::water}}) {
+    EXPECT_EQ(c.landcover.codes.at(grid), cls) << grid;
+    EXPECT_EQ(c.landcover.codes.at(level3), cls) << level3;
+  }
+  EXPECT_EQ(c.landcover.codes.size(), 88u);
+
+  // Beside a legend, a scene's codes amend it, whatever the keys' order in the file.
+  Config a = default_config();
+  apply_file(a, write_file("wc.toml",
+                           "[landcover.codes]\n30 = \"shrub\"\n[landcover]\nlegend = "
+                           "\"worldcover\"\n"));
+  EXPECT_EQ(a.landcover.codes.at(30), Class::shrub);
+  EXPECT_EQ(a.landcover.codes.at(10), Class::evergreen);
+  // Alone, they are the whole table, as for a product panomap does not know.
+  Config b = default_config();
+  apply_file(b, write_file("own.toml", "[landcover.codes]\n7 = \"rock\"\n"));
+  EXPECT_EQ(b.landcover.codes.size(), 1u);
+  EXPECT_EQ(b.landcover.legend, Legend::none);
+  // --set amends whatever table there is.
+  apply_set(b, "landcover.codes.8=snow");
+  EXPECT_EQ(b.landcover.codes.size(), 2u);
+  const std::string e = error_of([&] { apply_set(b, "landcover.legend=modis"); });
+  EXPECT_NE(e.find("landcover.legend"), std::string::npos) << e;
+  EXPECT_NE(e.find("worldcover"), std::string::npos) << e;
 }
 
 TEST(Config, SceneDocIsUpToDate) {

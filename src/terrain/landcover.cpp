@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <vector>
 
 #include "core/check.h"
 #include "terrain/gdal_util.h"
@@ -10,8 +11,11 @@
 
 namespace panomap {
 
-LandcoverTable nlcd_table() {
+namespace {
+
+LandcoverTable nlcd() {
   LandcoverTable t;
+  t.legend = Legend::nlcd;
   t.codes[11] = Class::water;
   t.codes[12] = Class::snow;
   t.codes[31] = Class::rock;
@@ -25,6 +29,73 @@ LandcoverTable nlcd_table() {
     t.codes[c] = Class::grass;  // developed: open ground at map
                                 // scale, painted as grass
   return t;
+}
+
+// ESA WorldCover (v100, v200). Its one tree class has no leaf type: evergreen, the forest
+// Berann paints (Niehues users split it with landcover.codes or a leaf-type layer of their own).
+LandcoverTable worldcover() {
+  LandcoverTable t;
+  t.legend = Legend::worldcover;
+  t.codes[10] = Class::evergreen;  // tree cover
+  t.codes[20] = Class::shrub;      // shrubland
+  t.codes[30] = Class::grass;      // grassland
+  t.codes[40] = Class::grass;      // cropland
+  t.codes[50] = Class::grass;      // built-up: open ground at map scale, as NLCD's developed
+  t.codes[60] = Class::rock;       // bare / sparse vegetation
+  t.codes[70] = Class::snow;       // snow and ice
+  t.codes[80] = Class::water;      // permanent water bodies
+  t.codes[90] = Class::grass;      // herbaceous wetland
+  t.codes[95] = Class::evergreen;  // mangroves
+  t.codes[100] = Class::grass;     // moss and lichen
+  return t;
+}
+
+// CORINE Land Cover, its 44 level-3 classes: the raster products' grid codes 1-44 and the
+// level-3 codes (111-523) of its vector products, which do not overlap.
+LandcoverTable corine() {
+  LandcoverTable t;
+  t.legend = Legend::corine;
+  // Artificial surfaces are open ground at map scale, as NLCD's developed, and mines are rock.
+  // Orchards and agro-forestry are broadleaf trees, olive groves the dry scrub they look like
+  // from above. Mixed forest is deciduous, as NLCD 43. Moors, heath, maquis, transitional scrub
+  // and sands are shrub; bare rock and scree are rock; wetlands are grass.
+  for (int c : {111, 112, 121, 122, 123, 124, 132, 133, 141, 142, 211, 212, 213,
+                221, 231, 241, 242, 243, 321, 334, 411, 412, 421, 422, 423})
+    t.codes[c] = Class::grass;
+  for (int c : {222, 244, 311, 313}) t.codes[c] = Class::deciduous;
+  t.codes[312] = Class::evergreen;
+  for (int c : {223, 322, 323, 324, 331}) t.codes[c] = Class::shrub;
+  for (int c : {131, 332, 333}) t.codes[c] = Class::rock;
+  t.codes[335] = Class::snow;
+  for (int c : {511, 512, 521, 522, 523}) t.codes[c] = Class::water;
+  // The raster's grid code is the class's place in the level-3 codes' order, 1 to 44.
+  std::vector<int> level3;
+  for (const auto& kv : t.codes) level3.push_back(kv.first);
+  PANOMAP_CHECK_EQ(level3.size(), size_t(44));
+  for (size_t i = 0; i < level3.size(); ++i) t.codes[int(i) + 1] = t.codes.at(level3[i]);
+  return t;
+}
+
+}  // namespace
+
+LandcoverTable legend_table(Legend legend) {
+  switch (legend) {
+    case Legend::nlcd:
+      return nlcd();
+    case Legend::worldcover:
+      return worldcover();
+    case Legend::corine:
+      return corine();
+    case Legend::none:
+      break;
+  }
+  LandcoverTable t;
+  t.legend = Legend::none;
+  return t;
+}
+
+LandcoverTable nlcd_table() {
+  return legend_table(Legend::nlcd);
 }
 
 namespace {
@@ -148,6 +219,14 @@ void extend_landcover(Image<Class>& classes, const Image<CellState>& state, int 
 
 void declare_keys(Keys& keys, LandcoverTable& o) {
   // land cover
+  keys.choice("landcover.legend", o.legend,
+              {{"nlcd", Legend::nlcd},
+               {"worldcover", Legend::worldcover},
+               {"corine", Legend::corine},
+               {"none", Legend::none}},
+              "4.1",
+              "the land cover's product, whose codes map to classes; landcover.codes amend it "
+              "(none: only landcover.codes)");
   keys.choice("landcover.default", o.default_class,
               {{"auto", std::optional<Class>()},
                {"water", std::optional(Class::water)},

@@ -78,10 +78,17 @@ Terrain load_dem(const std::string& path, const DemOptions& options);
 // The same for DEM tiles mosaicked into one (see mosaic() in gdal_util.h).
 Terrain load_dem(const std::vector<std::string>& paths, const DemOptions& options);
 
+// The land-cover products whose legends panomap knows: the USGS NLCD (the paper's, §4.1), ESA
+// WorldCover (global, 10 m) and Copernicus CORINE Land Cover (Europe; its raster grid codes
+// 1-44 and its level-3 codes 111-523 alike); none: only the codes the scene gives.
+enum class Legend { nlcd, worldcover, corine, none };
+
 struct LandcoverTable {
+  Legend legend = Legend::nlcd;        // the product the codes below start from
   std::map<int, Class> codes;          // land-cover code -> class
   std::optional<Class> default_class;  // unknown codes; nullopt = automatic classifier
 };
+LandcoverTable legend_table(Legend legend);
 LandcoverTable nlcd_table();
 
 struct LandcoverResult {
