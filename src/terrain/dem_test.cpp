@@ -305,6 +305,39 @@ TEST(Landcover, SliversTakeTheirNeighboursClasses) {
   EXPECT_EQ(c(29, 0), Class::none);
 }
 
+// A land cover eight times finer than the DEM (WorldCover's 10 m on a 90 m grid): each cell
+// takes the class most of it is. Here one pixel in 64 is water, and it is the pixel under each
+// cell's centre, which nearest neighbour would pick for every cell.
+TEST(Landcover, FinerLandCoverTakesEachCellsMajority) {
+  TiffSpec dem;
+  dem.width = dem.height = 40;
+  dem.gt = {500000, 90, 0, 5200000, 0, -90};
+  dem.values.resize(1600);
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 40; ++x) dem.values[size_t(y * 40 + x)] = float(1000 + 3 * x + 2 * y);
+  const Terrain t = load_dem(write_tiff("coarse_dem.tif", dem), DemOptions{});
+  ASSERT_EQ(t.height.width(), 40);
+  TiffSpec lc;
+  lc.width = lc.height = 320;
+  lc.gt = {500000, 11.25, 0, 5200000, 0, -11.25};
+  lc.values.assign(size_t(320 * 320), 42.0f);
+  for (int y = 4; y < 320; y += 8)
+    for (int x = 4; x < 320; x += 8) lc.values[size_t(y * 320 + x)] = 11;
+  const LandcoverResult r = load_landcover(write_tiff("fine_lc.tif", lc), t, nlcd_table());
+  int64_t water = 0;
+  for (size_t i = 0; i < r.classes.size(); ++i) water += r.classes[i] == Class::water;
+  EXPECT_EQ(water, 0);
+  EXPECT_EQ(r.classes(20, 20), Class::evergreen);
+  // On a grid as fine as the DEM's, each cell keeps its own pixel's class.
+  TiffSpec same = lc;
+  same.width = same.height = 40;
+  same.gt = dem.gt;
+  same.values.assign(1600, 42.0f);
+  same.values[size_t(20 * 40 + 20)] = 11;
+  const LandcoverResult s = load_landcover(write_tiff("same_lc.tif", same), t, nlcd_table());
+  EXPECT_EQ(s.classes(20, 20), Class::water);
+}
+
 TEST(Landcover, NoOverlapIsAnError) {
   Terrain t = load_dem(repo_data("zion_srtm.tif"), DemOptions{});
   TiffSpec far;  // UTM 45N, the other side of the globe

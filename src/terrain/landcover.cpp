@@ -1,8 +1,12 @@
-// Land cover (issue "Foundation"): any categorical raster on any grid and CRS, warped
-// nearest-neighbour onto the DEM grid, codes mapped through a table.
+// Land cover (issue "Foundation"): any categorical raster on any grid and CRS, warped onto the
+// DEM grid (the majority class where it is finer, else nearest neighbour), codes mapped
+// through a legend's table.
 #include <fmt/format.h>
+#include <ogr_spatialref.h>
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "core/check.h"
@@ -100,8 +104,31 @@ LandcoverTable nlcd_table() {
 
 namespace {
 
-// The land cover's codes on the DEM's grid (-1 where it has none): nearest neighbour from any
-// CRS, or, for a DEM with no georeference, a raster of exactly its size.
+// How many of the land cover's pixels span one DEM cell, the fewer of across and down, at the
+// DEM's centre (0 where it cannot be told).
+double pixels_per_cell(GDALDataset* src, const Terrain& terrain) {
+  OGRSpatialReference dem, lc(*src->GetSpatialRef());
+  if (dem.importFromWkt(terrain.georef.crs_wkt.c_str()) != OGRERR_NONE) return 0;
+  dem.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  lc.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  std::unique_ptr<OGRCoordinateTransformation> ct(OGRCreateCoordinateTransformation(&dem, &lc));
+  double sgt[6];
+  if (!ct || src->GetGeoTransform(sgt) != CE_None) return 0;
+  const auto& g = terrain.georef.geotransform;
+  const double cx = g[0] + g[1] * terrain.height.width() / 2.0;
+  const double cy = g[3] + g[5] * terrain.height.height() / 2.0;
+  double x[3] = {cx, cx + g[1], cx}, y[3] = {cy, cy, cy + g[5]};
+  if (!ct->Transform(3, x, y)) return 0;
+  const double across = std::hypot(x[1] - x[0], y[1] - y[0]) / std::hypot(sgt[1], sgt[4]);
+  const double down = std::hypot(x[2] - x[0], y[2] - y[0]) / std::hypot(sgt[2], sgt[5]);
+  return std::min(across, down);
+}
+
+// The land cover's codes on the DEM's grid (-1 where it has none) from any CRS: each cell the
+// class most of its land cover is (GDAL's mode) where the land cover is twice as fine or more,
+// a WorldCover at 10 m on a 90 m DEM, so one stray pixel under a cell's centre does not decide
+// it; nearest neighbour otherwise, where a mode of one to four pixels would break its ties
+// towards the lowest code. For a DEM with no georeference, a raster of exactly its size.
 Image<int32_t> codes_on_grid(GDALDataset* src, const Terrain& terrain, const std::string& path) {
   const int w = terrain.height.width(), h = terrain.height.height();
   Image<int32_t> codes(w, h, -1);
@@ -131,7 +158,7 @@ Image<int32_t> codes_on_grid(GDALDataset* src, const Terrain& terrain, const std
                                      "-ot",
                                      "Int32",
                                      "-r",
-                                     "near",
+                                     pixels_per_cell(src, terrain) >= 2 ? "mode" : "near",
                                      "-dstnodata",
                                      "-1",
                                      "-wo",
