@@ -220,9 +220,10 @@ TEST(Cli, WorldCoverLegendMapsItsCodes) {
   lc.gt = {-113.24, 0.004, 0, 37.51, 0, -0.004};
   lc.epsg = 4326;
   lc.width = lc.height = 100;
-  lc.values.assign(10000, 10.0f);  // tree cover
+  lc.values.assign(10000, 10.0f);  // tree cover, then shrubland and a patch of bare ground
   for (int y = 0; y < 100; ++y)
-    for (int x = 50; x < 100; ++x) lc.values[size_t(y * 100 + x)] = 20;  // shrubland
+    for (int x = 50; x < 100; ++x)
+      lc.values[size_t(y * 100 + x)] = x < 60 && y > 40 && y < 60 ? 60 : 20;
   const std::string dir = fresh_dir("worldcover"), path = write_tiff("wc.tif", lc);
   CliRun r = run("render " + kZion + " --landcover " + path +
                  " --set landcover.legend=worldcover --set classify.cliff_slope_deg=90 --size "
@@ -238,6 +239,8 @@ TEST(Cli, WorldCoverLegendMapsItsCodes) {
   EXPECT_EQ(r.code, 0);
   ASSERT_EQ(r.err.size(), 1u);
   EXPECT_NE(r.err[0].find("landcover.codes"), std::string::npos) << r.err[0];
+  // The warning names the legend whose codes these all are (60 is not a CORINE grid code).
+  EXPECT_NE(r.err[0].find("landcover.legend = \"worldcover\""), std::string::npos) << r.err[0];
 }
 
 TEST(Cli, StatsValidateAgainstTheSchema) {

@@ -54,10 +54,15 @@ Terrain load_terrain(const RenderRequest& rq, Progress& progress) {
         codes += (codes.empty() ? "" : ", ") + std::to_string(code);
         n += cnt;
       }
+      const std::optional<Legend> likely = matching_legend(lc.codes, c.landcover.legend);
       spdlog::warn(
           "{}: {} cells have codes not in landcover.codes ({}); mapped by "
-          "landcover.default",
-          rq.landcover, n, codes);
+          "landcover.default{}",
+          rq.landcover, n, codes,
+          likely ? fmt::format("; all its codes are in the {0} legend: set landcover.legend = "
+                               "\"{0}\"",
+                               legend_name(*likely))
+                 : "");
     }
   }
   classify(t, c.classify);

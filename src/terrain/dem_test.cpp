@@ -338,6 +338,22 @@ TEST(Landcover, FinerLandCoverTakesEachCellsMajority) {
   EXPECT_EQ(s.classes(20, 20), Class::water);
 }
 
+// The legend a land cover's codes point to, when they are not the scene's: only one that has
+// them all, and no guess where two do or none does.
+TEST(Landcover, CodesPointToTheirLegend) {
+  const std::map<int, int64_t> worldcover = {{10, 50}, {20, 30}, {60, 5}, {80, 1}};
+  EXPECT_EQ(matching_legend(worldcover, Legend::nlcd), Legend::worldcover);
+  EXPECT_EQ(matching_legend(worldcover, Legend::worldcover), std::nullopt);
+  const std::map<int, int64_t> corine_grid = {{2, 9}, {18, 40}, {24, 70}, {41, 3}};
+  EXPECT_EQ(matching_legend(corine_grid, Legend::nlcd), Legend::corine);
+  // NLCD 11, 21, 41, 42 are CORINE grid codes too: either could be meant.
+  EXPECT_EQ(matching_legend({{11, 1}, {21, 3}, {41, 4}, {42, 5}}, Legend::worldcover),
+            std::nullopt);
+  EXPECT_EQ(matching_legend({{11, 1}, {21, 3}, {41, 4}, {42, 5}, {52, 2}}, Legend::worldcover),
+            Legend::nlcd);
+  EXPECT_EQ(matching_legend({{7777, 1}}, Legend::nlcd), std::nullopt);
+}
+
 TEST(Landcover, NoOverlapIsAnError) {
   Terrain t = load_dem(repo_data("zion_srtm.tif"), DemOptions{});
   TiffSpec far;  // UTM 45N, the other side of the globe

@@ -102,6 +102,37 @@ LandcoverTable nlcd_table() {
   return legend_table(Legend::nlcd);
 }
 
+const char* legend_name(Legend legend) {
+  switch (legend) {
+    case Legend::nlcd:
+      return "nlcd";
+    case Legend::worldcover:
+      return "worldcover";
+    case Legend::corine:
+      return "corine";
+    case Legend::none:
+      break;
+  }
+  return "none";
+}
+
+std::optional<Legend> matching_legend(const std::map<int, int64_t>& codes, Legend current) {
+  auto has_all = [&](Legend l) {
+    const LandcoverTable t = legend_table(l);
+    for (const auto& kv : codes)
+      if (!t.codes.count(kv.first)) return false;
+    return true;
+  };
+  if (codes.empty() || (current != Legend::none && has_all(current))) return std::nullopt;
+  std::optional<Legend> found;
+  for (Legend l : {Legend::nlcd, Legend::worldcover, Legend::corine}) {
+    if (l == current || !has_all(l)) continue;
+    if (found) return std::nullopt;  // more than one fits: no guess
+    found = l;
+  }
+  return found;
+}
+
 namespace {
 
 // How many of the land cover's pixels span one DEM cell, the fewer of across and down, at the
@@ -198,12 +229,17 @@ LandcoverResult load_landcover(const std::string& path, const Terrain& terrain,
   r.classes = Image<Class>(w, h, Class::none);
   const Image<int32_t> codes = codes_on_grid(src.get(), terrain, path);
   int64_t covered = 0, cells = 0;
+  std::vector<int64_t> small(1024, 0);  // cells of each code below 1024, without a map lookup
   for (size_t i = 0; i < codes.size(); ++i) {
     if (terrain.state[i] == CellState::outside) continue;
     ++cells;
     int c = codes[i];
     if (c < 0) continue;
     ++covered;
+    if (c < int(small.size()))
+      ++small[size_t(c)];
+    else
+      ++r.codes[c];
     auto it = table.codes.find(c);
     if (it != table.codes.end()) {
       r.classes[i] = it->second;
@@ -212,6 +248,8 @@ LandcoverResult load_landcover(const std::string& path, const Terrain& terrain,
       r.classes[i] = table.default_class.value_or(Class::none);
     }
   }
+  for (size_t c = 0; c < small.size(); ++c)
+    if (small[c]) r.codes[int(c)] = small[c];
   r.coverage = cells ? double(covered) / double(cells) : 0;
   if (covered == 0)
     throw InputError(path +

@@ -90,10 +90,16 @@ struct LandcoverTable {
 };
 LandcoverTable legend_table(Legend legend);
 LandcoverTable nlcd_table();
+// The one known legend, other than `current`, that has every code of `codes` (a land cover's
+// codes and cells), when `current` does not: the product the user most likely has.
+std::optional<Legend> matching_legend(const std::map<int, int64_t>& codes, Legend current);
+// How a scene names it: "nlcd", "worldcover", "corine", "none".
+const char* legend_name(Legend legend);
 
 struct LandcoverResult {
   Image<Class> classes;            // Class::none where the land cover has no data
   std::map<int, int64_t> unknown;  // unknown code -> cells, for the warning
+  std::map<int, int64_t> codes;    // every code it has -> cells
   double coverage = 0;             // share of terrain cells the land cover covers
 };
 // Warps a categorical raster nearest-neighbour onto the terrain grid and maps its codes.
