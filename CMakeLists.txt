@@ -125,6 +125,7 @@ target_link_libraries(panomap_seams PRIVATE panomap_lib panomap_warnings)
 # tools/figures.sh runs it over the bundled DEMs.
 add_executable(panomap_figures tools/figures.cpp)
 target_link_libraries(panomap_figures PRIVATE PkgConfig::OIIO panomap_warnings)
+target_include_directories(panomap_figures PRIVATE src)
 
 # Install layout (the Debian package): bin/panomap, share/panomap/{styles,brushes,data},
 # share/doc/panomap.

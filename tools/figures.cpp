@@ -31,6 +31,12 @@
 #include <string>
 #include <vector>
 
+#include "terrain/classes.h"
+
+using panomap::Class;
+using panomap::kClassCount;
+using panomap::kClassNames;
+
 namespace {
 
 struct Plane {
@@ -201,9 +207,7 @@ int main(int argc, char** argv) {
       "{\"frame_fill\": %.3f, \"horizon_delta_e\": %.2f, \"far_near_contrast\": %.3f, "
       "\"terrain_share\": %.3f",
       frame_fill, nde ? de / nde : 0.0, contrast, double(ds.size()) / (double(w) * h));
-  const char* names[] = {"none",      "water",     "snow",  "rock",
-                         "evergreen", "deciduous", "grass", "shrub"};
-  for (int k = 1; k < 8; ++k) {
+  for (int k = 1; k < kClassCount; ++k) {
     std::vector<uint8_t> mask(size_t(w) * h, 0);
     int64_t n = 0;
     for (int y = 0; y < h; ++y)
@@ -212,26 +216,27 @@ int main(int argc, char** argv) {
           mask[size_t(y) * w + x] = 1, ++n;
     if (n < 1000) continue;
     const double tb = highpass_std(Lb, w, h, mask, 7), tf = highpass_std(L, w, h, mask, 7);
-    std::printf(", \"texture_%s\": %.3f", names[k], tb > 0 ? tf / tb : 0.0);
+    std::printf(", \"texture_%s\": %.3f", kClassNames[size_t(k)].data(), tb > 0 ? tf / tb : 0.0);
   }
   double b_sum = 0;
   int64_t b_n = 0;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      if (terrain(x, y) && int(std::lround(cls.at(x, y) * 255)) == 2 && shade.at(x, y) < 0.5f) {
+      if (terrain(x, y) && int(std::lround(cls.at(x, y) * 255)) == int(Class::snow) &&
+          shade.at(x, y) < 0.5f) {
         b_sum += lab(fin.at(x, y, 0), fin.at(x, y, 1), fin.at(x, y, 2))[2];
         ++b_n;
       }
   if (b_n >= 100) std::printf(", \"snow_shade_b\": %.2f", b_sum / double(b_n));
   // Posterised grass (and shrub): steps between neighbours of one class and light/shade set.
-  for (int k : {6, 7}) {
+  for (int k : {int(Class::grass), int(Class::shrub)}) {
     int64_t g_n = 0, g_hard = 0;
     auto code = [&](int x, int y) { return int(std::lround(cls.at(x, y) * 255)); };
     auto shore = [&](int x, int y) {
       for (int dy = -2; dy <= 2; ++dy)
         for (int dx = -2; dx <= 2; ++dx) {
           const int xx = std::clamp(x + dx, 0, w - 1), yy = std::clamp(y + dy, 0, h - 1);
-          if (terrain(xx, yy) && code(xx, yy) == 1) return true;
+          if (terrain(xx, yy) && code(xx, yy) == int(Class::water)) return true;
         }
       return false;
     };
@@ -250,7 +255,8 @@ int main(int argc, char** argv) {
         g_hard += hard;
       }
     if (g_n >= 1000)
-      std::printf(", \"%s_hard_edges\": %.4f", names[k], double(g_hard) / double(g_n));
+      std::printf(", \"%s_hard_edges\": %.4f", kClassNames[size_t(k)].data(),
+                  double(g_hard) / double(g_n));
   }
   std::printf("}\n");
   return 0;

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "core/check.h"
@@ -102,17 +104,17 @@ LandcoverTable nlcd_table() {
   return legend_table(Legend::nlcd);
 }
 
+namespace {
+// How a scene names each legend: the one list for landcover.legend and for messages.
+constexpr std::pair<const char*, Legend> kLegendNames[] = {{"nlcd", Legend::nlcd},
+                                                           {"worldcover", Legend::worldcover},
+                                                           {"corine", Legend::corine},
+                                                           {"none", Legend::none}};
+}  // namespace
+
 const char* legend_name(Legend legend) {
-  switch (legend) {
-    case Legend::nlcd:
-      return "nlcd";
-    case Legend::worldcover:
-      return "worldcover";
-    case Legend::corine:
-      return "corine";
-    case Legend::none:
-      break;
-  }
+  for (const auto& [name, l] : kLegendNames)
+    if (l == legend) return name;
   return "none";
 }
 
@@ -244,12 +246,13 @@ LandcoverResult load_landcover(const std::string& path, const Terrain& terrain,
     if (it != table.codes.end()) {
       r.classes[i] = it->second;
     } else {
-      r.unknown[c]++;
       r.classes[i] = table.default_class.value_or(Class::none);
     }
   }
   for (size_t c = 0; c < small.size(); ++c)
     if (small[c]) r.codes[int(c)] = small[c];
+  for (const auto& [code, cells_of] : r.codes)
+    if (!table.codes.count(code)) r.unknown[code] = cells_of;
   r.coverage = cells ? double(covered) / double(cells) : 0;
   if (covered == 0)
     throw InputError(path +
@@ -284,24 +287,16 @@ void extend_landcover(Image<Class>& classes, const Image<CellState>& state, int 
 
 void declare_keys(Keys& keys, LandcoverTable& o) {
   // land cover
-  keys.choice("landcover.legend", o.legend,
-              {{"nlcd", Legend::nlcd},
-               {"worldcover", Legend::worldcover},
-               {"corine", Legend::corine},
-               {"none", Legend::none}},
-              "4.1",
+  std::vector<std::pair<std::string, Legend>> legends;
+  for (const auto& [name, l] : kLegendNames) legends.emplace_back(name, l);
+  keys.choice("landcover.legend", o.legend, legends, "4.1",
               "the land cover's product, whose codes map to classes; landcover.codes amend it "
               "(none: only landcover.codes)");
-  keys.choice("landcover.default", o.default_class,
-              {{"auto", std::optional<Class>()},
-               {"water", std::optional(Class::water)},
-               {"snow", std::optional(Class::snow)},
-               {"rock", std::optional(Class::rock)},
-               {"evergreen", std::optional(Class::evergreen)},
-               {"deciduous", std::optional(Class::deciduous)},
-               {"grass", std::optional(Class::grass)},
-               {"shrub", std::optional(Class::shrub)}},
-              "4.1", "class for land-cover codes not in landcover.codes (auto = classifier)");
+  std::vector<std::pair<std::string, std::optional<Class>>> classes = {{"auto", std::nullopt}};
+  for (int k = 1; k < kClassCount; ++k)
+    classes.emplace_back(std::string(kClassNames[size_t(k)]), Class(k));
+  keys.choice("landcover.default", o.default_class, classes, "4.1",
+              "class for land-cover codes not in landcover.codes (auto = classifier)");
 }
 
 }  // namespace panomap
