@@ -47,11 +47,6 @@ if(PANOMAP_SANITIZE)
   target_link_options(panomap_sanitize INTERFACE -fsanitize=address,undefined)
 endif()
 
-file(GLOB PANOMAP_SOURCES CONFIGURE_DEPENDS
-     src/core/*.cpp src/terrain/*.cpp src/view/*.cpp src/render/*.cpp src/shade/*.cpp
-     src/strokes/*.cpp src/labels/*.cpp src/compose/*.cpp src/io/*.cpp src/app/*.cpp)
-list(FILTER PANOMAP_SOURCES EXCLUDE REGEX "_test\\.cpp$|/main\\.cpp$")
-
 include(GNUInstallDirs)
 # The commit goes into `panomap --version`, regenerated at every build.
 add_custom_target(panomap_git_commit
@@ -59,21 +54,60 @@ add_custom_target(panomap_git_commit
           -P ${PROJECT_SOURCE_DIR}/cmake/git_commit.cmake
   BYPRODUCTS ${PROJECT_BINARY_DIR}/gen/git_commit.h)
 
-add_library(panomap_lib STATIC ${PANOMAP_SOURCES})
-add_dependencies(panomap_lib panomap_git_commit)
-target_include_directories(panomap_lib PUBLIC src ${PROJECT_BINARY_DIR}/gen)
+# One library per stage folder of src/, each linking only the folders below it (issue 43). A
+# layer's include path is a folder of links to itself and those below, so an include of a
+# folder above it does not build. Data flows one way: terrain -> view -> render ... -> app.
+function(panomap_layer name)
+  file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
+  list(FILTER srcs EXCLUDE REGEX "_test\\.cpp$|/main\\.cpp$")
+  set(inc ${PROJECT_BINARY_DIR}/layers/${name})
+  file(MAKE_DIRECTORY ${inc})
+  foreach(d ${name} ${ARGN})
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/src/${d} ${inc}/${d} SYMBOLIC)
+  endforeach()
+  add_library(panomap_${name} STATIC ${srcs})
+  target_include_directories(panomap_${name} PUBLIC ${inc})
+  foreach(d ${ARGN})
+    target_link_libraries(panomap_${name} PUBLIC panomap_${d})
+  endforeach()
+  target_link_libraries(panomap_${name} PRIVATE panomap_warnings panomap_sanitize
+                        INTERFACE panomap_sanitize)
+  if(PANOMAP_FUZZ)  # instrument the library too, so the fuzzers see coverage inside it
+    target_compile_options(panomap_${name} PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+  endif()
+endfunction()
+
+panomap_layer(core)
+target_link_libraries(panomap_core PUBLIC TBB::tbb spdlog::spdlog fmt::fmt)
+panomap_layer(terrain core)
+target_link_libraries(panomap_terrain PUBLIC GDAL::GDAL tomlplusplus::tomlplusplus)
+panomap_layer(render core terrain)
+target_link_libraries(panomap_render PUBLIC embree)
+panomap_layer(view core terrain render)
+panomap_layer(compose core render)
+target_link_libraries(panomap_compose PUBLIC PkgConfig::OIIO)
+panomap_layer(shade core terrain render view compose)
+panomap_layer(labels core terrain render view)
+target_link_libraries(panomap_labels PUBLIC PkgConfig::PANGOCAIRO)
+panomap_layer(strokes core terrain render view shade)
+panomap_layer(io core terrain render view shade compose labels strokes)
+target_link_libraries(panomap_io PUBLIC PkgConfig::OIIO PkgConfig::PANGOCAIRO
+                      nlohmann_json::nlohmann_json)
+panomap_layer(app core terrain render view shade compose labels strokes io)
+add_dependencies(panomap_app panomap_git_commit)
+target_include_directories(panomap_app PRIVATE ${PROJECT_BINARY_DIR}/gen)
+target_link_libraries(panomap_app PUBLIC CLI11::CLI11)
 # Styles and brushes: share/panomap under the install prefix, found relative to the binary;
 # from a build folder, the source tree.
-target_compile_definitions(panomap_lib PUBLIC PANOMAP_VERSION="${PROJECT_VERSION}"
+target_compile_definitions(panomap_app PUBLIC PANOMAP_VERSION="${PROJECT_VERSION}"
                            PANOMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            PANOMAP_INSTALL_BINDIR="${CMAKE_INSTALL_BINDIR}"
                            PANOMAP_INSTALL_DATADIR="${CMAKE_INSTALL_DATADIR}/panomap")
-target_link_libraries(panomap_lib PUBLIC GDAL::GDAL embree TBB::tbb PkgConfig::OIIO
-                      PkgConfig::PANGOCAIRO
-                      tomlplusplus::tomlplusplus CLI11::CLI11 spdlog::spdlog
-                      nlohmann_json::nlohmann_json
-                      PRIVATE panomap_warnings panomap_sanitize)
-target_link_libraries(panomap_lib INTERFACE panomap_sanitize)
+
+# Everything, for the tests, benchmarks and tools, which may look at any layer.
+add_library(panomap_lib INTERFACE)
+target_link_libraries(panomap_lib INTERFACE panomap_app)
+target_include_directories(panomap_lib INTERFACE src)
 
 add_executable(panomap src/app/main.cpp)
 target_link_libraries(panomap PRIVATE panomap_lib panomap_warnings)
@@ -103,8 +137,6 @@ if(PANOMAP_BENCH)
 endif()
 
 if(PANOMAP_FUZZ)
-  # Instrument the library too, so the fuzzers see coverage inside it.
-  target_compile_options(panomap_lib PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
   foreach(f fuzz_config fuzz_dem)
     add_executable(${f} tests/fuzz/${f}.cpp)
     target_compile_options(${f} PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -14,6 +14,7 @@ namespace {
 panomap::RenderRequest request(int width, int height, int dem_max) {
   spdlog::set_level(spdlog::level::warn);
   panomap::RenderRequest rq;
+  rq.config = panomap::default_config();
   rq.dem = {panomap::bench::rainier_resampled(1889, 1880)};
   rq.config.width = width;
   rq.config.height = height;

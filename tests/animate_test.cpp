@@ -96,9 +96,19 @@ TEST(Animate, VideoIsAnMp4AndNothingHalfWrittenIsLeft) {
   const CliRun r = run("animate " + kRainier + " --size 161x91 --quiet --path " + path + " -o " +
                        dir + "/f --video " + dir + "/fly.mp4");
   ASSERT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
-  const std::string v = slurp(dir + "/fly.mp4");
-  ASSERT_GT(v.size(), 100u);
-  EXPECT_EQ(v.substr(4, 4), "ftyp") << "an MP4 (odd sizes are padded for H.264)";
+  // H.264 in an MP4, every frame of the path (0, 0.25 and 0.5 s at 4 fps), the odd size
+  // padded to an even one, at 4 frames a second.
+  const std::string probe = dir + "/probe.txt";
+  ASSERT_EQ(std::system(("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                         "stream=codec_name,width,height,nb_read_frames,avg_frame_rate -of "
+                         "default=noprint_wrappers=1 " +
+                         dir + "/fly.mp4 > " + probe)
+                            .c_str()),
+            0);
+  const std::string p = slurp(probe);
+  for (const char* want :
+       {"codec_name=h264", "width=162", "height=92", "nb_read_frames=3", "avg_frame_rate=4/1"})
+    EXPECT_NE(p.find(want), std::string::npos) << want << " in " << p;
   for (const auto& e : fs::directory_iterator(dir))
     EXPECT_NE(e.path().filename().string()[0], '.') << e.path();
 }

@@ -32,19 +32,46 @@ TEST(Cli, HelpAndVersionExitZero) {
   EXPECT_EQ(run("info --help").code, 0);
 }
 
+// --version and --help read no data files, and a missing data folder is one line and exit 1,
+// never an exception out of main (issue 43).
+TEST(Cli, VersionAndHelpNeedNoDataFolder) {
+  const std::string nowhere = "env PANOMAP_DATA_DIR=" + fresh_dir("no_data") + " " + PANOMAP_BINARY;
+  EXPECT_EQ(run_binary(nowhere, "--version").code, 0);
+  EXPECT_EQ(run_binary(nowhere, "render --help").code, 0);
+  const CliRun r = run_binary(nowhere, "render " + kZion + kSmall + " -o " + temp_dir() + "/x.png");
+  EXPECT_EQ(r.code, 1);
+  ASSERT_EQ(r.err.size(), 1u);
+  EXPECT_NE(r.err[0].find("PANOMAP_DATA_DIR"), std::string::npos) << r.err[0];
+  EXPECT_EQ(r.err[0].find("terminate"), std::string::npos) << r.err[0];
+}
+
 TEST(Cli, FlatDemPaintsAndRotatedGeotransformIsWarped) {
   TiffSpec flat;  // the smallest DEM the CLI paints: 16 x 16
   flat.width = flat.height = 16;
   flat.values.assign(256, 1500.0f);
   const std::string dir = fresh_dir("flat");
   CliRun r = run("render " + write_tiff("flat.tif", flat) + kSmall + " -o " + dir + "/flat.png");
-  EXPECT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
-  EXPECT_TRUE(fs::exists(dir + "/flat.png"));
+  ASSERT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
+  const Image<Rgba8> f = read_rgba(dir + "/flat.png");
+  int64_t lit = 0;  // the flat plain fills the lower part of the picture
+  for (int x = 0; x < f.width(); ++x) lit += f(x, f.height() - 2).a == 255;
+  EXPECT_EQ(lit, f.width());
+  // A grid rotated by atan(8 / 25) = 17.7 degrees, cells of 26.25 m: warped north up onto
+  // square cells of that size; the rotated square's corners leave 1 - 900 / 37.7^2 = 37 % of
+  // the bounding grid outside the data, as frame.
   TiffSpec rot;
   rot.width = rot.height = 30;
   rot.gt = {500000, 25, 8, 5200000, 8, -25};
-  CliRun rr = run("render " + write_tiff("rot.tif", rot) + kSmall + " -o " + dir + "/rot.png");
-  EXPECT_EQ(rr.code, 0) << (rr.err.empty() ? "" : rr.err[0]);
+  CliRun rr = run("render " + write_tiff("rot.tif", rot) + kSmall + " --stats " + dir +
+                  "/rot.json -o " + dir + "/rot.png");
+  ASSERT_EQ(rr.code, 0) << (rr.err.empty() ? "" : rr.err[0]);
+  const nlohmann::json in = nlohmann::json::parse(slurp(dir + "/rot.json"))["input"];
+  EXPECT_NEAR(in["metres_per_pixel"].get<double>(), std::hypot(25.0, 8.0), 0.1);
+  EXPECT_NEAR(in["grid_width"].get<int>(), 38, 1);
+  EXPECT_EQ(in["grid_width"], in["grid_height"]);
+  EXPECT_NEAR(in["nodata"]["frame"].get<double>(), 1 - 900 / (37.7 * 37.7), 0.03);
+  EXPECT_DOUBLE_EQ(in["elevation_min_m"].get<double>(), 100);  // the ramp 100 + 3x + 2y
+  EXPECT_DOUBLE_EQ(in["elevation_max_m"].get<double>(), 245);
 }
 
 // Zion cut into two tiles paints byte for byte like Zion in one file.
@@ -271,8 +298,9 @@ TEST(Cli, IdenticalForOneAndTwoThreads) {
 
 TEST(Cli, LayerFilesCompositeToFinal) {
   const std::string dir = fresh_dir("layers");
-  CliRun r = run("render " + repo_data("mt_rainier_srtm3.tif") +
-                 " --size 400x270 --quiet --layers " + dir + " -o " + dir + "/out.png");
+  CliRun r =
+      run("render " + repo_data("mt_rainier_srtm3.tif") + " --size 400x270 --quiet --layers " +
+          dir + " --stats " + dir + "/s.json -o " + dir + "/out.png");
   ASSERT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
   std::vector<Image<Rgba8>> layers;
   for (const char* n : {"sky", "base", "water", "rock", "snow", "trees"})
@@ -286,16 +314,46 @@ TEST(Cli, LayerFilesCompositeToFinal) {
     worst = std::max({worst, std::abs(mine[i].r - fin[i].r), std::abs(mine[i].g - fin[i].g),
                       std::abs(mine[i].b - fin[i].b)});
   EXPECT_LE(worst, 1);
-  for (const char* n : {"luminance.png", "normal.png", "gradient.tif", "depth.tif", "class.tif",
-                        "shade.png", "tone.png", "fall_lines.png", "fall_lines_id.tif",
-                        "facing.tif", "tree_seeds.csv", "gbuffer.exr"})
-    EXPECT_TRUE(fs::exists(dir + "/" + n)) << n;
-  EXPECT_EQ(slurp(dir + "/tree_seeds.csv").rfind("x,y,distance,facing,class,size\n", 0), 0u);
+  // Each channel file is the picture's size and holds what its name says.
+  auto spec_of = [&](const std::string& n) {
+    auto in = OIIO::ImageInput::open(dir + "/" + n);
+    EXPECT_TRUE(in) << n;
+    return in ? in->spec() : OIIO::ImageSpec();
+  };
+  for (const char* n :
+       {"luminance.png", "normal.png", "gradient.tif", "depth.tif", "class.tif", "shade.png",
+        "tone.png", "fall_lines.png", "fall_lines_id.tif", "facing.tif", "gbuffer.exr"}) {
+    const OIIO::ImageSpec sp = spec_of(n);
+    EXPECT_EQ(sp.width, 400) << n;
+    EXPECT_EQ(sp.height, 270) << n;
+  }
+  EXPECT_EQ(spec_of("gradient.tif").nchannels, 2);
+  EXPECT_EQ(spec_of("normal.png").nchannels, 3);
+  const OIIO::ImageSpec exr = spec_of("gbuffer.exr");
+  for (const char* ch : {"Y", "N.X", "gradient.X", "gradient.Y", "Z", "elevation", "class"})
+    EXPECT_GE(exr.channelindex(ch), 0) << ch;
+  // The classes are codes of the report's class_codes, sky included; the tones are 0, 1, 2.
+  const nlohmann::json st = nlohmann::json::parse(slurp(dir + "/s.json"));
+  std::set<int> codes, seen;
+  for (const auto& [name, code] : st["class_codes"].items()) codes.insert(code.get<int>());
+  {
+    auto in = OIIO::ImageInput::open(dir + "/class.tif");
+    std::vector<uint8_t> px(size_t(400 * 270));
+    ASSERT_TRUE(in->read_image(0, 0, 0, 1, OIIO::TypeDesc::UINT8, px.data()));
+    for (uint8_t v : px) seen.insert(v);
+  }
+  for (int v : seen) EXPECT_TRUE(codes.count(v)) << "class code " << v;
+  EXPECT_GE(seen.size(), 3u) << "sky, forest and snow at least";
+  // One row per tree, as many as the report counts.
+  const std::string csv = slurp(dir + "/tree_seeds.csv");
+  EXPECT_EQ(csv.rfind("x,y,distance,facing,class,size\n", 0), 0u);
+  EXPECT_EQ(int64_t(std::count(csv.begin(), csv.end(), '\n')) - 1,
+            st["trees"]["count"].get<int64_t>());
   // Every file --layers writes is one the clash check knows of.
   const auto& names = layer_file_names();
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string n = e.path().filename().string();
-    if (n == "out.png") continue;
+    if (n == "out.png" || n == "s.json") continue;
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
   }
 }
@@ -389,17 +447,31 @@ TEST(Cli, CropPreviewAndMemoryGuard) {
   EXPECT_FALSE(fs::exists(dir + "/m.png"));
 }
 
-// Too big for memory untiled, but not in tiles: painted in tiles, automatically (issue 18).
-TEST(Cli, TooBigForMemoryPaintsInTiles) {
-  const std::string dir = fresh_dir("auto_tiles");
-  CliRun r = run("render " + kZion + " --size 2600x1800 --max-memory 0.4 --quiet --stats " + dir +
-                 "/s.json -o " + dir + "/t.png");
-  ASSERT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
-  const nlohmann::json stats = nlohmann::json::parse(slurp(dir + "/s.json"));
-  EXPECT_GT(stats["tiles"].size(), 1u);
-  EXPECT_EQ(read_rgba(dir + "/t.png").width(), 2600);
-  // Without the limit the same picture is painted whole.
-  EXPECT_EQ(estimate_memory(0, 2600, 1800) > 0.4e9, true);
+// --max-memory never changes the picture (issue 43): the same command with a limit it fits
+// in paints the same pixels; a limit it does not fit in is refused, naming --max-memory and
+// --tile-size, with nothing written; in tiles it fits.
+TEST(Cli, MaxMemoryOnlyRefuses) {
+  const std::string dir = fresh_dir("max_memory");
+  const std::string in = "render " + kZion + " --size 2600x1800 --quiet";
+  ASSERT_EQ(run(in + " -o " + dir + "/a.png").code, 0);
+  ASSERT_EQ(run(in + " --max-memory 50 -o " + dir + "/b.png").code, 0);
+  const Image<Rgba8> a = read_rgba(dir + "/a.png");
+  EXPECT_TRUE(pixel_difference(a, read_rgba(dir + "/b.png")).same());
+  const CliRun refused = run(in + " --max-memory 0.4 -o " + dir + "/c.png");
+  EXPECT_EQ(refused.code, 2);
+  ASSERT_EQ(refused.err.size(), 1u);
+  EXPECT_NE(refused.err[0].find("--max-memory 0.4"), std::string::npos) << refused.err[0];
+  EXPECT_NE(refused.err[0].find("--tile-size"), std::string::npos) << refused.err[0];
+  EXPECT_FALSE(fs::exists(dir + "/c.png"));
+  const CliRun tiled =
+      run(in + " --max-memory 0.4 --tile-size 512 --stats " + dir + "/s.json -o " + dir + "/d.png");
+  ASSERT_EQ(tiled.code, 0) << (tiled.err.empty() ? "" : tiled.err[0]);
+  EXPECT_GT(nlohmann::json::parse(slurp(dir + "/s.json"))["tiles"].size(), 1u);
+  // In tiles the statistics are the very same (the pre-pass); only a stroke whose occupancy
+  // pass differs across a seam can differ (README: "Tiled and untiled").
+  const PixelDifference d = pixel_difference(a, read_rgba(dir + "/d.png"));
+  EXPECT_LT(d.mean, 0.5) << d.pixels << " pixels differ, by up to " << d.max << " DN";
+  EXPECT_LT(double(d.pixels), 0.05 * double(a.size()));
 }
 
 }  // namespace panomap

@@ -2,6 +2,8 @@
 #pragma once
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -89,6 +91,35 @@ inline std::string huge_header() {
 
 inline const std::string kZion = repo_data("zion_srtm.tif");
 inline const std::string kSmall = " --size 160x110 --quiet";
+
+// How two pictures differ: the pixels where any channel differs, and the largest and mean
+// absolute difference over the RGBA channels (DN). Pictures of two sizes differ everywhere.
+struct PixelDifference {
+  int64_t pixels = 0;
+  int max = 0;
+  double mean = 0;
+  bool same() const { return pixels == 0; }
+};
+inline PixelDifference pixel_difference(const Image<Rgba8>& a, const Image<Rgba8>& b) {
+  PixelDifference d;
+  if (a.width() != b.width() || a.height() != b.height()) {
+    d.pixels = std::max<int64_t>(1, int64_t(a.size()) + int64_t(b.size()));
+    d.max = 255;
+    d.mean = 255;
+    return d;
+  }
+  double sum = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    const int e[4] = {std::abs(a[i].r - b[i].r), std::abs(a[i].g - b[i].g),
+                      std::abs(a[i].b - b[i].b), std::abs(a[i].a - b[i].a)};
+    const int m = std::max(std::max(e[0], e[1]), std::max(e[2], e[3]));
+    d.pixels += m > 0;
+    d.max = std::max(d.max, m);
+    sum += e[0] + e[1] + e[2] + e[3];
+  }
+  d.mean = a.size() ? sum / (4.0 * double(a.size())) : 0;
+  return d;
+}
 
 struct BadCase {
   std::string name;

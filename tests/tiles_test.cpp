@@ -212,6 +212,35 @@ TEST(Plan, BadPlansAndTilesGetOneLine) {
   ASSERT_EQ(r.err.size(), 1u);
   EXPECT_NE(r.err[0].find("tile_0.tif"), std::string::npos) << r.err[0];
   EXPECT_FALSE(fs::exists(dir + "/poster.tif"));
+  // A damaged plan is the user's file: exit 2 and a line naming the file and the field, never
+  // an internal error (issue 43).
+  const nlohmann::json good = nlohmann::json::parse(slurp(dir + "/plan.json"));
+  auto damaged = [&](const std::string& name, auto&& damage) -> std::string {
+    nlohmann::json j = good;
+    damage(j);
+    const std::string p = write_text_file(name + ".json", j.dump());
+    const CliRun d =
+        run("render --plan " + p + " --tile 0 --quiet -o " + dir + "/" + name + ".tif");
+    EXPECT_EQ(d.code, 2) << name;
+    if (d.err.size() != 1u) {
+      ADD_FAILURE() << name << ": " << d.err.size() << " lines";
+      return {};
+    }
+    EXPECT_NE(d.err[0].find(name + ".json"), std::string::npos) << d.err[0];
+    return d.err[0];
+  };
+  EXPECT_NE(damaged("cuts", [](auto& j) { j["stats"]["tone_cuts"].erase(0); }).find("\"stats\""),
+            std::string::npos);
+  EXPECT_NE(damaged("tile0", [](auto& j) { j["tile_size"] = 0; }).find("\"image\""),
+            std::string::npos);
+  EXPECT_NE(damaged("camera", [](auto& j) { j["camera"]["eye"] = "north"; }).find("\"camera\""),
+            std::string::npos);
+  EXPECT_NE(damaged("beyond",
+                    [](auto& j) {
+                      j["beyond"] = {{"width", 4}, {"height", 4}, {"runs", {{9, 0, 3}}}};
+                    })
+                .find("\"beyond\""),
+            std::string::npos);
 }
 
 }  // namespace

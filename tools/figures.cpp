@@ -119,62 +119,68 @@ Plane over(const Plane& top, const Plane& under) {
   return out;
 }
 
-}  // namespace
+// The --layers files the figures read, and which pixels are terrain.
+struct Layers {
+  Plane depth, cls, fin, base, shade, base_on_sky;
+  int w = 0, h = 0;
+  bool terrain(int x, int y) const { return depth.at(x, y) > 0; }
+  int code(int x, int y) const { return int(std::lround(cls.at(x, y) * 255)); }
+};
 
-int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: panomap_figures LAYERS_DIR\n");
-    return 2;
-  }
-  const std::string dir = argv[1];
-  const Plane depth = read(dir + "/depth.tif"), cls = read(dir + "/class.tif");
-  const Plane fin = read(dir + "/final.png"), base = read(dir + "/base.png");
-  const Plane shade = read(dir + "/shade.png");  // 80/255 in shade, 1 in light, 0 sky
-  const Plane base_on_sky = over(base, read(dir + "/sky.png"));
-  const int w = depth.w, h = depth.h;
-  auto terrain = [&](int x, int y) { return depth.at(x, y) > 0; };
-
-  // Frame fill.
-  std::vector<int> top(size_t(w), -1);
-  for (int x = 0; x < w; ++x)
-    for (int y = 0; y < h; ++y)
-      if (terrain(x, y)) {
+// The first terrain row of each column (-1: none).
+std::vector<int> terrain_tops(const Layers& l) {
+  std::vector<int> top(size_t(l.w), -1);
+  for (int x = 0; x < l.w; ++x)
+    for (int y = 0; y < l.h; ++y)
+      if (l.terrain(x, y)) {
         top[size_t(x)] = y;
         break;
       }
+  return top;
+}
+
+// Frame fill: the share of the bottom row and of the side columns below the horizon that is
+// terrain.
+double frame_fill(const Layers& l, const std::vector<int>& top) {
   std::vector<int> tops;
   for (int t : top)
     if (t >= 0) tops.push_back(t);
   std::sort(tops.begin(), tops.end());
-  const int horizon = tops.empty() ? h : tops[tops.size() / 2];
+  const int w = l.w, h = l.h, horizon = tops.empty() ? h : tops[tops.size() / 2];
   int64_t border = 0, filled = 0;
-  for (int x = 0; x < w; ++x) border += 1, filled += terrain(x, h - 1);
+  for (int x = 0; x < w; ++x) border += 1, filled += l.terrain(x, h - 1);
   for (int x : {0, w - 1}) {
     const int from =
         std::min(std::max(horizon, top[size_t(x)] < 0 ? h : top[size_t(x)]), horizon + h / 10);
-    for (int y = from; y < h - 1; ++y) border += 1, filled += terrain(x, y);
+    for (int y = from; y < h - 1; ++y) border += 1, filled += l.terrain(x, y);
   }
-  const double frame_fill = border ? double(filled) / double(border) : 0;
+  return border ? double(filled) / double(border) : 0;
+}
 
-  // Horizon dE.
+// The mean CIELAB difference across the skyline, 3 px apart.
+double horizon_delta_e(const Layers& l, const std::vector<int>& top) {
   double de = 0;
   int nde = 0;
-  for (int x = 0; x < w; ++x) {
+  for (int x = 0; x < l.w; ++x) {
     const int t = top[size_t(x)];
     if (t < 3) continue;
-    const auto a = lab(fin.at(x, t, 0), fin.at(x, t, 1), fin.at(x, t, 2));
-    const auto b = lab(fin.at(x, t - 3, 0), fin.at(x, t - 3, 1), fin.at(x, t - 3, 2));
-    de += std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
-                    (a[2] - b[2]) * (a[2] - b[2]));
+    const auto a = lab(l.fin.at(x, t, 0), l.fin.at(x, t, 1), l.fin.at(x, t, 2));
+    const auto b = lab(l.fin.at(x, t - 3, 0), l.fin.at(x, t - 3, 1), l.fin.at(x, t - 3, 2));
+    de += std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
     ++nde;
   }
+  return nde ? de / nde : 0.0;
+}
 
-  // Far / near contrast.
-  const std::vector<double> L = lightness(fin);
+// The local lightness contrast (9 x 9 standard deviation) of the far 15 % of the terrain's
+// depths against the near 30 %; `terrain` gets the terrain's share of the picture.
+double far_near_contrast(const Layers& l, const std::vector<double>& L, double& terrain) {
+  const int w = l.w, h = l.h;
   std::vector<float> ds;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      if (terrain(x, y)) ds.push_back(depth.at(x, y));
+      if (l.terrain(x, y)) ds.push_back(l.depth.at(x, y));
+  terrain = double(ds.size()) / (double(w) * h);
   std::sort(ds.begin(), ds.end());
   const float near_cut = ds.empty() ? 0 : ds[size_t(0.30 * (ds.size() - 1))];
   const float far_cut = ds.empty() ? 0 : ds[size_t(0.85 * (ds.size() - 1))];
@@ -182,14 +188,14 @@ int main(int argc, char** argv) {
   int64_t nn = 0, nf = 0;
   for (int y = 4; y < h - 4; ++y)
     for (int x = 4; x < w - 4; ++x) {
-      if (!terrain(x, y)) continue;
-      const float d = depth.at(x, y);
+      if (!l.terrain(x, y)) continue;
+      const float d = l.depth.at(x, y);
       if (d > near_cut && d < far_cut) continue;
       double s = 0, s2 = 0;
       int n = 0;
       for (int dy = -4; dy <= 4; ++dy)
         for (int dx = -4; dx <= 4; ++dx)
-          if (terrain(x + dx, y + dy)) {
+          if (l.terrain(x + dx, y + dy)) {
             const double v = L[size_t(y + dy) * w + x + dx];
             s += v, s2 += v * v, ++n;
           }
@@ -199,65 +205,96 @@ int main(int argc, char** argv) {
       else
         cf += sd, ++nf;
     }
-  const double contrast = nn && nf && cn > 0 ? (cf / nf) / (cn / nn) : 0;
+  return nn && nf && cn > 0 ? (cf / nf) / (cn / nn) : 0;
+}
 
-  // Texture per class.
-  const std::vector<double> Lb = lightness(base_on_sky);
-  std::printf(
-      "{\"frame_fill\": %.3f, \"horizon_delta_e\": %.2f, \"far_near_contrast\": %.3f, "
-      "\"terrain_share\": %.3f",
-      frame_fill, nde ? de / nde : 0.0, contrast, double(ds.size()) / (double(w) * h));
+// Texture per class: the painting's high-passed lightness against the base's.
+void print_textures(const Layers& l, const std::vector<double>& L) {
+  const std::vector<double> Lb = lightness(l.base_on_sky);
   for (int k = 1; k < kClassCount; ++k) {
-    std::vector<uint8_t> mask(size_t(w) * h, 0);
+    std::vector<uint8_t> mask(size_t(l.w) * l.h, 0);
     int64_t n = 0;
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x)
-        if (terrain(x, y) && int(std::lround(cls.at(x, y) * 255)) == k)
-          mask[size_t(y) * w + x] = 1, ++n;
+    for (int y = 0; y < l.h; ++y)
+      for (int x = 0; x < l.w; ++x)
+        if (l.terrain(x, y) && l.code(x, y) == k) mask[size_t(y) * l.w + x] = 1, ++n;
     if (n < 1000) continue;
-    const double tb = highpass_std(Lb, w, h, mask, 7), tf = highpass_std(L, w, h, mask, 7);
+    const double tb = highpass_std(Lb, l.w, l.h, mask, 7), tf = highpass_std(L, l.w, l.h, mask, 7);
     std::printf(", \"texture_%s\": %.3f", kClassNames[size_t(k)].data(), tb > 0 ? tf / tb : 0.0);
   }
+}
+
+// The mean b* of snow in shade (bluish: negative).
+void print_snow_shade(const Layers& l) {
   double b_sum = 0;
   int64_t b_n = 0;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      if (terrain(x, y) && int(std::lround(cls.at(x, y) * 255)) == int(Class::snow) &&
-          shade.at(x, y) < 0.5f) {
-        b_sum += lab(fin.at(x, y, 0), fin.at(x, y, 1), fin.at(x, y, 2))[2];
+  for (int y = 0; y < l.h; ++y)
+    for (int x = 0; x < l.w; ++x)
+      if (l.terrain(x, y) && l.code(x, y) == int(Class::snow) && l.shade.at(x, y) < 0.5f) {
+        b_sum += lab(l.fin.at(x, y, 0), l.fin.at(x, y, 1), l.fin.at(x, y, 2))[2];
         ++b_n;
       }
   if (b_n >= 100) std::printf(", \"snow_shade_b\": %.2f", b_sum / double(b_n));
-  // Posterised grass (and shrub): steps between neighbours of one class and light/shade set.
-  for (int k : {int(Class::grass), int(Class::shrub)}) {
-    int64_t g_n = 0, g_hard = 0;
-    auto code = [&](int x, int y) { return int(std::lround(cls.at(x, y) * 255)); };
-    auto shore = [&](int x, int y) {
-      for (int dy = -2; dy <= 2; ++dy)
-        for (int dx = -2; dx <= 2; ++dx) {
-          const int xx = std::clamp(x + dx, 0, w - 1), yy = std::clamp(y + dy, 0, h - 1);
-          if (terrain(xx, yy) && code(xx, yy) == int(Class::water)) return true;
-        }
-      return false;
-    };
-    auto open = [&](int x, int y) { return terrain(x, y) && code(x, y) == k && !shore(x, y); };
-    for (int y = 0; y + 1 < h; ++y)
-      for (int x = 0; x + 1 < w; ++x) {
-        if (!open(x, y)) continue;
-        ++g_n;
-        const auto a = lab(base.at(x, y, 0), base.at(x, y, 1), base.at(x, y, 2));
-        bool hard = false;
-        for (auto [xx, yy] : {std::pair{x + 1, y}, std::pair{x, y + 1}}) {
-          if (!open(xx, yy) || (shade.at(x, y) < 0.5f) != (shade.at(xx, yy) < 0.5f)) continue;
-          const auto b = lab(base.at(xx, yy, 0), base.at(xx, yy, 1), base.at(xx, yy, 2));
-          hard |= std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]) > 3;
-        }
-        g_hard += hard;
+}
+
+// Posterised grass (and shrub): steps between neighbours of one class and light/shade set,
+// away from the shore line.
+void print_hard_edges(const Layers& l, int k) {
+  int64_t g_n = 0, g_hard = 0;
+  auto shore = [&](int x, int y) {
+    for (int dy = -2; dy <= 2; ++dy)
+      for (int dx = -2; dx <= 2; ++dx) {
+        const int xx = std::clamp(x + dx, 0, l.w - 1), yy = std::clamp(y + dy, 0, l.h - 1);
+        if (l.terrain(xx, yy) && l.code(xx, yy) == int(Class::water)) return true;
       }
-    if (g_n >= 1000)
-      std::printf(", \"%s_hard_edges\": %.4f", kClassNames[size_t(k)].data(),
-                  double(g_hard) / double(g_n));
+    return false;
+  };
+  auto open = [&](int x, int y) { return l.terrain(x, y) && l.code(x, y) == k && !shore(x, y); };
+  for (int y = 0; y + 1 < l.h; ++y)
+    for (int x = 0; x + 1 < l.w; ++x) {
+      if (!open(x, y)) continue;
+      ++g_n;
+      const auto a = lab(l.base.at(x, y, 0), l.base.at(x, y, 1), l.base.at(x, y, 2));
+      bool hard = false;
+      for (auto [xx, yy] : {std::pair{x + 1, y}, std::pair{x, y + 1}}) {
+        if (!open(xx, yy) || (l.shade.at(x, y) < 0.5f) != (l.shade.at(xx, yy) < 0.5f)) continue;
+        const auto b = lab(l.base.at(xx, yy, 0), l.base.at(xx, yy, 1), l.base.at(xx, yy, 2));
+        hard |= std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]) > 3;
+      }
+      g_hard += hard;
+    }
+  if (g_n >= 1000)
+    std::printf(", \"%s_hard_edges\": %.4f", kClassNames[size_t(k)].data(),
+                double(g_hard) / double(g_n));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: panomap_figures LAYERS_DIR\n");
+    return 2;
   }
+  const std::string dir = argv[1];
+  Layers l;
+  l.depth = read(dir + "/depth.tif");
+  l.cls = read(dir + "/class.tif");
+  l.fin = read(dir + "/final.png");
+  l.base = read(dir + "/base.png");
+  l.shade = read(dir + "/shade.png");  // 80/255 in shade, 1 in light, 0 sky
+  l.base_on_sky = over(l.base, read(dir + "/sky.png"));
+  l.w = l.depth.w;
+  l.h = l.depth.h;
+  const std::vector<int> top = terrain_tops(l);
+  const std::vector<double> L = lightness(l.fin);
+  double terrain = 0;
+  const double contrast = far_near_contrast(l, L, terrain);
+  std::printf(
+      "{\"frame_fill\": %.3f, \"horizon_delta_e\": %.2f, \"far_near_contrast\": %.3f, "
+      "\"terrain_share\": %.3f",
+      frame_fill(l, top), horizon_delta_e(l, top), contrast, terrain);
+  print_textures(l, L);
+  print_snow_shade(l);
+  for (int k : {int(Class::grass), int(Class::shrub)}) print_hard_edges(l, k);
   std::printf("}\n");
   return 0;
 }

@@ -54,12 +54,12 @@ double smooth(double e, double x) {
   return std::clamp(0.5 + x / e, 0.0, 1.0);
 }
 
-}  // namespace
+// Left-lit volume: lighter on the left, darker on the right and towards the bottom.
+double lit(double u, double v) {
+  return 1.0 - 0.35 * u - 0.15 * v;
+}
 
-int main(int argc, char** argv) {
-  const std::string dir = argc > 1 ? argv[1] : "brushes";
-  // Left-lit volume: lighter on the left, darker on the right and towards the bottom.
-  auto lit = [](double u, double v) { return 1.0 - 0.35 * u - 0.15 * v; };
+void tree_brushes(const std::string& dir) {
   // Berann trees: elongated, fatter at the bottom, rounded top.
   for (int k = 0; k < 3; ++k) {
     double fat = 0.42 + 0.05 * k, lean = (k - 1) * 0.03;
@@ -98,17 +98,22 @@ int main(int argc, char** argv) {
         },
         lit);
   }
-  // Cliff strokes: length along u, width along v. Berann: tapered, streaky, varied. The tone
-  // gives each stroke a core and an edge (issue "Brushwork that reads"): the paint pools along
-  // both edges, darker there, with streaks of drier paint along the core. A rim on both sides
-  // is what one vector path can carry too (its fill and its stroke), so SVG and PDF keep it.
-  auto rimmed = [](std::function<double(double, double)> cover, double rim, double dark,
-                   std::function<double(double, double)> streak) {
-    return [=](double u, double v) {
-      const bool edge = cover(u, v - rim) < 0.5 || cover(u, v + rim) < 0.5;
-      return (edge ? dark : 1.0) * streak(u, v);
-    };
+}
+
+// The tone gives each stroke a core and an edge (issue "Brushwork that reads"): the paint pools
+// along both edges, darker there, with streaks of drier paint along the core. A rim on both
+// sides is what one vector path can carry too (its fill and its stroke), so SVG and PDF keep it.
+std::function<double(double, double)> rimmed(std::function<double(double, double)> cover,
+                                             double rim, double dark,
+                                             std::function<double(double, double)> streak) {
+  return [=](double u, double v) {
+    const bool edge = cover(u, v - rim) < 0.5 || cover(u, v + rim) < 0.5;
+    return (edge ? dark : 1.0) * streak(u, v);
   };
+}
+
+// Cliff strokes: length along u, width along v. Berann: tapered, streaky, varied.
+void cliff_brushes(const std::string& dir) {
   for (int k = 0; k < 3; ++k) {
     auto cover = [=](double u, double v) {
       // Full width over most of the length, tapering at the ends (more on brush 3). The body
@@ -134,7 +139,10 @@ int main(int argc, char** argv) {
     write(dir + "/niehues/cliff_" + std::to_string(k + 1) + ".png", 128, 16, cover,
           rimmed(cover, 0.2, 0.45, [](double, double) { return 1.0; }));
   }
-  // Snow strokes: soft, broad, feathered, with a shaded edge that models the snow.
+}
+
+// Snow strokes: soft, broad, feathered, with a shaded edge that models the snow.
+void snow_brushes(const std::string& dir) {
   for (int k = 0; k < 2; ++k) {
     auto cover = [=](double u, double v) {
       double taper = std::pow(std::sin(kPi * u), 0.3);
@@ -150,5 +158,14 @@ int main(int argc, char** argv) {
     write(dir + "/niehues/snow_" + std::to_string(k + 1) + ".png", 128, 16, cover,
           rimmed(cover, 0.2, 0.6, uneven));
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string dir = argc > 1 ? argv[1] : "brushes";
+  tree_brushes(dir);
+  cliff_brushes(dir);
+  snow_brushes(dir);
   return 0;
 }

@@ -4,26 +4,22 @@
 #include <spawn.h>
 #include <spdlog/spdlog.h>
 #include <sys/wait.h>
-#include <tbb/global_control.h>
-#include <tbb/info.h>
-#include <tbb/parallel_for.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <memory>
 #include <optional>
 
 #include "app/paint.h"
 #include "app/prepare.h"
+#include "app/run.h"
+#include "app/window.h"
 #include "compose/composite.h"
 #include "compose/flicker.h"
 #include "io/image_io.h"
 #include "io/report.h"
-#include "render/render.h"
-#include "shade/boundary_smoothing.h"
 #include "strokes/coherent.h"
 #include "view/path.h"
 
@@ -34,13 +30,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// What every frame shares.
+// What every frame shares: the view built once, and the middle frame's statistics.
 struct Shot {
   const TerrainScene& scene;
   const Surface& surface;
   double cell_m;
+  const Brushes& brushes;
   PictureStats stats;  // of the middle frame
-  Brushes brushes;
   bool coherent;
 };
 
@@ -52,98 +48,36 @@ Config animation_config(Config c) {
   return c;
 }
 
-// A [1 2 1]^2 / 16 filter over the base's terrain (sky left as it is): the base's hard
-// class and tone edges fall on whole pixels, and from frame to frame they would step by a pixel
-// where the terrain moves by a fraction; softened by half a pixel they move with it.
-Image<Rgba8> soften(const Image<Rgba8>& in) {
-  Image<Rgba8> out = in;
-  const int W = in.width(), H = in.height();
-  tbb::parallel_for(1, H - 1, [&](int y) {
-    for (int x = 1; x < W - 1; ++x) {
-      if (in(x, y).a == 0) continue;
-      float acc[4] = {0, 0, 0, 0}, wsum = 0;
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const Rgba8 p = in(x + dx, y + dy);
-          if (p.a == 0) continue;
-          const float w = float((2 - std::abs(dx)) * (2 - std::abs(dy)));
-          acc[0] += w * p.r;
-          acc[1] += w * p.g;
-          acc[2] += w * p.b;
-          acc[3] += w * p.a;
-          wsum += w;
-        }
-      out(x, y) = Rgba8{uint8_t(acc[0] / wsum + 0.5f), uint8_t(acc[1] / wsum + 0.5f),
-                        uint8_t(acc[2] / wsum + 0.5f), in(x, y).a};
-    }
-  });
-  return out;
+ViewScene frame_view(const Shot& shot, const Camera& cam, const Light& light, AmbientCache& ao) {
+  // A frame is never cropped to the terrain: what lies beyond it is the frame's own.
+  return {&shot.scene, shot.surface, cam, light, false, shot.cell_m, shot.brushes, &ao};
 }
 
-// A frame's G-buffer (the AO from the cache), smoothed classes and fall-line field.
-struct FrameBuffers {
-  GBuffer g;
-  Image<Class> classes;
-  FallField field;
-};
-FrameBuffers frame_buffers(const Shot& shot, const Camera& cam, const Light& light, const Config& c,
-                           AmbientCache& ao) {
-  RenderOptions ro = c.render;
-  ro.normal_channel = false;
-  FrameBuffers b;
-  b.g =
-      render(shot.scene, shot.surface, cam, {0, 0, cam.width, cam.height}, light, ro, c.seed, &ao);
-  const int auto_radius = one_cell_px(cam, shot.cell_m);
-  b.classes = smooth_class_boundaries(b.g, or_auto(c.smoothing_radius_px, auto_radius));
-  b.field = fall_field(std::move(b.g.gradient), b.g, b.classes,
-                       or_auto(c.field_smoothing_px, auto_radius));
-  return b;
-}
-
-// One frame: the still's stages on this frame's G-buffer with the shot's statistics, and the
-// strokes from surface seeds (coherent) or from this frame's own fall lines (image space).
-FrameView paint_frame(const Shot& shot, const Camera& cam, const Light& light, const Config& c,
-                      AmbientCache& ao, SeedWinners& winners) {
-  FrameBuffers b = frame_buffers(shot, cam, light, c, ao);
-  GBuffer& g = b.g;
-  const Image<Class>& classes = b.classes;
-  const FallField& field = b.field;
-  const ToneResult tones = tone(g, classes, shot.stats.tone_cuts);
-  const Image<float> depth01 = normalised_distance(g, shot.stats.depth);
-  PaintLayers paint;
-  paint.base = base_layer(g, classes, tones.tone, depth01, c.base, false).base;
-  paint.base = soften(paint.base);
-  // The horizon moves with the camera: this frame's own.
-  paint.sky = sky_layer(g, cam, c.base.sky, horizon_row(skyline(g)), false, {}, nullptr);
-  Strokes st;
-  if (shot.coherent) {
-    const std::vector<SeenSeed> seeds = seen_seeds(shot.surface, cam, g, kSeedsPerPixel, c.seed);
-    st =
-        seeded_layers(g, field, classes, tones, depth01, shot.stats.elevation, shot.stats.tone_cuts,
-                      light, shot.surface, cam, seeds, paint.sky, shot.brushes, c, winners);
-  } else {
-    std::vector<Stroke> water = water_strokes(g, classes, paint.sky, c.water, c.seed).strokes;
-    Progress quiet(true);
-    st = stroke_layers(g, field, classes, tones, depth01, shot.stats.elevation, std::move(water),
-                       light_in_picture(light, cam), c, quiet);
-  }
-  paint.trees = std::move(st.trees);
-  paint.rock = std::move(st.rock.layer);
-  paint.snow = std::move(st.snow.layer);
-  paint.water = std::move(st.water.layer);
-  FrameView f{std::move(paint.sky), std::move(g.distance), cam};
-  std::vector<const Image<Rgba8>*> over;
-  for (Image<Rgba8>* l : paint.in_order())
-    if (l != &paint.sky) over.push_back(l);
-  composite_over(f.picture, over);
-  return f;
+// One frame: the window painting on this frame's camera, with the shot's statistics, its own
+// horizon, a softened base, and the strokes from surface seeds (coherent) or from this
+// frame's own fall lines (image space).
+FrameView paint_frame(const Shot& shot, const Camera& cam, const Light& light,
+                      const OutputConfig& c, AmbientCache& ao, SeedWinners& winners) {
+  WindowRequest rq;
+  rq.window = {0, 0, cam.width, cam.height};
+  rq.placement = shot.coherent ? StrokePlacement::seeded : StrokePlacement::image_space;
+  rq.winners = &winners;
+  rq.soften_base = true;
+  rq.own_horizon = true;  // the horizon moves with the camera
+  rq.stats = &shot.stats;
+  Progress quiet(true);
+  PaintedWindow p = paint_window(frame_view(shot, cam, light, ao), rq, c, quiet);
+  return {compose(p.paint, false), p.g.take_distance(), cam};
 }
 
 // The middle frame's statistics: what every frame's tones, distances and fall lines share.
-PictureStats middle_stats(const Shot& shot, const Camera& cam, const Light& light, const Config& c,
-                          AmbientCache& ao) {
-  const FrameBuffers b = frame_buffers(shot, cam, light, c, ao);
-  return picture_stats(b.g, b.classes, b.field);
+PictureStats middle_stats(const Shot& shot, const Camera& cam, const Light& light,
+                          const OutputConfig& c, AmbientCache& ao) {
+  WindowRequest rq;
+  rq.window = {0, 0, cam.width, cam.height};
+  rq.depth = WindowDepth::statistics;
+  Progress quiet(true);
+  return paint_window(frame_view(shot, cam, light, ao), rq, c, quiet).stats;
 }
 
 std::string find_ffmpeg() {
@@ -191,11 +125,11 @@ void encode_video(const std::string& ffmpeg, const std::string& dir, double fps,
     argv.push_back(nullptr);
     pid_t pid = 0;
     if (posix_spawn(&pid, ffmpeg.c_str(), nullptr, nullptr, argv.data(), environ) != 0)
-      throw std::runtime_error("--video: could not start " + ffmpeg);
+      throw InternalError("--video: could not start " + ffmpeg);
     int status = 0;
     waitpid(pid, &status, 0);
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-      throw std::runtime_error(fmt::format("--video {}: ffmpeg failed (status {})", out, status));
+      throw InternalError(fmt::format("--video {}: ffmpeg failed (status {})", out, status));
   });
 }
 
@@ -220,52 +154,23 @@ void check_request(const AnimateRequest& a, const std::string& ffmpeg) {
                        ": ffmpeg is not on PATH; scripts/install-deps installs it");
   }
   if (!rq.stats_path.empty()) check_output_path(rq.stats_path);
-  // No input is ever overwritten.
-  std::vector<std::string> inputs = rq.dem;
-  if (!rq.landcover.empty()) inputs.push_back(rq.landcover);
-  inputs.push_back(a.path);
-  for (const auto& [flag, out] :
-       {std::pair<std::string, std::string>{"--video", a.video}, {"--stats", rq.stats_path}})
-    for (const std::string& in : inputs)
-      if (!out.empty() && fs::exists(out, ec) && fs::equivalent(out, in, ec))
-        throw InputError(
-            fmt::format("{} {}: that is the input {}, which is never overwritten; "
-                        "choose another output name",
-                        flag, out, in));
+  // No input is ever overwritten, by the same rule as render's.
+  std::vector<NamedPath> inputs{{"the --path file", a.path},
+                                {"the --landcover file", rq.landcover}};
+  for (const std::string& d : rq.dem) inputs.push_back({"the input DEM", d});
+  Run::check_clashes(inputs, {{"--video", a.video}, {"--stats", rq.stats_path}});
 }
 
-}  // namespace
-
-Report animate(const AnimateRequest& a) {
-  const RenderRequest& rq = a.render;
-  std::unique_ptr<tbb::global_control> limit;
-  if (rq.threads > 0)
-    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                  size_t(rq.threads));
-  const CameraPath path = read_camera_path(a.path);  // before anything expensive
-  const std::string ffmpeg = find_ffmpeg();
-  check_request(a, ffmpeg);
-  Progress progress(rq.quiet);
-  const Config c = at_output_size(animation_config(rq.config));
-  Prepared s = prepare(rq, progress);
-  const std::vector<double> times = frame_times(path);
-  // The automatic light is the middle frame's, chosen once.
-  const PathView mid0 = view_at(path, times[times.size() / 2], s.camera, s.light.light);
-  const Light auto_light = choose_light(*s.scene, s.surface, mid0.camera, c.light).light;
-  const PathView mid = view_at(path, times[times.size() / 2], s.camera, auto_light);
-  Shot shot{
-      *s.scene,      s.surface, std::sqrt(s.terrain.dx * s.terrain.dy), {}, load_style_brushes(c),
-      !a.image_space};
-  AmbientCache ao;
+// The frames along the path, each written as it is painted; the report's frame entries.
+Json paint_frames(const AnimateRequest& a, const Shot& shot, const Prepared& s,
+                  const CameraPath& path, const std::vector<double>& times, const Light& light,
+                  const OutputConfig& c, AmbientCache& ao, double& flicker_sum) {
   SeedWinners winners;
-  shot.stats = middle_stats(shot, mid.camera, mid.light, c, ao);
-  progress.stage("middle_frame");
   Json frames = Json::array();
-  double flicker_sum = 0;
   std::optional<FrameView> prev;
   for (size_t k = 0; k < times.size(); ++k) {
     const auto t0 = std::chrono::steady_clock::now();
-    const PathView v = view_at(path, times[k], s.camera, auto_light);
+    const PathView v = view_at(path, times[k], s.camera, light);
     FrameView f = paint_frame(shot, v.camera, v.light, c, ao, winners);
     write_rgba(frame_file(a.frames_dir, k), f.picture, false);
     Json fj = {{"index", int64_t(k)}, {"time_s", times[k]}};
@@ -280,10 +185,40 @@ Report animate(const AnimateRequest& a) {
     }
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     fj["seconds"] = sec;
-    if (!rq.quiet) spdlog::info("frame {:4d}/{}  {:.2f} s", k + 1, times.size(), sec);
+    if (!a.render.quiet) spdlog::info("frame {:4d}/{}  {:.2f} s", k + 1, times.size(), sec);
     frames.push_back(std::move(fj));
     prev = std::move(f);
   }
+  return frames;
+}
+
+}  // namespace
+
+Report animate(const AnimateRequest& a) {
+  const RenderRequest& rq = a.render;
+  Run run(rq.threads, rq.quiet, rq.max_memory_gb);
+  const CameraPath path = read_camera_path(a.path);  // before anything expensive
+  const std::string ffmpeg = find_ffmpeg();
+  check_request(a, ffmpeg);
+  Progress& progress = run.progress();
+  const OutputConfig c = at_output_size(animation_config(rq.config));
+  run.guard_memory(estimate_memory(0, c.width, c.height), "--size or --dem-max");
+  Prepared s = prepare(rq, progress);
+  run.guard_memory(estimate_memory(int64_t(s.terrain.height.size()), c.width, c.height),
+                   "--size or --dem-max");
+  const std::vector<double> times = frame_times(path);
+  // The automatic light is the middle frame's, chosen once.
+  const PathView mid0 = view_at(path, times[times.size() / 2], s.camera, s.light.light);
+  const Light auto_light = choose_light(*s.scene, s.surface, mid0.camera, c.light).light;
+  const PathView mid = view_at(path, times[times.size() / 2], s.camera, auto_light);
+  const Brushes brushes = load_style_brushes(c);
+  Shot shot{*s.scene, s.surface, std::sqrt(s.terrain.dx * s.terrain.dy),
+            brushes,  {},        !a.image_space};
+  AmbientCache ao;
+  shot.stats = middle_stats(shot, mid.camera, mid.light, c, ao);
+  progress.stage("middle_frame");
+  double flicker_sum = 0;
+  Json frames = paint_frames(a, shot, s, path, times, auto_light, c, ao, flicker_sum);
   progress.stage("frames");
   if (!a.video.empty()) {
     encode_video(ffmpeg, a.frames_dir, path.fps, times.size(), a.video);
@@ -300,13 +235,7 @@ Report animate(const AnimateRequest& a) {
   j["frames"] = std::move(frames);
   j["flicker_mean"] = times.size() > 1 ? Json(flicker_sum / double(times.size() - 1)) : Json();
   j["seconds_per_frame"] = per_frame;
-  j["timings_s"] = timing_report(progress.stages(), progress.total());
-  j["peak_rss_mb"] = peak_rss_mb();
-  j["threads"] = int64_t(rq.threads > 0 ? rq.threads : tbb::info::default_concurrency());
-  j["seed"] = int64_t(c.seed);
-  const std::string text = j.dump(2);
-  if (!rq.stats_path.empty()) write_text(rq.stats_path, text + "\n");
-  return {text, {}};
+  return {run.finish(std::move(j), c.seed, rq.stats_path), {}};
 }
 
 }  // namespace panomap

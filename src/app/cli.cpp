@@ -239,10 +239,11 @@ CLI::App* add_render(CLI::App& app, Flags& f, const char* name = "render",
   render->add_option("--color-target", f.color_target,
                      "painting whose colours to transfer (Reinhard)");
   render->add_option("--max-memory", f.max_memory,
-                     "memory limit in GB (default: what is available)");
+                     "refuse a render that would need more than this many GB (default: what is "
+                     "available); never changes the picture");
   render->add_option("--tile-size", f.tile_size,
-                     "paint in tiles of N pixels (default: only when the picture would not fit "
-                     "in memory); .png or .tif");
+                     "paint in tiles of N pixels (default: tiles of 4096 for a picture of more "
+                     "than 64 Mpx); .png or .tif");
   render->add_flag("--preview", f.preview, "a quick 1280x720 painting of the same scene");
   if (!plan)
     render->add_flag("--coherent", f.coherent,
@@ -324,6 +325,102 @@ void run_plan_tile(const Flags& f) {
   render_plan_tile(rq, plan, k);
 }
 
+// Every subcommand and the values its options fill.
+struct Commands {
+  Flags f;
+  CLI::App *render = nullptr, *plan = nullptr, *assemble = nullptr, *animate = nullptr,
+           *info = nullptr, *transfer = nullptr, *keys = nullptr;
+  std::string tiles_dir;
+  AnimateRequest anim;
+  std::string src, tgt, out, space = "lab";
+  bool markdown = false;
+};
+
+void add_assemble(CLI::App& app, Commands& c) {
+  c.assemble =
+      app.add_subcommand("assemble", "join a plan's tiles into the poster (.tif COG or .png)");
+  c.assemble->add_option("PLAN", c.f.plan, "the plan (panomap plan)")->required();
+  c.assemble->add_option("-o,--output", c.f.output, "poster .tif or .png")->required();
+  c.assemble->add_option("--tiles", c.tiles_dir, "folder of tile_K.tif (default: the plan's)");
+  c.assemble->add_option("--dpi", c.f.dpi,
+                         "print resolution written into the file (default: the plan's)");
+}
+
+void add_animate(CLI::App& app, Commands& c) {
+  c.animate = app.add_subcommand(
+      "animate", "a fly-through along a camera path: frames whose strokes stay on the terrain");
+  add_common(c.animate, c.f);
+  c.animate->add_option("--path", c.anim.path, "camera path .toml: fps, [[keyframe]] tables")
+      ->required();
+  c.animate->add_option("-o,--output", c.f.output, "folder for frame_0000.png, ...")->required();
+  c.animate->add_option("--video", c.anim.video, "also encode the frames to this .mp4 (ffmpeg)");
+  c.animate->add_option("--seed", c.f.seed, "seed of every random choice");
+  c.animate->add_option("--stats", c.f.stats,
+                        "write a JSON report: frames with their flicker, flicker_mean");
+  c.animate->add_flag("--image-space", c.anim.image_space,
+                      "paint each frame as a still (strokes placed in the image), to compare");
+}
+
+void add_commands(CLI::App& app, Commands& c) {
+  c.render = add_render(app, c.f);
+  c.plan = add_render(app, c.f, "plan",
+                      "write a poster's shared pre-pass and tiles to -o PLAN.json, for "
+                      "render --plan on any machine");
+  add_assemble(app, c);
+  add_animate(app, c);
+  c.info = app.add_subcommand("info", "describe a DEM and the view render would choose");
+  add_common(c.info, c.f);
+  c.transfer = app.add_subcommand("transfer", "colour transfer (Reinhard et al. 2001)");
+  c.transfer->add_option("SOURCE", c.src, "image to recolour")->required();
+  c.transfer->add_option("TARGET", c.tgt, "image whose colour statistics to take")->required();
+  c.transfer->add_option("-o,--output", c.out, "output image")->required();
+  c.transfer->add_option("--space", c.space, "lab (Reinhard) or rgb (the paper)");
+  c.keys = app.add_subcommand("keys", "list every scene and style key");
+  c.keys->add_flag("--markdown", c.markdown, "as the docs/scene.md table");
+}
+
+// The subcommand given, run; throws InputError on bad input.
+void dispatch(Commands& c, int argc, char** argv) {
+  Flags& f = c.f;
+  if (*c.render && !f.plan.empty()) {
+    run_plan_tile(f);
+  } else if (*c.render) {
+    if (f.dem.empty()) throw InputError("render: give a DEM (or --plan PLAN --tile K)");
+    if (f.output.empty() && f.layers.empty() && f.stats.empty()) f.output = "panomap.png";
+    render_painting(make_request(f, true));
+  } else if (*c.plan) {
+    if (f.output.empty()) throw InputError("plan: give -o PLAN.json");
+    Flags pf = f;
+    pf.output.clear();
+    write_plan(make_request(pf, true), plan_args(argc, argv), f.output);
+  } else if (*c.assemble) {
+    const Plan p = read_plan(f.plan);
+    const double dpi =
+        f.dpi.empty() ? p.dpi : positive_flag("--dpi", f.dpi, 10000, "dots per inch");
+    assemble_poster(p,
+                    c.tiles_dir.empty() ? std::filesystem::absolute(f.plan).parent_path().string()
+                                        : c.tiles_dir,
+                    f.output, dpi);
+  } else if (*c.animate) {
+    if (f.size.empty()) f.size = "1280x720";
+    Flags af = f;
+    af.output.clear();
+    c.anim.render = make_request(af, true);
+    c.anim.frames_dir = f.output;
+    animate(c.anim);
+  } else if (*c.info) {
+    std::fputs(terrain_info(make_request(f, false)).text.c_str(), stdout);
+  } else if (*c.transfer) {
+    run_transfer(c.src, c.tgt, c.out, c.space);
+  } else if (*c.keys) {
+    if (c.markdown)
+      std::fputs(scene_markdown().c_str(), stdout);
+    else
+      for (const KeyDoc& k : documented_keys())
+        std::printf("%s = %s  # %s\n", k.key.c_str(), k.default_value.c_str(), k.meaning.c_str());
+  }
+}
+
 }  // namespace
 
 int run_cli(int argc, char** argv) {
@@ -334,44 +431,8 @@ int run_cli(int argc, char** argv) {
   app.set_version_flag("--version", std::string("panomap ") + PANOMAP_VERSION + " (commit " +
                                         PANOMAP_GIT_COMMIT + ")");
   app.require_subcommand(1);
-  Flags f;
-  CLI::App* render = add_render(app, f);
-  CLI::App* plan = add_render(app, f, "plan",
-                              "write a poster's shared pre-pass and tiles to -o PLAN.json, for "
-                              "render --plan on any machine");
-  std::string tiles_dir;
-  CLI::App* assemble_cmd =
-      app.add_subcommand("assemble", "join a plan's tiles into the poster (.tif COG or .png)");
-  assemble_cmd->add_option("PLAN", f.plan, "the plan (panomap plan)")->required();
-  assemble_cmd->add_option("-o,--output", f.output, "poster .tif or .png")->required();
-  assemble_cmd->add_option("--tiles", tiles_dir, "folder of tile_K.tif (default: the plan's)");
-  assemble_cmd->add_option("--dpi", f.dpi,
-                           "print resolution written into the file (default: the plan's)");
-  AnimateRequest anim;
-  CLI::App* animate_cmd = app.add_subcommand(
-      "animate", "a fly-through along a camera path: frames whose strokes stay on the terrain");
-  add_common(animate_cmd, f);
-  animate_cmd->add_option("--path", anim.path, "camera path .toml: fps, [[keyframe]] tables")
-      ->required();
-  animate_cmd->add_option("-o,--output", f.output, "folder for frame_0000.png, ...")->required();
-  animate_cmd->add_option("--video", anim.video, "also encode the frames to this .mp4 (ffmpeg)");
-  animate_cmd->add_option("--seed", f.seed, "seed of every random choice");
-  animate_cmd->add_option("--stats", f.stats,
-                          "write a JSON report: frames with their flicker, flicker_mean");
-  animate_cmd->add_flag("--image-space", anim.image_space,
-                        "paint each frame as a still (strokes placed in the image), to compare");
-  CLI::App* info = app.add_subcommand("info", "describe a DEM and the view render would choose");
-  add_common(info, f);
-  std::string src, tgt, out, space = "lab";
-  CLI::App* transfer = app.add_subcommand("transfer", "colour transfer (Reinhard et al. 2001)");
-  transfer->add_option("SOURCE", src, "image to recolour")->required();
-  transfer->add_option("TARGET", tgt, "image whose colour statistics to take")->required();
-  transfer->add_option("-o,--output", out, "output image")->required();
-  transfer->add_option("--space", space, "lab (Reinhard) or rgb (the paper)");
-  bool markdown = false;
-  CLI::App* keys = app.add_subcommand("keys", "list every scene and style key");
-  keys->add_flag("--markdown", markdown, "as the docs/scene.md table");
-
+  Commands c;
+  add_commands(app, c);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -388,46 +449,8 @@ int run_cli(int argc, char** argv) {
     return 2;
   }
   try {
-    if (f.quiet) spdlog::set_level(spdlog::level::warn);
-    if (*render && !f.plan.empty()) {
-      run_plan_tile(f);
-    } else if (*render) {
-      if (f.dem.empty()) throw InputError("render: give a DEM (or --plan PLAN --tile K)");
-      if (f.output.empty() && f.layers.empty() && f.stats.empty()) f.output = "panomap.png";
-      render_painting(make_request(f, true));
-    } else if (*plan) {
-      if (f.output.empty()) throw InputError("plan: give -o PLAN.json");
-      const std::string plan_path = f.output;
-      Flags pf = f;
-      pf.output.clear();
-      write_plan(make_request(pf, true), plan_args(argc, argv), plan_path);
-    } else if (*assemble_cmd) {
-      const Plan p = read_plan(f.plan);
-      const double dpi =
-          f.dpi.empty() ? p.dpi : positive_flag("--dpi", f.dpi, 10000, "dots per inch");
-      assemble_poster(
-          p,
-          tiles_dir.empty() ? std::filesystem::absolute(f.plan).parent_path().string() : tiles_dir,
-          f.output, dpi);
-    } else if (*animate_cmd) {
-      if (f.size.empty()) f.size = "1280x720";
-      Flags af = f;
-      af.output.clear();
-      anim.render = make_request(af, true);
-      anim.frames_dir = f.output;
-      animate(anim);
-    } else if (*info) {
-      Report r = terrain_info(make_request(f, false));
-      std::fputs(r.text.c_str(), stdout);
-    } else if (*transfer) {
-      run_transfer(src, tgt, out, space);
-    } else if (*keys) {
-      if (markdown)
-        std::fputs(scene_markdown().c_str(), stdout);
-      else
-        for (const KeyDoc& k : documented_keys())
-          std::printf("%s = %s  # %s\n", k.key.c_str(), k.default_value.c_str(), k.meaning.c_str());
-    }
+    if (c.f.quiet) spdlog::set_level(spdlog::level::warn);
+    dispatch(c, argc, argv);
     return 0;
   } catch (const InputError& e) {
     std::fprintf(stderr, "panomap: error: %s\n", e.what());

@@ -120,8 +120,15 @@ void apply_file_guarded(Config& c, const std::string& path, std::set<std::string
 }  // namespace
 
 std::string data_dir() {
-  if (const char* env = std::getenv("PANOMAP_DATA_DIR"); env && *env) return env;
   auto has_data = [](const fs::path& p) { return is_dir(p / "styles") && is_dir(p / "brushes"); };
+  if (const char* env = std::getenv("PANOMAP_DATA_DIR"); env && *env) {
+    if (!has_data(env))
+      throw InternalError(fmt::format(
+          "PANOMAP_DATA_DIR {}: holds no styles/ and brushes/; point it at panomap's data folder "
+          "(share/panomap) or unset it",
+          env));
+    return env;
+  }
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   // Installed: <prefix>/bin/panomap finds <prefix>/share/panomap, wherever the prefix is.
@@ -189,7 +196,7 @@ void apply_set(Config& c, const std::string& a) {
   p->set(v, o);
 }
 
-Config at_output_size(Config c) {
+OutputConfig at_output_size(Config c) {
   // Every pixel key, as each stage declares it (size, offset or whole length), once.
   const double scale = c.width / kReferenceWidth;
   c.rock = at_least_wide(c.rock, scale);
@@ -200,7 +207,7 @@ Config at_output_size(Config c) {
   c.trees = at_least_wide(c.trees);
   // Strokes go on down the fall line to the cap.
   for (StrokeOptions* o : {&c.rock, &c.snow}) o->extend_to_px = c.cliff_length_px;
-  return c;
+  return OutputConfig(std::move(c));
 }
 
 FallLineOptions fall_line_options(const Config& c) {

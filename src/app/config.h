@@ -5,6 +5,7 @@
 #include <array>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "compose/color_transfer.h"
@@ -17,6 +18,7 @@
 #include "terrain/surface.h"
 #include "terrain/terrain.h"
 #include "view/camera.h"
+#include "view/light.h"
 
 namespace panomap {
 
@@ -50,8 +52,16 @@ struct Config {
 };
 
 // The config at its output size: every pixel key, given at the reference width, scaled once
-// to c.width by the rule its stage declares (notes A11).
-Config at_output_size(Config c);
+// to c.width by the rule its stage declares (notes A11). A type of its own, so that a config
+// at the reference width can never reach a stage that paints pixels (issue 43), and none is
+// scaled twice.
+struct OutputConfig : Config {
+ private:
+  explicit OutputConfig(Config c) : Config(std::move(c)) {}
+  friend OutputConfig at_output_size(Config c);
+};
+OutputConfig at_output_size(Config c);
+OutputConfig at_output_size(const OutputConfig&) = delete;
 // The fall-line caps per class (paper §5: 50 px for forest, 70 px for rock and snow).
 FallLineOptions fall_line_options(const Config& c);
 

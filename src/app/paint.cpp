@@ -54,16 +54,6 @@ void under_sky(Image<RgbaF>& exact, const Image<Rgba8>& sky_layer, const SkyOpti
   });
 }
 
-// The layers composited. Without layer files nobody needs the sky layer on its own, so the
-// painting is composed over it in place (no fresh poster-sized image).
-Image<Rgba8> compose(PaintLayers& paint, bool keep_layers) {
-  const std::vector<Image<Rgba8>*> all = paint.stack();
-  if (keep_layers) return composite({all.begin(), all.end()});
-  Image<Rgba8> out = std::move(paint.sky);
-  composite_over(out, {all.begin() + 1, all.end()});
-  return out;
-}
-
 // A cliff or snow stroke set painted with its class's brushes, and what the report says of it.
 StrokeLayer cliff_layer(Class k, StrokeSet set, const std::vector<Brush>& b, const GBuffer& g,
                         const Image<Class>& classes) {
@@ -109,6 +99,14 @@ StrokeLayer water_layer(const GBuffer& g, const Image<Class>& classes,
 }
 
 }  // namespace
+
+Image<Rgba8> compose(PaintLayers& paint, bool keep_layers) {
+  const std::vector<Image<Rgba8>*> all = paint.stack();
+  if (keep_layers) return composite({all.begin(), all.end()});
+  Image<Rgba8> out = std::move(paint.sky);
+  composite_over(out, {all.begin() + 1, all.end()});
+  return out;
+}
 
 std::vector<PaintLayer> PaintLayers::named() const {
   std::vector<PaintLayer> n{{"sky", &sky},   {"base", &base}, {"water", &water},
@@ -156,17 +154,16 @@ PictureStats picture_stats(const GBuffer& g, const Image<Class>& classes, const 
   return p;
 }
 
-Strokes stroke_layers(GBuffer& g, const FallField& field, const Image<Class>& classes,
-                      const ToneResult& tones, const Image<float>& depth01,
-                      const ElevationRanges& elevation, std::vector<Stroke> water,
-                      Vec2 toward_light, const Config& c, Progress& progress) {
+Strokes stroke_layers(const GBuffer& g, Image<float> elevation, const FallField& field,
+                      const Image<Class>& classes, const ToneResult& tones,
+                      const Image<float>& depth01, const ElevationRanges& ranges,
+                      std::vector<Stroke> water, Vec2 toward_light, const Brushes& brushes,
+                      const OutputConfig& c, Progress& progress) {
   Strokes st;
-  const Image<uint8_t> snow_height = low_cast_height(field, g.elevation, elevation, c);
+  const Image<uint8_t> snow_height = low_cast_height(field, elevation, ranges, c);
   const Image<uint8_t>* snow_cast = snow_height.empty() ? nullptr : &snow_height;
-  st.lines = fall_lines(field, std::move(g.elevation), g, fall_line_options(c), elevation);
+  st.lines = fall_lines(field, std::move(elevation), g, fall_line_options(c), ranges);
   progress.stage("fall_lines");
-  st.brushes = load_style_brushes(c);
-  const Brushes& brushes = st.brushes;
   // The trees, the cliffs and the snow each read the fall lines and write only their own
   // layer and occupancy, so they run side by side: the serial part of each (Algorithm 2's
   // walk, the strokes' occupancy passes) then overlaps the others' parallel work.
@@ -191,19 +188,19 @@ Strokes stroke_layers(GBuffer& g, const FallField& field, const Image<Class>& cl
   return st;
 }
 
-Strokes seeded_layers(const GBuffer& g, const FallField& field, const Image<Class>& classes,
-                      const ToneResult& tones, const Image<float>& depth01,
-                      const ElevationRanges& elevation, const ToneCuts& cuts, const Light& light,
-                      const Surface& surface, const Camera& camera,
-                      const std::vector<SeenSeed>& seeds, const Image<Rgba8>& sky,
-                      const Brushes& brushes, const Config& c, SeedWinners& winners) {
+Strokes seeded_layers(const GBuffer& g, const Image<float>& elevation, const FallField& field,
+                      const Image<Class>& classes, const ToneResult& tones,
+                      const Image<float>& depth01, const ElevationRanges& ranges,
+                      const ToneCuts& cuts, const Light& light, const Surface& surface,
+                      const Camera& camera, const std::vector<SeenSeed>& seeds,
+                      const Image<Rgba8>& sky, const Brushes& brushes, const OutputConfig& c,
+                      SeedWinners& winners) {
   if (winners.light && (winners.light->azimuth_deg != light.azimuth_deg ||
                         winners.light->altitude_deg != light.altitude_deg))
     for (SeedLooks* l : {&winners.trees, &winners.rock, &winners.snow})
       for (auto& [id, look] : l->looks) look = {kNoTone, false};
   winners.light = light;
   Strokes st;
-  st.brushes = brushes;
   auto ids = [](const auto& records) {
     std::vector<uint64_t> v;
     for (const auto& r : records) v.push_back(r.id);
@@ -220,7 +217,7 @@ Strokes seeded_layers(const GBuffer& g, const FallField& field, const Image<Clas
                                    c.trees, c.base.haze(), c.seed, toward);
     st.trees = paint_trees(st.tree_records, brushes, g.width, g.height);
   };
-  const Image<uint8_t> snow_height = low_cast_height(field, g.elevation, elevation, c);
+  const Image<uint8_t> snow_height = low_cast_height(field, elevation, ranges, c);
   const Image<uint8_t>* snow_cast = snow_height.empty() ? nullptr : &snow_height;
   auto cliffs = [&](Class k) {
     const std::vector<Brush>& b = brushes[size_t(k)];
@@ -265,15 +262,15 @@ void transfer_colors(const std::vector<Image<Rgba8>*>& layers, const std::string
   for (Image<Rgba8>* l : layers) *l = apply_transfer(*l, from, to_stats, space);
 }
 
-void write_paintings(const RenderRequest& rq, PaintLayers& paint, BaseLayer& base,
-                     const Strokes& st, const LabelResult& names, const Image<uint8_t>& water_mask,
-                     const Config& c, Progress& progress) {
+void write_paintings(const RenderRequest& rq, PaintLayers& paint, Image<RgbaF> exact,
+                     const Strokes& st, const Brushes& brushes, const LabelResult& names,
+                     const Image<uint8_t>& water_mask, const OutputConfig& c, Progress& progress) {
   const bool layers = !rq.layers_dir.empty(), vector = is_vector(rq.output);
-  const bool exact16 = !base.exact.empty();
+  const bool exact16 = !exact.empty();
   if (exact16) {  // the 16-bit painting first, so its float base is freed early
     std::vector<const Image<Rgba8>*> over{&paint.water, &paint.rock, &paint.snow, &paint.trees};
     if (!paint.labels.empty()) over.push_back(&paint.labels);
-    write_rgb16(rq.output, composite16(std::exchange(base.exact, {}), over), rq.dpi);
+    write_rgb16(rq.output, composite16(std::move(exact), over), rq.dpi);
   }
   if (vector) {
     const bool pdf = is_pdf(rq.output);
@@ -285,11 +282,11 @@ void write_paintings(const RenderRequest& rq, PaintLayers& paint, BaseLayer& bas
                            st.water.records,
                            water_mask,
                            st.rock.records,
-                           st.brushes[size_t(Class::rock)],
+                           brushes[size_t(Class::rock)],
                            st.snow.records,
-                           st.brushes[size_t(Class::snow)],
+                           brushes[size_t(Class::snow)],
                            st.tree_records,
-                           st.brushes,
+                           brushes,
                            pdf || rq.svg_trees_raster ? &paint.trees : nullptr,
                            names.records};
     pdf ? write_pdf(rq.output, v) : write_svg(rq.output, v);

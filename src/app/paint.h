@@ -67,6 +67,11 @@ struct PaintLayers {
   std::vector<PaintLayer> named() const;
 };
 
+// The one compose (issue 43): the layers in painting order, for a still, a tile and a frame.
+// Without layer files nobody needs the sky layer on its own, so the painting is composed over
+// it in place (no fresh picture-sized image).
+Image<Rgba8> compose(PaintLayers& paint, bool keep_layers);
+
 // One stroke class's layer, its records, and what the report says of it.
 struct StrokeLayer {
   Image<Rgba8> layer;
@@ -81,7 +86,6 @@ struct Strokes {
   FallLines lines;
   std::vector<TreeSeed> seeds;
   ForestStats forest;
-  Brushes brushes;
   std::vector<Tree> tree_records;
   Image<Rgba8> trees;
   StrokeLayer rock, snow, water;
@@ -99,11 +103,12 @@ PictureStats picture_stats(const GBuffer& g, const Image<Class>& classes, const 
 
 // The stroke stages (§4.3) on a G-buffer's field: fall lines, trees, cliff and snow strokes,
 // and the water strokes given (in the G-buffer's pixels); `toward_light` is light_in_picture,
-// for the strokes' lit rims. Consumes the elevation channel.
-Strokes stroke_layers(GBuffer& g, const FallField& field, const Image<Class>& classes,
-                      const ToneResult& tones, const Image<float>& depth01,
-                      const ElevationRanges& elevation, std::vector<Stroke> water,
-                      Vec2 toward_light, const Config& c, Progress& progress);
+// for the strokes' lit rims. `elevation` is the G-buffer's, handed on for the upstream order.
+Strokes stroke_layers(const GBuffer& g, Image<float> elevation, const FallField& field,
+                      const Image<Class>& classes, const ToneResult& tones,
+                      const Image<float>& depth01, const ElevationRanges& elevation_ranges,
+                      std::vector<Stroke> water, Vec2 toward_light, const Brushes& brushes,
+                      const OutputConfig& c, Progress& progress);
 // The same layers from surface seeds (issue 19: strokes that stay on the terrain): trees and
 // cliff and snow strokes from the seeds the frame sees, in their fixed order; no fall lines
 // are traced but the strokes' own.
@@ -116,12 +121,13 @@ struct SeedWinners {
 };
 // The water strokes come from water seeds too, coloured as the still's (`sky` gives the range).
 // `elevation` (the shot's, as `cuts`) sets the snow's low cast.
-Strokes seeded_layers(const GBuffer& g, const FallField& field, const Image<Class>& classes,
-                      const ToneResult& tones, const Image<float>& depth01,
-                      const ElevationRanges& elevation, const ToneCuts& cuts, const Light& light,
-                      const Surface& surface, const Camera& camera,
-                      const std::vector<SeenSeed>& seeds, const Image<Rgba8>& sky,
-                      const Brushes& brushes, const Config& c, SeedWinners& winners);
+Strokes seeded_layers(const GBuffer& g, const Image<float>& elevation, const FallField& field,
+                      const Image<Class>& classes, const ToneResult& tones,
+                      const Image<float>& depth01, const ElevationRanges& elevation_ranges,
+                      const ToneCuts& cuts, const Light& light, const Surface& surface,
+                      const Camera& camera, const std::vector<SeenSeed>& seeds,
+                      const Image<Rgba8>& sky, const Brushes& brushes, const OutputConfig& c,
+                      SeedWinners& winners);
 // fall_lines, trees and strokes in the report.
 void add_stroke_reports(Json& j, const Strokes& st);
 
@@ -135,8 +141,8 @@ double px_per_pt(int width);
 
 // The painting's files: a 16-bit TIFF, an 8-bit PNG, or an SVG or PDF drawn from the records
 // (issue "Vector output"), and the --layers files.
-void write_paintings(const RenderRequest& rq, PaintLayers& paint, BaseLayer& base,
-                     const Strokes& st, const LabelResult& names, const Image<uint8_t>& water_mask,
-                     const Config& c, Progress& progress);
+void write_paintings(const RenderRequest& rq, PaintLayers& paint, Image<RgbaF> exact,
+                     const Strokes& st, const Brushes& brushes, const LabelResult& names,
+                     const Image<uint8_t>& water_mask, const OutputConfig& c, Progress& progress);
 
 }  // namespace panomap

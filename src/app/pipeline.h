@@ -13,7 +13,7 @@ namespace panomap {
 struct RenderRequest {
   std::vector<std::string> dem;  // one raster, or tiles to mosaic
   std::string landcover;
-  Config config = default_config();
+  Config config;  // with the style applied (make_request, default_config())
   DemOptions dem_options;
   std::string output;               // .png or .tif; empty = none
   std::string layers_dir;           // --layers
@@ -23,9 +23,9 @@ struct RenderRequest {
   std::string labels_lang;          // --labels-lang: prefer name:<lang>
   bool svg_trees_raster = false;    // --svg-trees raster: the trees as one image in the SVG
   int threads = 0;                  // 0 = all cores
-  double max_memory_gb = 0;         // 0 = what the machine has
-  int tile_size = 0;                // --tile-size: paint in tiles of this size; 0 = only when
-                                    // the untiled render would not fit in memory (issue 18)
+  double max_memory_gb = 0;         // 0 = what the machine has; only ever refuses (issue 43)
+  int tile_size = 0;                // --tile-size: paint in tiles of this size; 0 = only for a
+                                    // picture of more than kAutoTilePixels (app/run.h)
   double dpi = 0;                   // --dpi / --print: the painting's resolution, written into it
   // --coherent: trees and strokes from seeds on the terrain surface, as a fly-through paints
   // them (issue 19), instead of the paper's image-space placement.
@@ -52,8 +52,5 @@ Report write_plan(const RenderRequest& request, const std::vector<std::string>& 
 Report render_plan_tile(const RenderRequest& request, const Plan& plan, size_t k);
 Report assemble_poster(const Plan& plan, const std::string& tiles_dir, const std::string& output,
                        double dpi);
-
-// Estimated peak memory of a render, bytes (the memory guard).
-double estimate_memory(int64_t dem_cells, int width, int height, bool exact16 = false);
 
 }  // namespace panomap

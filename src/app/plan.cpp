@@ -95,7 +95,9 @@ Json stats_json(const PictureStats& s) {
 PictureStats stats_of(const Json& j) {
   PictureStats s;
   const Json& cuts = j.at("tone_cuts");
-  PANOMAP_CHECK_EQ(cuts.size(), size_t(kClassCount) * 4);
+  if (cuts.size() != size_t(kClassCount) * 4)
+    throw InputError(fmt::format("stats.tone_cuts has {} entries, expected {}", cuts.size(),
+                                 size_t(kClassCount) * 4));
   size_t n = 0;
   for (auto& cls : s.tone_cuts.cuts)
     for (auto& set : cls)
@@ -209,9 +211,14 @@ Json beyond_json(const Image<uint8_t>& b) {
 }
 Image<uint8_t> beyond_of(const Json& j) {
   if (j.is_null()) return {};
-  Image<uint8_t> b(j.at("width").get<int>(), j.at("height").get<int>(), 0);
-  for (const Json& r : j.at("runs"))
-    for (int x = r.at(1).get<int>(); x < r.at(2).get<int>(); ++x) b(x, r.at(0).get<int>()) = 1;
+  const int w = j.at("width").get<int>(), h = j.at("height").get<int>();
+  if (w < 1 || h < 1 || w > 30000 || h > 30000) throw InputError("its size is out of range");
+  Image<uint8_t> b(w, h, 0);
+  for (const Json& r : j.at("runs")) {
+    const int y = r.at(0).get<int>(), x0 = r.at(1).get<int>(), x1 = r.at(2).get<int>();
+    if (y < 0 || y >= h || x0 < 0 || x1 > w) throw InputError("a run lies outside it");
+    for (int x = x0; x < x1; ++x) b(x, y) = 1;
+  }
   return b;
 }
 
@@ -259,31 +266,41 @@ Plan read_plan(const std::string& path) {
         fmt::format("--plan {}: not a panomap plan (format {}); write one with "
                     "panomap plan",
                     path, kPlanFormat));
+  // Each field is read under its name, so a damaged plan gets a line naming the field.
+  std::string field;
+  auto at = [&](const char* name) -> const Json& {
+    field = name;
+    return j.at(name);
+  };
   try {
     Plan p;
-    p.commit = j.at("commit");
-    p.cwd = j.at("cwd");
-    p.args = j.at("args").get<std::vector<std::string>>();
-    p.camera = camera_of(j.at("camera"));
-    p.light = {j.at("light").at("azimuth_deg"), j.at("light").at("altitude_deg")};
-    p.shade_fraction = j.at("shade_fraction");
-    p.frame_filled = j.at("frame_filled");
-    p.dpi = j.at("dpi");
-    p.shared.stats = stats_of(j.at("stats"));
-    p.shared.scale = j.at("pre_pass_scale");
-    p.shared.beyond = beyond_of(j.at("beyond"));
-    for (const Json& s : j.at("water")) p.shared.water.push_back(stroke_of(s));
-    for (const Json& r : j.at("names")) p.shared.names.push_back(label_of(r));
-    p.grid = tile_grid(j.at("image").at("width"), j.at("image").at("height"), j.at("tile_size"),
-                       j.at("tile_halo"), j.at("block_px"));
-    if (p.grid.tiles.size() != j.at("tiles").size())
-      throw InputError(fmt::format("--plan {}: its tiles do not match its tile size", path));
+    p.commit = at("commit");
+    p.cwd = at("cwd");
+    p.args = at("args").get<std::vector<std::string>>();
+    p.camera = camera_of(at("camera"));
+    p.light = {at("light").at("azimuth_deg"), at("light").at("altitude_deg")};
+    p.shade_fraction = at("shade_fraction");
+    p.frame_filled = at("frame_filled");
+    p.dpi = at("dpi");
+    p.shared.stats = stats_of(at("stats"));
+    p.shared.scale = at("pre_pass_scale");
+    p.shared.beyond = beyond_of(at("beyond"));
+    for (const Json& s : at("water")) p.shared.water.push_back(stroke_of(s));
+    for (const Json& r : at("names")) p.shared.names.push_back(label_of(r));
+    const int width = at("image").at("width"), height = j.at("image").at("height");
+    const int tile = at("tile_size"), halo = at("tile_halo"), block = at("block_px");
+    field = "image";
+    if (width < 16 || height < 16 || tile < 1 || halo < 0 || block < 1 || !(p.shared.scale > 0))
+      throw InputError("sizes out of range");
+    p.grid = tile_grid(width, height, tile, halo, block);
+    if (p.grid.tiles.size() != at("tiles").size())
+      throw InputError("the tiles do not match the tile size");
     return p;
-  } catch (const Json::exception& e) {
-    throw InputError(
-        fmt::format("--plan {}: a broken plan ({}); write it again with panomap "
-                    "plan",
-                    path, e.what()));
+  } catch (const std::exception& e) {
+    if (!dynamic_cast<const Json::exception*>(&e) && !dynamic_cast<const InputError*>(&e)) throw;
+    throw InputError(fmt::format(
+        "--plan {}: field \"{}\" is broken ({}); write the plan again with panomap plan", path,
+        field, e.what()));
   }
 }
 

@@ -23,7 +23,7 @@ PaintingTally::Layer& operator+=(PaintingTally::Layer& a, const PaintingTally::L
 // A layer's strokes whose origin lies in `own`, and its coverage of the class there.
 // Rock and snow strokes are keyed to their origin's picture index; water strokes (placed on
 // the pre-pass) by where they start.
-PaintingTally::Layer layer_tally(const StrokeLayer& l, const GBuffer& g,
+PaintingTally::Layer layer_tally(const StrokeLayer& l, const Image<Rgba8>& layer, const GBuffer& g,
                                  const Image<Class>& classes, Class cls, PixelWindow own) {
   PaintingTally::Layer t;
   const PixelWindow picture_own{own.x0 + g.window.x0, own.y0 + g.window.y0, own.width, own.height};
@@ -43,7 +43,7 @@ PaintingTally::Layer layer_tally(const StrokeLayer& l, const GBuffer& g,
     for (size_t i = g.flags.index(own.x0, y), e = i + size_t(own.width); i < e; ++i)
       if (!(g.flags[i] & kSky) && classes[i] == cls) {
         ++t.class_px;
-        t.covered_px += l.layer[i].a >= 64;
+        t.covered_px += layer[i].a >= 64;
       }
   return t;
 }
@@ -62,8 +62,12 @@ PaintingTally& PaintingTally::operator+=(const PaintingTally& o) {
   return *this;
 }
 
-PaintingTally painting_tally(const GBuffer& g, const Image<Class>& classes, const ToneResult& tones,
-                             const Strokes& st, double focal_px, uint64_t seed, PixelWindow own) {
+PaintingTally painting_tally(const PaintedWindow& p, double focal_px, uint64_t seed,
+                             PixelWindow own) {
+  const GBuffer& g = p.g;
+  const Image<Class>& classes = p.classes;
+  const Strokes& st = p.st;
+  const ToneResult& tones = p.tones;
   PaintingTally t;
   t.tones = tone_stats(g, classes, tones.tone, own);
   for (size_t k = 0; k < st.lines.count(); ++k) {
@@ -74,9 +78,9 @@ PaintingTally painting_tally(const GBuffer& g, const Image<Class>& classes, cons
   }
   for (const TreeSeed& s : st.seeds) t.trees += inside(own, int(s.x), int(s.y));
   t.forest = forest_tally(st.seeds, g, classes, focal_px, seed, own);
-  t.rock = layer_tally(st.rock, g, classes, Class::rock, own);
-  t.snow = layer_tally(st.snow, g, classes, Class::snow, own);
-  t.water = layer_tally(st.water, g, classes, Class::water, own);
+  t.rock = layer_tally(st.rock, p.paint.rock, g, classes, Class::rock, own);
+  t.snow = layer_tally(st.snow, p.paint.snow, g, classes, Class::snow, own);
+  t.water = layer_tally(st.water, p.paint.water, g, classes, Class::water, own);
   return t;
 }
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "app/paint.h"
+#include "app/window.h"
 #include "core/image.h"
 #include "io/report.h"
 #include "shade/tone.h"
@@ -28,8 +29,8 @@ struct PaintingTally {
 };
 
 // The tally of the pixels of `own` (G-buffer pixels), from one window's painting.
-PaintingTally painting_tally(const GBuffer& g, const Image<Class>& classes, const ToneResult& tones,
-                             const Strokes& st, double focal_px, uint64_t seed, PixelWindow own);
+PaintingTally painting_tally(const PaintedWindow& p, double focal_px, uint64_t seed,
+                             PixelWindow own);
 
 // tones, fall_lines, trees and strokes in the report, as an untiled render writes them.
 void add_tally_reports(Json& j, const PaintingTally& t);

@@ -7,118 +7,23 @@
 #include "compose/composite.h"
 #include "core/check.h"
 #include "io/tiled_output.h"
-#include "render/render.h"
-#include "shade/boundary_smoothing.h"
-#include "strokes/skeletal_strokes.h"
 
 namespace panomap {
-namespace {
-
-// The water strokes that reach into the window, in its pixels.
-std::vector<Stroke> water_in(const std::vector<Stroke>& water, PixelWindow w) {
-  std::vector<Stroke> out;
-  for (const Stroke& st : water) {
-    const float y = st.path.front().y, xa = st.path.front().x, xb = st.path.back().x;
-    if (y + st.width < float(w.y0) || y - st.width > float(w.y1()) || xb < float(w.x0) ||
-        xa > float(w.x1()))
-      continue;
-    Stroke t = st;
-    for (Vec2& q : t.path) q = q - Vec2{float(w.x0), float(w.y0)};
-    out.push_back(std::move(t));
-  }
-  return out;
-}
-
-// Beyond the terrain in the window: its sky pixels where the pre-pass saw beyond.
-Image<uint8_t> beyond_in(const PrePass& p, const GBuffer& g) {
-  Image<uint8_t> out(g.width, g.height, 0);
-  for (int y = 0; y < g.height; ++y)
-    for (int x = 0; x < g.width; ++x) {
-      const int px = std::min(p.beyond.width() - 1, int((g.window.x0 + x) / p.scale));
-      const int py = std::min(p.beyond.height() - 1, int((g.window.y0 + y) / p.scale));
-      out(x, y) = !g.is_terrain(g.flags.index(x, y)) && p.beyond(px, py);
-    }
-  return out;
-}
-
-}  // namespace
-
-constexpr int kPrePassWidth = 1600;
-
-PrePass pre_pass(const TiledView& v, const Config& request_config, uint64_t seed,
-                 std::vector<LabelRecord> names) {
-  Config pc = request_config;
-  pc.width = std::min(request_config.width, kPrePassWidth);
-  pc.height = std::max(
-      16, int(std::lround(double(request_config.height) * pc.width / request_config.width)));
-  pc = at_output_size(pc);
-  const Camera cam = scaled_camera(v.camera, pc.width, pc.height);
-  RenderOptions ro = pc.render;
-  ro.normal_channel = false;
-  GBuffer g = render(v.scene, v.surface, cam, v.light, ro, seed);
-  const int auto_radius = one_cell_px(cam, v.cell_m);
-  const Image<Class> classes =
-      smooth_class_boundaries(g, or_auto(pc.smoothing_radius_px, auto_radius));
-  const FallField field =
-      fall_field(std::move(g.gradient), g, classes, or_auto(pc.field_smoothing_px, auto_radius));
-  PrePass p;
-  p.scale = double(request_config.width) / pc.width;
-  p.stats = picture_stats(g, classes, field);
-  if (!v.frame_filled) p.beyond = beyond_terrain(g, p.stats.horizon_row);
-  const Image<Rgba8> sky = sky_layer(g, cam, pc.base.sky, p.stats.horizon_row, v.frame_filled,
-                                     Image<uint8_t>(p.beyond), nullptr);
-  p.water = water_strokes(g, classes, sky, pc.water, seed).strokes;
-  const float s = float(p.scale);
-  for (Stroke& st : p.water) {
-    for (Vec2& q : st.path) q = q * s;
-    st.taper_px *= s;
-    st.width *= s;
-  }
-  p.stats.horizon_row *= p.scale;
-  p.names = std::move(names);
-  return p;
-}
-
-// One tile: its window painted as the untiled pipeline paints a picture, with the shared
-// statistics; returns the composite of its own pixels.
-TilePainting paint_tile(const TiledView& v, const PrePass& pre, const TileGrid& grid, size_t k,
-                        const Config& c, Progress& progress) {
+// One tile: its window painted as a picture is painted, with the shared pre-pass; the
+// composite of its own pixels, and their tally.
+TilePainting paint_tile(const ViewScene& v, const PrePass& pre, const TileGrid& grid, size_t k,
+                        const OutputConfig& c, Progress& progress) {
   const PixelWindow w = grid.window(k), tile = grid.tiles.at(k);
-  const std::vector<LabelRecord>& names = pre.names;
-  RenderOptions ro = c.render;
-  ro.normal_channel = false;
-  GBuffer g = render(v.scene, v.surface, v.camera, w, v.light, ro, c.seed);
-  progress.stage("gbuffer");
-  const int auto_radius = one_cell_px(v.camera, v.cell_m);
-  const Image<Class> classes =
-      smooth_class_boundaries(g, or_auto(c.smoothing_radius_px, auto_radius));
-  progress.stage("smoothing");
-  const FallField field =
-      fall_field(std::move(g.gradient), g, classes, or_auto(c.field_smoothing_px, auto_radius));
-  const ToneResult tones = tone(g, classes, pre.stats.tone_cuts);
-  const Image<float> depth01 = normalised_distance(g, pre.stats.depth);
-  PaintLayers paint;
-  BaseLayer base = base_layer(g, classes, tones.tone, depth01, c.base, false);
-  paint.base = std::move(base.base);
-  paint.sky = sky_layer(g, v.camera, c.base.sky, pre.stats.horizon_row, v.frame_filled,
-                        v.frame_filled ? Image<uint8_t>() : beyond_in(pre, g), nullptr);
-  progress.stage("base");
-  Strokes st =
-      stroke_layers(g, field, classes, tones, depth01, pre.stats.elevation, water_in(pre.water, w),
-                    light_in_picture(v.light, v.camera), c, progress);
+  WindowRequest rq;
+  rq.window = w;
+  rq.stats = &pre.stats;
+  rq.shared = &pre;
+  if (!pre.names.empty()) rq.names = &pre.names;
+  PaintedWindow p = paint_window(v, rq, c, progress);
   const PixelWindow own{tile.x0 - w.x0, tile.y0 - w.y0, tile.width, tile.height};
   TilePainting out{Image<Rgba8>(tile.width, tile.height),
-                   painting_tally(g, classes, tones, st, v.camera.focal_px, c.seed, own)};
-  paint.trees = std::move(st.trees);
-  paint.rock = std::move(st.rock.layer);
-  paint.snow = std::move(st.snow.layer);
-  paint.water = std::move(st.water.layer);
-  if (!names.empty()) paint.labels = paint_labels(names, w);
-  Image<Rgba8> all = std::move(paint.sky);
-  std::vector<const Image<Rgba8>*> over;
-  for (Image<Rgba8>* l : paint.stack())
-    if (l != &paint.sky) over.push_back(l);
-  composite_over(all, over);
+                   painting_tally(p, v.camera.focal_px, c.seed, own)};
+  const Image<Rgba8> all = compose(p.paint, false);
   for (int y = 0; y < tile.height; ++y)
     for (int x = 0; x < tile.width; ++x) out.pixels(x, y) = all(own.x0 + x, own.y0 + y);
   progress.stage("compose");
@@ -200,8 +105,8 @@ int halo_px(const Config& c) {
 
 namespace panomap {
 
-PaintingTally render_tiles(const TiledView& v, const TileGrid& grid, const PrePass& pre,
-                           const Config& c, const std::string& output, double dpi,
+PaintingTally render_tiles(const ViewScene& v, const TileGrid& grid, const PrePass& pre,
+                           const OutputConfig& c, const std::string& output, double dpi,
                            Progress& progress) {
   TiledOutput out(output, grid.width, grid.height, dpi);
   PaintingTally all;

@@ -3,7 +3,7 @@
 // looks at neighbours (class smoothing, fall lines to their cap and the stroke width, tree
 // occupancy, tone blends, silhouettes) sees the same input on both sides of a seam. What
 // depends on the whole picture (PictureStats, the water strokes, the names) is computed once,
-// before the tiles, from a small pre-pass render of the same view.
+// before the tiles, from the pre-pass (app/window.h), as for a picture painted whole.
 #pragma once
 #include <string>
 #include <vector>
@@ -11,6 +11,7 @@
 #include "app/config.h"
 #include "app/paint.h"
 #include "app/tally.h"
+#include "app/window.h"
 #include "core/image.h"
 #include "io/progress.h"
 #include "io/report.h"
@@ -46,42 +47,19 @@ struct SeamDifference {
 SeamDifference seam_difference(const Image<Rgba8>& tiled, const Image<Rgba8>& untiled,
                                const TileGrid& grid, int band = 16);
 
-// The view every tile shares.
-struct TiledView {
-  const TerrainScene& scene;
-  const Surface& surface;
-  const Camera& camera;  // the whole picture's
-  Light light;
-  bool frame_filled = false;
-  double cell_m = 1;  // the DEM's cell size, for the automatic smoothing radii
-};
-
-// What the tiles share, from a small render of the same view (the pre-pass): the picture's
-// statistics, its water strokes (horizontal dashes, decided as coarsely as they are drawn)
-// and, for a view that is not frame-filling, what lies beyond the terrain.
-struct PrePass {
-  PictureStats stats;
-  std::vector<Stroke> water;       // picture pixels
-  Image<uint8_t> beyond;           // pre-pass pixels; empty in a filled frame
-  double scale = 1;                // picture pixels per pre-pass pixel
-  std::vector<LabelRecord> names;  // placed on the whole picture
-};
-PrePass pre_pass(const TiledView& view, const Config& request_config, uint64_t seed,
-                 std::vector<LabelRecord> names);
-
 // Tile k of the grid: its window painted as the untiled pipeline paints a picture, with the
 // shared pass; the composite of the tile's own pixels, and their tally.
 struct TilePainting {
   Image<Rgba8> pixels;
   PaintingTally tally;
 };
-TilePainting paint_tile(const TiledView& view, const PrePass& pre, const TileGrid& grid, size_t k,
-                        const Config& c, Progress& progress);
+TilePainting paint_tile(const ViewScene& view, const PrePass& pre, const TileGrid& grid, size_t k,
+                        const OutputConfig& c, Progress& progress);
 
 // Paints the picture tile by tile into `output` (.png or .tif), one window in memory at a
 // time. `c` is the configuration at output size. Returns the tiles' tallies added up.
-PaintingTally render_tiles(const TiledView& view, const TileGrid& grid, const PrePass& pre,
-                           const Config& c, const std::string& output, double dpi,
+PaintingTally render_tiles(const ViewScene& view, const TileGrid& grid, const PrePass& pre,
+                           const OutputConfig& c, const std::string& output, double dpi,
                            Progress& progress);
 
 }  // namespace panomap

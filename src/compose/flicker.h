@@ -3,7 +3,7 @@
 #pragma once
 #include "core/color.h"
 #include "core/image.h"
-#include "view/camera.h"
+#include "render/camera.h"
 
 namespace panomap {
 

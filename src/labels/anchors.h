@@ -5,9 +5,9 @@
 
 #include "core/keys.h"
 #include "labels/features.h"
+#include "render/camera.h"
 #include "render/scene.h"
 #include "terrain/surface.h"
-#include "view/camera.h"
 
 namespace panomap {
 

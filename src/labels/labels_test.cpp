@@ -10,6 +10,7 @@
 #include "gdal_fixtures.h"
 #include "labels/prominence.h"
 #include "synthetic.h"
+#include "view/camera.h"
 
 namespace panomap {
 using namespace test;

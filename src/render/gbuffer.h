@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 
 #include "core/image.h"
 #include "core/vec.h"
@@ -50,6 +51,12 @@ struct GBuffer {
     return std::abs(ta - tb) <= jump_per_px * std::min(ta, tb) * sep;
   }
   bool is_terrain(size_t i) const { return !(flags[i] & kSky); }
+  // The channels a later stage consumes, handed on visibly (issue 43): after a take the
+  // channel is empty, and a stage that still needs it fails its size check at once.
+  Image<Vec2> take_gradient() { return std::exchange(gradient, {}); }
+  Image<float> take_elevation() { return std::exchange(elevation, {}); }
+  Image<Vec3> take_normal() { return std::exchange(normal, {}); }
+  Image<float> take_distance() { return std::exchange(distance, {}); }
   bool in_shade(size_t i) const { return flags[i] & kShade; }
 };
 

@@ -5,10 +5,10 @@
 #include <vector>
 
 #include "core/keys.h"
+#include "render/camera.h"
 #include "render/gbuffer.h"
+#include "render/light.h"
 #include "terrain/surface.h"
-#include "view/camera.h"
-#include "view/light.h"
 
 namespace panomap {
 

@@ -1,8 +1,12 @@
 #include "render/render.h"
 #include "render/scene.h"
+#include "view/camera.h"
+#include "view/light.h"
 
 #include <gtest/gtest.h>
+
 #include <tbb/global_control.h>
+#include <thread>
 
 #include "synthetic.h"
 
@@ -251,6 +255,22 @@ TEST(TerrainScene, OutlivesTheSurfaceItWasBuiltFrom) {
   EXPECT_LT(scene->intersect(outside + Vec3{0, 0, 50}, Vec3{0, 0, -1}).t, 0);
   EXPECT_EQ(scene->grid_width(), 60);
   EXPECT_NO_THROW(scene->check_device("the test"));
+}
+
+// An Embree error on another thread than the caller's is not lost (issue 43): Embree keeps its
+// error code per thread, and the ray loops run on TBB's workers.
+TEST(TerrainScene, ErrorsOnAWorkerThreadAreReported) {
+  Terrain t = synthetic_terrain(16, 16, 10, [](double, double) { return 100.0; });
+  const Surface s = build_surface(t, flat_options());
+  const TerrainScene scene(s);
+  std::thread worker([&] {
+    // An invalid geometry type: Embree raises RTC_ERROR_INVALID_ARGUMENT on this thread.
+    RTCGeometry g = rtcNewGeometry(scene.device(), RTCGeometryType(9999));
+    if (g) rtcReleaseGeometry(g);
+  });
+  worker.join();
+  EXPECT_THROW(scene.check_device("the test"), InternalError);
+  EXPECT_NO_THROW(scene.check_device("the test")) << "reported once";
 }
 
 // The surface is closed: a ray aimed exactly at an edge two triangles share, from any side,

@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include "core/check.h"
@@ -11,8 +12,14 @@
 namespace panomap {
 namespace {
 
-void device_error(void*, RTCError code, const char* str) {
+// Embree keeps its error code per thread: a ray query that fails on a TBB worker would leave
+// its code where the calling thread never reads it. The callback runs on the failing thread
+// and records the first error of any thread, atomically (issue 43).
+void device_error(void* user, RTCError code, const char* str) {
   spdlog::error("embree error {}: {}", int(code), str ? str : "");
+  auto* first = static_cast<std::atomic<int>*>(user);
+  int none = RTC_ERROR_NONE;
+  first->compare_exchange_strong(none, int(code));
 }
 
 }  // namespace
@@ -64,7 +71,7 @@ TerrainScene::TerrainScene(const Surface& s) : width_(s.width), height_(s.height
   for (size_t i = 0; i < s.state.size(); ++i) outside_[i] = s.state[i] == CellState::outside;
   device_ = rtcNewDevice(nullptr);
   PANOMAP_CHECK_MSG(device_ != nullptr, "could not create an Embree device");
-  rtcSetDeviceErrorFunction(device_, device_error, nullptr);
+  rtcSetDeviceErrorFunction(device_, device_error, &first_error_);
   scene_ = rtcNewScene(device_);
   // Robust traversal: the fast one lets rays through the edges two triangles share, which
   // left 50-220 pinholes of sky in a 1600 x 1000 painting of each shared DEM. It costs the
@@ -92,13 +99,12 @@ TerrainScene::TerrainScene(const Surface& s) : width_(s.width), height_(s.height
     tiles_[id] = *set;
   }
   rtcCommitScene(scene_);
-  PANOMAP_CHECK_MSG(rtcGetDeviceError(device_) == RTC_ERROR_NONE, "embree scene build failed");
+  PANOMAP_CHECK_MSG(first_error_.load() == RTC_ERROR_NONE, "embree scene build failed");
 }
 
 void TerrainScene::check_device(const char* what) const {
-  const RTCError e = rtcGetDeviceError(device_);
-  if (e != RTC_ERROR_NONE)
-    throw InternalError(fmt::format("Embree error {} while {}", int(e), what));
+  const int e = first_error_.exchange(RTC_ERROR_NONE);
+  if (e != RTC_ERROR_NONE) throw InternalError(fmt::format("Embree error {} while {}", e, what));
 }
 
 TerrainScene::~TerrainScene() {

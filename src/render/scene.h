@@ -4,6 +4,7 @@
 #include <embree3/rtcore.h>
 
 #include <array>
+#include <atomic>
 #include <vector>
 
 #include "terrain/surface.h"
@@ -27,9 +28,11 @@ class TerrainScene {
   RTCScene handle() const { return scene_; }
   int grid_width() const { return width_; }
   int grid_height() const { return height_; }
-  // Embree reports errors to a callback; this turns one raised since the last call into an
-  // InternalError naming `what` (ray queries return no status of their own).
+  // Embree reports errors to a callback, on the thread that failed; this turns the first one
+  // raised on any thread since the last call into an InternalError naming `what` (ray
+  // queries return no status of their own).
   void check_device(const char* what) const;
+  RTCDevice device() const { return device_; }
   // Single-ray helpers for the incoherent few (reflections, probes).
   GridHit intersect(Vec3 origin, Vec3 dir, float tfar = 1e30f) const;
   bool occluded(Vec3 origin, Vec3 dir, float tfar = 1e30f) const;
@@ -56,6 +59,7 @@ class TerrainScene {
   std::vector<uint8_t> outside_;            // per vertex: left out of the picture
   std::array<std::vector<Tile>, 2> tiles_;  // by geometry ID
   std::vector<Vec3> vertices_;              // the surface's positions, padded for Embree
+  mutable std::atomic<int> first_error_{RTC_ERROR_NONE};  // set by the error callback
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
 };

@@ -7,10 +7,10 @@
 #include <vector>
 
 #include "core/keys.h"
+#include "render/camera.h"
 #include "render/gbuffer.h"
 #include "shade/palette.h"
 #include "shade/shore.h"
-#include "view/camera.h"
 
 namespace panomap {
 

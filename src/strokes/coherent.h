@@ -10,6 +10,7 @@
 #include <functional>
 #include <vector>
 
+#include "render/camera.h"
 #include "render/gbuffer.h"
 #include "shade/tone.h"
 #include "strokes/fall_lines.h"
@@ -17,7 +18,6 @@
 #include "strokes/skeletal_strokes.h"
 #include "strokes/trees.h"
 #include "terrain/surface.h"
-#include "view/camera.h"
 
 namespace panomap {
 

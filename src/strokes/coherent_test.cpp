@@ -1,4 +1,5 @@
 #include "strokes/coherent.h"
+#include "view/camera.h"
 
 #include <gtest/gtest.h>
 

@@ -138,18 +138,6 @@ Camera orbit_camera(const Camera& still, double heading_deg, double tilt_deg, do
   return c;
 }
 
-Camera scaled_camera(const Camera& camera, int width, int height) {
-  const double sx = double(width) / camera.width;
-  Camera c = camera;
-  c.width = width;
-  c.height = height;
-  c.focal_px *= sx;
-  c.cx *= sx;
-  c.cy *= sx;
-  c.x0 = c.y0 = 0;
-  return c;
-}
-
 int one_cell_px(const Camera& camera, double cell_m) {
   const double magnification = camera.focal_px * cell_m / camera.distance_m;
   return std::clamp(int(std::lround(magnification)), 1, 8);

@@ -56,13 +56,32 @@ std::string places(const std::string& name, const std::string& properties, doubl
 }
 }  // namespace
 
-TEST(BadInput, OneLineExitTwoNoOutputFile) {
-  // 16 x 16 rasters: the smallest the CLI paints, so each case meets its own error first.
-  const TiffSpec sq = [] {
-    TiffSpec s;
-    s.width = s.height = 16;
-    return s;
-  }();
+// 16 x 16 rasters: the smallest the CLI paints, so each case meets its own error first.
+TiffSpec square() {
+  TiffSpec s;
+  s.width = s.height = 16;
+  return s;
+}
+
+// Each case: exit 2, one line naming what is wrong, no file written, the input unchanged.
+void expect_one_line(const std::vector<BadCase>& cases) {
+  const std::string out_dir = fresh_dir("bad_out");
+  const std::string zion_before = slurp(kZion);
+  for (const BadCase& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string out = out_dir + "/painting.png";
+    std::string args = c.args.find(' ') == std::string::npos ? c.args : c.args;
+    CliRun r = run("render " + args + kSmall + " -o " + out);
+    EXPECT_EQ(r.code, 2);
+    ASSERT_EQ(r.err.size(), 1u) << (r.err.empty() ? "" : r.err[0] + " / " + r.err.back());
+    EXPECT_NE(r.err[0].find(c.mention), std::string::npos) << r.err[0];
+    EXPECT_TRUE(fs::is_empty(out_dir)) << "left a file behind";
+    EXPECT_EQ(slurp(kZion), zion_before) << "an input changed";
+  }
+}
+
+TEST(BadInput, BadRastersGetOneLine) {
+  const TiffSpec sq = square();
   TiffSpec plain = sq;
   plain.georef = false;
   TiffSpec one;
@@ -91,19 +110,9 @@ TEST(BadInput, OneLineExitTwoNoOutputFile) {
   TiffSpec strip;  // 10000 x 3: no visible terrain
   strip.width = 10000;
   strip.height = 3;
-  const std::string syntax = write_text_file("syntax.toml", "[camera\n");
-  const std::string unknown = write_text_file("unknown.toml", "[camera]\nzoom = 3\n");
-  const std::string wrong = write_text_file("wrong.toml", "[render]\nao_samples = \"lots\"\n");
-  const std::string range = write_text_file("range.toml", "[render]\nwidth = -640\n");
-  const std::string zero = write_text_file("zero.toml", "[fall_lines]\ntree_length_px = 0\n");
-  const std::string brush =
-      write_text_file("brush.toml", "[rock]\nbrushes = [\"no_such_brush.png\"]\n");
-  const std::string skyimg = write_text_file("sky.toml", "[sky]\nimage = \"no_such_sky.png\"\n");
   const std::string text_tif = write_text_file("text.tif", "this is not a raster\n");
   const std::string empty = write_text_file("empty.tif", "");
-  const std::string folder = fresh_dir("a_folder.png");
-
-  const std::vector<BadCase> cases = {
+  expect_one_line({
       {"truncated GeoTIFF", truncated_copy(kZion, "trunc.tif", 0.4), "trunc.tif"},
       {"truncated header", truncated_copy(kZion, "trunc_head.tif", 0.001), "trunc_head.tif"},
       {"corrupt GeoTIFF", corrupt_copy(kZion, "corrupt.tif"), "corrupt.tif"},
@@ -122,6 +131,25 @@ TEST(BadInput, OneLineExitTwoNoOutputFile) {
       {"heights of 1e30", write_tiff("e30.tif", with(1e30f)), "1e+30"},
       {"land cover with no overlap", kZion + " --landcover " + write_tiff("far.tif", far),
        "far.tif"},
+      {"unknown height unit", write_tiff("furlong.tif", furlong), "furlong"},
+      {"RGB photo as a DEM", rgb_photo(), "colour image"},
+      {"tiles of two sample types",
+       write_tiff("u16a.tif", u16a) + " " + write_tiff("f32b.tif", f32b), "f32b.tif"},
+      {"tiles in two CRSs", kZion + " " + write_tiff("utm.tif", sq), "utm.tif"},
+      {"missing tile", kZion + " " + temp_dir() + "/no_tile.tif", "no_tile.tif"},
+  });
+}
+
+TEST(BadInput, BadOptionsGetOneLine) {
+  const std::string syntax = write_text_file("syntax.toml", "[camera\n");
+  const std::string unknown = write_text_file("unknown.toml", "[camera]\nzoom = 3\n");
+  const std::string wrong = write_text_file("wrong.toml", "[render]\nao_samples = \"lots\"\n");
+  const std::string range = write_text_file("range.toml", "[render]\nwidth = -640\n");
+  const std::string zero = write_text_file("zero.toml", "[fall_lines]\ntree_length_px = 0\n");
+  const std::string brush =
+      write_text_file("brush.toml", "[rock]\nbrushes = [\"no_such_brush.png\"]\n");
+  const std::string skyimg = write_text_file("sky.toml", "[sky]\nimage = \"no_such_sky.png\"\n");
+  expect_one_line({
       {"TOML syntax error", kZion + " --scene " + syntax, "syntax.toml:1"},
       {"unknown key", kZion + " --scene " + unknown, "camera.zoom"},
       {"wrong type", kZion + " --scene " + wrong, "render.ao_samples"},
@@ -153,12 +181,13 @@ TEST(BadInput, OneLineExitTwoNoOutputFile) {
        "--crop-crs native"},
       {"negative seed", kZion + " --seed -7", "--seed -7"},
       {"seed over 64 bits", kZion + " --seed 1180591620717411303424", "--seed"},
-      {"unknown height unit", write_tiff("furlong.tif", furlong), "furlong"},
-      {"RGB photo as a DEM", rgb_photo(), "colour image"},
-      {"tiles of two sample types",
-       write_tiff("u16a.tif", u16a) + " " + write_tiff("f32b.tif", f32b), "f32b.tif"},
-      {"tiles in two CRSs", kZion + " " + write_tiff("utm.tif", sq), "utm.tif"},
-      {"missing tile", kZion + " " + temp_dir() + "/no_tile.tif", "no_tile.tif"},
+  });
+}
+
+TEST(BadInput, BadNamesGetOneLine) {
+  TiffSpec plain = square();
+  plain.georef = false;
+  expect_one_line({
       {"missing names file", kZion + " --labels " + temp_dir() + "/no_places.geojson",
        "no_places.geojson"},
       {"names file that is not vector data",
@@ -180,21 +209,13 @@ TEST(BadInput, OneLineExitTwoNoOutputFile) {
            places("ok.geojson", R"({"name": "x"})", -113, 37.3),
        "the DEM has no CRS"},
       {"--labels-lang alone", kZion + " --labels-lang de", "--labels-lang"},
-  };
+  });
+}
+
+// Flags that set the size themselves (no --size appended), and output paths.
+TEST(BadInput, SizesAndOutputPathsGetOneLine) {
   const std::string out_dir = fresh_dir("bad_out");
-  const std::string zion_before = slurp(kZion);
-  for (const BadCase& c : cases) {
-    SCOPED_TRACE(c.name);
-    const std::string out = out_dir + "/painting.png";
-    std::string args = c.args.find(' ') == std::string::npos ? c.args : c.args;
-    CliRun r = run("render " + args + kSmall + " -o " + out);
-    EXPECT_EQ(r.code, 2);
-    ASSERT_EQ(r.err.size(), 1u) << (r.err.empty() ? "" : r.err[0] + " / " + r.err.back());
-    EXPECT_NE(r.err[0].find(c.mention), std::string::npos) << r.err[0];
-    EXPECT_TRUE(fs::is_empty(out_dir)) << "left a file behind";
-    EXPECT_EQ(slurp(kZion), zion_before) << "an input changed";
-  }
-  // Flags that set the size themselves (no --size appended).
+  const std::string folder = fresh_dir("a_folder.png");
   for (auto [name, args, mention] :
        {std::tuple{"size that wraps 32 bits", std::string(" --size 4294967616x200"),
                    std::string("--size 4294967616x200")},
