@@ -6,11 +6,14 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "terrain/gdal_util.h"
+#include "terrain/terrain.h"
 
 namespace panomap::test {
 
@@ -58,6 +61,20 @@ inline std::string write_tiff(const std::string& name, const TiffSpec& s) {
   (void)e;
   GDALClose(ds);
   return path;
+}
+
+// The prepared grid's cell (column, row) that holds a lon/lat point.
+inline std::pair<int, int> grid_cell(const Terrain& t, double lon, double lat) {
+  OGRSpatialReference grid, wgs;
+  grid.importFromWkt(t.georef.crs_wkt.c_str());
+  wgs.SetWellKnownGeogCS("WGS84");
+  wgs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  grid.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  std::unique_ptr<OGRCoordinateTransformation> ct(OGRCreateCoordinateTransformation(&wgs, &grid));
+  double x = lon, y = lat;
+  if (!ct || !ct->Transform(1, &x, &y)) return {-1, -1};
+  const auto& gt = t.georef.geotransform;
+  return {int(std::floor((x - gt[0]) / gt[1])), int(std::floor((y - gt[3]) / gt[5]))};
 }
 
 // The golden image's terrain: 96 x 96 cells of 200 m (19 km across), a massif up to 3.5 km

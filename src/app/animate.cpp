@@ -155,8 +155,8 @@ void check_request(const AnimateRequest& a, const std::string& ffmpeg) {
   }
   if (!rq.stats_path.empty()) check_output_path(rq.stats_path);
   // No input is ever overwritten, by the same rule as render's.
-  std::vector<NamedPath> inputs{{"the --path file", a.path},
-                                {"the --landcover file", rq.landcover}};
+  std::vector<NamedPath> inputs{{"the --path file", a.path}};
+  for (const std::string& l : rq.landcover) inputs.push_back({"the --landcover file", l});
   for (const std::string& d : rq.dem) inputs.push_back({"the input DEM", d});
   Run::check_clashes(inputs, {{"--video", a.video}, {"--stats", rq.stats_path}});
 }

@@ -111,8 +111,9 @@ std::array<double, 4> parse_crop(const std::string& s) {
 
 struct Flags {
   std::vector<std::string> dem;
-  std::string landcover, style = "berann", scene, size, crop, crop_crs = "lonlat", output, layers,
-                         stats, color_target, labels_lang, svg_trees = "vector";
+  std::vector<std::string> landcover;
+  std::string style = "berann", scene, size, crop, crop_crs = "lonlat", output, layers, stats,
+              color_target, labels_lang, svg_trees = "vector";
   std::vector<std::string> sets, labels;
   // Numbers are kept as text and parsed strictly (whole, finite, in range, no overflow).
   std::string seed, threads, dem_max, pixel_size, max_memory, nodata, print, dpi, tile_size;
@@ -125,7 +126,10 @@ void add_common(CLI::App* cmd, Flags& f, bool dem_required = true) {
                                      "elevation raster (GeoTIFF, .dem, .hgt, .asc, ...); several "
                                      "tiles are mosaicked");
   if (dem_required) dem->required();
-  cmd->add_option("--landcover", f.landcover, "land-cover raster (NLCD codes by default)");
+  cmd->add_option("--landcover", f.landcover,
+                  "land cover: a raster (NLCD codes by default) or vector polygons "
+                  "(OpenStreetMap, glacier outlines, a class field); repeatable, later ones "
+                  "override earlier ones");
   cmd->add_option("--style", f.style, "berann, niehues or a style .toml");
   cmd->add_option("--scene", f.scene, "scene .toml (camera, light, terrain, ...)");
   cmd->add_option("--set", f.sets, "override any key: section.key=value");

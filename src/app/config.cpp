@@ -24,28 +24,35 @@ using registry::Registry;
 
 // A scene's [landcover.codes]: with a legend named beside it they amend the legend's table;
 // without one they are the whole legend, as for a product panomap does not know.
+// A code is a whole number (a raster's, or a numeric class field's) or any other text (a vector
+// class field's value, issue 40).
 void apply_codes(Config& c, const toml::table& t, const Origin& o, bool amend) {
   std::map<int, Class> codes;
+  std::map<std::string, Class> names;
   for (auto&& [k, v] : t) {
     Origin at = o;
     at.line = int(v.source().begin.line);
     const std::string key = "landcover.codes." + std::string(k.str());
     const std::string text(k.str());
-    char* end = nullptr;
-    const long code = std::strtol(text.c_str(), &end, 10);
-    if (!end || *end != '\0' || text.empty())
-      throw InputError(
-          fmt::format("{}: key '{}': expected a whole-number land-cover code", at.where(), key));
+    if (text.empty())
+      throw InputError(fmt::format("{}: key '{}': expected a land-cover code", at.where(), key));
     auto s = v.as_string();
     std::optional<Class> cls = s ? class_from_name(s->get()) : std::nullopt;
     if (!cls) bad(at, key, "a class name (" + class_name_list() + ")", v);
-    codes[int(code)] = *cls;
+    char* end = nullptr;
+    const long code = std::strtol(text.c_str(), &end, 10);
+    if (end && *end == '\0')
+      codes[int(code)] = *cls;
+    else
+      names[text] = *cls;
   }
   if (!amend) {
     c.landcover.codes.clear();
+    c.landcover.names.clear();
     c.landcover.legend = Legend::none;
   }
   for (auto& [code, cls] : codes) c.landcover.codes[code] = cls;
+  for (auto& [name, cls] : names) c.landcover.names[name] = cls;
 }
 
 // landcover.legend: its table replaces the codes (a later landcover.codes amends it).

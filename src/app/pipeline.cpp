@@ -46,7 +46,7 @@ std::string untileable(const RenderRequest& rq) {
 std::vector<NamedPath> inputs_of(const RenderRequest& rq) {
   std::vector<NamedPath> in;
   for (const auto& d : rq.dem) in.push_back({"the input DEM", d});
-  in.push_back({"the --landcover file", rq.landcover});
+  for (const auto& l : rq.landcover) in.push_back({"the --landcover file", l});
   in.push_back({"the --color-target image", rq.color_target});
   for (const auto& l : rq.labels)
     if (l != "auto") in.push_back({"the --labels file", l});
@@ -160,6 +160,7 @@ Report render_whole(const RenderRequest& rq, Run& run, Prepared& s, const Output
   PaintedWindow p = paint_window(view, std::move(b), wr, c, progress);
   if (layers) {
     write_gbuffer_layers(rq.layers_dir, p.g, p.g.take_normal(), p.classes, p.tones.tone, p.depth01);
+    write_landcover_grid(rq.layers_dir, s.terrain);
     progress.stage("gbuffer_layers");  // its own line, not the next stage's
   }
   // Forest evenness against jitter (Fig. 15) is a figure for the report only.

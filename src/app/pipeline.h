@@ -11,9 +11,9 @@
 namespace panomap {
 
 struct RenderRequest {
-  std::vector<std::string> dem;  // one raster, or tiles to mosaic
-  std::string landcover;
-  Config config;  // with the style applied (make_request, default_config())
+  std::vector<std::string> dem;        // one raster, or tiles to mosaic
+  std::vector<std::string> landcover;  // --landcover, in order: later ones override earlier
+  Config config;                       // with the style applied (make_request, default_config())
   DemOptions dem_options;
   std::string output;               // .png or .tif; empty = none
   std::string layers_dir;           // --layers

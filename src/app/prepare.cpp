@@ -35,37 +35,92 @@ std::optional<Camera> frame_filled(const TerrainScene& scene, const Surface& sur
 
 }  // namespace
 
+namespace {
+
+// A raster land cover's codes that its table does not know: one warning, naming the legend
+// whose codes they all are when there is one.
+void warn_unknown_codes(const std::string& path, const LandcoverResult& lc, const Config& c) {
+  if (lc.unknown.empty()) return;
+  std::string codes;
+  int64_t n = 0;
+  for (auto [code, cnt] : lc.unknown) {
+    codes += (codes.empty() ? "" : ", ") + std::to_string(code);
+    n += cnt;
+  }
+  const std::optional<Legend> likely = matching_legend(lc.codes, c.landcover.legend);
+  spdlog::warn("{}: {} cells have codes not in landcover.codes ({}); mapped by landcover.default{}",
+               path, n, codes,
+               likely ? fmt::format("; all its codes are in the {0} legend: set landcover.legend = "
+                                    "\"{0}\"",
+                                    legend_name(*likely))
+                      : "");
+}
+
+// One --landcover source on the terrain's grid: a raster (its slivers, up to 1 % of the grid,
+// take their neighbours' classes) or vector polygons; and how it was read.
+LandcoverResult landcover_source(const std::string& path, const Terrain& t, const Config& c,
+                                 LandcoverSource& source) {
+  source.path = path;
+  if (is_vector_source(path)) {
+    LandcoverResult lc = load_vector_landcover(path, t, c.landcover);
+    source.kind = "vector";
+    source.legend = lc.legend;
+    return lc;
+  }
+  LandcoverResult lc = load_landcover(path, t, c.landcover);
+  extend_landcover(lc.classes, t.state,
+                   std::max(2, std::max(t.height.width(), t.height.height()) / 100));
+  warn_unknown_codes(path, lc, c);
+  source.kind = "raster";
+  source.legend = legend_name(c.landcover.legend);
+  return lc;
+}
+
+// Each cell's final class, by who set it (0: the classifier, k: source k - 1), as shares.
+void source_shares(Terrain& t, const Image<uint8_t>& setter) {
+  std::vector<int64_t> n(t.sources.size() + 1, 0);
+  int64_t cells = 0;
+  for (size_t i = 0; i < setter.size(); ++i) {
+    if (t.state[i] == CellState::outside) continue;
+    ++cells;
+    ++n[setter[i]];
+  }
+  for (size_t k = 0; k < t.sources.size(); ++k)
+    t.sources[k].share = cells ? double(n[k + 1]) / double(cells) : 0;
+  t.classifier_share = cells ? double(n[0]) / double(cells) : 1;
+}
+
+}  // namespace
+
 Terrain load_terrain(const RenderRequest& rq, Progress& progress) {
   const Config& c = rq.config;
   DemOptions dem_options = rq.dem_options;
   dem_options.sea = c.classify.sea;  // the DEM reader and the classifier agree on the sea
   Terrain t = load_dem(rq.dem, dem_options);
   progress.stage("dem");
-  if (!rq.landcover.empty()) {
-    LandcoverResult lc = load_landcover(rq.landcover, t, c.landcover);
-    t.classes = std::move(lc.classes);
-    // Slivers the land cover misses (up to 1 % of the grid) take their neighbours' classes.
-    extend_landcover(t.classes, t.state,
-                     std::max(2, std::max(t.height.width(), t.height.height()) / 100));
-    if (!lc.unknown.empty()) {
-      std::string codes;
-      int64_t n = 0;
-      for (auto [code, cnt] : lc.unknown) {
-        codes += (codes.empty() ? "" : ", ") + std::to_string(code);
-        n += cnt;
-      }
-      const std::optional<Legend> likely = matching_legend(lc.codes, c.landcover.legend);
-      spdlog::warn(
-          "{}: {} cells have codes not in landcover.codes ({}); mapped by "
-          "landcover.default{}",
-          rq.landcover, n, codes,
-          likely ? fmt::format("; all its codes are in the {0} legend: set landcover.legend = "
-                               "\"{0}\"",
-                               legend_name(*likely))
-                 : "");
+  // The order of truth (issue 40): each source over the ones before it where it says
+  // something; the classifier decides the cells none covers.
+  t.classes = Image<Class>(t.height.width(), t.height.height(), Class::none);
+  Image<uint8_t> setter(t.height.width(), t.height.height(), 0);
+  for (size_t k = 0; k < rq.landcover.size(); ++k) {
+    LandcoverSource source;
+    const LandcoverResult lc = landcover_source(rq.landcover[k], t, c, source);
+    t.sources.push_back(source);
+    if (!lc.glaciers_known.empty()) {
+      if (t.glaciers_known.empty())
+        t.glaciers_known = Image<uint8_t>(lc.glaciers_known.width(), lc.glaciers_known.height(), 0);
+      for (size_t i = 0; i < lc.glaciers_known.size(); ++i)
+        t.glaciers_known[i] |= lc.glaciers_known[i];
     }
+    for (size_t i = 0; i < lc.classes.size(); ++i)
+      if (lc.classes[i] != Class::none) {
+        t.classes[i] = lc.classes[i];
+        setter[i] = uint8_t(std::min<size_t>(k + 1, 255));
+      }
   }
+  if (!rq.landcover.empty()) progress.stage("landcover");
   classify(t, c.classify);
+  source_shares(t, setter);
   progress.stage("classes");
   return t;
 }

@@ -2,10 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <gdal_priv.h>
+
+#include <array>
 #include <filesystem>
 #include <limits>
 
 #include "compose/composite.h"
+#include "core/check.h"
 #include "core/hash.h"
 #include "io/image_io.h"
 
@@ -22,13 +26,21 @@ Image<uint8_t> luminance8(const Image<float>& l) {
   return o;
 }
 
+// Each class's legible colour, for the class layer and landcover.tif's colour table.
+constexpr std::array<Rgb, kClassCount> kLegend = {{{0, 0, 0},
+                                                   {0.2f, 0.4f, 0.8f},
+                                                   {0.95f, 0.95f, 1},
+                                                   {0.55f, 0.45f, 0.4f},
+                                                   {0.1f, 0.4f, 0.2f},
+                                                   {0.45f, 0.65f, 0.25f},
+                                                   {0.8f, 0.8f, 0.45f},
+                                                   {0.8f, 0.7f, 0.45f},
+                                                   {0.75f, 0.8f, 0.6f}}};
+
 // A class map in legible colours, for the class layer.
 Image<Rgba8> class_colors(const Image<Class>& c) {
-  static const Rgb k[kClassCount] = {
-      {0, 0, 0},          {0.2f, 0.4f, 0.8f},    {0.95f, 0.95f, 1},  {0.55f, 0.45f, 0.4f},
-      {0.1f, 0.4f, 0.2f}, {0.45f, 0.65f, 0.25f}, {0.8f, 0.8f, 0.45f}};
   Image<Rgba8> o(c.width(), c.height());
-  for (size_t i = 0; i < c.size(); ++i) o[i] = to_rgba8(k[size_t(c[i])], 1);
+  for (size_t i = 0; i < c.size(); ++i) o[i] = to_rgba8(kLegend[size_t(c[i])], 1);
   return o;
 }
 
@@ -53,12 +65,19 @@ void write_exr(const std::string& path, const GBuffer& g, const Image<Vec3>& nor
 }  // namespace
 
 const std::vector<std::string>& layer_file_names() {
-  static const std::vector<std::string> names = {
-      "luminance.png", "luminance.tif",  "normal.png",        "gradient.png",  "gradient.tif",
-      "depth.png",     "depth.tif",      "class.png",         "class.tif",     "shade.png",
-      "tone.png",      "facing.tif",     "gbuffer.exr",       "sky.png",       "base.png",
-      "water.png",     "rock.png",       "snow.png",          "trees.png",     "labels.png",
-      "final.png",     "fall_lines.png", "fall_lines_id.tif", "tree_seeds.csv"};
+  static const std::vector<std::string> names = {"luminance.png",     "luminance.tif",
+                                                 "normal.png",        "gradient.png",
+                                                 "gradient.tif",      "depth.png",
+                                                 "depth.tif",         "class.png",
+                                                 "class.tif",         "shade.png",
+                                                 "tone.png",          "facing.tif",
+                                                 "gbuffer.exr",       "sky.png",
+                                                 "base.png",          "water.png",
+                                                 "rock.png",          "snow.png",
+                                                 "trees.png",         "labels.png",
+                                                 "final.png",         "fall_lines.png",
+                                                 "fall_lines_id.tif", "tree_seeds.csv",
+                                                 "landcover.tif",     "landcover.tif.aux.xml"};
   return names;
 }
 
@@ -120,6 +139,54 @@ void write_paint_layers(const std::string& dir, const std::vector<PaintLayer>& l
     csv += fmt::format("{:.1f},{:.1f},{:.2f},{:.4f},{},{:.4f}\n", t.x, t.y, t.distance, t.facing,
                        class_name(t.cls), t.scale);
   write_text(in(dir, "tree_seeds.csv"), csv);
+}
+
+void write_landcover_grid(const std::string& dir, const Terrain& t) {
+  const std::string path = in(dir, "landcover.tif");
+  const int w = t.classes.width(), h = t.classes.height();
+  std::vector<uint8_t> codes(t.classes.size());
+  for (size_t i = 0; i < codes.size(); ++i)
+    codes[i] = t.state[i] == CellState::outside ? 0 : uint8_t(t.classes[i]);
+  write_atomically(path, [&](const std::string& tmp) {
+    // The category names live in GDAL's .aux.xml beside the TIFF, which panomap never writes
+    // beside its inputs (gdal_init): on for this file only, on this thread.
+    CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", "YES");
+    GDALDriver* drv = GetGDALDriverManager()->GetDriverByName("GTiff");
+    char** opts = CSLSetNameValue(nullptr, "COMPRESS", "DEFLATE");
+    GDALDataset* ds = drv->Create(tmp.c_str(), w, h, 1, GDT_Byte, opts);
+    CSLDestroy(opts);
+    if (!ds) {
+      CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", nullptr);
+      throw InputError("--layers " + path + ": cannot be written");
+    }
+    if (t.georef.has_crs) {
+      double gt[6];
+      std::copy(t.georef.geotransform.begin(), t.georef.geotransform.end(), gt);
+      ds->SetGeoTransform(gt);
+      ds->SetProjection(t.georef.crs_wkt.c_str());
+    }
+    GDALRasterBand* b = ds->GetRasterBand(1);
+    GDALColorTable colours;
+    char** names = nullptr;
+    for (int k = 0; k < kClassCount; ++k) {
+      const Rgba8 c = to_rgba8(kLegend[size_t(k)], k == 0 ? 0.0f : 1.0f);
+      const GDALColorEntry e{c.r, c.g, c.b, c.a};
+      colours.SetColorEntry(k, &e);
+      names = CSLAddString(names, k == 0 ? "no data" : std::string(kClassNames[size_t(k)]).c_str());
+    }
+    b->SetColorTable(&colours);
+    b->SetCategoryNames(names);
+    CSLDestroy(names);
+    b->SetNoDataValue(0);
+    const CPLErr err =
+        b->RasterIO(GF_Write, 0, 0, w, h, codes.data(), w, h, GDT_Byte, 0, 0, nullptr);
+    GDALClose(ds);
+    CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", nullptr);
+    if (err != CE_None) throw InputError("--layers " + path + ": could not be written");
+    // GDAL keeps the category names beside the TIFF (its .aux.xml), under the name written.
+    std::error_code ec;
+    std::filesystem::rename(tmp + ".aux.xml", path + ".aux.xml", ec);
+  });
 }
 
 }  // namespace panomap

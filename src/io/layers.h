@@ -9,6 +9,7 @@
 #include "render/gbuffer.h"
 #include "strokes/fall_lines.h"
 #include "strokes/trees.h"
+#include "terrain/terrain.h"
 
 namespace panomap {
 
@@ -20,6 +21,11 @@ const std::vector<std::string>& layer_file_names();
 void write_gbuffer_layers(const std::string& dir, const GBuffer& g, Image<Vec3> normal,
                           const Image<Class>& classes, const Image<uint8_t>& tone,
                           const Image<float>& depth01);
+
+// landcover.tif (issue 40): the painted classes on the prepared DEM grid, georeferenced with its
+// CRS and geotransform, with a colour table and the class names as category names (0: no
+// data), so it loads in QGIS over the DEM.
+void write_landcover_grid(const std::string& dir, const Terrain& terrain);
 
 // The paint layers in painting order, with their names (sky base water rock snow trees, and
 // labels when names were asked for).

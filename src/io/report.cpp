@@ -59,6 +59,16 @@ Json view_report(const Terrain& t, const Camera& c, const Light& light, double s
   for (int k = 0; k < kClassCount; ++k) codes[std::string(kClassNames[size_t(k)])] = k;
   j["classes"] = classes;
   j["class_codes"] = codes;
+  j["classify"] = {{"rule", t.lines.rule},
+                   {"treeline_m", num(t.lines.treeline_m)},
+                   {"snowline_m", num(t.lines.snowline_m)}};
+  Json sources = Json::array();
+  for (const LandcoverSource& src : t.sources)
+    sources.push_back({{"path", src.path},
+                       {"kind", src.kind},
+                       {"legend", src.legend},
+                       {"share", num(src.share)}});
+  j["landcover"] = {{"sources", sources}, {"classifier_share", num(t.classifier_share)}};
   j["camera"] = {{"heading_deg", num(c.heading_deg)},
                  {"tilt_deg", num(c.tilt_deg)},
                  {"fov_deg", num(c.fov_deg)},
@@ -163,6 +173,15 @@ std::string info_text(const Terrain& t, const Camera& c, const Light& light, dou
   for (int k = 1; k < kClassCount; ++k)
     txt += fmt::format(" {} {:.1f} %", kClassNames[size_t(k)], 100.0 * shares[size_t(k)]);
   txt += "\n";
+  for (const LandcoverSource& src : t.sources)
+    txt += fmt::format("land cover      {} ({} {}): {:.1f} % of the cells\n", src.path, src.kind,
+                       src.legend, 100 * src.share);
+  txt += fmt::format(
+      "classifier      {:.1f} % of the cells, by the {} rule: treeline {:.0f} m, snowline "
+      "{:.0f} m{}\n",
+      100 * t.classifier_share, t.lines.rule, t.lines.treeline_m, t.lines.snowline_m,
+      t.lines.rule == "relief" ? " (no georeference: from the DEM's relief)"
+                               : " (from the climate at the DEM's latitude)");
   txt += fmt::format(
       "camera          heading {:.1f} deg, tilt {:.1f} deg, fov {:.2f} deg, distance {:.0f} m\n",
       c.heading_deg, c.tilt_deg, c.fov_deg, c.distance_m);

@@ -19,8 +19,10 @@ enum : uint8_t {
   kNearBreak = 8,   // the box may hold another surface: vote tap by tap
 };
 
-// Class counts of a box, one 16-bit lane per class (eight lanes: one vector register).
+// Class counts of a box, one 16-bit lane per class but none (eight lanes: one vector
+// register); lane k counts class k + 1.
 struct Counts {
+  static constexpr int kFirst = 1;  // the class of lane 0
   std::array<uint16_t, 8> n{};
   void add(const Counts& o) {
     for (size_t k = 0; k < 8; ++k) n[k] = uint16_t(n[k] + o.n[k]);
@@ -29,16 +31,17 @@ struct Counts {
     for (size_t k = 0; k < 8; ++k) n[k] = uint16_t(n[k] - o.n[k]);
   }
 };
-static_assert(kClassCount <= 8);
+static_assert(kClassCount - Counts::kFirst <= 8);
 
-// The class with most votes; exact ties keep the pixel's own class.
+// The class with most votes; exact ties keep the pixel's own class. count[k] holds the votes of
+// class k + first.
 template <typename Count>
-Class majority(const Count& count, Class own) {
-  int best = int(count[size_t(own)]);
+Class majority(const Count& count, Class own, int first = 0) {
+  int best = int(own) >= first ? int(count[size_t(int(own) - first)]) : 0;
   Class pick = own;
-  for (int c = 1; c < kClassCount; ++c)
-    if (int(count[size_t(c)]) > best) {
-      best = int(count[size_t(c)]);
+  for (int c = std::max(1, first); c < kClassCount; ++c)
+    if (int(count[size_t(c - first)]) > best) {
+      best = int(count[size_t(c - first)]);
       pick = Class(c);
     }
   return pick;
@@ -146,8 +149,8 @@ void count_row(const GBuffer& g, std::vector<Counts>& column, int y, int sign) {
   if (y < 0 || y >= g.height) return;
   for (int x = 0; x < g.width; ++x) {
     const size_t i = g.classes.index(x, y);
-    if (!g.is_terrain(i)) continue;
-    uint16_t& c = column[size_t(x)].n[size_t(g.classes[i])];
+    if (!g.is_terrain(i) || int(g.classes[i]) < Counts::kFirst) continue;
+    uint16_t& c = column[size_t(x)].n[size_t(int(g.classes[i]) - Counts::kFirst)];
     c = uint16_t(c + sign);
   }
 }
@@ -185,7 +188,8 @@ Image<Class> smooth_class_boundaries(const GBuffer& g, int radius) {
         if (!(m[x] & kNearEdge)) continue;
         const size_t i = g.classes.index(x, y);
         if (!g.is_terrain(i)) continue;
-        out[i] = (m[x] & kNearBreak) ? vote_by_taps(x, y, i) : majority(box.n, g.classes[i]);
+        out[i] = (m[x] & kNearBreak) ? vote_by_taps(x, y, i)
+                                     : majority(box.n, g.classes[i], Counts::kFirst);
       }
     }
   });

@@ -1,12 +1,16 @@
 // Automatic classification from the DEM alone, for when no land cover is given (or it
-// covers only part of the DEM). Rules a panorama painter would use: water in flat closed
-// depressions and at sea level; snow above a relief-derived snowline, lower on slopes turned
-// from the sun, never on cliffs; rock on steep slopes and above the treeline; forest on
-// moderate slopes below it; grass on valley floors and gentle slopes.
+// covers only part of the DEM). Rules a panorama painter would use, with the climate's lines
+// (issue 40): water in flat closed depressions and at sea level; snow above the glacier
+// equilibrium line of the DEM's latitude, lower on slopes turned from the sun, never on
+// cliffs; rock on steep slopes; above the treeline alpine meadow, or scree where steep;
+// forest on moderate slopes below it; grass on valley floors and gentle slopes.
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
+#include <map>
+#include <utility>
 #include <vector>
 
 #include "core/components.h"
@@ -32,8 +36,108 @@ Image<float> slope_degrees(const Image<float>& z, double dx, double dy) {
 
 namespace {
 
+// The change in height a least-squares plane through the cells predicts across their extent:
+// a lake's surface is level, a flood plain slopes along its length.
+double plane_drop(const std::vector<int>& cells, const Image<float>& z) {
+  const int w = z.width();
+  double n = 0, sx = 0, sy = 0, sz = 0, sxx = 0, syy = 0, sxy = 0, sxz = 0, syz = 0;
+  int x0 = w, x1 = 0, y0 = z.height(), y1 = 0;
+  for (int i : cells) {
+    const double x = i % w, y = i / w, v = z[size_t(i)];
+    n += 1, sx += x, sy += y, sz += v, sxx += x * x, syy += y * y, sxy += x * y;
+    sxz += x * v, syz += y * v;
+    x0 = std::min(x0, i % w), x1 = std::max(x1, i % w);
+    y0 = std::min(y0, i / w), y1 = std::max(y1, i / w);
+  }
+  // Centred normal equations for the slopes (b, c) of z = a + b x + c y.
+  const double cxx = sxx - sx * sx / n, cyy = syy - sy * sy / n, cxy = sxy - sx * sy / n;
+  const double cxz = sxz - sx * sz / n, cyz = syz - sy * sz / n;
+  const double det = cxx * cyy - cxy * cxy;
+  if (std::abs(det) < 1e-9) return 0;
+  const double b = (cxz * cyy - cyz * cxy) / det, c = (cyz * cxx - cxz * cxy) / det;
+  return std::abs(b) * (x1 - x0) + std::abs(c) * (y1 - y0);
+}
+
+// How many flat cells (besides its own) are reached from a flat area through cells at most
+// `rise` above its level: a lake's shore rises out of it, steep or noisy, so few; a valley floor
+// cut into terraces of one height (an integer DEM's flood plain) goes on a metre higher,
+// flat terrace after flat terrace.
+int64_t flat_reach_above(const std::vector<int>& cells, const Terrain& t,
+                         const Image<uint8_t>& flat, float level, float rise, int64_t stop) {
+  const Image<float>& z = t.height;
+  const int w = z.width();
+  Image<uint8_t> seen(w, z.height(), 0);
+  std::vector<int> stack(cells.begin(), cells.end());
+  for (int i : cells) seen[size_t(i)] = 1;
+  int64_t n = 0;
+  while (!stack.empty() && n < stop) {
+    const int i = stack.back();
+    stack.pop_back();
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int nx = i % w + dx, ny = i / w + dy;
+        if (!z.contains(nx, ny) || seen(nx, ny) || t.state(nx, ny) == CellState::outside) continue;
+        if (z(nx, ny) > level + rise) continue;
+        seen(nx, ny) = 1;
+        n += flat(nx, ny);
+        stack.push_back(int(z.index(nx, ny)));
+      }
+  }
+  return n;
+}
+
+// A flat area, at one level within the tolerance: its cells, and whether it drains (a lower
+// neighbour inside the raster) or reaches the raster's edge or frame.
+struct FlatArea {
+  std::vector<int> cells;
+  float level = 0;
+  bool drains = false, at_edge = false;
+};
+
+FlatArea flat_area(const Terrain& t, const Image<uint8_t>& flat, Image<int32_t>& comp, int x, int y,
+                   int id, float tol) {
+  const Image<float>& z = t.height;
+  const int w = z.width(), h = z.height();
+  FlatArea a;
+  a.level = z(x, y);
+  std::vector<int> stack{int(z.index(x, y))};
+  comp(x, y) = id;
+  while (!stack.empty()) {
+    const int i = stack.back();
+    stack.pop_back();
+    a.cells.push_back(i);
+    const int cx = i % w, cy = i / w;
+    if (cx <= 1 || cy <= 1 || cx >= w - 2 || cy >= h - 2) a.at_edge = true;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int nx = cx + dx, ny = cy + dy;
+        if (!z.contains(nx, ny) || t.state(nx, ny) == CellState::outside) {
+          a.at_edge = true;
+          continue;
+        }
+        if (flat(nx, ny) && comp(nx, ny) < 0 && std::abs(z(nx, ny) - a.level) <= tol) {
+          comp(nx, ny) = id;
+          stack.push_back(int(z.index(nx, ny)));
+        } else if (comp(nx, ny) != id && z(nx, ny) < a.level - tol) {
+          a.drains = true;  // to lower ground
+        } else if (comp(nx, ny) != id && !a.drains && z(nx, ny) <= a.level + tol) {
+          // A rim cell at the area's own level (not flat, so not in it) drains it when lower
+          // ground lies beyond: the next step down of an integer DEM's terraces.
+          for (int ey = ny - 1; ey <= ny + 1; ++ey)
+            for (int ex = nx - 1; ex <= nx + 1; ++ex)
+              if (z.contains(ex, ey) && t.state(ex, ey) != CellState::outside &&
+                  z(ex, ey) < a.level - tol)
+                a.drains = true;
+        }
+      }
+  }
+  return a;
+}
+
 // Lakes: connected flat areas (every neighbour within the tolerance) of at least the minimum
-// area, closed all round by higher ground, so rivers and terraces that drain are not lakes.
+// area, closed by higher ground, so rivers and terraces that drain are not lakes. A lake the
+// raster's edge cuts (issue 40) is one too when it is level (a plane through it stays within
+// the tolerance) and its shore rises out of it (it is no terrace of a valley floor).
 void mark_lakes(const Terrain& t, const ClassifyOptions& o, Image<uint8_t>& water) {
   const Image<float>& z = t.height;
   const int w = z.width(), h = z.height();
@@ -52,57 +156,25 @@ void mark_lakes(const Terrain& t, const ClassifyOptions& o, Image<uint8_t>& wate
       flat(x, y) = f;
     }
   Image<int32_t> comp(w, h, -1);
-  std::vector<int> stack, members;
   const int64_t min_cells = std::max<int64_t>(4, int64_t(o.lake_min_area_m2 / (t.dx * t.dy)));
   int id = 0;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       if (!flat(x, y) || comp(x, y) >= 0) continue;
-      const float level = z(x, y);
-      members.clear();
-      stack.assign(1, int(z.index(x, y)));
-      comp(x, y) = id;
-      bool closed = true;
-      while (!stack.empty()) {
-        int i = stack.back();
-        stack.pop_back();
-        members.push_back(i);
-        int cx = i % w, cy = i / w;
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            int nx = cx + dx, ny = cy + dy;
-            if (!z.contains(nx, ny)) {
-              closed = false;
-              continue;
-            }
-            if (t.state(nx, ny) == CellState::outside) {
-              closed = false;
-              continue;
-            }
-            if (flat(nx, ny) && comp(nx, ny) < 0 && std::abs(z(nx, ny) - level) <= tol) {
-              comp(nx, ny) = id;
-              stack.push_back(int(z.index(nx, ny)));
-            } else if (comp(nx, ny) != id && z(nx, ny) < level - tol) {
-              closed = false;  // drains to lower ground
-            }
-          }
+      const FlatArea a = flat_area(t, flat, comp, x, y, id++, tol);
+      if (a.drains || int64_t(a.cells.size()) < min_cells) continue;
+      if (a.at_edge) {
+        const int64_t n = int64_t(a.cells.size());
+        if (plane_drop(a.cells, z) > tol) continue;
+        if (flat_reach_above(a.cells, t, flat, a.level, 3 * std::max(tol, 1.0f), n / 2 + 1) > n / 2)
+          continue;
       }
-      ++id;
-      // A flat area reaching the raster's edge may drain off the map: not a closed basin.
-      for (int i : members) {
-        int cx = i % w, cy = i / w;
-        if (cx <= 1 || cy <= 1 || cx >= w - 2 || cy >= h - 2) {
-          closed = false;
-          break;
-        }
-      }
-      if (!closed || int64_t(members.size()) < min_cells) continue;
-      for (int i : members) {
-        int cx = i % w, cy = i / w;
+      for (int i : a.cells) {
+        const int cx = i % w, cy = i / w;
         // include the shoreline ring, which is not flat by definition but is water
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx)
-            if (z.contains(cx + dx, cy + dy) && z(cx + dx, cy + dy) <= level + tol)
+            if (z.contains(cx + dx, cy + dy) && z(cx + dx, cy + dy) <= a.level + tol)
               water(cx + dx, cy + dy) = 1;
       }
     }
@@ -110,8 +182,10 @@ void mark_lakes(const Terrain& t, const ClassifyOptions& o, Image<uint8_t>& wate
 
 // The sea among the cells at or below sea level: a region of them (8-connected) that reaches
 // the raster's edge, the frame or the nodata sea, and mostly lies within the flat tolerance
-// below sea level. A DEM wholly below sea level (the Dead Sea rift, Death Valley) or an inland
-// depression is land; its flat closed floors can still be lakes (mark_lakes).
+// below sea level, or mostly at one height (a sea stored as -1 or -10; a bathymetry's deeper
+// sea is the sea with a larger classify.sea_flat_tolerance_m). A DEM wholly below sea level (the
+// Dead Sea rift, Death Valley) or an inland depression is land; its flat closed floors can still be
+// lakes (mark_lakes).
 void mark_sea(const Terrain& t, const SeaRule& sea, Image<uint8_t>& water) {
   const Image<float>& z = t.height;
   const int w = z.width(), h = z.height();
@@ -122,12 +196,16 @@ void mark_sea(const Terrain& t, const SeaRule& sea, Image<uint8_t>& water) {
   const Components c = connected_components(low);
   std::vector<uint8_t> reaches(size_t(c.count), 0);
   std::vector<int64_t> cells(size_t(c.count), 0), near_level(size_t(c.count), 0);
+  // The most common height of each region: a sea stored as one negative value (-1, -10) is
+  // flat at that value rather than at sea level.
+  std::vector<std::map<float, int64_t>> heights(size_t(c.count));
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const int l = c.label(x, y);
       if (l < 0) continue;
       ++cells[size_t(l)];
       near_level[size_t(l)] += z(x, y) >= sea.level_m - sea.flat_tolerance_m;
+      ++heights[size_t(l)][z(x, y)];
       bool edge = x == 0 || y == 0 || x == w - 1 || y == h - 1;
       for (int dy = -1; dy <= 1 && !edge; ++dy)
         for (int dx = -1; dx <= 1; ++dx)
@@ -136,31 +214,89 @@ void mark_sea(const Terrain& t, const SeaRule& sea, Image<uint8_t>& water) {
             edge = true;
       if (edge) reaches[size_t(l)] = 1;
     }
+  std::vector<uint8_t> flat(size_t(c.count), 0);
+  for (size_t l = 0; l < flat.size(); ++l) {
+    int64_t most = 0;
+    for (const auto& [v, n] : heights[l]) most = std::max(most, n);
+    flat[l] = 2 * most >= cells[l];
+  }
   for (size_t i = 0; i < z.size(); ++i) {
     const int l = c.label[i];
     if (t.state[i] == CellState::sea ||
-        (l >= 0 && reaches[size_t(l)] && 2 * near_level[size_t(l)] >= cells[size_t(l)]))
+        (l >= 0 && reaches[size_t(l)] &&
+         (2 * near_level[size_t(l)] >= cells[size_t(l)] || flat[size_t(l)])))
       water[i] = 1;
   }
 }
 
 }  // namespace
 
-double climatic_snowline(double lat) {
-  // A rough fit of the permanent snowline against latitude: about 5000 m in the tropics,
-  // 2500 m at 47 degrees (Alps, Cascades), 500 m at 70 degrees.
+namespace {
+
+// Linear between knots (latitude, height), flat beyond the first and the last.
+double through_knots(double lat, std::initializer_list<std::pair<double, double>> knots) {
   const double a = std::abs(lat);
-  if (a <= 20) return 5000;
-  if (a <= 47) return 5000 - (a - 20) / 27 * 2500;
-  return std::max(0.0, 2500 - (a - 47) / 23 * 2000);
+  auto prev = *knots.begin();
+  if (a <= prev.first) return prev.second;
+  for (const auto& k : knots) {
+    if (a <= k.first)
+      return prev.second + (a - prev.first) / (k.first - prev.first) * (k.second - prev.second);
+    prev = k;
+  }
+  return prev.second;
 }
 
-void classify(Terrain& t, const ClassifyOptions& o) {
-  const Image<float>& z = t.height;
+// The rule relative to relief, for a raster with no georeference (its heights may be on any
+// datum and its latitude is unknown): the snowline at half the relief above the lowest point,
+// no lower than 2148 m (the rule of earlier releases: 0.8 x a rough snowline at 45 degrees),
+// and the treeline below it.
+ClassLines relief_lines(const Terrain& t, const ClassifyOptions& o) {
+  const double relief = t.max_height - t.min_height;
+  ClassLines l;
+  l.rule = "relief";
+  l.snowline_m =
+      o.snowline_m.value_or(std::max(t.min_height + o.snowline_fraction * relief, 2148.0));
+  l.treeline_m = o.treeline_m.value_or(l.snowline_m - o.treeline_below_snow_m);
+  return l;
+}
+
+}  // namespace
+
+double climatic_treeline(double lat) {
+  // Körner & Paulsen (2004): the natural high-elevation treeline follows a growing-season mean
+  // of about 6.4 degC, near 3500-4000 m from the tropics to about 25 degrees, 1900 m at 46.5
+  // (between the central Alps' 2000-2300 and the maritime Cascades' 1700-1800), about 1000 m
+  // at 60 degrees and at sea level near 70 (docs/classes.md).
+  return through_knots(lat, {{25, 3800}, {46.5, 1900}, {60, 1000}, {70, 150}, {72, 0}});
+}
+
+double climatic_snowline(double lat) {
+  // The glacier equilibrium-line altitude against latitude (docs/classes.md): about 4900 m at
+  // the equator, 5300-5500 m in the dry subtropics and the Karakoram and Himalaya, 2700 m at
+  // 47 degrees (between the Alps' 2900 and the maritime Cascades' 2200), 1300 m at 60 degrees
+  // and a few hundred metres near 70.
+  return through_knots(
+      lat, {{0, 4900}, {25, 5400}, {36, 5300}, {47, 2700}, {60, 1300}, {70, 400}, {80, 150}});
+}
+
+ClassLines class_lines(const Terrain& t, const ClassifyOptions& o) {
+  if (!t.georef.has_crs) return relief_lines(t, o);
+  ClassLines l;
+  l.rule = "climate";
+  l.snowline_m = o.snowline_m.value_or(climatic_snowline(t.georef.center_lat));
+  // Where the snowline is low (maritime polar coasts), trees stop below the ice.
+  l.treeline_m =
+      o.treeline_m.value_or(std::min(climatic_treeline(t.georef.center_lat), l.snowline_m - 200));
+  return l;
+}
+
+namespace {
+
+// The heights lightly smoothed (3 x 3 box), so single noisy cells do not flip classes.
+Image<float> smoothed(const Image<float>& z) {
   const int w = z.width(), h = z.height();
-  // Slopes from a lightly smoothed surface, so single noisy cells do not flip classes.
   Image<float> zs(w, h);
-  for (int y = 0; y < h; ++y)
+  tbb::parallel_for(0, h, [&](int y) {
     for (int x = 0; x < w; ++x) {
       float sum = 0;
       int n = 0;
@@ -172,22 +308,63 @@ void classify(Terrain& t, const ClassifyOptions& o) {
           }
       zs(x, y) = sum / float(n);
     }
+  });
+  return zs;
+}
+
+// How squarely each cell's downhill direction faces the pole (1: straight at it, -1: away):
+// poleward slopes get less sun and hold snow lower, and their trees stop lower.
+Image<float> facing_pole(const Image<float>& zs, double dx, double dy, double lat) {
+  const int w = zs.width(), h = zs.height();
+  const float pole = lat >= 0 ? 1.0f : -1.0f;  // +y is north
+  Image<float> f(w, h, 0.0f);
+  tbb::parallel_for(0, h, [&](int y) {
+    for (int x = 0; x < w; ++x) {
+      const int xa = std::max(0, x - 1), xb = std::min(w - 1, x + 1);
+      const int ya = std::max(0, y - 1), yb = std::min(h - 1, y + 1);
+      const float gx = float((zs(xb, y) - zs(xa, y)) / ((xb - xa) * dx));
+      const float gy = float((zs(x, ya) - zs(x, yb)) / ((yb - ya) * dy));
+      const float gl = std::hypot(gx, gy);
+      f(x, y) = gl > 1e-4f ? (-gy / gl) * pole : 0.0f;  // downhill . poleward
+    }
+  });
+  return f;
+}
+
+// One cell's class from the DEM alone: ice where the glaciers reach, rock on steep slopes,
+// above the treeline alpine meadow or scree, below it grass on the flats and forest.
+Class automatic_class(float hz, float s, bool ice, double local_tree, double deciduous_top,
+                      const ClassifyOptions& o) {
+  if (ice && s <= o.snow_max_slope_deg) return Class::snow;
+  if (s >= o.rock_slope_deg) return Class::rock;
+  if (hz >= local_tree) return s >= o.scree_slope_deg ? Class::rock : Class::alpine;
+  if (s <= o.grass_slope_deg) return Class::grass;
+  return hz <= deciduous_top ? Class::deciduous : Class::evergreen;
+}
+
+}  // namespace
+
+void classify(Terrain& t, const ClassifyOptions& o) {
+  const Image<float>& z = t.height;
+  const int w = z.width(), h = z.height();
+  const Image<float> zs = smoothed(z);
   const Image<float> slope = slope_degrees(zs, t.dx, t.dy);
   Image<uint8_t> water(w, h, 0);
   mark_lakes(t, o, water);
   mark_sea(t, o.sea, water);
-
-  const double relief = t.max_height - t.min_height;
-  const double snowline = o.snowline_m.value_or(std::max(
-      t.min_height + o.snowline_fraction * relief, 0.8 * climatic_snowline(t.georef.center_lat)));
-  const double treeline = snowline - o.treeline_below_snow_m;
-  const double deciduous_top = t.min_height + o.deciduous_fraction * (treeline - t.min_height);
-  const float pole = t.georef.center_lat >= 0 ? 1.0f : -1.0f;  // +y is north
-
+  t.lines = class_lines(t, o);
+  const double treeline = t.lines.treeline_m;
+  const double floor = std::max(t.min_height, o.sea.level_m);
+  const double deciduous_top = floor + o.deciduous_fraction * std::max(0.0, treeline - floor);
+  const Image<float> pole = facing_pole(zs, t.dx, t.dy, t.georef.center_lat);
+  Image<float> snowline(w, h);
+  for (size_t i = 0; i < snowline.size(); ++i)
+    snowline[i] = float(t.lines.snowline_m - o.snow_aspect_shift_m * pole[i]);
+  const Image<uint8_t> ice = glacier_ice(t, zs, snowline, o.ablation_ratio);
   tbb::parallel_for(0, h, [&](int y) {
     for (int x = 0; x < w; ++x) {
       if (t.state(x, y) == CellState::outside) continue;
-      const float hz = z(x, y), s = slope(x, y);
+      const float s = slope(x, y);
       if (t.state(x, y) == CellState::sea) {  // the sea is water, whatever the land cover says
         t.classes(x, y) = Class::water;
         continue;
@@ -196,48 +373,42 @@ void classify(Terrain& t, const ClassifyOptions& o) {
         if (lc != Class::water && s >= o.cliff_slope_deg) lc = Class::rock;
         continue;
       }
-      Class c;
-      if (water(x, y)) {
-        c = Class::water;
-      } else {
-        // Downhill direction in plan; poleward-facing slopes get less sun and hold snow lower.
-        int xa = std::max(0, x - 1), xb = std::min(w - 1, x + 1);
-        int ya = std::max(0, y - 1), yb = std::min(h - 1, y + 1);
-        float gx = float((zs(xb, y) - zs(xa, y)) / ((xb - xa) * t.dx));
-        float gy = float((zs(x, ya) - zs(x, yb)) / ((yb - ya) * t.dy));
-        float gl = std::hypot(gx, gy);
-        float facing_pole = gl > 1e-4f ? (-gy / gl) * pole : 0.0f;  // downhill . poleward
-        double local_snow = snowline - o.snow_aspect_shift_m * facing_pole;
-        if (hz >= local_snow && s <= o.snow_max_slope_deg)
-          c = Class::snow;
-        else if (s >= o.rock_slope_deg || hz >= treeline)
-          c = Class::rock;
-        else if (s <= o.grass_slope_deg)
-          c = Class::grass;
-        else if (hz <= deciduous_top)
-          c = Class::deciduous;
-        else
-          c = Class::evergreen;
-      }
-      t.classes(x, y) = c;
+      t.classes(x, y) = water(x, y)
+                            ? Class::water
+                            : automatic_class(z(x, y), s, ice(x, y),
+                                              treeline - o.treeline_aspect_shift_m * pole(x, y),
+                                              deciduous_top, o);
     }
   });
 }
 
 void declare_keys(Keys& keys, ClassifyOptions& o) {
   // classifier
-  keys.real_auto(
-      "classify.snowline_m", o.snowline_m, -500, 9000, "m", "-",
-      "snowline of the automatic classifier; auto = the higher of min + fraction x relief "
-      "and 0.8 x the climatic snowline at the DEM's latitude");
+  keys.real_auto("classify.snowline_m", o.snowline_m, -500, 9000, "m", "-",
+                 "snowline of the automatic classifier; auto = the glacier equilibrium line at "
+                 "the DEM's latitude (docs/classes.md), or, with no georeference, min + "
+                 "snowline_fraction x relief");
+  keys.real_auto("classify.treeline_m", o.treeline_m, -500, 9000, "m", "-",
+                 "treeline of the automatic classifier; auto = the climatic treeline at the "
+                 "DEM's latitude (docs/classes.md), or, with no georeference, "
+                 "treeline_below_snow_m under the snowline");
   keys.real("classify.snowline_fraction", o.snowline_fraction, 0, 1, "", "-",
-            "auto snowline as a share of the relief above the lowest point");
+            "with no georeference: the auto snowline as a share of the relief above the lowest "
+            "point");
   keys.real("classify.snow_aspect_shift_m", o.snow_aspect_shift_m, 0, 2000, "m", "-",
             "how much lower snow lies on slopes turned away from the sun");
   keys.real("classify.snow_max_slope_deg", o.snow_max_slope_deg, 0, 90, "deg", "-",
             "steeper than this no snow holds: rock");
+  keys.real("classify.ablation_ratio", o.ablation_ratio, 0.1, 20, "", "-",
+            "how much faster ice melts below the snowline than it gathers above it: the "
+            "glaciers' tongues are shorter the higher it is (docs/classes.md)");
   keys.real("classify.treeline_below_snow_m", o.treeline_below_snow_m, 0, 5000, "m", "-",
-            "treeline as a height below the snowline");
+            "with no georeference: the auto treeline as a height below the snowline");
+  keys.real("classify.treeline_aspect_shift_m", o.treeline_aspect_shift_m, 0, 1000, "m", "-",
+            "how much lower the trees stop on slopes turned away from the sun");
+  keys.real("classify.scree_slope_deg", o.scree_slope_deg, 0, 90, "deg", "-",
+            "above the treeline, slopes steeper than this are scree (rock), gentler ones "
+            "alpine meadow");
   keys.real("classify.rock_slope_deg", o.rock_slope_deg, 0, 90, "deg", "-",
             "slopes steeper than this are rock (cliffs)");
   keys.real("classify.cliff_slope_deg", o.cliff_slope_deg, 0, 90, "deg", "-",

@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "gdal_fixtures.h"
 #include "synthetic.h"
 #include "terrain/terrain.h"
 
@@ -89,6 +90,149 @@ TEST(Classify, LandcoverCliffsAreRock) {
   }
 }
 
+// The climate's lines against latitude (issue 40, docs/classes.md): the published values at
+// their knots, the same in both hemispheres, falling towards the poles.
+TEST(Classify, ClimateLinesFollowLatitude) {
+  EXPECT_DOUBLE_EQ(climatic_treeline(10), 3800);
+  EXPECT_DOUBLE_EQ(climatic_treeline(46.5), 1900);  // the Alps and the Cascades
+  EXPECT_DOUBLE_EQ(climatic_treeline(60), 1000);
+  EXPECT_DOUBLE_EQ(climatic_treeline(-60), 1000);
+  EXPECT_DOUBLE_EQ(climatic_treeline(75), 0);
+  EXPECT_DOUBLE_EQ(climatic_snowline(0), 4900);
+  EXPECT_DOUBLE_EQ(climatic_snowline(36), 5300);  // Karakoram
+  EXPECT_DOUBLE_EQ(climatic_snowline(47), 2700);
+  EXPECT_DOUBLE_EQ(climatic_snowline(-70), 400);
+  for (double lat = 25; lat < 80; lat += 0.5) {
+    EXPECT_LE(climatic_treeline(lat + 0.5), climatic_treeline(lat)) << lat;
+    EXPECT_LE(climatic_snowline(lat + 0.5), climatic_snowline(lat)) << lat;
+    EXPECT_LT(climatic_treeline(lat), climatic_snowline(lat)) << lat;
+  }
+}
+
+namespace {
+
+// A terrain georeferenced at a latitude: the classifier takes the climate's lines.
+Terrain at_latitude(Terrain t, double lat) {
+  t = unclassified(std::move(t));
+  t.georef.has_crs = true;
+  t.georef.center_lat = lat;
+  return t;
+}
+
+// Cells of class k, and of class k below `below` metres.
+int64_t count(const Terrain& t, Class k, double below = 1e9) {
+  int64_t n = 0;
+  for (size_t i = 0; i < t.classes.size(); ++i) n += t.classes[i] == k && t.height[i] < below;
+  return n;
+}
+
+}  // namespace
+
+// The Karakoram's case (issue 40): a DEM whose floor is at 4300 m at 35.7 N lies wholly above
+// the treeline: no forest, no lowland meadow. Of two valleys alike but for the head, the one
+// below a basin rising above 6500 m holds a glacier on its floor, ice that flowed down from
+// above the snowline; the other, whose head stays near the snowline, is bare.
+TEST(Classify, HighDesertRangeHasNoForestAndItsValleyGlacierIsIce) {
+  Terrain t = at_latitude(
+      synthetic_terrain(200, 140, 200,
+                        [](double x, double y) {
+                          const double floor = 4300 + 0.01 * (x + 20000);  // falls to the west
+                          const double d = std::min(std::abs(y - 6000), std::abs(y + 6000));
+                          const double walls = std::min(700.0, 0.35 * d);
+                          const double basin = y > 0 && x > 10000 ? (x - 10000) * 0.3 : 0;
+                          return floor + walls + basin;
+                        }),
+      35.7);
+  classify(t, ClassifyOptions{});
+  EXPECT_EQ(t.lines.rule, "climate");
+  EXPECT_NEAR(t.lines.snowline_m, 5300, 20);
+  EXPECT_LT(t.lines.treeline_m, 4300);
+  EXPECT_EQ(count(t, Class::evergreen) + count(t, Class::deciduous), 0);
+  EXPECT_EQ(count(t, Class::grass), 0) << "above the treeline there is no lowland meadow";
+  // The valley floors from x = -5 km to 8 km, at 4450-4580 m, below the snowline.
+  int64_t north = 0, south = 0, cells = 0;
+  for (int i = 75; i < 140; ++i, ++cells) {
+    north += t.classes(i, 70 - 30) == Class::snow;
+    south += t.classes(i, 70 + 30) == Class::snow;
+  }
+  EXPECT_GT(double(north) / double(cells), 0.8) << "the valley glacier";
+  EXPECT_EQ(south, 0) << "the valley with no basin above the snowline";
+  EXPECT_GT(count(t, Class::alpine), 0) << "bare ground";
+}
+
+// The Alps' case (issue 40): at 46.8 N a tile from 400 m valleys to 3700 m peaks is forest up
+// to about 1900 m and white only high up, never in the forested valleys.
+TEST(Classify, AlpineTileIsForestedBelowAndWhiteOnlyHighUp) {
+  Terrain t = at_latitude(synthetic_terrain(161, 161, 100,
+                                            [](double x, double y) {
+                                              const double r = std::hypot(x, y);
+                                              return std::max(
+                                                  400.0, 3700 - 0.5 * r);  // a massif, 27 degrees
+                                            }),
+                          46.8);
+  classify(t, ClassifyOptions{});
+  EXPECT_NEAR(t.lines.snowline_m, 2747, 5);
+  EXPECT_NEAR(t.lines.treeline_m, 1880, 5);
+  EXPECT_EQ(count(t, Class::snow, 2000), 0) << "no snow in the forest belt";
+  EXPECT_GT(count(t, Class::snow), 0);
+  int64_t belt = 0, forest = 0;  // 800-1750 m, on the massif's slopes
+  for (size_t i = 0; i < t.classes.size(); ++i)
+    if (t.height[i] > 800 && t.height[i] < 1750) {
+      ++belt;
+      forest += is_forest(t.classes[i]);
+    }
+  EXPECT_GT(double(forest) / double(belt), 0.9);
+  EXPECT_LT(double(count(t, Class::snow)) / double(t.classes.size()), 0.1);
+}
+
+// Above the treeline a gentle plateau is alpine meadow and a steep slope scree (rock), never
+// lowland meadow; without a georeference the relief rule applies, and says so.
+TEST(Classify, AboveTheTreelineIsAlpineMeadowOrScree) {
+  auto plateau = [](double x, double) {
+    return x < 0 ? 2400 + 0.02 * x : 2400 + x * std::tan(deg2rad(30));
+  };
+  Terrain t = at_latitude(synthetic_terrain(60, 20, 30, plateau), 46.5);
+  classify(t, ClassifyOptions{});
+  EXPECT_EQ(t.classes(10, 10), Class::alpine);
+  EXPECT_EQ(t.classes(50, 10), Class::rock);
+  EXPECT_EQ(count(t, Class::grass), 0);
+  Terrain plain = unclassified(synthetic_terrain(60, 20, 30, plateau));
+  classify(plain, ClassifyOptions{});
+  EXPECT_EQ(plain.lines.rule, "relief");
+}
+
+// A large lake cut by the raster's edge (issue 40: the north end of a lake the tile's south
+// edge cuts) is water; a valley floor that slopes along its length to that edge, in whole
+// metres as an integer DEM stores it (terraces of one height), and the same unquantised, is
+// not.
+TEST(Classify, LakesCutByTheEdgeAreWaterFloodPlainsAreNot) {
+  auto basin = [](double x, double y, bool lake) {
+    const double r = std::hypot(x, y + 3000);  // the lake's centre lies off the south edge
+    if (lake && r < 2200) return 400.0;
+    return 400.0 + 5 + 0.08 * std::max(0.0, r - 2200) + 0.02 * std::abs(x);
+  };
+  Terrain t = unclassified(
+      synthetic_terrain(120, 100, 50, [&](double x, double y) { return basin(x, y, true); }));
+  classify(t, ClassifyOptions{});
+  int64_t edge_water = 0;
+  for (int x = 0; x < 120; ++x) edge_water += t.classes(x, 99) == Class::water;
+  EXPECT_GT(edge_water, 40) << "the lake reaches the edge";
+  EXPECT_EQ(t.classes(60, 90), Class::water);
+  EXPECT_NE(t.classes(60, 10), Class::water) << "the hills north of it";
+  for (bool quantised : {true, false}) {
+    SCOPED_TRACE(quantised ? "integer heights" : "float heights");
+    Terrain v = unclassified(synthetic_terrain(120, 100, 50, [&](double x, double y) {
+      const double floor = 300 + 0.0015 * (y + 2500);  // 1.5 m a km, falling to the south
+      const double h = floor + 0.15 * std::max(0.0, std::abs(x) - 600);
+      return quantised ? std::floor(h) : h;
+    }));
+    classify(v, ClassifyOptions{});
+    int64_t water = 0;
+    for (size_t i = 0; i < v.classes.size(); ++i) water += v.classes[i] == Class::water;
+    EXPECT_EQ(water, 0) << "a flood plain is no lake";
+  }
+}
+
 TEST(Classify, KeepsLandcoverClasses) {
   Terrain t = unclassified(synthetic_terrain(20, 20, 30, [](double, double) { return 100.0; }));
   t.classes(3, 3) = Class::rock;
@@ -105,19 +249,9 @@ namespace panomap {
 TEST(Classify, PlausibleOnRainier) {
   Terrain t = load_dem(test::repo_data("mt_rainier_srtm3.tif"), DemOptions{});
   classify(t, ClassifyOptions{});
-  OGRSpatialReference grid, wgs;
-  grid.importFromWkt(t.georef.crs_wkt.c_str());
-  wgs.SetWellKnownGeogCS("WGS84");
-  wgs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-  grid.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-  std::unique_ptr<OGRCoordinateTransformation> ct(OGRCreateCoordinateTransformation(&wgs, &grid));
-  ASSERT_TRUE(ct);
-  const auto& gt = t.georef.geotransform;
   // Class shares within a few cells of a lon/lat point.
   auto shares = [&](double lon, double lat, int r) {
-    double x = lon, y = lat;
-    EXPECT_TRUE(ct->Transform(1, &x, &y));
-    const int i = int((x - gt[0]) / gt[1]), j = int((y - gt[3]) / gt[5]);
+    const auto [i, j] = test::grid_cell(t, lon, lat);
     std::array<double, kClassCount> n{};
     double total = 0;
     for (int dj = -r; dj <= r; ++dj)
@@ -142,6 +276,26 @@ TEST(Classify, PlausibleOnRainier) {
       (all[size_t(Class::evergreen)] + all[size_t(Class::deciduous)]) / double(t.classes.size()),
       0.4);
   EXPECT_LT(all[size_t(Class::snow)] / double(t.classes.size()), 0.05);
+}
+
+// A real lake cut by the edge: Rimrock Lake (a reservoir on the Tieton, 46.64 N), with the
+// Rainier tile cropped at 121.18 W through it. Its western half is water, as is the whole lake
+// when the tile holds all of it.
+TEST(Classify, RealLakeCutByTheEdgeIsWater) {
+  DemOptions o;
+  o.crop = std::array<double, 4>{-121.5, 46.5, -121.18, 46.8};
+  auto lake_cells = [](const Terrain& t) {
+    int64_t n = 0;
+    for (size_t i = 0; i < t.classes.size(); ++i) n += t.classes[i] == Class::water;
+    return n;
+  };
+  Terrain cut = load_dem(test::repo_data("mt_rainier_srtm3.tif"), o);
+  classify(cut, ClassifyOptions{});
+  int64_t at_edge = 0;
+  for (int y = 0; y < cut.classes.height(); ++y)
+    at_edge += cut.classes(cut.classes.width() - 1, y) == Class::water;
+  EXPECT_GE(at_edge, 3) << "the lake reaches the cut";
+  EXPECT_GT(double(lake_cells(cut)) * cut.dx * cut.dy, 2e6) << "its western part, in m^2";
 }
 
 }  // namespace panomap

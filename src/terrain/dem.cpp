@@ -232,9 +232,10 @@ Heights read_heights(const Grid& grid, const GDALDataset* src, const HeightScale
 // bounding box of the valid cells and the sea, so frame margins never enter the picture, and
 // fills what is left.
 void crop_and_fill(const Heights& hs, const std::array<double, 6>& gt, const DemOptions& options,
-                   int min_side, Terrain& t, const std::string& path) {
+                   int min_side, std::optional<double> nodata_m, Terrain& t,
+                   const std::string& path) {
   const int w = hs.z.width(), h = hs.z.height();
-  const Image<CellState> state = classify_nodata(hs.valid, hs.covered, hs.z, options.sea);
+  const Image<CellState> state = classify_nodata(hs.valid, hs.covered, hs.z, options.sea, nodata_m);
   int x0 = w, x1 = -1, y0 = h, y1 = -1;
   int64_t n_sea = 0, n_void = 0, n_frame = 0;
   for (int y = 0; y < h; ++y)
@@ -371,7 +372,12 @@ Terrain load_dem(const std::vector<std::string>& paths, const DemOptions& option
                                   : pixel_size_grid(src, in.coverage.get(), t, opts, path);
   const Heights hs = read_heights(grid, src, vertical, opts, path);
   if (!scanned) t.nodata_fraction = 1.0 - double(hs.n_valid) / double(hs.z.size());
-  crop_and_fill(hs, grid.gt, opts, min_side, t, path);
+  int has_nodata = 0;
+  const double nodata = src->GetRasterBand(1)->GetNoDataValue(&has_nodata);
+  const std::optional<double> nodata_m = has_nodata && std::isfinite(nodata)
+                                             ? std::optional<double>(vertical.metres(nodata))
+                                             : std::nullopt;
+  crop_and_fill(hs, grid.gt, opts, min_side, nodata_m, t, path);
   double lo = 1e30, hi = -1e30;
   for (size_t i = 0; i < t.height.size(); ++i)
     if (t.state[i] != CellState::outside) {

@@ -52,7 +52,7 @@ LandcoverTable worldcover() {
   t.codes[80] = Class::water;      // permanent water bodies
   t.codes[90] = Class::grass;      // herbaceous wetland
   t.codes[95] = Class::evergreen;  // mangroves
-  t.codes[100] = Class::grass;     // moss and lichen
+  t.codes[100] = Class::alpine;    // moss and lichen: tundra, open ground above the trees
   return t;
 }
 
@@ -297,6 +297,10 @@ void declare_keys(Keys& keys, LandcoverTable& o) {
     classes.emplace_back(std::string(kClassNames[size_t(k)]), Class(k));
   keys.choice("landcover.default", o.default_class, classes, "4.1",
               "class for land-cover codes not in landcover.codes (auto = classifier)");
+  keys.text("landcover.field", o.field, "4.1",
+            "a vector land cover's field that names each polygon's class (its values mapped "
+            "by landcover.codes, text or numbers, or class names); empty: OpenStreetMap tags "
+            "or a glacier inventory");
 }
 
 }  // namespace panomap

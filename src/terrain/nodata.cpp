@@ -18,6 +18,11 @@ namespace panomap {
 
 namespace {
 
+// The share of a nodata region's rim at sea level that makes it the sea when the region was
+// stored at sea level itself: a fjord coast is mostly cliffs and ice fronts, but some of it is
+// always beach or delta; a warp margin around a mountain is high all round.
+constexpr double kCoastShareAtSeaLevel = 0.15;
+
 // The extent of the valid cells' convex hull along each row: [lo, hi] in cell x (lo > hi where
 // the hull misses the row).
 std::vector<std::pair<double, double>> hull_rows(const Image<uint8_t>& valid) {
@@ -77,7 +82,7 @@ std::vector<std::pair<double, double>> hull_rows(const Image<uint8_t>& valid) {
 // within the tolerance of sea level. A coast borders the sea; a void on a mountain, or the
 // margin of a warp around a mountain DEM, is bordered by high ground.
 std::vector<uint8_t> sea_regions(const Components& nd, const Image<uint8_t>& valid,
-                                 const Image<float>& z, const SeaRule& sea) {
+                                 const Image<float>& z, const SeaRule& sea, double share) {
   std::vector<int64_t> rim(size_t(nd.count), 0), low(size_t(nd.count), 0);
   const int w = valid.width(), h = valid.height();
   for (int y = 0; y < h; ++y)
@@ -96,20 +101,26 @@ std::vector<uint8_t> sea_regions(const Components& nd, const Image<uint8_t>& val
     }
   std::vector<uint8_t> is_sea(size_t(nd.count), 0);
   for (size_t l = 0; l < is_sea.size(); ++l)
-    is_sea[l] = rim[l] > 0 && double(low[l]) >= sea.rim_share * double(rim[l]);
+    is_sea[l] = rim[l] > 0 && double(low[l]) >= share * double(rim[l]);
   return is_sea;
 }
 
 }  // namespace
 
 Image<CellState> classify_nodata(const Image<uint8_t>& valid, const Image<uint8_t>& covered,
-                                 const Image<float>& z, const SeaRule& sea) {
+                                 const Image<float>& z, const SeaRule& sea,
+                                 std::optional<double> nodata_m) {
   const int w = valid.width(), h = valid.height();
   // The warp's margin, off the raster's footprint (covered 2), is the frame: no region of it.
   Image<uint8_t> missing(w, h);
   for (size_t i = 0; i < valid.size(); ++i) missing[i] = !valid[i] && covered[i] != 2;
   const Components nd = connected_components(missing);
-  const std::vector<uint8_t> is_sea = sea_regions(nd, valid, z, sea);
+  // A sea stored as 0 (or -1) is at sea level by its own value: a coast need only be low in
+  // part, where a glacier front or cliffs stand in it (issue 40).
+  const bool stored_at_sea_level =
+      nodata_m && std::abs(*nodata_m - sea.level_m) <= sea.rim_tolerance_m;
+  const std::vector<uint8_t> is_sea =
+      sea_regions(nd, valid, z, sea, stored_at_sea_level ? kCoastShareAtSeaLevel : sea.rim_share);
   const auto rows = hull_rows(valid);
   Image<CellState> state(w, h, CellState::valid);
   for (int y = 0; y < h; ++y) {

@@ -1,6 +1,7 @@
 // Nodata in a DEM: the raster's frame (left out) and its voids (filled). Used by load_dem.
 #pragma once
 #include <cstdint>
+#include <optional>
 
 #include "core/image.h"
 #include "terrain/terrain.h"
@@ -12,8 +13,11 @@ namespace panomap {
 // between tiles, `covered` 0; or off the raster's footprint, `covered` 2) it is the frame,
 // left out; inside, a void, filled, even where it touches the raster's edge (SRTM voids on
 // high peaks do).
+// `nodata_m` is the value that marked the missing cells, in metres, when one did: a region
+// stored at sea level needs less of its rim at sea level to be the sea.
 Image<CellState> classify_nodata(const Image<uint8_t>& valid, const Image<uint8_t>& covered,
-                                 const Image<float>& z, const SeaRule& sea);
+                                 const Image<float>& z, const SeaRule& sea,
+                                 std::optional<double> nodata_m = std::nullopt);
 
 // Every cell where `valid` is 0 gets a height: the sea its level; the rest GDAL's
 // inverse-distance fill with smoothing near the data (the voids, and the frame's first rings,

@@ -182,4 +182,30 @@ TEST(Nodata, BelowSeaLevelIsNotAlwaysTheSea) {
   EXPECT_LT(water_share(bowl, [](int, int) { return true; }), 0.05);
 }
 
+// The Alaska coast's case (issue 40): a sea stored as 0, undeclared, beside a coast where a
+// tidewater glacier's 70 m front stands in the sea along most of its length and a beach the
+// rest: the sea, not the frame. (Only 30 % of its rim lies at sea level, where a nodata region
+// stored at another value needs half.) And a sea stored as -10 is the sea too.
+TEST(Nodata, SeaOfZerosBesideAGlacierFrontAndSeaAtMinusTen) {
+  auto coast = [](float sea) {
+    return raster(
+        40,
+        [=](int x, int y) {
+          if (x < 20) return sea;
+          const float up = float(x - 20);
+          return y < 28 ? 70 + 5 * up : 2 + 3 * up;  // the glacier's front, then a beach
+        },
+        [](int, int) { return false; }, 0);
+  };
+  Terrain zeros = load_dem(write_tiff("ice_front.tif", coast(0)), DemOptions{});
+  EXPECT_GT(zeros.sea_fraction, 0.45) << "the zeros are the sea, not the frame";
+  classify(zeros, ClassifyOptions{});
+  EXPECT_GT(water_share(zeros, [](int x, int) { return x < 19; }), 0.95);
+  EXPECT_LT(water_share(zeros, [](int x, int) { return x > 22; }), 0.05);
+  Terrain minus = load_dem(write_tiff("minus_ten.tif", coast(-10)), DemOptions{});
+  classify(minus, ClassifyOptions{});
+  EXPECT_GT(water_share(minus, [](int x, int) { return x < 19; }), 0.95);
+  EXPECT_LT(water_share(minus, [](int x, int) { return x > 22; }), 0.05);
+}
+
 }  // namespace panomap

@@ -42,6 +42,22 @@ struct Georef {
   bool has_crs = false;
 };
 
+// The classifier's lines (issue 40): from the climate at the DEM's latitude ("climate"), or,
+// for a raster with no georeference, from its relief ("relief").
+struct ClassLines {
+  double treeline_m = 0, snowline_m = 0;
+  std::string rule = "none";  // none: not classified yet
+};
+
+// One land-cover source as it was used (issue 40): later sources override earlier ones where
+// they say something, and `share` is of the terrain's cells whose class it set.
+struct LandcoverSource {
+  std::string path;
+  std::string kind;    // raster or vector
+  std::string legend;  // nlcd, worldcover, corine, none; osm, glaciers, or field:NAME
+  double share = 0;
+};
+
 struct Terrain {
   Image<float> height;  // metres above sea level
   Image<CellState> state;
@@ -58,6 +74,10 @@ struct Terrain {
   std::string source_crs_name;
   std::string height_units = "m";         // what the band's unit, scale and offset said (info)
   double min_height = 0, max_height = 0;  // over cells that are not outside
+  ClassLines lines;                       // what classify() used
+  std::vector<LandcoverSource> sources;   // --landcover, in order
+  double classifier_share = 1;            // of the cells the classifier decided
+  Image<uint8_t> glaciers_known;          // empty, or where a glacier inventory was given
 };
 
 struct DemOptions {
@@ -86,7 +106,9 @@ enum class Legend { nlcd, worldcover, corine, none };
 struct LandcoverTable {
   Legend legend = Legend::nlcd;        // the product the codes below start from
   std::map<int, Class> codes;          // land-cover code -> class
+  std::map<std::string, Class> names;  // a vector class field's text values -> class
   std::optional<Class> default_class;  // unknown codes; nullopt = automatic classifier
+  std::string field;                   // a vector file's class field ("": OSM tags, glaciers)
 };
 LandcoverTable legend_table(Legend legend);
 LandcoverTable nlcd_table();
@@ -101,10 +123,25 @@ struct LandcoverResult {
   std::map<int, int64_t> unknown;  // unknown code -> cells, for the warning
   std::map<int, int64_t> codes;    // every code it has -> cells
   double coverage = 0;             // share of terrain cells the land cover covers
+  std::string legend;              // how a vector file was read: osm, glaciers, field:NAME
+  // A glacier inventory's extent on the grid (1 inside): there, ice is where its outlines say,
+  // and the classifier adds no tongues of its own (only snow above the snowline).
+  Image<uint8_t> glaciers_known;
 };
 // Warps a categorical raster nearest-neighbour onto the terrain grid and maps its codes.
 LandcoverResult load_landcover(const std::string& path, const Terrain& terrain,
                                const LandcoverTable& table);
+
+// Whether GDAL opens `path` as vector data only (OGR layers and no raster band).
+bool is_vector_source(const std::string& path);
+// Burns a vector file's polygons onto the terrain grid (issue 40), in any CRS, a cell taking a
+// polygon's class where its centre lies inside (larger polygons first, so smaller ones nested
+// in them win): OpenStreetMap areas by their tags, a glacier inventory (RGI or GLIMS outlines)
+// as ice, or any polygons by `table.field`, its values through `table.codes` and
+// `table.names` or a class name itself. InputError for a file with no polygons, a field that
+// is not there, a value with no class, or polygons that miss the DEM.
+LandcoverResult load_vector_landcover(const std::string& path, const Terrain& terrain,
+                                      const LandcoverTable& table);
 
 // Grows the land cover's classes over uncovered cells up to `max_cells` away (nearest covered
 // cell, 4-connected rings): a sliver the land cover misses along the DEM's edge (grids and
@@ -112,11 +149,15 @@ LandcoverResult load_landcover(const std::string& path, const Terrain& terrain,
 void extend_landcover(Image<Class>& classes, const Image<CellState>& state, int max_cells);
 
 struct ClassifyOptions {
-  std::optional<double> snowline_m;  // auto: max(min + fraction*relief, 0.8*climatic)
-  double snowline_fraction = 0.5;    // auto snowline = min + fraction * relief
-  double snow_aspect_shift_m = 250;  // snowline lowered this much on shaded (poleward) slopes
-  double snow_max_slope_deg = 42;    // steeper than this: no snow holds, it is rock
-  double treeline_below_snow_m = 550;
+  std::optional<double> snowline_m;      // auto: the climate's (docs/classes.md), or the relief's
+  std::optional<double> treeline_m;      // auto: the climate's, or treeline_below_snow_m under it
+  double snowline_fraction = 0.5;        // no georeference: snowline = min + fraction * relief
+  double snow_aspect_shift_m = 250;      // snowline lowered this much on shaded (poleward) slopes
+  double snow_max_slope_deg = 42;        // steeper than this: no snow holds, it is rock
+  double ablation_ratio = 2;             // melt below the snowline against gain above it
+  double treeline_below_snow_m = 550;    // no georeference: treeline under the snowline
+  double treeline_aspect_shift_m = 100;  // treeline lowered this much on poleward slopes
+  double scree_slope_deg = 25;           // above the treeline: scree (rock) from here
   double rock_slope_deg = 38;
   double cliff_slope_deg =
       38;  // land-cover cells this steep are rock (as rock_slope_deg); 90 = off
@@ -126,9 +167,18 @@ struct ClassifyOptions {
   double lake_flat_tolerance_m = 0.5;
   SeaRule sea;
 };
-// Permanent snowline in metres at a latitude (the classifier's floor for its relief-derived
-// snowline, so low hills do not turn to snow and rock).
+// The climate's lines against latitude (issue 40, docs/classes.md): the treeline after Körner
+// and Paulsen (2004), and the glacier equilibrium line, the permanent snowline.
+double climatic_treeline(double lat_deg);
 double climatic_snowline(double lat_deg);
+// Where glaciers reach (issue 40): ice gained above the local snowline (per cell) and lost
+// `ablation_ratio` times as fast below it, routed down the fall lines of the heights `z`; 1
+// where the flux stays positive.
+Image<uint8_t> glacier_ice(const Terrain& terrain, const Image<float>& z,
+                           const Image<float>& snowline, double ablation_ratio);
+// The lines classify() uses for a terrain: the climate's for a georeferenced DEM, else the
+// relief's; set keys override either.
+ClassLines class_lines(const Terrain& terrain, const ClassifyOptions& options);
 
 // Automatic classification from the DEM alone, for the cells that are Class::none; cells a
 // land cover classed keep their class, except cliffs (slope >= cliff_slope_deg), which are

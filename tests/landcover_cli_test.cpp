@@ -1,0 +1,101 @@
+// Land cover from several sources (issue 40), end to end: a raster, then OpenStreetMap water,
+// then a class field, each over the ones before it; what the report and info say of them; the
+// class grid as GIS data; and a bad vector source's one line.
+#include <gdal_priv.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_util.h"
+
+namespace panomap {
+namespace {
+using namespace test;
+
+// A GeoJSON of one lon/lat box with properties.
+std::string box(const std::string& name, const std::string& props, double lon0, double lat0,
+                double lon1, double lat1) {
+  auto p = [](double x, double y) {
+    return "[" + std::to_string(x) + "," + std::to_string(y) + "]";
+  };
+  return write_text_file(
+      name, R"({"type":"FeatureCollection","features":[{"type":"Feature","properties":)" + props +
+                R"(,"geometry":{"type":"Polygon","coordinates":[[)" + p(lon0, lat0) + "," +
+                p(lon1, lat0) + "," + p(lon1, lat1) + "," + p(lon0, lat1) + "," + p(lon0, lat0) +
+                "]]}}]}");
+}
+
+}  // namespace
+
+TEST(LandcoverSources, LaterSourcesOverrideEarlierOnesAndAreReported) {
+  const std::string dir = fresh_dir("lc_sources");
+  const std::string water =
+      box("osm_water.geojson", R"({"natural":"water"})", -113.10, 37.20, -113.02, 37.26);
+  const std::string rock =
+      box("rock.geojson", R"({"kind":"rock"})", -113.06, 37.22, -113.04, 37.24);
+  const std::string args = "render " + kZion + " --landcover " + repo_data("zion_nlcd2011.tif") +
+                           " --landcover " + water + " --landcover " + rock +
+                           " --set landcover.field=kind";
+  // landcover.field names rock.geojson's field; the OSM file is read by its tags all the same.
+  const CliRun r = run(args + " --size 400x270 --quiet --layers " + dir + " --stats " + dir +
+                       "/s.json -o " + dir + "/p.png");
+  ASSERT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir + "/s.json"));
+  const auto& src = j["landcover"]["sources"];
+  ASSERT_EQ(src.size(), 3u);
+  EXPECT_EQ(src[0]["kind"], "raster");
+  EXPECT_EQ(src[0]["legend"], "nlcd");
+  EXPECT_EQ(src[1]["kind"], "vector");
+  EXPECT_EQ(src[1]["legend"], "osm");
+  EXPECT_EQ(src[2]["legend"], "field:kind");
+  const double a = src[0]["share"], b = src[1]["share"], r2 = src[2]["share"];
+  const double c = j["landcover"]["classifier_share"];
+  EXPECT_GT(b, 0.01) << "the lake";
+  EXPECT_GT(r2, 0.001) << "the rock box, over the lake";
+  EXPECT_LT(r2, b) << "it covers a part of the lake";
+  EXPECT_GT(a, 0.8);
+  EXPECT_NEAR(a + b + r2 + c, 1.0, 1e-6);
+  EXPECT_GT(j["classes"]["water"].get<double>(), 0.01);
+  EXPECT_EQ(j["classify"]["rule"], "climate");
+  EXPECT_NEAR(j["classify"]["snowline_m"].get<double>(), 5000, 100);  // 37.3 N
+  // The class grid as GIS data: georeferenced, its classes named.
+  gdal_init();
+  CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", "YES");  // the names are in its .aux.xml
+  GDALDataset* ds =
+      static_cast<GDALDataset*>(GDALOpen((dir + "/landcover.tif").c_str(), GA_ReadOnly));
+  ASSERT_NE(ds, nullptr);
+  double gt[6];
+  EXPECT_EQ(ds->GetGeoTransform(gt), CE_None);
+  EXPECT_NE(std::string(ds->GetProjectionRef()).find("transverse Mercator"), std::string::npos);
+  GDALRasterBand* band = ds->GetRasterBand(1);
+  ASSERT_NE(band->GetColorTable(), nullptr);
+  char** names = band->GetCategoryNames();
+  ASSERT_NE(names, nullptr);
+  EXPECT_STREQ(names[1], "water");
+  EXPECT_STREQ(names[7], "shrub");
+  EXPECT_EQ(ds->GetRasterXSize(), j["input"]["grid_width"].get<int>());
+  GDALClose(ds);
+  CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", nullptr);
+  // info prints the sources and the rule.
+  const CliRun info = run("info " + kZion + " --landcover " + repo_data("zion_nlcd2011.tif") +
+                          " --landcover " + water);
+  EXPECT_NE(info.out.find("osm_water.geojson (vector osm)"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("by the climate rule"), std::string::npos) << info.out;
+}
+
+// A bad vector source is one line naming it, even after good ones, and nothing is written.
+TEST(LandcoverSources, ABadVectorSourceIsOneLineNamingIt) {
+  const std::string dir = fresh_dir("lc_bad");
+  const std::string points = write_text_file(
+      "only_points.geojson",
+      R"({"type":"FeatureCollection","features":[{"type":"Feature","properties":{"natural":"peak"},"geometry":{"type":"Point","coordinates":[-113,37.3]}}]})");
+  const CliRun r = run("render " + kZion + " --landcover " + repo_data("zion_nlcd2011.tif") +
+                       " --landcover " + points + kSmall + " -o " + dir + "/p.png");
+  EXPECT_EQ(r.code, 2);
+  ASSERT_EQ(r.err.size(), 1u);
+  EXPECT_NE(r.err[0].find("only_points.geojson"), std::string::npos) << r.err[0];
+  EXPECT_NE(r.err[0].find("no polygons"), std::string::npos) << r.err[0];
+  EXPECT_TRUE(fs::is_empty(dir));
+}
+
+}  // namespace panomap
