@@ -98,4 +98,45 @@ TEST(LandcoverSources, ABadVectorSourceIsOneLineNamingIt) {
   EXPECT_TRUE(fs::is_empty(dir));
 }
 
+// Open woodland (issue 40): a canopy cover of 20 % keeps about a fifth of the trees, the same
+// ones for a seed; NLCD Tree Canopy Cover's 255 (no data) keeps them all; a cover that misses
+// the DEM is one line.
+TEST(LandcoverSources, TreeCoverScalesTheTreesDensity) {
+  const std::string dir = fresh_dir("tree_cover");
+  auto cover = [&](const std::string& name, float value, float first_row = -1) {
+    TiffSpec s;  // UTM 12N over Zion, 30 m cells
+    s.epsg = 32612;
+    s.width = 1130;
+    s.height = 1430;
+    s.gt = {301900, 30, 0, 4154100, 0, -30};
+    s.type = GDT_Byte;
+    s.values.assign(size_t(s.width) * size_t(s.height), value);
+    if (first_row >= 0) std::fill(s.values.begin(), s.values.begin() + s.width, first_row);
+    return write_tiff(name, s);
+  };
+  const std::string args = "render " + kZion + " --landcover " + repo_data("zion_nlcd2011.tif") +
+                           " --size 400x270 --quiet --stats ";
+  auto trees = [&](const std::string& extra, const std::string& name) {
+    const CliRun r = run(args + dir + "/" + name + ".json -o " + dir + "/" + name + ".png" + extra);
+    EXPECT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
+    return nlohmann::json::parse(slurp(dir + "/" + name + ".json"))["trees"]["count"].get<double>();
+  };
+  const double full = trees("", "full");
+  const double fifth = trees(" --tree-cover " + cover("c20.tif", 20), "fifth");
+  // 255 (no data) but for the northern edge's row: the trees all stay, but for that row's.
+  const double unknown = trees(" --tree-cover " + cover("c255.tif", 255, 0), "unknown");
+  ASSERT_GT(full, 1000);
+  EXPECT_NEAR(fifth / full, 0.2, 0.04);
+  EXPECT_LE(unknown, full);
+  EXPECT_GT(unknown, 0.97 * full);
+  EXPECT_EQ(trees(" --tree-cover " + cover("c20.tif", 20), "again"), fifth);
+  TiffSpec far;
+  far.epsg = 32645;
+  const CliRun bad = run(args + dir + "/bad.json -o " + dir + "/bad.png --tree-cover " +
+                         write_tiff("far_cover.tif", far));
+  EXPECT_EQ(bad.code, 2);
+  ASSERT_EQ(bad.err.size(), 1u);
+  EXPECT_NE(bad.err[0].find("far_cover.tif"), std::string::npos) << bad.err[0];
+}
+
 }  // namespace panomap

@@ -170,6 +170,7 @@ Strokes stroke_layers(const GBuffer& g, Image<float> elevation, const FallField&
   tbb::parallel_invoke(
       [&] {
         st.seeds = tree_seeds(st.lines, g, classes, tones.tone, depth01, c.trees);
+        thin_by_tree_cover(st.seeds, g, c.seed);
         st.tree_records = tree_records(st.seeds, depth01, brush_counts(brushes), c.stroke_colors,
                                        c.trees, c.base.haze(), c.seed, toward_light);
         st.trees = paint_trees(st.tree_records, brushes, g.width, g.height);
@@ -210,6 +211,7 @@ Strokes seeded_layers(const GBuffer& g, const Image<float>& elevation, const Fal
   const Vec2 toward = light_in_picture(light, camera);
   auto trees = [&] {
     st.seeds = seeded_trees(seeds, winners.trees, g, cuts, depth01, c.trees);
+    thin_by_tree_cover(st.seeds, g, c.seed);
     winners.trees.looks.clear();
     for (const TreeSeed& t : st.seeds) winners.trees.looks.push_back({t.id, {t.tone, t.shade}});
     winners.trees.sort();

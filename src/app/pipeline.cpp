@@ -47,6 +47,7 @@ std::vector<NamedPath> inputs_of(const RenderRequest& rq) {
   std::vector<NamedPath> in;
   for (const auto& d : rq.dem) in.push_back({"the input DEM", d});
   for (const auto& l : rq.landcover) in.push_back({"the --landcover file", l});
+  in.push_back({"the --tree-cover raster", rq.tree_cover});
   in.push_back({"the --color-target image", rq.color_target});
   for (const auto& l : rq.labels)
     if (l != "auto") in.push_back({"the --labels file", l});

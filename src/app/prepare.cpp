@@ -118,7 +118,8 @@ Terrain load_terrain(const RenderRequest& rq, Progress& progress) {
         setter[i] = uint8_t(std::min<size_t>(k + 1, 255));
       }
   }
-  if (!rq.landcover.empty()) progress.stage("landcover");
+  if (!rq.tree_cover.empty()) t.tree_cover = load_tree_cover(rq.tree_cover, t);
+  if (!rq.landcover.empty() || !rq.tree_cover.empty()) progress.stage("landcover");
   classify(t, c.classify);
   source_shares(t, setter);
   progress.stage("classes");

@@ -34,14 +34,15 @@ struct GBuffer {
     return uint64_t(window.y0 + int(i / size_t(width))) * pw +
            uint64_t(window.x0 + int(i % size_t(width)));
   }
-  Image<float> luminance;  // n.l in light, ambient * AO in shade, reflection on water
-  Image<Vec3> normal;      // interpolated vertex normal at the hit
-  Image<Vec2> gradient;    // unit image-plane direction of -g (downhill); (0,0) where flat
-  Image<float> distance;   // ray distance from the eye, metres; +inf for sky
-  Image<float> elevation;  // exaggerated elevation h' at the hit (orders fall lines)
-  Image<float> facing;     // dot(-ray, n): how squarely the surface faces the viewer
-  Image<Class> classes;    // land-cover class of the nearest grid vertex (not smoothed)
-  Image<uint8_t> flags;    // GFlag bits
+  Image<float> luminance;     // n.l in light, ambient * AO in shade, reflection on water
+  Image<Vec3> normal;         // interpolated vertex normal at the hit
+  Image<Vec2> gradient;       // unit image-plane direction of -g (downhill); (0,0) where flat
+  Image<float> distance;      // ray distance from the eye, metres; +inf for sky
+  Image<float> elevation;     // exaggerated elevation h' at the hit (orders fall lines)
+  Image<float> facing;        // dot(-ray, n): how squarely the surface faces the viewer
+  Image<Class> classes;       // land-cover class of the nearest grid vertex (not smoothed)
+  Image<uint8_t> flags;       // GFlag bits
+  Image<uint8_t> tree_cover;  // canopy cover of the nearest vertex, 0-100 %; empty: full
   // Depth continuity: neighbours `sep` pixels apart lie on one surface when their distances
   // differ by less than jump_per_px * distance * sep (a pixel's footprint times a margin
   // for grazing slopes). Silhouettes, smoothing and fall lines all use this one rule.

@@ -272,4 +272,14 @@ void declare_keys(Keys& keys, TreeOptions& o,
   }
 }
 
+void thin_by_tree_cover(std::vector<TreeSeed>& seeds, const GBuffer& g, uint64_t seed) {
+  if (g.tree_cover.empty()) return;
+  constexpr uint64_t kCoverSalt = 0x74726565636f7672;  // "treecovr"
+  std::erase_if(seeds, [&](const TreeSeed& t) {
+    const int x = std::clamp(int(t.x), 0, g.width - 1), y = std::clamp(int(t.y), 0, g.height - 1);
+    const int cover = g.tree_cover(x, y);
+    return cover < 100 && int(hash(seed, t.id, kCoverSalt) % 100) >= cover;
+  });
+}
+
 }  // namespace panomap

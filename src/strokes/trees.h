@@ -71,6 +71,11 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
                                  const Image<Class>& classes, const Image<uint8_t>& tone,
                                  const Image<float>& depth01, const TreeOptions& options);
 
+// Open woodland (issue 40): with a canopy cover (g.tree_cover), each seed stays with the
+// probability of its pixel's cover, hash(seed, its id): a forest of 30 % cover keeps about
+// three trees in ten, the same ones in every tile and frame. Without one, all stay.
+void thin_by_tree_cover(std::vector<TreeSeed>& seeds, const GBuffer& g, uint64_t seed);
+
 // The trees to paint, back to front: per seed one of its class's brush_counts brushes and a
 // colour from the class's 12 tree colours (darkened at random, faded by aerial perspective),
 // each keyed to the seed's id (its picture pixel). Seeds of a class without brushes are left out.

@@ -4,12 +4,14 @@
 // equilibrium line of the DEM's latitude, lower on slopes turned from the sun, never on
 // cliffs; rock on steep slopes; above the treeline alpine meadow, or scree where steep;
 // forest on moderate slopes below it; grass on valley floors and gentle slopes.
+#include <ogr_spatialref.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
 #include <map>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -279,14 +281,29 @@ double climatic_snowline(double lat) {
       lat, {{0, 4900}, {25, 5400}, {36, 5300}, {47, 2700}, {60, 1300}, {70, 400}, {80, 150}});
 }
 
+// The latitude of the prepared grid's centre (a crop's, not the whole raster's), from its CRS;
+// the raster's centre where the CRS cannot say.
+double grid_latitude(const Terrain& t) {
+  OGRSpatialReference grid, wgs;
+  if (t.georef.crs_wkt.empty() || grid.importFromWkt(t.georef.crs_wkt.c_str()) != OGRERR_NONE)
+    return t.georef.center_lat;
+  wgs.SetWellKnownGeogCS("WGS84");
+  grid.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  wgs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  std::unique_ptr<OGRCoordinateTransformation> ct(OGRCreateCoordinateTransformation(&grid, &wgs));
+  const auto& g = t.georef.geotransform;
+  double x = g[0] + g[1] * t.height.width() / 2.0, y = g[3] + g[5] * t.height.height() / 2.0;
+  return ct && ct->Transform(1, &x, &y) ? y : t.georef.center_lat;
+}
+
 ClassLines class_lines(const Terrain& t, const ClassifyOptions& o) {
   if (!t.georef.has_crs) return relief_lines(t, o);
+  const double lat = grid_latitude(t);
   ClassLines l;
   l.rule = "climate";
-  l.snowline_m = o.snowline_m.value_or(climatic_snowline(t.georef.center_lat));
+  l.snowline_m = o.snowline_m.value_or(climatic_snowline(lat));
   // Where the snowline is low (maritime polar coasts), trees stop below the ice.
-  l.treeline_m =
-      o.treeline_m.value_or(std::min(climatic_treeline(t.georef.center_lat), l.snowline_m - 200));
+  l.treeline_m = o.treeline_m.value_or(std::min(climatic_treeline(lat), l.snowline_m - 200));
   return l;
 }
 

@@ -221,6 +221,29 @@ Image<int32_t> codes_on_grid(GDALDataset* src, const Terrain& terrain, const std
   return codes;
 }
 
+// The raster with every value above 100 (or below 0) as nodata, in a VRT over it: what a
+// canopy cover in percent marks as no data (NLCD's 254 and 255).
+DatasetPtr percent_only(GDALDataset* src, const std::string& path) {
+  GDALDriver* mem = GetGDALDriverManager()->GetDriverByName("MEM");
+  const int w = src->GetRasterXSize(), h = src->GetRasterYSize();
+  DatasetPtr out(mem->Create("", w, h, 1, GDT_Float32, nullptr));
+  double gt[6];
+  src->GetGeoTransform(gt);
+  out->SetGeoTransform(gt);
+  out->SetSpatialRef(src->GetSpatialRef());
+  std::vector<float> v(size_t(w) * size_t(h));
+  if (src->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, w, h, v.data(), w, h, GDT_Float32, 0, 0) !=
+      CE_None)
+    throw InputError(path + ": could not read the tree cover (" + last_gdal_error() + ")");
+  int has = 0;
+  const double nd = src->GetRasterBand(1)->GetNoDataValue(&has);
+  for (float& x : v)
+    if (!(x >= 0 && x <= 100) || (has && x == float(nd))) x = -1;
+  out->GetRasterBand(1)->SetNoDataValue(-1);
+  out->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, w, h, v.data(), w, h, GDT_Float32, 0, 0);
+  return out;
+}
+
 }  // namespace
 
 LandcoverResult load_landcover(const std::string& path, const Terrain& terrain,
@@ -259,6 +282,61 @@ LandcoverResult load_landcover(const std::string& path, const Terrain& terrain,
                      ": the land cover does not overlap the DEM; expected a land cover "
                      "of the same area");
   return r;
+}
+
+Image<uint8_t> load_tree_cover(const std::string& path, const Terrain& terrain) {
+  DatasetPtr src = open_raster(path, "tree cover");
+  if (!terrain.georef.has_crs)
+    throw InputError(path + ": the DEM has no georeference, so a tree cover cannot be placed");
+  double gt[6];
+  if (src->GetGeoTransform(gt) != CE_None || !src->GetSpatialRef())
+    throw InputError(path + ": the tree cover has no georeference; it needs a CRS");
+  const int w = terrain.height.width(), h = terrain.height.height();
+  const auto& g = terrain.georef.geotransform;
+  // Values above 100 (NLCD's 254 and 255) are no data; the rest averaged over each cell.
+  DatasetPtr pct = percent_only(src.get(), path);
+  std::vector<std::string> args = {"-of",
+                                   "MEM",
+                                   "-ot",
+                                   "Float32",
+                                   "-r",
+                                   "average",
+                                   "-dstnodata",
+                                   "-1",
+                                   "-wo",
+                                   "INIT_DEST=NO_DATA",
+                                   "-t_srs",
+                                   terrain.georef.crs_wkt,
+                                   "-te",
+                                   fmt::format("{:.10g}", g[0]),
+                                   fmt::format("{:.10g}", g[3] + g[5] * h),
+                                   fmt::format("{:.10g}", g[0] + g[1] * w),
+                                   fmt::format("{:.10g}", g[3]),
+                                   "-ts",
+                                   std::to_string(w),
+                                   std::to_string(h)};
+  DatasetPtr warped;
+  try {
+    warped = warp_to_memory(pct.get(), args, path);
+  } catch (const InputError&) {
+    throw InputError(path + ": the tree cover does not overlap the DEM");
+  }
+  std::vector<float> v(size_t(w) * size_t(h));
+  if (warped->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, w, h, v.data(), w, h, GDT_Float32, 0, 0) !=
+      CE_None)
+    throw InputError(path + ": could not read the tree cover (" + last_gdal_error() + ")");
+  Image<uint8_t> cover(w, h, 100);
+  int64_t known = 0;
+  for (size_t i = 0; i < v.size(); ++i)
+    if (v[i] >= 0 && terrain.state[i] != CellState::outside) {
+      cover[i] = uint8_t(std::lround(std::clamp(v[i], 0.0f, 100.0f)));
+      ++known;
+    }
+  if (known == 0)
+    throw InputError(path +
+                     ": the tree cover has no percentages (0-100) over the DEM; expected a "
+                     "canopy-cover raster of the same area");
+  return cover;
 }
 
 void extend_landcover(Image<Class>& classes, const Image<CellState>& state, int max_cells) {

@@ -52,6 +52,7 @@ struct Surface {
   std::vector<Vec3> gradient;    // g = (h'x, h'y, |grad h'|^2), carried through the bend
   std::vector<float> elevation;  // h', exaggerated metres (orders fall lines upstream-first)
   Image<Class> classes;
+  Image<uint8_t> tree_cover;  // canopy cover per vertex, 0-100 %; empty: full
   Image<CellState> state;
   Vec2 forward{0, 1};  // horizontal view axis the base is bent along
   BaseBend bend;

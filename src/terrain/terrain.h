@@ -78,6 +78,7 @@ struct Terrain {
   std::vector<LandcoverSource> sources;   // --landcover, in order
   double classifier_share = 1;            // of the cells the classifier decided
   Image<uint8_t> glaciers_known;          // empty, or where a glacier inventory was given
+  Image<uint8_t> tree_cover;  // --tree-cover: canopy cover per cell, 0-100 %; empty: full
 };
 
 struct DemOptions {
@@ -142,6 +143,12 @@ bool is_vector_source(const std::string& path);
 // is not there, a value with no class, or polygons that miss the DEM.
 LandcoverResult load_vector_landcover(const std::string& path, const Terrain& terrain,
                                       const LandcoverTable& table);
+
+// A canopy-cover raster in percent (NLCD Tree Canopy Cover, Hansen et al.'s global tree cover;
+// issue 40), any grid and CRS, averaged onto the terrain grid: 0-100 per cell, 100 where it
+// has no data (values above 100 are its nodata). InputError for a raster that does not overlap
+// the DEM or holds no percentages.
+Image<uint8_t> load_tree_cover(const std::string& path, const Terrain& terrain);
 
 // Grows the land cover's classes over uncovered cells up to `max_cells` away (nearest covered
 // cell, 4-connected rings): a sliver the land cover misses along the DEM's edge (grids and
