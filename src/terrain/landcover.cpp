@@ -157,6 +157,34 @@ double pixels_per_cell(GDALDataset* src, const Terrain& terrain) {
   return std::min(across, down);
 }
 
+// gdalwarp's arguments that put a raster onto the terrain's grid in memory, as `type`, by
+// `resampling`, -1 where it has no data.
+std::vector<std::string> onto_grid_args(const Terrain& terrain, const char* type,
+                                        const char* resampling) {
+  const auto& g = terrain.georef.geotransform;
+  const int w = terrain.height.width(), h = terrain.height.height();
+  return {"-of",
+          "MEM",
+          "-ot",
+          type,
+          "-r",
+          resampling,
+          "-dstnodata",
+          "-1",
+          "-wo",
+          "INIT_DEST=NO_DATA",
+          "-t_srs",
+          terrain.georef.crs_wkt,
+          "-te",
+          fmt::format("{:.10g}", g[0]),
+          fmt::format("{:.10g}", g[3] + g[5] * h),
+          fmt::format("{:.10g}", g[0] + g[1] * w),
+          fmt::format("{:.10g}", g[3]),
+          "-ts",
+          std::to_string(w),
+          std::to_string(h)};
+}
+
 // The land cover's codes on the DEM's grid (-1 where it has none) from any CRS: each cell the
 // class most of its land cover is (GDAL's mode) where the land cover is twice as fine or more,
 // a WorldCover at 10 m on a 90 m DEM, so one stray pixel under a cell's centre does not decide
@@ -183,29 +211,8 @@ Image<int32_t> codes_on_grid(GDALDataset* src, const Terrain& terrain, const std
       throw InputError(path +
                        ": the land cover has no georeference; it needs a CRS and a "
                        "geotransform to be placed on the DEM");
-    const auto& g = terrain.georef.geotransform;
-    const double minx = g[0], maxy = g[3];
-    const double maxx = g[0] + g[1] * w, miny = g[3] + g[5] * h;
-    std::vector<std::string> args = {"-of",
-                                     "MEM",
-                                     "-ot",
-                                     "Int32",
-                                     "-r",
-                                     pixels_per_cell(src, terrain) >= 2 ? "mode" : "near",
-                                     "-dstnodata",
-                                     "-1",
-                                     "-wo",
-                                     "INIT_DEST=NO_DATA",
-                                     "-t_srs",
-                                     terrain.georef.crs_wkt,
-                                     "-te",
-                                     fmt::format("{:.10g}", minx),
-                                     fmt::format("{:.10g}", miny),
-                                     fmt::format("{:.10g}", maxx),
-                                     fmt::format("{:.10g}", maxy),
-                                     "-ts",
-                                     std::to_string(w),
-                                     std::to_string(h)};
+    const std::vector<std::string> args =
+        onto_grid_args(terrain, "Int32", pixels_per_cell(src, terrain) >= 2 ? "mode" : "near");
     DatasetPtr warped;
     try {
       warped = warp_to_memory(src, args, path);
@@ -240,7 +247,9 @@ DatasetPtr percent_only(GDALDataset* src, const std::string& path) {
   for (float& x : v)
     if (!(x >= 0 && x <= 100) || (has && x == float(nd))) x = -1;
   out->GetRasterBand(1)->SetNoDataValue(-1);
-  out->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, w, h, v.data(), w, h, GDT_Float32, 0, 0);
+  if (out->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, w, h, v.data(), w, h, GDT_Float32, 0, 0) !=
+      CE_None)
+    throw InternalError(path + ": the tree cover could not be copied (" + last_gdal_error() + ")");
   return out;
 }
 
@@ -292,29 +301,9 @@ Image<uint8_t> load_tree_cover(const std::string& path, const Terrain& terrain) 
   if (src->GetGeoTransform(gt) != CE_None || !src->GetSpatialRef())
     throw InputError(path + ": the tree cover has no georeference; it needs a CRS");
   const int w = terrain.height.width(), h = terrain.height.height();
-  const auto& g = terrain.georef.geotransform;
   // Values above 100 (NLCD's 254 and 255) are no data; the rest averaged over each cell.
   DatasetPtr pct = percent_only(src.get(), path);
-  std::vector<std::string> args = {"-of",
-                                   "MEM",
-                                   "-ot",
-                                   "Float32",
-                                   "-r",
-                                   "average",
-                                   "-dstnodata",
-                                   "-1",
-                                   "-wo",
-                                   "INIT_DEST=NO_DATA",
-                                   "-t_srs",
-                                   terrain.georef.crs_wkt,
-                                   "-te",
-                                   fmt::format("{:.10g}", g[0]),
-                                   fmt::format("{:.10g}", g[3] + g[5] * h),
-                                   fmt::format("{:.10g}", g[0] + g[1] * w),
-                                   fmt::format("{:.10g}", g[3]),
-                                   "-ts",
-                                   std::to_string(w),
-                                   std::to_string(h)};
+  const std::vector<std::string> args = onto_grid_args(terrain, "Float32", "average");
   DatasetPtr warped;
   try {
     warped = warp_to_memory(pct.get(), args, path);
