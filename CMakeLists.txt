@@ -179,8 +179,11 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # The label fonts (the libraries come from shlibdeps): Latin, Greek, Cyrillic and CJK.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "fonts-noto-core, fonts-noto-cjk")
-# animate --video runs ffmpeg; a plan's tiles run on Dask with scripts/render-dask.
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "ffmpeg, python3-distributed")
+# animate --video runs ffmpeg. Dask (scripts/render-dask) only spreads a plan's tiles across
+# machines, and its Recommends chain (pandas, numba, pip) pulls in a compiler: a Suggests
+# (issue 42), as QGIS is, which finds the plugin's files where it is installed.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "ffmpeg")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-distributed, qgis")
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_PACKAGE_INSTALL_DIRECTORY panomap)
 set(CPACK_STRIP_FILES ON)
