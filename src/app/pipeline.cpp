@@ -81,10 +81,14 @@ void guard(const Run& run, const RenderRequest& rq, const OutputConfig& c, int64
   }
 }
 
-ViewScene view_of(const Prepared& s, const Brushes& brushes) {
-  return {s.scene.get(), s.surface,      s.camera,
-          s.light.light, s.frame_filled, std::sqrt(s.terrain.dx * s.terrain.dy),
-          brushes,       nullptr};
+// The view of a prepared scene. `ao` keeps the AO of each DEM vertex (it depends on the vertex
+// and the seed only): the pre-pass's serves the picture, and a tile's serves its neighbours'
+// halos, so no vertex is shaded twice.
+ViewScene view_of(const Prepared& s, const Brushes& brushes, AmbientCache& ao) {
+  return {s.scene.get(),  s.surface,
+          s.camera,       s.light.light,
+          s.frame_filled, std::sqrt(s.terrain.dx * s.terrain.dy),
+          brushes,        &ao};
 }
 
 // The report of a tiled render or a plan: the view and the tiles.
@@ -120,7 +124,8 @@ Report render_tiled(const RenderRequest& rq, Run& run, const Prepared& s, const 
                     const TileGrid& grid) {
   Json j = tiles_report(s, c, grid);
   const Brushes brushes = load_style_brushes(c);
-  const ViewScene view = view_of(s, brushes);
+  AmbientCache ao;
+  const ViewScene view = view_of(s, brushes, ao);
   const PrePass pre = shared_pass(rq, s, view, c, j, run.progress());
   add_tally_reports(j, render_tiles(view, grid, pre, c, rq.output, rq.dpi, run.progress()));
   return {run.finish(std::move(j), c.seed, rq.stats_path), {}};
@@ -147,7 +152,8 @@ Report render_whole(const RenderRequest& rq, Run& run, Prepared& s, const Output
   Progress& progress = run.progress();
   const bool layers = !rq.layers_dir.empty();
   const Brushes brushes = load_style_brushes(c);
-  ViewScene view = view_of(s, brushes);
+  AmbientCache ao;
+  ViewScene view = view_of(s, brushes, ao);
   std::vector<LabelAnchor> anchors;
   const LabelResult names = names_of(s, c, anchors);
   std::optional<PrePass> pre;
@@ -225,7 +231,8 @@ Report write_plan(const RenderRequest& request, const std::vector<std::string>& 
   Json j = tiles_report(s, c, grid);
   const Brushes brushes = load_style_brushes(c);
   Plan plan;
-  plan.shared = shared_pass(rq, s, view_of(s, brushes), c, j, run.progress());
+  AmbientCache ao;
+  plan.shared = shared_pass(rq, s, view_of(s, brushes, ao), c, j, run.progress());
   plan.cwd = std::filesystem::current_path().string();
   plan.args = args;
   plan.commit = PANOMAP_GIT_COMMIT;
@@ -255,8 +262,9 @@ Report render_plan_tile(const RenderRequest& request, const Plan& plan, size_t k
   Prepared s = prepare_view(rq, plan.camera, plan.light, plan.frame_filled, run.progress());
   guard(run, rq, c, int64_t(s.terrain.height.size()), &plan.grid);
   const Brushes brushes = load_style_brushes(c);
+  AmbientCache ao;
   const TilePainting p =
-      paint_tile(view_of(s, brushes), plan.shared, plan.grid, k, c, run.progress());
+      paint_tile(view_of(s, brushes, ao), plan.shared, plan.grid, k, c, run.progress());
   write_tile(rq.output, p.pixels, plan.grid.tiles[k]);
   run.progress().stage("write");
   Json j = tiles_report(s, c, plan.grid);
