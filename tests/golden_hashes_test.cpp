@@ -45,6 +45,10 @@ std::string content(const fs::path& file) {
   if (file.filename() == "stats.json") {
     nlohmann::json j = nlohmann::json::parse(slurp(file.string()));
     for (const char* volatile_key : {"timings_s", "peak_rss_mb", "threads"}) j.erase(volatile_key);
+    // The sources' paths are the checkout's: only their names are the painting's.
+    if (j.contains("landcover"))
+      for (auto& src : j["landcover"]["sources"])
+        src["path"] = fs::path(src["path"].get<std::string>()).filename().string();
     return j.dump();
   }
   if (ext == ".tif" || ext == ".exr" || ext == ".png") {

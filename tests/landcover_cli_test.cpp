@@ -25,6 +25,20 @@ std::string box(const std::string& name, const std::string& props, double lon0, 
                 "]]}}]}");
 }
 
+// A Byte raster of one value over the Zion box, 30 m cells in UTM 12N (its first row another
+// value when `first_row` is 0-255).
+std::string over_zion(const std::string& name, float value, float first_row = -1) {
+  TiffSpec s;
+  s.epsg = 32612;
+  s.width = 1130;
+  s.height = 1430;
+  s.gt = {301900, 30, 0, 4154100, 0, -30};
+  s.type = GDT_Byte;
+  s.values.assign(size_t(s.width) * size_t(s.height), value);
+  if (first_row >= 0) std::fill(s.values.begin(), s.values.begin() + s.width, first_row);
+  return write_tiff(name, s);
+}
+
 }  // namespace
 
 TEST(LandcoverSources, LaterSourcesOverrideEarlierOnesAndAreReported) {
@@ -98,21 +112,13 @@ TEST(LandcoverSources, ABadVectorSourceIsOneLineNamingIt) {
   EXPECT_TRUE(fs::is_empty(dir));
 }
 
-// Open woodland (issue 40): a canopy cover of 20 % keeps about a fifth of the trees, the same
-// ones for a seed; NLCD Tree Canopy Cover's 255 (no data) keeps them all; a cover that misses
-// the DEM is one line.
+// Open woodland (issue 40): a canopy cover of 20 % keeps about a fifth of the forest's trees,
+// the same ones for a seed, and grows scattered ones on the shrub; NLCD Tree Canopy Cover's
+// 255 (no data) keeps them all; a cover that misses the DEM is one line.
 TEST(LandcoverSources, TreeCoverScalesTheTreesDensity) {
   const std::string dir = fresh_dir("tree_cover");
   auto cover = [&](const std::string& name, float value, float first_row = -1) {
-    TiffSpec s;  // UTM 12N over Zion, 30 m cells
-    s.epsg = 32612;
-    s.width = 1130;
-    s.height = 1430;
-    s.gt = {301900, 30, 0, 4154100, 0, -30};
-    s.type = GDT_Byte;
-    s.values.assign(size_t(s.width) * size_t(s.height), value);
-    if (first_row >= 0) std::fill(s.values.begin(), s.values.begin() + s.width, first_row);
-    return write_tiff(name, s);
+    return over_zion(name, value, first_row);
   };
   const std::string args = "render " + kZion + " --landcover " + repo_data("zion_nlcd2011.tif") +
                            " --size 400x270 --quiet --stats ";
@@ -126,7 +132,10 @@ TEST(LandcoverSources, TreeCoverScalesTheTreesDensity) {
   // 255 (no data) but for the northern edge's row: the trees all stay, but for that row's.
   const double unknown = trees(" --tree-cover " + cover("c255.tif", 255, 0), "unknown");
   ASSERT_GT(full, 1000);
-  EXPECT_NEAR(fifth / full, 0.2, 0.04);
+  // A fifth of the forest's trees, and on Zion's shrub (37 % of it) scattered trees at a fifth
+  // of a forest's density, where there were none.
+  EXPECT_GT(fifth / full, 0.2);
+  EXPECT_LT(fifth / full, 0.32);
   EXPECT_LE(unknown, full);
   EXPECT_GT(unknown, 0.97 * full);
   EXPECT_EQ(trees(" --tree-cover " + cover("c20.tif", 20), "again"), fifth);
@@ -137,6 +146,30 @@ TEST(LandcoverSources, TreeCoverScalesTheTreesDensity) {
   EXPECT_EQ(bad.code, 2);
   ASSERT_EQ(bad.err.size(), 1u);
   EXPECT_NE(bad.err[0].find("far_cover.tif"), std::string::npos) << bad.err[0];
+}
+
+// A legend's sparse class (issue 40): WorldCover's shrubland (20) is shrub with scattered
+// trees, CORINE's transitional woodland-shrub (324) likewise; its grassland (30) has none.
+TEST(LandcoverSources, SparseClassesAreShrubWithScatteredTrees) {
+  const std::string dir = fresh_dir("sparse");
+  auto raster = [&](const std::string& name, float code) { return over_zion(name, code); };
+  auto painted = [&](const std::string& lc, const std::string& legend) {
+    const CliRun r =
+        run("render " + kZion + " --landcover " + lc + " --set landcover.legend=" + legend +
+            " --set classify.cliff_slope_deg=90 --size 400x270 --quiet " + "--stats " + dir +
+            "/s.json -o " + dir + "/p.png");
+    EXPECT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
+    return nlohmann::json::parse(slurp(dir + "/s.json"));
+  };
+  const nlohmann::json shrubland = painted(raster("wc20.tif", 20), "worldcover");
+  EXPECT_GT(shrubland["classes"]["shrub"].get<double>(), 0.9);
+  const double scattered = shrubland["trees"]["count"];
+  EXPECT_GT(scattered, 50) << "scattered trees on the shrub";
+  const nlohmann::json grassland = painted(raster("wc30.tif", 30), "worldcover");
+  EXPECT_EQ(grassland["trees"]["count"].get<double>(), 0);
+  const nlohmann::json transitional = painted(raster("clc324.tif", 29), "corine");
+  EXPECT_GT(transitional["classes"]["shrub"].get<double>(), 0.9) << "grid code 29 is 324";
+  EXPECT_GT(transitional["trees"]["count"].get<double>(), 1.5 * scattered) << "30 % against 15 %";
 }
 
 }  // namespace panomap

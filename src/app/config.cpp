@@ -49,6 +49,7 @@ void apply_codes(Config& c, const toml::table& t, const Origin& o, bool amend) {
   if (!amend) {
     c.landcover.codes.clear();
     c.landcover.names.clear();
+    c.landcover.cover.clear();
     c.landcover.legend = Legend::none;
   }
   for (auto& [code, cls] : codes) c.landcover.codes[code] = cls;
@@ -58,7 +59,9 @@ void apply_codes(Config& c, const toml::table& t, const Origin& o, bool amend) {
 // landcover.legend: its table replaces the codes (a later landcover.codes amends it).
 void set_legend(Config& c, const Param& p, const toml::node& v, const Origin& o) {
   p.set(v, o);
-  c.landcover.codes = legend_table(c.landcover.legend).codes;
+  const LandcoverTable legend = legend_table(c.landcover.legend);
+  c.landcover.codes = legend.codes;
+  c.landcover.cover = legend.cover;
 }
 
 void walk(Config& c, Registry& reg, const toml::table& t, const std::string& prefix,
@@ -217,9 +220,10 @@ OutputConfig at_output_size(Config c) {
   return OutputConfig(std::move(c));
 }
 
-FallLineOptions fall_line_options(const Config& c) {
+FallLineOptions fall_line_options(const Config& c, bool shrub_trees) {
   FallLineOptions fo;
   for (Class k : {Class::evergreen, Class::deciduous}) fo.max_length[size_t(k)] = c.tree_length_px;
+  if (shrub_trees) fo.max_length[size_t(Class::shrub)] = c.tree_length_px;
   for (Class k : {Class::rock, Class::snow}) fo.max_length[size_t(k)] = c.cliff_length_px;
   return fo;
 }

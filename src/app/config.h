@@ -62,8 +62,9 @@ struct OutputConfig : Config {
 };
 OutputConfig at_output_size(Config c);
 OutputConfig at_output_size(const OutputConfig&) = delete;
-// The fall-line caps per class (paper §5: 50 px for forest, 70 px for rock and snow).
-FallLineOptions fall_line_options(const Config& c);
+// The fall-line caps per class (paper §5: 50 px for forest, 70 px for rock and snow);
+// `shrub_trees`: shrub too, for the scattered trees of an open woodland (issue 40).
+FallLineOptions fall_line_options(const Config& c, bool shrub_trees = false);
 
 // One documented key.
 struct KeyDoc {

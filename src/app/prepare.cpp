@@ -116,8 +116,15 @@ Terrain load_terrain(const RenderRequest& rq, Progress& progress) {
       if (lc.classes[i] != Class::none) {
         t.classes[i] = lc.classes[i];
         setter[i] = uint8_t(std::min<size_t>(k + 1, 255));
+        if (!t.tree_cover.empty()) t.tree_cover[i] = 100;  // a later source says another thing
+        if (!lc.tree_cover.empty() && lc.tree_cover[i] <= 100) {
+          if (t.tree_cover.empty())
+            t.tree_cover = Image<uint8_t>(lc.classes.width(), lc.classes.height(), 100);
+          t.tree_cover[i] = lc.tree_cover[i];
+        }
       }
   }
+  // Measured canopy cover over what a legend's sparse codes say.
   if (!rq.tree_cover.empty()) t.tree_cover = load_tree_cover(rq.tree_cover, t);
   if (!rq.landcover.empty() || !rq.tree_cover.empty()) progress.stage("landcover");
   classify(t, c.classify);

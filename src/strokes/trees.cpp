@@ -17,13 +17,20 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
   const int W = g.width, H = g.height;
   Image<uint8_t> used(W, H, 0);
   std::vector<TreeSeed> seeds;
+  // Open woodland (issue 40): shrub with a canopy cover under 100 % grows scattered trees,
+  // drawn as evergreens, thinned to the cover afterwards (thin_by_tree_cover).
+  auto sparse = [&](uint32_t p) {
+    return classes[p] == Class::shrub && !g.tree_cover.empty() && g.tree_cover[p] > 0 &&
+           g.tree_cover[p] < 100;
+  };
   for (size_t k = 0; k < lines.count(); ++k) {
     auto path = lines.path(k);
-    if (!is_forest(lines.cls[k])) continue;
+    const bool shrub = lines.cls[k] == Class::shrub && !g.tree_cover.empty();
+    if (!is_forest(lines.cls[k]) && !shrub) continue;
     size_t len = 0;
     while (len < path.size()) {
       const uint32_t p = path[len];
-      if (used[p]) {  // CircleAvailable fails: try the next path element
+      if (used[p] || (shrub && !sparse(p))) {  // CircleAvailable fails: try the next element
         len += 1;
         continue;
       }
@@ -36,7 +43,7 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
       t.distance = g.distance[p];
       t.facing = g.facing[p];
       t.scale = s;
-      t.cls = classes[p];
+      t.cls = shrub ? Class::evergreen : classes[p];
       t.tone = tone[p] == kNoTone ? uint8_t(kMedium) : tone[p];
       t.shade = g.in_shade(p);
       t.index = uint32_t(seeds.size());

@@ -43,7 +43,8 @@ LandcoverTable worldcover() {
   LandcoverTable t;
   t.legend = Legend::worldcover;
   t.codes[10] = Class::evergreen;  // tree cover
-  t.codes[20] = Class::shrub;      // shrubland
+  t.codes[20] = Class::shrub;      // shrubland, with scattered trees
+  t.cover[20] = 15;
   t.codes[30] = Class::grass;      // grassland
   t.codes[40] = Class::grass;      // cropland
   t.codes[50] = Class::grass;      // built-up: open ground at map scale, as NLCD's developed
@@ -79,6 +80,9 @@ LandcoverTable corine() {
   for (const auto& kv : t.codes) level3.push_back(kv.first);
   PANOMAP_CHECK_EQ(level3.size(), size_t(44));
   for (size_t i = 0; i < level3.size(); ++i) t.codes[int(i) + 1] = t.codes.at(level3[i]);
+  // Transitional woodland-shrub: scrub with scattered young trees.
+  const auto at324 = std::find(level3.begin(), level3.end(), 324);
+  t.cover[324] = t.cover[int(at324 - level3.begin()) + 1] = 30;
   return t;
 }
 
@@ -279,6 +283,10 @@ LandcoverResult load_landcover(const std::string& path, const Terrain& terrain,
       r.classes[i] = it->second;
     } else {
       r.classes[i] = table.default_class.value_or(Class::none);
+    }
+    if (auto cv = table.cover.find(c); cv != table.cover.end()) {
+      if (r.tree_cover.empty()) r.tree_cover = Image<uint8_t>(w, h, 255);
+      r.tree_cover[i] = uint8_t(cv->second);
     }
   }
   for (size_t c = 0; c < small.size(); ++c)

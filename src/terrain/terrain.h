@@ -78,7 +78,9 @@ struct Terrain {
   std::vector<LandcoverSource> sources;   // --landcover, in order
   double classifier_share = 1;            // of the cells the classifier decided
   Image<uint8_t> glaciers_known;          // empty, or where a glacier inventory was given
-  Image<uint8_t> tree_cover;  // --tree-cover: canopy cover per cell, 0-100 %; empty: full
+  // Canopy cover per cell, 0-100 % (--tree-cover, or a legend's sparse codes); empty: full.
+  // On forest it thins the trees; on shrub, where it is under 100, it grows scattered trees.
+  Image<uint8_t> tree_cover;
 };
 
 struct DemOptions {
@@ -108,6 +110,7 @@ struct LandcoverTable {
   Legend legend = Legend::nlcd;        // the product the codes below start from
   std::map<int, Class> codes;          // land-cover code -> class
   std::map<std::string, Class> names;  // a vector class field's text values -> class
+  std::map<int, int> cover;            // sparse codes -> canopy cover, % (open woodland)
   std::optional<Class> default_class;  // unknown codes; nullopt = automatic classifier
   std::string field;                   // a vector file's class field ("": OSM tags, glaciers)
 };
@@ -125,6 +128,9 @@ struct LandcoverResult {
   std::map<int, int64_t> codes;    // every code it has -> cells
   double coverage = 0;             // share of terrain cells the land cover covers
   std::string legend;              // how a vector file was read: osm, glaciers, field:NAME
+  // The canopy cover its sparse codes give (WorldCover's shrubland, CORINE's transitional
+  // woodland-shrub; issue 40), 0-100 %, 255 elsewhere; empty when it has none.
+  Image<uint8_t> tree_cover;
   // A glacier inventory's extent on the grid (1 inside): there, ice is where its outlines say,
   // and the classifier adds no tongues of its own (only snow above the snowline).
   Image<uint8_t> glaciers_known;
