@@ -193,8 +193,8 @@ void collect(OGRLayer& l, VectorKind kind, const LandcoverTable& table, const Te
     OGREnvelope env;
     g->getEnvelope(&env);
     if (!env.Intersects(grid)) continue;
-    const double area =
-        g->toSurface() ? g->toSurface()->get_Area() : (env.MaxX - env.MinX) * (env.MaxY - env.MinY);
+    // OGR_G_Area measures polygons and multipolygons alike (a multipolygon is no OGRSurface).
+    const double area = OGR_G_Area(OGRGeometry::ToHandle(g.get()));
     out.push_back({std::move(g), cls, area, out.size()});
   }
 }
