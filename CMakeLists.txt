@@ -24,6 +24,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 # Names on the map: Pango shapes the text (HarfBuzz, fontconfig), Cairo draws it.
 pkg_check_modules(PANGOCAIRO REQUIRED IMPORTED_TARGET pangocairo cairo)
+# panomap serve's HTTP (issue 41): Debian's cpp-httplib is a compiled library (with TLS, zlib
+# and brotli, which its pkg-config flags switch on in the header too).
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
@@ -96,7 +99,7 @@ target_link_libraries(panomap_io PUBLIC PkgConfig::OIIO PkgConfig::PANGOCAIRO
 panomap_layer(app core terrain render view shade compose labels strokes io)
 add_dependencies(panomap_app panomap_git_commit)
 target_include_directories(panomap_app PRIVATE ${PROJECT_BINARY_DIR}/gen)
-target_link_libraries(panomap_app PUBLIC CLI11::CLI11)
+target_link_libraries(panomap_app PUBLIC CLI11::CLI11 PkgConfig::HTTPLIB)
 # Styles and brushes: share/panomap under the install prefix, found relative to the binary;
 # from a build folder, the source tree.
 target_compile_definitions(panomap_app PUBLIC PANOMAP_VERSION="${PROJECT_VERSION}"
@@ -124,6 +127,12 @@ if(PANOMAP_TESTS)
   add_dependencies(panomap_tests panomap panomap_figures)
   include(GoogleTest)
   gtest_discover_tests(panomap_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # panomap serve's page in a real browser (issue 41): Debian's Chromium and ChromeDriver,
+  # driven by Debian's python3-selenium (so /usr/bin/python3, never a pyenv one).
+  add_test(NAME Browser.ServePage
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/browser/serve_page.py
+                   $<TARGET_FILE:panomap> ${PROJECT_SOURCE_DIR}/data/test/zion_srtm.tif)
+  set_tests_properties(Browser.ServePage PROPERTIES TIMEOUT 300)
 endif()
 
 if(PANOMAP_BENCH)
@@ -162,7 +171,7 @@ target_include_directories(panomap_figures PRIVATE src)
 # Install layout (the Debian package): bin/panomap, share/panomap/{styles,brushes,data},
 # share/doc/panomap.
 install(TARGETS panomap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY styles brushes DESTINATION ${CMAKE_INSTALL_DATADIR}/panomap)
+install(DIRECTORY styles brushes web DESTINATION ${CMAKE_INSTALL_DATADIR}/panomap)
 install(FILES data/mt_rainier_srtm3.tif DESTINATION ${CMAKE_INSTALL_DATADIR}/panomap/data)
 install(FILES README.md docs/scene.md docs/styles.md docs/stats.schema.json
         DESTINATION ${CMAKE_INSTALL_DOCDIR})

@@ -17,88 +17,16 @@
 #include <string_view>
 
 #include "app/animate.h"
+#include "app/flags.h"
 #include "app/pipeline.h"
 #include "app/plan.h"
+#include "app/serve.h"
 #include "compose/color_transfer.h"
 #include "git_commit.h"
 #include "io/image_io.h"
 
 namespace panomap {
 namespace {
-
-// A whole number, all of `text`, in [lo, hi]; nullopt otherwise (overflow included).
-template <typename Int>
-std::optional<Int> whole(std::string_view text, Int lo, Int hi) {
-  Int v{};
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc() || end != text.data() + text.size() || v < lo || v > hi) return {};
-  return v;
-}
-
-// A finite number, all of `text`, in [lo, hi]; nullopt otherwise (NaN, inf, "1e999").
-std::optional<double> real(std::string_view text, double lo, double hi) {
-  double v = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v) || v < lo ||
-      v > hi)
-    return {};
-  return v;
-}
-
-// A whole-number flag: the value, or an error naming the flag, the value and the range.
-template <typename Int>
-Int whole_flag(const char* flag, const std::string& text, Int lo, Int hi) {
-  const auto v = whole<Int>(text, lo, hi);
-  if (!v)
-    throw InputError(
-        fmt::format("{} {}: expected a whole number from {} to {}", flag, text, lo, hi));
-  return *v;
-}
-
-// A number flag that must be positive and finite, at most `hi`.
-double positive_flag(const char* flag, const std::string& text, double hi, const char* unit) {
-  const auto v = real(text, 0, hi);
-  if (!v || *v <= 0)
-    throw InputError(
-        fmt::format("{} {}: expected a positive number of {}, at most {:g}", flag, text, unit, hi));
-  return *v;
-}
-
-void parse_size(const std::string& s, Config& c) {
-  const size_t x = s.find_first_of("xX");
-  const auto w = whole<int>(std::string_view(s).substr(0, x), 16, 30000);
-  const auto h = x == std::string::npos ? std::nullopt
-                                        : whole<int>(std::string_view(s).substr(x + 1), 16, 30000);
-  if (!w || !h)
-    throw InputError("--size " + s +
-                     ": expected WIDTHxHEIGHT with each side from 16 to 30000, e.g. 1920x1080");
-  c.width = *w;
-  c.height = *h;
-}
-
-// --print WxH with a unit (cm, mm or in), at `dpi`: the picture's size in pixels.
-void parse_print(const std::string& s, double dpi, Config& c) {
-  const std::string_view v(s);
-  const size_t x = v.find_first_of("xX");
-  std::string_view unit;
-  for (const std::string_view u : {"cm", "mm", "in"})
-    if (v.size() > u.size() && v.substr(v.size() - u.size()) == u) unit = u;
-  double w = 0, h = 0;
-  if (x != std::string::npos && !unit.empty()) {
-    w = real(v.substr(0, x), 0, 1e5).value_or(0);
-    h = real(v.substr(x + 1, v.size() - x - 1 - unit.size()), 0, 1e5).value_or(0);
-  }
-  if (!(w > 0) || !(h > 0))
-    throw InputError("--print " + s +
-                     ": expected WIDTHxHEIGHT and a unit, e.g. 50x35cm, 500x350mm or 20x14in");
-  const double per_inch = unit == "cm" ? 2.54 : unit == "mm" ? 25.4 : 1.0;
-  const long pw = std::lround(w / per_inch * dpi), ph = std::lround(h / per_inch * dpi);
-  if (pw < 16 || ph < 16 || pw > 30000 || ph > 30000)
-    throw InputError(fmt::format(
-        "--print {} at --dpi {:g} is {}x{} pixels; each side must be 16 to 30000", s, dpi, pw, ph));
-  c.width = int(pw);
-  c.height = int(ph);
-}
 
 std::array<double, 4> parse_crop(const std::string& s) {
   std::array<double, 4> v{};
@@ -337,12 +265,26 @@ void run_plan_tile(const Flags& f) {
 struct Commands {
   Flags f;
   CLI::App *render = nullptr, *plan = nullptr, *assemble = nullptr, *animate = nullptr,
-           *info = nullptr, *transfer = nullptr, *keys = nullptr;
+           *info = nullptr, *transfer = nullptr, *keys = nullptr, *serve = nullptr;
   std::string tiles_dir;
   AnimateRequest anim;
   std::string src, tgt, out, space = "lab";
-  bool markdown = false;
+  bool markdown = false, json = false;
+  std::string host = "127.0.0.1", port = "8080";
 };
+
+void add_serve(CLI::App& app, Commands& c) {
+  c.serve = app.add_subcommand(
+      "serve", "choose the view in a browser, with a painted preview (http://127.0.0.1:8080/)");
+  add_common(c.serve, c.f);
+  c.serve->add_option("--labels", c.f.labels,
+                      "names to paint: a vector file, or auto for the DEM's summits; repeatable");
+  c.serve->add_option("--labels-lang", c.f.labels_lang, "prefer the name:LANG field");
+  c.serve->add_option("--seed", c.f.seed, "seed of every random choice");
+  c.serve->add_option("--host", c.host,
+                      "address to listen on (default 127.0.0.1: this machine only)");
+  c.serve->add_option("--port", c.port, "port to listen on (default 8080; 0: any free port)");
+}
 
 void add_assemble(CLI::App& app, Commands& c) {
   c.assemble =
@@ -385,6 +327,8 @@ void add_commands(CLI::App& app, Commands& c) {
   c.transfer->add_option("--space", c.space, "lab (Reinhard) or rgb (the paper)");
   c.keys = app.add_subcommand("keys", "list every scene and style key");
   c.keys->add_flag("--markdown", c.markdown, "as the docs/scene.md table");
+  c.keys->add_flag("--json", c.json, "as JSON: key, type, unit, default, section, meaning");
+  add_serve(app, c);
 }
 
 // The subcommand given, run; throws InputError on bad input.
@@ -420,8 +364,23 @@ void dispatch(Commands& c, int argc, char** argv) {
     std::fputs(terrain_info(make_request(f, false)).text.c_str(), stdout);
   } else if (*c.transfer) {
     run_transfer(c.src, c.tgt, c.out, c.space);
+  } else if (*c.serve) {
+    ServeOptions o;
+    o.inputs.request = make_request(f, false);
+    o.inputs.request.labels = f.labels;
+    o.inputs.request.labels_lang = f.labels_lang;
+    o.inputs.style = f.style;
+    o.inputs.scene = f.scene;
+    o.inputs.sets = f.sets;
+    if (!f.seed.empty()) o.inputs.seed = o.inputs.request.config.seed;
+    o.host = c.host;
+    o.port = whole_flag("--port", c.port, 0, 65535);
+    o.quiet = f.quiet;
+    serve(o);
   } else if (*c.keys) {
-    if (c.markdown)
+    if (c.json)
+      std::puts(keys_json().c_str());
+    else if (c.markdown)
       std::fputs(scene_markdown().c_str(), stdout);
     else
       for (const KeyDoc& k : documented_keys())

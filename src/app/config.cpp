@@ -1,5 +1,7 @@
 #include "app/config.h"
 
+#include <nlohmann/json.hpp>
+
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -182,9 +184,14 @@ void apply_set(Config& c, const std::string& a) {
   Registry reg(c);
   Origin o{"--set " + key, 0, fs::current_path()};
   toml::table t;
+  bool parsed = false;
   try {
     t = toml::parse("v = " + value);
+    // One value, not "1\nother.key = 2": the rest would be dropped without a word.
+    parsed = t.size() == 1;
   } catch (const toml::parse_error&) {
+  }
+  if (!parsed) {
     // An unquoted word is taken as a string ("--set silhouette.mode=line").
     toml::table s;
     s.insert("v", value);
@@ -244,6 +251,18 @@ std::vector<KeyDoc> documented_keys() {
                  "land-cover code -> class (" + class_name_list() +
                      "); beside landcover.legend they amend it, alone they are the whole table"});
   return out;
+}
+
+std::string keys_json() {
+  nlohmann::json a = nlohmann::json::array();
+  for (const KeyDoc& k : documented_keys())
+    a.push_back({{"key", k.key},
+                 {"type", k.type},
+                 {"unit", k.unit},
+                 {"default", k.default_value},
+                 {"section", k.section},
+                 {"meaning", k.meaning}});
+  return a.dump(1);
 }
 
 std::string scene_markdown() {

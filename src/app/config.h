@@ -71,6 +71,9 @@ struct KeyDoc {
   std::string key, type, unit, default_value, section, meaning;
 };
 std::vector<KeyDoc> documented_keys();
+// The same as a JSON array of {key, type, unit, default, section, meaning} (`panomap keys
+// --json`, panomap serve's /keys.json): for clients that must not repeat the table by hand.
+std::string keys_json();
 // docs/scene.md, generated from the registry (a test keeps the committed file in step).
 std::string scene_markdown();
 

@@ -59,8 +59,12 @@ struct PaintLayers {
   Image<Rgba8> labels;  // empty unless names were asked for
   // The painting's layers, which a colour transfer recolours (the names keep their colours).
   std::vector<Image<Rgba8>*> in_order() { return {&sky, &base, &water, &rock, &snow, &trees}; }
+  // What is painted, bottom to top: a window painted to its base (a preview's coarse frame)
+  // has no stroke layers.
   std::vector<Image<Rgba8>*> stack() {
-    std::vector<Image<Rgba8>*> all = in_order();
+    std::vector<Image<Rgba8>*> all;
+    for (Image<Rgba8>* l : in_order())
+      if (!l->empty()) all.push_back(l);
     if (!labels.empty()) all.push_back(&labels);
     return all;
   }

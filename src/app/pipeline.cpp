@@ -202,6 +202,7 @@ Report terrain_info(const RenderRequest& rq) {
 
 Report render_painting(const RenderRequest& rq) {
   Run run(rq.threads, rq.quiet, rq.max_memory_gb);
+  if (rq.observer) run.progress().observe(rq.observer);
   check_outputs(rq);
   const OutputConfig c = at_output_size(rq.config);  // pixel keys converted once (notes A11)
   const int tile = Run::tile_size(c.width, c.height, rq.tile_size, untileable(rq));

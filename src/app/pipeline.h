@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "app/config.h"
+#include "io/progress.h"
 
 namespace panomap {
 
@@ -32,6 +33,7 @@ struct RenderRequest {
   // them (issue 19), instead of the paper's image-space placement.
   bool coherent = false;
   bool quiet = false;
+  Progress::Observer observer;  // told of each stage (panomap serve's render progress)
 };
 
 // What `info` prints (text) and `--stats` records (the JSON document, io/report.h).

@@ -150,36 +150,51 @@ std::vector<LabelFeature> label_features(const RenderRequest& rq, const Terrain&
   return merge_summits(std::move(named), automatic, t.dx, t.dy, o.automatic.merge_m);
 }
 
+double view_heading(const Terrain& t, const Config& c) {
+  return c.heading_deg ? *c.heading_deg : choose_heading(t, c.surface, c.camera, c.width, c.height);
+}
+
+SurfaceOptions surface_options(const Config& c, double heading_deg) {
+  SurfaceOptions so = c.surface;
+  so.heading_deg = heading_deg;
+  return so;
+}
+
+Framing frame_view(const TerrainScene& scene, const Surface& surface, const Config& c,
+                   double heading_deg, Progress& progress) {
+  CameraOptions co = c.camera;
+  co.heading_deg = heading_deg;
+  Framing f;
+  const auto filled = frame_filled(scene, surface, c.width, c.height, co);
+  f.frame_filled = filled.has_value();
+  f.camera = filled ? *filled : make_camera(surface, c.width, c.height, co);
+  progress.stage("framing");
+  f.light = choose_light(scene, surface, f.camera, c.light);
+  progress.stage("light");
+  return f;
+}
+
 Prepared prepare(const RenderRequest& rq, Progress& progress) {
   const Config& c = rq.config;
   Prepared s;
   s.terrain = load_terrain(rq, progress);
   s.features = label_features(rq, s.terrain);
-  SurfaceOptions so = c.surface;
-  CameraOptions co = c.camera;
-  co.heading_deg = c.heading_deg
-                       ? *c.heading_deg
-                       : choose_heading(s.terrain, c.surface, c.camera, c.width, c.height);
-  so.heading_deg = co.heading_deg;
-  s.surface = build_surface(s.terrain, so);
+  const double heading = view_heading(s.terrain, c);
+  s.surface = build_surface(s.terrain, surface_options(c, heading));
   progress.stage("surface");
   s.scene = std::make_unique<TerrainScene>(s.surface);
   progress.stage("bvh");
-  const auto filled = frame_filled(*s.scene, s.surface, c.width, c.height, co);
-  s.frame_filled = filled.has_value();
-  s.camera = filled ? *filled : make_camera(s.surface, c.width, c.height, co);
-  progress.stage("framing");
-  s.light = choose_light(*s.scene, s.surface, s.camera, c.light);
-  progress.stage("light");
+  Framing f = frame_view(*s.scene, s.surface, c, heading, progress);
+  s.camera = f.camera;
+  s.frame_filled = f.frame_filled;
+  s.light = f.light;
   return s;
 }
 Prepared prepare_view(const RenderRequest& rq, const Camera& camera, const Light& light,
                       bool frame_filled, Progress& progress) {
   Prepared s;
   s.terrain = load_terrain(rq, progress);
-  SurfaceOptions so = rq.config.surface;
-  so.heading_deg = camera.heading_deg;
-  s.surface = build_surface(s.terrain, so);
+  s.surface = build_surface(s.terrain, surface_options(rq.config, camera.heading_deg));
   progress.stage("surface");
   s.scene = std::make_unique<TerrainScene>(s.surface);
   progress.stage("bvh");

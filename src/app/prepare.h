@@ -29,6 +29,19 @@ struct Prepared {
 Terrain load_terrain(const RenderRequest& request, Progress& progress);
 // What --labels names.
 std::vector<LabelFeature> label_features(const RenderRequest& request, const Terrain& terrain);
+// The view's heading: the scene's, or the automatic one (§4.1).
+double view_heading(const Terrain& terrain, const Config& config);
+// The surface's options for a heading (its base is bent along the view, §4.1).
+SurfaceOptions surface_options(const Config& config, double heading_deg);
+// The camera framed on a built surface and scene, and the light (the automatic ones where the
+// scene leaves them unset): what `prepare` and `panomap serve`'s previews both choose.
+struct Framing {
+  Camera camera;
+  bool frame_filled = false;
+  LightChoice light;
+};
+Framing frame_view(const TerrainScene& scene, const Surface& surface, const Config& config,
+                   double heading_deg, Progress& progress);
 // Terrain, surface, scene, the automatic view and light.
 Prepared prepare(const RenderRequest& request, Progress& progress);
 // The surface and scene for a view that is already chosen (a tile of a plan).

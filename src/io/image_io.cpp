@@ -1,5 +1,6 @@
 #include "io/image_io.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <unistd.h>
 
@@ -141,6 +142,27 @@ void write_rgba(const std::string& path, const Image<Rgba8>& img, bool with_alph
     write_oiio(path, img.width(), img.height(), 3, OIIO::TypeDesc::UINT8, px.data(),
                OIIO::TypeDesc::UINT8, dpi);
   }
+}
+
+std::string encode_png(const Image<Rgba8>& img, int level) {
+  std::vector<uint8_t> px(img.size() * 3);
+  for (size_t i = 0; i < img.size(); ++i) {
+    px[3 * i] = img[i].r;
+    px[3 * i + 1] = img[i].g;
+    px[3 * i + 2] = img[i].b;
+  }
+  std::vector<unsigned char> buf;
+  OIIO::Filesystem::IOVecOutput proxy(buf);
+  auto out = OIIO::ImageOutput::create("png");
+  PANOMAP_CHECK(out != nullptr);
+  OIIO::ImageSpec spec(img.width(), img.height(), 3, OIIO::TypeDesc::UINT8);
+  spec.attribute("png:compressionLevel", level);
+  spec.attribute("png:filter", 0x20);  // Up only, as write_rgba
+  out->set_ioproxy(&proxy);
+  if (!out->open("preview.png", spec) || !out->write_image(OIIO::TypeDesc::UINT8, px.data()) ||
+      !out->close())
+    throw InternalError("could not encode a PNG (" + out->geterror() + ")");
+  return std::string(buf.begin(), buf.end());
 }
 
 void write_rgb16(const std::string& path, const Image<Rgb16>& img, double dpi) {

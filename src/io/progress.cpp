@@ -36,12 +36,13 @@ void Progress::stage(const std::string& name) {
   const double s = std::chrono::duration<double>(now - last_).count();
   stages_.push_back({name, s});
   last_ = now;
+  done_ += weight(name);
+  if (observer_) observer_(name, std::min(1.0, done_));
   if (quiet_) return;
   if (!tty_) {
     spdlog::info("{:<14} {:7.2f} s", name, s);
     return;
   }
-  done_ += weight(name);
   const double elapsed = total();
   const double eta = done_ > 0 ? elapsed / done_ * std::max(0.0, 1 - done_) : 0;
   const int width = 30, fill = int(std::lround(std::min(1.0, done_) * width));

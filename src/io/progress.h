@@ -3,6 +3,7 @@
 // It also keeps each stage's time for the --stats report.
 #pragma once
 #include <chrono>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -18,6 +19,11 @@ class Progress {
   // Marks the end of stage `name`: its time is the time since the previous mark.
   void stage(const std::string& name);
   double total() const;
+  // Called at the end of each stage with its name and the share of a poster render done so
+  // far (0-1, by the stages' typical weights): `panomap serve` streams it to the page, and
+  // cancels a stale preview by throwing from it (between stages, on the painting's thread).
+  using Observer = std::function<void(const std::string& stage, double done)>;
+  void observe(Observer observer) { observer_ = std::move(observer); }
   const std::vector<std::pair<std::string, double>>& stages() const { return stages_; }
 
  private:
@@ -27,6 +33,7 @@ class Progress {
   double done_ = 0;
   Clock::time_point start_, last_;
   std::vector<std::pair<std::string, double>> stages_;
+  Observer observer_;
 };
 
 // Peak resident memory of this process so far, MB.
