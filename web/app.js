@@ -199,11 +199,25 @@ function drawOverview() {
     g.lineWidth = 1.5;
     g.stroke();
   }
-  const [ex, ey] = facts.camera.eye, [tx, ty] = facts.camera.target;
+  const [tx, ty] = facts.camera.target, [ex, ey] = shownEye();
   g.beginPath(); g.moveTo(ex, ey); g.lineTo(tx, ty);
   g.strokeStyle = "#333"; g.setLineDash([4, 3]); g.stroke(); g.setLineDash([]);
   g.beginPath(); g.arc(ex, ey, 6, 0, 2 * Math.PI); g.fillStyle = "#c83c1e"; g.fill();
   g.strokeStyle = "#fff"; g.stroke();
+}
+// Where the camera is drawn: at its place, or, when the automatic distance puts it beyond the
+// overview, on the overview's edge along its line of sight (and dragged from there).
+function shownEye() {
+  const [ex, ey] = facts.camera.eye, [tx, ty] = facts.camera.target, m = 8;
+  const w = overview.width - m, h = overview.height - m;
+  let t = 1;  // the share of the way from the target to the eye that stays inside
+  const dx = ex - tx, dy = ey - ty;
+  if (tx + dx > w) t = Math.min(t, (w - tx) / dx);
+  if (tx + dx < m) t = Math.min(t, (m - tx) / dx);
+  if (ty + dy > h) t = Math.min(t, (h - ty) / dy);
+  if (ty + dy < m) t = Math.min(t, (m - ty) / dy);
+  t = Math.max(0, t);
+  return [tx + dx * t, ty + dy * t];
 }
 overviewImage.onload = drawOverview;
 overviewImage.src = "overview.png";
@@ -218,8 +232,8 @@ const bearing = (a, b) => ((Math.atan2(b[0] - a[0], a[1] - b[1]) * 180) / Math.P
 let cameraDrag = null;
 overview.addEventListener("pointerdown", (e) => {
   if (!facts) return;
-  const p = overviewPoint(e), eye = facts.camera.eye;
-  if (Math.hypot(p[0] - eye[0], p[1] - eye[1]) < 12) {
+  const p = overviewPoint(e), eye = facts.camera.eye, drawn = shownEye();
+  if (Math.hypot(p[0] - drawn[0], p[1] - drawn[1]) < 12) {
     cameraDrag = { first: true };
     overview.setPointerCapture(e.pointerId);
     return;

@@ -114,6 +114,16 @@ def check_page(driver, url):
         "const c = document.getElementById('overview'); return [c.width, c.height]")
     if ov[0] < 100 or ov[1] < 100:
         fail("the overview is %dx%d" % tuple(ov))
+    eye = driver.execute_script("return shownEye()")
+    if not (0 <= eye[0] <= ov[0] and 0 <= eye[1] <= ov[1]):
+        fail("the camera is drawn at %s, off the %dx%d overview" % (eye, ov[0], ov[1]))
+    # Click to aim: the heading turns towards the point clicked.
+    before = driver.find_element(By.ID, "save").get_attribute("href")
+    driver.execute_script("""
+      const c = document.getElementById('overview'), r = c.getBoundingClientRect();
+      c.dispatchEvent(new PointerEvent('pointerdown', {bubbles: true,
+        clientX: r.left + r.width * 0.5, clientY: r.top + r.height * 0.1}));""")
+    wait.until(lambda d: d.find_element(By.ID, "save").get_attribute("href") != before)
 
     # Render: the progress is streamed, then the file is offered.
     form = driver.find_element(By.ID, "render")
@@ -129,6 +139,7 @@ def check_page(driver, url):
     if dims != [320, 180]:
         fail("the rendered file is %s" % dims)
     if os.environ.get("PANOMAP_SCREENSHOT"):  # for the README's picture of the page
+        driver.execute_script("document.getElementById('panel').scrollTop = 0")
         driver.save_screenshot(os.environ["PANOMAP_SCREENSHOT"])
 
 
