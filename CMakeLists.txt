@@ -133,6 +133,11 @@ if(PANOMAP_TESTS)
            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/browser/serve_page.py
                    $<TARGET_FILE:panomap> ${PROJECT_SOURCE_DIR}/data/test/zion_srtm.tif)
   set_tests_properties(Browser.ServePage PROPERTIES TIMEOUT 300)
+  # The QGIS plugin under Debian's headless qgis_process (issue 42), with this build's panomap.
+  add_test(NAME QGIS.Plugin
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/qgis/plugin_test.py
+                   ${PROJECT_SOURCE_DIR} $<TARGET_FILE_DIR:panomap>)
+  set_tests_properties(QGIS.Plugin PROPERTIES TIMEOUT 900)
 endif()
 
 if(PANOMAP_BENCH)
@@ -172,6 +177,9 @@ target_include_directories(panomap_figures PRIVATE src)
 # share/doc/panomap.
 install(TARGETS panomap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY styles brushes web DESTINATION ${CMAKE_INSTALL_DATADIR}/panomap)
+# The QGIS plugin (issue 42), in QGIS's system plugin folder.
+install(DIRECTORY qgis/panomap DESTINATION ${CMAKE_INSTALL_DATADIR}/qgis/python/plugins
+        PATTERN "__pycache__" EXCLUDE)
 install(FILES data/mt_rainier_srtm3.tif DESTINATION ${CMAKE_INSTALL_DATADIR}/panomap/data)
 install(FILES README.md docs/scene.md docs/styles.md docs/stats.schema.json
         DESTINATION ${CMAKE_INSTALL_DOCDIR})

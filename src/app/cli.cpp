@@ -18,6 +18,7 @@
 
 #include "app/animate.h"
 #include "app/flags.h"
+#include "app/footprint.h"
 #include "app/pipeline.h"
 #include "app/plan.h"
 #include "app/serve.h"
@@ -45,7 +46,7 @@ struct Flags {
   std::vector<std::string> sets, labels;
   // Numbers are kept as text and parsed strictly (whole, finite, in range, no overflow).
   std::string seed, threads, dem_max, pixel_size, max_memory, nodata, print, dpi, tile_size;
-  bool quiet = false, preview = false, coherent = false;
+  bool quiet = false, preview = false, coherent = false, progress = false;
   std::string plan, tile;  // render --plan PLAN --tile K
 };
 
@@ -74,6 +75,8 @@ void add_common(CLI::App* cmd, Flags& f, bool dem_required = true) {
   cmd->add_option("--nodata", f.nodata,
                   "the DEM's nodata value, where the file declares none or the wrong one");
   cmd->add_flag("--quiet", f.quiet, "no progress output");
+  cmd->add_flag("--progress", f.progress,
+                "print 'panomap: progress FRACTION STAGE' lines on stderr (for the QGIS plugin)");
 }
 
 RenderRequest make_request(const Flags& f, bool for_render) {
@@ -131,6 +134,11 @@ RenderRequest make_request(const Flags& f, bool for_render) {
   if (!f.threads.empty()) rq.threads = whole_flag("--threads", f.threads, 0, 1024);
   rq.quiet = f.quiet;
   rq.coherent = f.coherent;
+  if (f.progress)
+    rq.observer = [](const std::string& stage, double done) {
+      std::fprintf(stderr, "panomap: progress %.3f %s\n", done, stage.c_str());
+      std::fflush(stderr);
+    };
   if (for_render) {
     rq.output = f.output;
     rq.layers_dir = f.layers;
@@ -265,13 +273,23 @@ void run_plan_tile(const Flags& f) {
 struct Commands {
   Flags f;
   CLI::App *render = nullptr, *plan = nullptr, *assemble = nullptr, *animate = nullptr,
-           *info = nullptr, *transfer = nullptr, *keys = nullptr, *serve = nullptr;
+           *info = nullptr, *transfer = nullptr, *keys = nullptr, *serve = nullptr,
+           *footprint = nullptr;
   std::string tiles_dir;
   AnimateRequest anim;
   std::string src, tgt, out, space = "lab";
   bool markdown = false, json = false;
   std::string host = "127.0.0.1", port = "8080";
 };
+
+void add_footprint(CLI::App& app, Commands& c) {
+  c.footprint = app.add_subcommand(
+      "footprint", "the camera and the ground the view sees, as a GeoPackage in the DEM's CRS");
+  add_common(c.footprint, c.f);
+  c.footprint
+      ->add_option("-o,--output", c.f.output, "GeoPackage with layers camera, target and footprint")
+      ->required();
+}
 
 void add_serve(CLI::App& app, Commands& c) {
   c.serve = app.add_subcommand(
@@ -329,6 +347,21 @@ void add_commands(CLI::App& app, Commands& c) {
   c.keys->add_flag("--markdown", c.markdown, "as the docs/scene.md table");
   c.keys->add_flag("--json", c.json, "as JSON: key, type, unit, default, section, meaning");
   add_serve(app, c);
+  add_footprint(app, c);
+}
+
+// What serve and footprint start from: render's inputs, and the style, scene and --set apart
+// (a view's own keys go over them).
+ServeInputs serve_inputs(const Flags& f) {
+  ServeInputs in;
+  in.request = make_request(f, false);
+  in.request.labels = f.labels;
+  in.request.labels_lang = f.labels_lang;
+  in.style = f.style;
+  in.scene = f.scene;
+  in.sets = f.sets;
+  if (!f.seed.empty()) in.seed = in.request.config.seed;
+  return in;
 }
 
 // The subcommand given, run; throws InputError on bad input.
@@ -364,15 +397,12 @@ void dispatch(Commands& c, int argc, char** argv) {
     std::fputs(terrain_info(make_request(f, false)).text.c_str(), stdout);
   } else if (*c.transfer) {
     run_transfer(c.src, c.tgt, c.out, c.space);
+  } else if (*c.footprint) {
+    ServeInputs in = serve_inputs(f);
+    write_footprint(in, in.request.config.width, in.request.config.height, f.output);
   } else if (*c.serve) {
     ServeOptions o;
-    o.inputs.request = make_request(f, false);
-    o.inputs.request.labels = f.labels;
-    o.inputs.request.labels_lang = f.labels_lang;
-    o.inputs.style = f.style;
-    o.inputs.scene = f.scene;
-    o.inputs.sets = f.sets;
-    if (!f.seed.empty()) o.inputs.seed = o.inputs.request.config.seed;
+    o.inputs = serve_inputs(f);
     o.host = c.host;
     o.port = whole_flag("--port", c.port, 0, 65535);
     o.quiet = f.quiet;

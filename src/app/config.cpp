@@ -246,7 +246,7 @@ std::vector<KeyDoc> documented_keys() {
   Registry reg(c);
   std::vector<KeyDoc> out;
   for (const Param& p : reg.all())
-    out.push_back({p.key, p.type, p.unit, p.get(), p.section, p.meaning});
+    out.push_back({p.key, p.type, p.unit, p.get(), p.section, p.meaning, p.lo, p.hi});
   out.push_back({"landcover.codes.<code>", "class name", "", "the legend's", "4.1",
                  "land-cover code -> class (" + class_name_list() +
                      "); beside landcover.legend they amend it, alone they are the whole table"});
@@ -255,13 +255,14 @@ std::vector<KeyDoc> documented_keys() {
 
 std::string keys_json() {
   nlohmann::json a = nlohmann::json::array();
-  for (const KeyDoc& k : documented_keys())
-    a.push_back({{"key", k.key},
-                 {"type", k.type},
-                 {"unit", k.unit},
-                 {"default", k.default_value},
-                 {"section", k.section},
-                 {"meaning", k.meaning}});
+  for (const KeyDoc& k : documented_keys()) {
+    nlohmann::json j = {{"key", k.key},         {"type", k.type},
+                        {"unit", k.unit},       {"default", k.default_value},
+                        {"section", k.section}, {"meaning", k.meaning}};
+    if (std::isfinite(k.min)) j["min"] = k.min;
+    if (std::isfinite(k.max)) j["max"] = k.max;
+    a.push_back(std::move(j));
+  }
   return a.dump(1);
 }
 

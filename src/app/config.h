@@ -3,6 +3,7 @@
 // registry, so a key that nothing reads is an error naming the file, line and key.
 #pragma once
 #include <array>
+#include <cmath>
 #include <functional>
 #include <string>
 #include <utility>
@@ -69,9 +70,10 @@ FallLineOptions fall_line_options(const Config& c, bool shrub_trees = false);
 // One documented key.
 struct KeyDoc {
   std::string key, type, unit, default_value, section, meaning;
+  double min = std::nan(""), max = std::nan("");  // a number's range
 };
 std::vector<KeyDoc> documented_keys();
-// The same as a JSON array of {key, type, unit, default, section, meaning} (`panomap keys
+// The same as a JSON array of {key, type, unit, default, section, meaning, min, max} (`panomap keys
 // --json`, panomap serve's /keys.json): for clients that must not repeat the table by hand.
 std::string keys_json();
 // docs/scene.md, generated from the registry (a test keeps the committed file in step).

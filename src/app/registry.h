@@ -59,6 +59,8 @@ struct Param {
   std::string key, type, unit, section, meaning;
   std::function<void(const toml::node&, const Origin&)> set;
   std::function<std::string()> get;
+  // A number's range (NaN for other types): `panomap keys --json` gives it to clients.
+  double lo = std::nan(""), hi = std::nan("");
 };
 
 inline std::string num(double v) {
@@ -92,6 +94,10 @@ class Registry : public Keys {
     index_[p.key] = params_.size();
     params_.push_back(std::move(p));
   }
+  void range(double lo, double hi) {
+    params_.back().lo = lo;
+    params_.back().hi = hi;
+  }
   static double number(const toml::node& n, const Origin& o, const std::string& key,
                        const std::string& expected) {
     if (auto i = n.as_integer()) return double(i->get());
@@ -108,6 +114,7 @@ class Registry : public Keys {
            ref = v;
          },
          [&ref] { return num(ref); }});
+    range(lo, hi);
   }
   void real_auto(const std::string& key, std::optional<double>& ref, double lo, double hi,
                  std::string unit, std::string section, std::string meaning) override {
@@ -126,6 +133,7 @@ class Registry : public Keys {
            ref = v;
          },
          [&ref] { return ref ? num(*ref) : std::string("auto"); }});
+    range(lo, hi);
   }
   void integer(const std::string& key, int& ref, int64_t lo, int64_t hi, std::string unit,
                std::string section, std::string meaning, bool allow_auto = false) override {
@@ -154,6 +162,7 @@ class Registry : public Keys {
          [&ref, allow_auto] {
            return allow_auto && int64_t(ref) < 0 ? std::string("auto") : fmt::format("{}", ref);
          }});
+    range(double(lo), double(hi));
   }
   void color(const std::string& key, Rgb& ref, std::string section, std::string meaning) override {
     add({key, "colour", "#rrggbb", section, meaning,

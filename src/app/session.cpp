@@ -317,26 +317,24 @@ ViewFacts ViewSession::facts(const ViewQuery& q) {
   f.exaggeration_high = cfg.surface.exaggeration_high;
   const TerrainScene& scene = *v.geometry->scene;
   const Camera& cam = f.camera;
-  const double s = overview_scale_;
-  // The eye above the plan: its offset from the target, along the view's heading, on the
-  // overview (the bend moves the terrain, not the eye's bearing).
-  const auto hit = [&](double x, double y, double& ox, double& oy) {
-    const Vec3d d = cam.ray(x, y);
-    const GridHit h = scene.intersect(to_f(cam.eye), to_f(d));
+  const auto hit = [&](double x, double y, double& gx, double& gy) {
+    const GridHit h = scene.intersect(to_f(cam.eye), to_f(cam.ray(x, y)));
     if (h.t < 0) return false;
-    ox = (h.gx + 0.5) * s;
-    oy = (h.gy + 0.5) * s;
+    gx = h.gx;
+    gy = h.gy;
     return true;
   };
   if (!hit(cam.width / 2.0, cam.height / 2.0, f.target_x, f.target_y) &&
       !hit(cam.width / 2.0, cam.height * 0.75, f.target_x, f.target_y)) {
-    f.target_x = terrain_.height.width() * s / 2;
-    f.target_y = terrain_.height.height() * s / 2;
+    f.target_x = (terrain_.height.width() - 1) / 2.0;
+    f.target_y = (terrain_.height.height() - 1) / 2.0;
   }
+  // The eye above the plan: its offset from the target along the view's heading (the bend
+  // moves the terrain, not the eye's bearing); north is up the grid.
   const double hd = deg2rad(cam.heading_deg);
   const double ground_m = cam.distance_m * std::cos(deg2rad(cam.tilt_deg));
-  f.eye_x = f.target_x - std::sin(hd) * ground_m / terrain_.dx * s;
-  f.eye_y = f.target_y + std::cos(hd) * ground_m / terrain_.dy * s;
+  f.eye_x = f.target_x - std::sin(hd) * ground_m / terrain_.dx;
+  f.eye_y = f.target_y + std::cos(hd) * ground_m / terrain_.dy;
   // The footprint: the picture's border, 16 points a side, where it meets the ground.
   constexpr int kPerSide = 16;
   const double W = cam.width, H = cam.height;
@@ -348,8 +346,8 @@ ViewFacts ViewSession::facts(const ViewQuery& q) {
   for (auto [x, y] : border) {
     // Down the column to the first row that meets the terrain (the sky is above it).
     for (double yy = y, step = std::max(1.0, H / 64); yy < H; yy += step)
-      if (double ox = 0, oy = 0; hit(x, yy, ox, oy)) {
-        f.footprint.push_back({ox, oy});
+      if (double gx = 0, gy = 0; hit(x, yy, gx, gy)) {
+        f.footprint.push_back({gx, gy});
         break;
       }
   }
@@ -358,15 +356,18 @@ ViewFacts ViewSession::facts(const ViewQuery& q) {
 
 Json ViewSession::facts_json(const ViewQuery& q) {
   const ViewFacts f = facts(q);
+  // Overview pixels: a vertex is the centre of its cell.
+  const double s = overview_scale_;
+  const auto px = [s](double g) { return (g + 0.5) * s; };
   Json fp = Json::array();
-  for (auto [x, y] : f.footprint) fp.push_back({x, y});
+  for (auto [x, y] : f.footprint) fp.push_back({px(x), px(y)});
   return {{"camera",
            {{"heading_deg", f.camera.heading_deg},
             {"tilt_deg", f.camera.tilt_deg},
             {"distance_m", f.camera.distance_m},
             {"fov_deg", f.camera.fov_deg},
-            {"eye", {f.eye_x, f.eye_y}},
-            {"target", {f.target_x, f.target_y}}}},
+            {"eye", {px(f.eye_x), px(f.eye_y)}},
+            {"target", {px(f.target_x), px(f.target_y)}}}},
           {"light", {{"azimuth_deg", f.light.azimuth_deg}, {"altitude_deg", f.light.altitude_deg}}},
           {"frame_filled", f.frame_filled},
           {"exaggeration", {f.exaggeration_low, f.exaggeration_high}},

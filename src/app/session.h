@@ -60,9 +60,10 @@ struct ViewFacts {
   Light light;
   bool frame_filled = false;
   double exaggeration_low = 1, exaggeration_high = 1;
-  double eye_x = 0, eye_y = 0;                       // the eye above the overview, pixels
+  // On the DEM's grid, in vertex coordinates (0 to width - 1, 0 to height - 1):
+  double eye_x = 0, eye_y = 0;                       // the eye above the plan
   double target_x = 0, target_y = 0;                 // where the picture's centre meets the ground
-  std::vector<std::pair<double, double>> footprint;  // the ground the picture sees, overview px
+  std::vector<std::pair<double, double>> footprint;  // the ground the picture sees
 };
 
 class ViewSession {
@@ -87,6 +88,7 @@ class ViewSession {
   // The render request of a final picture of the view (output and progress set by the caller).
   RenderRequest render_request(const ViewQuery& q) const;
   const ServeInputs& inputs() const { return inputs_; }
+  const Terrain& terrain() const { return terrain_; }
 
  private:
   // A surface bent for one heading, its BVH and its AO cache: built for the first view that

@@ -104,7 +104,7 @@ void check_output_path(const std::string& path) {
     throw InputError(path + ": the output path is a folder; expected a file name such as map.png");
   const std::string ext = lower_ext(path);
   if (ext != ".png" && ext != ".tif" && ext != ".tiff" && ext != ".json" && ext != ".csv" &&
-      ext != ".exr" && ext != ".svg" && ext != ".pdf" && ext != ".mp4")
+      ext != ".exr" && ext != ".svg" && ext != ".pdf" && ext != ".mp4" && ext != ".gpkg")
     throw InputError(path + ": unsupported output format '" + ext +
                      "'; use .png, .tif, .svg or .pdf");
   fs::path dir = p.parent_path();

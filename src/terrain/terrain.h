@@ -72,6 +72,7 @@ struct Terrain {
   double sea_fraction = 0, void_fraction = 0, frame_fraction = 0;
   std::string nodata_value = "none";  // and where it came from: declared, --nodata, sentinel
   std::string source_crs_name;
+  std::string source_crs_wkt;             // the DEM file's own CRS (the grid may be warped from it)
   std::string height_units = "m";         // what the band's unit, scale and offset said (info)
   double min_height = 0, max_height = 0;  // over cells that are not outside
   ClassLines lines;                       // what classify() used
