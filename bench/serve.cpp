@@ -1,5 +1,6 @@
 // panomap serve's previews (issue 41) on the bundled Rainier DEM (1201 x 1201), as the page
-// asks for them: the first preview after load (surface, BVH and AO built), a further one at
+// asks for them: the first preview after load (the load builds the default view's surface, BVH
+// and AO, as serve does before it prints its address), a further one at
 // the same heading (another light: the surface and the AO cache are kept), one after an orbit
 // (a new heading: a new surface), and the coarse frame while dragging (480 x 270, base only,
 // on the surface already built). Each encodes its PNG, as the server does.
@@ -20,7 +21,9 @@ std::unique_ptr<ViewSession> session() {
   ServeInputs in;
   in.request.dem = {bench::rainier()};
   Progress quiet(true);
-  return std::make_unique<ViewSession>(in, quiet);
+  auto s = std::make_unique<ViewSession>(in, quiet);
+  s->warm_up(quiet);  // as panomap serve loads: the default view's surface, BVH and AO
+  return s;
 }
 
 ViewQuery query(std::vector<std::pair<std::string, std::string>> keys,
@@ -57,6 +60,15 @@ void BM_FurtherPreview(benchmark::State& state) {
         paint(*s, query({{"light.azimuth_deg", std::to_string(200 + 10 * (k++ % 8))}})));
 }
 BENCHMARK(BM_FurtherPreview)->Apply(bench::median_of_3)->Unit(benchmark::kMillisecond);
+
+// The load itself: DEM, classes, names, the default view's surface, BVH and AO.
+void BM_Load(benchmark::State& state) {
+  for (auto _ : state) {
+    auto s = session();
+    benchmark::DoNotOptimize(s.get());
+  }
+}
+BENCHMARK(BM_Load)->Apply(bench::median_of_3)->Unit(benchmark::kMillisecond);
 
 void BM_PreviewAfterOrbit(benchmark::State& state) {
   auto s = session();

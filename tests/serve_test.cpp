@@ -54,6 +54,27 @@ Image<Rgba8> decode(const std::string& png, const std::string& name) {
   return read_rgba(path);
 }
 
+// The preview and `render --scene` of its scene file, pixel for pixel (the issue allows 1 DN
+// on average).
+double preview_against_render(Served& s, const std::string& q, const std::string& name) {
+  const auto png = s.client().Get("/preview.png?" + q);
+  EXPECT_EQ(png->status, 200) << png->body;
+  const auto scene = s.client().Get("/scene.toml?" + q);
+  const std::string dir = fresh_dir(name);
+  const std::string toml = write_text_file(name + "/view.toml", scene->body);
+  const CliRun r = run("render " + kZion + " --scene " + toml + " --quiet -o " + dir + "/r.png");
+  EXPECT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
+  return pixel_difference(decode(png->body, name + ".png"), read_rgba(dir + "/r.png")).mean;
+}
+
+// The default view is the one serve warmed up at load (its AO filled for every vertex): the
+// same pixels as a render that computes the AO as it needs it.
+TEST(Serve, TheWarmedUpDefaultViewIsRendersPicture) {
+  Served s;
+  EXPECT_LE(preview_against_render(s, "size=320x180", "serve_default"), 1.0);
+  EXPECT_LE(preview_against_render(s, "size=320x180&light.azimuth_deg=80", "serve_light"), 1.0);
+}
+
 TEST(Serve, PreviewIsTheRenderOfItsSceneFile) {
   Served s;
   const std::string q = "camera.heading_deg=200&light.azimuth_deg=250&style=niehues&size=320x180";

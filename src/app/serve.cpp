@@ -322,6 +322,7 @@ void PreviewServer::State::routes() {
 PreviewServer::PreviewServer(const ServeOptions& options) {
   Progress progress(options.quiet);
   state_ = std::make_unique<State>(options, progress);
+  state_->session.warm_up(progress);
   State& s = *state_;
   s.http.new_task_queue = [] { return new httplib::ThreadPool(kServerThreads); };
   s.http.set_payload_max_length(kMaxPayload);

@@ -145,6 +145,13 @@ ViewSession::ViewSession(ServeInputs inputs, Progress& progress) : inputs_(std::
   overview_ = overview_map(terrain_, kOverviewSide, overview_scale_);
 }
 
+void ViewSession::warm_up(Progress& progress) {
+  const Config c = config_of(ViewQuery{});
+  const View v = view_of(c, false, progress);
+  fill_ambient(*v.geometry->scene, v.geometry->surface, c.render, c.seed, v.geometry->ao);
+  progress.stage("ambient");
+}
+
 Config ViewSession::style_config(const std::string& style) const {
   Config c;
   apply_file(c, resolve_style(style));
@@ -165,16 +172,19 @@ Config ViewSession::config_of(const ViewQuery& q) const {
 std::shared_ptr<ViewSession::Geometry> ViewSession::geometry(const Config& c, double heading,
                                                              bool nearest) {
   const SurfaceOptions so = surface_options(c, heading);
-  const auto same_shape = [&](const SurfaceOptions& o) {
+  const auto same_shape = [&](const Geometry& g) {
+    const SurfaceOptions& o = g.options;
     return o.exaggeration_low == so.exaggeration_low &&
-           o.exaggeration_high == so.exaggeration_high && o.curvature_deg == so.curvature_deg;
+           o.exaggeration_high == so.exaggeration_high && o.curvature_deg == so.curvature_deg &&
+           g.ao_samples == c.render.ao_samples && g.ao_distance_m == c.render.ao_distance_m;
   };
   std::lock_guard lock(mutex_);
   for (auto it = geometries_.rbegin(); it != geometries_.rend(); ++it)
-    if (same_shape((*it)->options) && ((*it)->options.heading_deg == heading || nearest))
-      return *it;
+    if (same_shape(**it) && ((*it)->options.heading_deg == heading || nearest)) return *it;
   auto g = std::make_shared<Geometry>();
   g->options = so;
+  g->ao_samples = c.render.ao_samples;
+  g->ao_distance_m = c.render.ao_distance_m;
   g->surface = build_surface(terrain_, so);
   g->scene = std::make_unique<TerrainScene>(g->surface);
   // Two kept: the view being orbited, and the one before (undo, a style switch).
@@ -261,10 +271,12 @@ Image<Rgba8> ViewSession::paint(const ViewQuery& q, Progress& progress) {
     last = last_;
   }
   const SurfaceOptions& so = cfg.surface;
-  const bool orbit = coarse && last &&
-                     last->geometry->options.exaggeration_low == so.exaggeration_low &&
-                     last->geometry->options.exaggeration_high == so.exaggeration_high &&
-                     last->geometry->options.curvature_deg == so.curvature_deg;
+  const Geometry* lg = last ? last->geometry.get() : nullptr;
+  const bool orbit = coarse && lg && lg->options.exaggeration_low == so.exaggeration_low &&
+                     lg->options.exaggeration_high == so.exaggeration_high &&
+                     lg->options.curvature_deg == so.curvature_deg &&
+                     lg->ao_samples == cfg.render.ao_samples &&
+                     lg->ao_distance_m == cfg.render.ao_distance_m;
   View v = orbit ? coarse_view(cfg, *last) : view_of(cfg, coarse, progress);
   if (!coarse) {
     std::lock_guard lock(mutex_);

@@ -81,6 +81,9 @@ class ViewSession {
   // The camera, light and footprint a preview of the view is painted with.
   ViewFacts facts(const ViewQuery& q);
   Json facts_json(const ViewQuery& q);
+  // The load's last step: the default view's surface, BVH and the AO of all its vertices
+  // (the cache animate keeps), so the first preview costs what a further one does.
+  void warm_up(Progress& progress);
   // The DEM from above (shaded relief tinted by class), at most kOverviewSide on its long side.
   static constexpr int kOverviewSide = 480;
   const Image<Rgba8>& overview() const { return overview_; }
@@ -95,6 +98,8 @@ class ViewSession {
   // needs it and kept for the next (orbiting at one heading, changing light or colours).
   struct Geometry {
     SurfaceOptions options;
+    int ao_samples = 0;  // the AO cache holds values for these only
+    double ao_distance_m = 0;
     Surface surface;
     std::unique_ptr<TerrainScene> scene;
     AmbientCache ao;

@@ -261,6 +261,19 @@ void water_pass(const TerrainScene& scene, const Surface& s, const Camera& cam, 
 
 }  // namespace
 
+void fill_ambient(const TerrainScene& scene, const Surface& s, const RenderOptions& o,
+                  uint64_t seed, AmbientCache& cache) {
+  if (cache.ao.size() != s.position.size()) cache.ao.assign(s.position.size(), -1.0f);
+  std::vector<float>& ao = cache.ao;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, ao.size(), 1024),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      for (size_t v = r.begin(); v < r.end(); ++v)
+                        if (ao[v] < 0 && s.state[v] != CellState::outside)
+                          ao[v] = vertex_ao(scene, s, v, o, seed);
+                    });
+  scene.check_device("ambient occlusion");
+}
+
 GBuffer render(const TerrainScene& scene, const Surface& s, const Camera& picture,
                PixelWindow window, const Light& light, const RenderOptions& o, uint64_t seed,
                AmbientCache* ambient) {

@@ -29,6 +29,11 @@ struct AmbientCache {
   std::vector<float> ao;
 };
 
+// The AO of every vertex in the picture's data, ahead of any view (panomap serve's load,
+// issue 41): the very values render() computes lazily, so the pixels do not change.
+void fill_ambient(const TerrainScene& scene, const Surface& surface, const RenderOptions& options,
+                  uint64_t seed, AmbientCache& cache);
+
 // Primary rays in 4x4 packets, shadow rays, AO per DEM vertex in shade, lowered reflections
 // on water. Randomness (AO directions) is hash(seed, vertex): independent of the threads.
 // `window` is the part of the picture rendered (a tile and its halo, issue 18): its pixels get

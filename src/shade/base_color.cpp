@@ -105,8 +105,15 @@ void each_base_colour(const GBuffer& g, const Image<Class>& classes, const Image
       const float t = depth01[i];
       // Water takes one tone: a flat sea's luminance drifts smoothly with the view angle, and
       // three tone bins would cut it into bands; its strokes carry the variation (§4.3).
-      const int tn = classes[i] == Class::water ? int(kMedium) : int(tone[i]);
-      const Rgb c = o.colors[size_t(classes[i])].at(g.in_shade(i), tn, t);
+      const Class k = classes[i];
+      const int tn = k == Class::water ? int(kMedium) : int(tone[i]);
+      Rgb c = o.colors[size_t(k)].at(g.in_shade(i), tn, t);
+      // An open forest: its trees are thinned to the canopy cover (strokes/trees.h), and the
+      // ground between them is the open ground's, not a dense canopy's mass.
+      if ((k == Class::evergreen || k == Class::deciduous) && !g.tree_cover.empty() &&
+          g.tree_cover[i] < 100)
+        c = mix(o.colors[size_t(o.open_ground)].at(g.in_shade(i), tn, t), c,
+                float(g.tree_cover[i]) / 100.0f);
       put(i, aerial(c, t, o.aerial, o.sky.horizon));
     }
   });
@@ -260,6 +267,10 @@ void declare_keys(Keys& keys, BaseOptions& o) {
               "halo width at the reference width");
   keys.real("silhouette.strength", o.silhouette.strength, 0, 1, "", "3.1", "halo or line strength");
   keys.color("silhouette.line_color", o.silhouette.line_color, "3.1", "colour of silhouette lines");
+  keys.choice("colors.open_ground", o.open_ground,
+              {{"grass", Class::grass}, {"shrub", Class::shrub}, {"alpine", Class::alpine}}, "4.2",
+              "the ground between the trees of an open forest (--tree-cover under 100 %): its "
+              "colours show in the share the canopy leaves open (shrub for dry woodland)");
   keys.pixels("colors.tone_blend_px", o.tone_blend_px, 0, 100, PixelScale::offset, "4.2",
               "width of the blend between tone colours of a class (0 = the paper's hard bins)");
   declare_keys(keys, o.coast);

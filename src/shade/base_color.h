@@ -38,6 +38,9 @@ struct SkyOptions {
 struct BaseOptions {
   std::array<Palette, kClassCount> colors{};
   double tone_blend_px = 6;  // soft tone boundaries (soften_tone_edges); 0 = hard bins
+  // The ground between the trees of an open forest (a canopy cover under 100 %, issue 40):
+  // its colours show through in the share the canopy leaves open.
+  Class open_ground = Class::grass;
   AerialOptions aerial;
   SilhouetteOptions silhouette;
   SkyOptions sky;

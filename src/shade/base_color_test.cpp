@@ -49,6 +49,33 @@ TEST(BaseColor, LookupAndDistanceBlendAtBothEnds) {
   EXPECT_EQ(base(9, 0), (Rgba8{0, 0, 255, 255}));
 }
 
+// Open woodland (issue 40): a forest pixel under a canopy cover of c % takes c % of the
+// forest's colour and the rest from the open ground's; without a cover it is all forest.
+TEST(BaseColor, OpenForestShowsTheOpenGroundInTheShareLeftOpen) {
+  GBuffer g = blank_gbuffer(3, 1);
+  for (int x = 0; x < 3; ++x) g.classes(x, 0) = Class::evergreen;
+  BaseOptions o;
+  o.aerial.strength = o.aerial.desaturation = o.aerial.horizon_strength = 0;
+  Palette forest, shrub;
+  for (auto& shade : forest.c)
+    for (auto& tone : shade) tone = {Rgb{0, 0.4f, 0}, Rgb{0, 0.4f, 0}};
+  for (auto& shade : shrub.c)
+    for (auto& tone : shade) tone = {Rgb{0.8f, 0.6f, 0.2f}, Rgb{0.8f, 0.6f, 0.2f}};
+  o.colors[size_t(Class::evergreen)] = forest;
+  o.colors[size_t(Class::shrub)] = shrub;
+  o.open_ground = Class::shrub;
+  const Image<uint8_t> tone(3, 1, kMedium);
+  const Image<float> d01(3, 1, 0.0f);
+  const Image<Rgba8> dense = base_color(g, g.classes, tone, d01, o);
+  g.tree_cover = Image<uint8_t>(3, 1, 100);
+  g.tree_cover(1, 0) = 25;
+  g.tree_cover(2, 0) = 0;
+  const Image<Rgba8> open = base_color(g, g.classes, tone, d01, o);
+  EXPECT_EQ(open(0, 0), dense(0, 0));  // full cover: the forest's own colour
+  EXPECT_EQ(open(2, 0), to_rgba8(Rgb{0.8f, 0.6f, 0.2f}, 1.0f));  // no trees: the ground
+  EXPECT_EQ(open(1, 0), to_rgba8(mix(Rgb{0.8f, 0.6f, 0.2f}, Rgb{0, 0.4f, 0}, 0.25f), 1.0f));
+}
+
 TEST(BaseColor, AerialPerspectiveMonotoneInDistance) {
   AerialOptions a;
   const Rgb haze{0.85f, 0.88f, 0.92f};
