@@ -121,7 +121,9 @@ class _Base(QgsProcessingAlgorithm):
             keys = {}  # no panomap here: the algorithm says so when it runs
         for name, key, title in VIEW_KEYS:
             k = keys.get(key, {})
-            p = QgsProcessingParameterNumber(name, title + " (empty: automatic)",
+            default = k.get("default", "auto")
+            empty = "automatic" if default == "auto" else "the style's, %s" % default
+            p = QgsProcessingParameterNumber(name, "%s (empty: %s)" % (title, empty),
                                              QgsProcessingParameterNumber.Double,
                                              optional=True)
             if "min" in k:
