@@ -20,16 +20,6 @@
 namespace panomap {
 
 namespace {
-// The CRS as WKT (the DEM file's own, kept for what is written back in it, issue 42).
-std::string wkt_text(const OGRSpatialReference& srs) {
-  char* wkt = nullptr;
-  srs.exportToWkt(&wkt);
-  std::string out = wkt ? wkt : "";
-  CPLFree(wkt);
-  return out;
-}
-}  // namespace
-namespace {
 
 constexpr double kMaxAbsHeight = 12000;  // metres; beyond this a value is not an elevation
 
@@ -365,7 +355,8 @@ Terrain load_dem(const std::vector<std::string>& paths, const DemOptions& option
   const OGRSpatialReference* srs = src->GetSpatialRef();
   const bool georeferenced = has_gt && srs && !srs->IsEmpty();
   t.source_crs_name = crs_display_name(georeferenced ? srs : nullptr);
-  if (georeferenced) t.source_crs_wkt = wkt_text(*srs);
+  if (georeferenced)
+    t.source_crs_wkt = wkt_of(*srs);  // kept for what is written back in it (issue 42)
   GDALRasterBand* band = src->GetRasterBand(1);
   // A photo or a scanned map is not a DEM: its values are colours.
   if (band->GetColorTable() ||

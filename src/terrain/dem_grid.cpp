@@ -1,4 +1,5 @@
 #include "terrain/dem_grid.h"
+#include "terrain/gdal_util.h"
 
 #include <tbb/task_arena.h>
 
@@ -16,14 +17,6 @@ namespace panomap {
 namespace {
 
 constexpr double kEarthRadius = 6371008.8;
-
-std::string wkt_of(const OGRSpatialReference& srs) {
-  char* wkt = nullptr;
-  srs.exportToWkt(&wkt);
-  std::string out = wkt ? wkt : "";
-  CPLFree(wkt);
-  return out;
-}
 
 // A degenerate geotransform (zero, infinite or NaN cell sizes) cannot place a cell.
 void check_geotransform(const double gt[6], const std::string& path) {

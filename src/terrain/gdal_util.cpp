@@ -17,6 +17,14 @@
 
 namespace panomap {
 
+std::string wkt_of(const OGRSpatialReference& srs) {
+  char* wkt = nullptr;
+  srs.exportToWkt(&wkt);
+  std::string out = wkt ? wkt : "";
+  CPLFree(wkt);
+  return out;
+}
+
 void gdal_init() {
   static std::once_flag once;
   std::call_once(once, [] {

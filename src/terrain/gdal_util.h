@@ -2,6 +2,7 @@
 #pragma once
 #include <gdal.h>
 #include <gdal_priv.h>
+#include <ogr_spatialref.h>
 
 #include <memory>
 #include <string>
@@ -19,6 +20,9 @@ using DatasetPtr = std::unique_ptr<GDALDataset, DatasetCloser>;
 // Registers drivers once and keeps GDAL from printing to stderr: its messages are folded
 // into our own one-line errors instead.
 void gdal_init();
+
+// A CRS as WKT text.
+std::string wkt_of(const OGRSpatialReference& srs);
 
 // Opens a raster or throws InputError naming the file.
 DatasetPtr open_raster(const std::string& path, const char* what);
