@@ -243,19 +243,24 @@ void PreviewServer::State::start_render(const httplib::Request& req, httplib::Re
 void PreviewServer::State::render_events(const std::shared_ptr<RenderJob>& job,
                                          httplib::Response& res) {
   res.set_header("Cache-Control", "no-store");
-  res.set_chunked_content_provider("text/event-stream",
-                                   [this, job](size_t, httplib::DataSink& sink) {
-                                     const std::string before = job->json().dump();
-                                     const std::string msg = "data: " + before + "\n\n";
-                                     if (!sink.write(msg.data(), msg.size())) return false;
-                                     if (job->json()["state"] != "running" || stopping) {
-                                       sink.done();
-                                       return true;
-                                     }
-                                     std::unique_lock lock(job->m);
-                                     job->changed.wait_for(lock, std::chrono::seconds(1));
-                                     return true;
-                                   });
+  res.set_chunked_content_provider(
+      "text/event-stream", [this, job](size_t, httplib::DataSink& sink) {
+        // The state sent is the state tested: testing a second reading could end the stream
+        // on "done" without ever sending it.
+        const Json now = job->json();
+        const std::string msg = "data: " + now.dump() + "\n\n";
+        if (!sink.write(msg.data(), msg.size())) return false;
+        if (now["state"] != "running" || stopping) {
+          sink.done();
+          return true;
+        }
+        std::unique_lock lock(job->m);
+        job->changed.wait_for(lock, std::chrono::seconds(1), [&] {
+          return job->state != now["state"] || job->stage != now["stage"] ||
+                 job->done != now["progress"].get<double>();
+        });
+        return true;
+      });
 }
 
 void PreviewServer::State::routes() {
