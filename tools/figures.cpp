@@ -20,6 +20,12 @@
 //                     final.png, divided by the same in base.png laid over sky.png, as the
 //                     final is painted (read alone, base.png's transparent sky is black, and
 //                     along the skyline the 7x7 mean took that black in)
+//   texture_interior.CLASS  the same over the class's interior pixels only, those 3 px or more
+//                     from another class (issue 45: at 1600x1000 a class's edges are a large
+//                     part of a small patch, and a boundary is not texture)
+//   colour.CLASS      [hue in degrees, chroma]: of the CIELAB mean (mean a*, mean b*) over the
+//                     class's pixels in final.png (issue 45's palettes from imagery; --stats
+//                     gives the image's own per class)
 //
 // Usage: panomap_figures LAYERS_DIR   (prints one JSON object)
 #include <OpenImageIO/imageio.h>
@@ -209,8 +215,7 @@ double far_near_contrast(const Layers& l, const std::vector<double>& L, double& 
 }
 
 // Texture per class: the painting's high-passed lightness against the base's.
-void print_textures(const Layers& l, const std::vector<double>& L) {
-  const std::vector<double> Lb = lightness(l.base_on_sky);
+void print_textures(const Layers& l, const std::vector<double>& L, const std::vector<double>& Lb) {
   for (int k = 1; k < kClassCount; ++k) {
     std::vector<uint8_t> mask(size_t(l.w) * l.h, 0);
     int64_t n = 0;
@@ -220,6 +225,53 @@ void print_textures(const Layers& l, const std::vector<double>& L) {
     if (n < 1000) continue;
     const double tb = highpass_std(Lb, l.w, l.h, mask, 7), tf = highpass_std(L, l.w, l.h, mask, 7);
     std::printf(", \"texture_%s\": %.3f", kClassNames[size_t(k)].data(), tb > 0 ? tf / tb : 0.0);
+  }
+}
+
+// Whether every pixel within 3 px of (x, y) is terrain of class k.
+bool interior(const Layers& l, int x, int y, int k) {
+  for (int dy = -3; dy <= 3; ++dy)
+    for (int dx = -3; dx <= 3; ++dx) {
+      const int xx = x + dx, yy = y + dy;
+      if (xx < 0 || yy < 0 || xx >= l.w || yy >= l.h) return false;
+      if (!l.terrain(xx, yy) || l.code(xx, yy) != k) return false;
+    }
+  return true;
+}
+
+void print_interior_textures(const Layers& l, const std::vector<double>& L,
+                             const std::vector<double>& Lb) {
+  for (int k = 1; k < kClassCount; ++k) {
+    std::vector<uint8_t> mask(size_t(l.w) * l.h, 0);
+    int64_t n = 0;
+    for (int y = 0; y < l.h; ++y)
+      for (int x = 0; x < l.w; ++x)
+        if (l.terrain(x, y) && l.code(x, y) == k && interior(l, x, y, k))
+          mask[size_t(y) * l.w + x] = 1, ++n;
+    if (n < 1000) continue;
+    const double tb = highpass_std(Lb, l.w, l.h, mask, 7), tf = highpass_std(L, l.w, l.h, mask, 7);
+    std::printf(", \"texture_interior_%s\": %.3f", kClassNames[size_t(k)].data(),
+                tb > 0 ? tf / tb : 0.0);
+  }
+}
+
+// Each class's CIELAB mean colour in the painting, as hue and chroma.
+void print_class_colours(const Layers& l) {
+  for (int k = 1; k < kClassCount; ++k) {
+    double a = 0, b = 0;
+    int64_t n = 0;
+    for (int y = 0; y < l.h; ++y)
+      for (int x = 0; x < l.w; ++x)
+        if (l.terrain(x, y) && l.code(x, y) == k) {
+          const auto c = lab(l.fin.at(x, y, 0), l.fin.at(x, y, 1), l.fin.at(x, y, 2));
+          a += c[1], b += c[2], ++n;
+        }
+    if (n < 1000) continue;
+    a /= double(n), b /= double(n);
+    double hue = std::atan2(b, a) * 180 / 3.14159265358979;
+    if (hue < 0) hue += 360;
+    std::printf(", \"colour_%s\": [%.1f, %.2f]", kClassNames[size_t(k)].data(), hue,
+                std::hypot(a, b));
   }
 }
 
@@ -292,7 +344,10 @@ int main(int argc, char** argv) {
       "{\"frame_fill\": %.3f, \"horizon_delta_e\": %.2f, \"far_near_contrast\": %.3f, "
       "\"terrain_share\": %.3f",
       frame_fill(l, top), horizon_delta_e(l, top), contrast, terrain);
-  print_textures(l, L);
+  const std::vector<double> Lb = lightness(l.base_on_sky);
+  print_textures(l, L, Lb);
+  print_interior_textures(l, L, Lb);
+  print_class_colours(l);
   print_snow_shade(l);
   for (int k : {int(Class::grass), int(Class::shrub)}) print_hard_edges(l, k);
   std::printf("}\n");

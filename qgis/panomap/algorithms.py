@@ -19,6 +19,7 @@ from qgis.core import (
     QgsProcessingParameterFileDestination,
     QgsProcessingParameterMultipleLayers,
     QgsProcessingParameterNumber,
+    QgsProcessingParameterRasterLayer,
     QgsProcessingParameterString,
     QgsRasterFileWriter,
     QgsRasterLayer,
@@ -105,6 +106,9 @@ class _Base(QgsProcessingAlgorithm):
             self.addParameter(QgsProcessingParameterMultipleLayers(
                 "LANDCOVER", "Land cover: rasters or polygons, in order (later ones override)",
                 QgsProcessing.TypeMapLayer, optional=True))
+            self.addParameter(QgsProcessingParameterRasterLayer(
+                "IMAGERY", "Imagery of the same ground (satellite or aerial RGB): the "
+                "palettes lean to its colours", optional=True))
             self.addParameter(QgsProcessingParameterMultipleLayers(
                 "LABELS", "Names to paint (points with a name field)",
                 QgsProcessing.TypeVectorAnyGeometry, optional=True))
@@ -143,6 +147,9 @@ class _Base(QgsProcessingAlgorithm):
         if layers:
             for i, l in enumerate(self.parameterAsLayerList(parameters, "LANDCOVER", context)):
                 args += ["--landcover", layer_file(l, workdir, feedback, 100 + i)]
+            imagery = self.parameterAsRasterLayer(parameters, "IMAGERY", context)
+            if imagery is not None:
+                args += ["--imagery", layer_file(imagery, workdir, feedback, 300)]
             for i, l in enumerate(self.parameterAsLayerList(parameters, "LABELS", context)):
                 args += ["--labels", layer_file(l, workdir, feedback, 200 + i)]
             if self.parameterAsBoolean(parameters, "AUTO_SUMMITS", context):

@@ -158,6 +158,7 @@ void check_request(const AnimateRequest& a, const std::string& ffmpeg) {
   std::vector<NamedPath> inputs{{"the --path file", a.path}};
   for (const std::string& l : rq.landcover) inputs.push_back({"the --landcover file", l});
   inputs.push_back({"the --tree-cover raster", rq.tree_cover});
+  inputs.push_back({"the --imagery file", rq.imagery});
   for (const std::string& d : rq.dem) inputs.push_back({"the input DEM", d});
   Run::check_clashes(inputs, {{"--video", a.video}, {"--stats", rq.stats_path}});
 }

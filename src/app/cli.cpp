@@ -41,8 +41,8 @@ std::array<double, 4> parse_crop(const std::string& s) {
 struct Flags {
   std::vector<std::string> dem;
   std::vector<std::string> landcover;
-  std::string tree_cover, style = "berann", scene, size, crop, crop_crs = "lonlat", output, layers,
-                          stats, color_target, labels_lang, svg_trees = "vector";
+  std::string tree_cover, imagery, style = "berann", scene, size, crop, crop_crs = "lonlat", output,
+                                   layers, stats, color_target, labels_lang, svg_trees = "vector";
   std::vector<std::string> sets, labels;
   // Numbers are kept as text and parsed strictly (whole, finite, in range, no overflow).
   std::string seed, threads, dem_max, pixel_size, max_memory, nodata, print, dpi, tile_size;
@@ -62,6 +62,9 @@ void add_common(CLI::App* cmd, Flags& f, bool dem_required = true) {
   cmd->add_option("--tree-cover", f.tree_cover,
                   "canopy-cover raster in percent (e.g. NLCD Tree Canopy Cover): scales the "
                   "trees' density cell by cell");
+  cmd->add_option("--imagery", f.imagery,
+                  "a satellite or aerial image of the same ground (any CRS; RGB, or bands by "
+                  "imagery.bands): each class's palette leans to its local colour");
   cmd->add_option("--style", f.style, "berann, niehues or a style .toml");
   cmd->add_option("--scene", f.scene, "scene .toml (camera, light, terrain, ...)");
   cmd->add_option("--set", f.sets, "override any key: section.key=value");
@@ -84,6 +87,7 @@ RenderRequest make_request(const Flags& f, bool for_render) {
   rq.dem = f.dem;
   rq.landcover = f.landcover;
   rq.tree_cover = f.tree_cover;
+  rq.imagery = f.imagery;
   rq.dem_options.min_side = 16;
   Config c;
   apply_file(c, resolve_style(f.style));

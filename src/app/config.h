@@ -31,6 +31,7 @@ struct Config {
   SurfaceOptions surface;
   ClassifyOptions classify;
   LandcoverTable landcover = nlcd_table();
+  ImageryOptions imagery;
   CameraOptions camera;
   std::optional<double> heading_deg;  // camera.heading_deg; unset = automatic
   LightOptions light;

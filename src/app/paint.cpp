@@ -14,6 +14,7 @@
 #include "shade/base_color.h"
 #include "shade/shore.h"
 #include "shade/tone_blend.h"
+#include "strokes/local_colour.h"
 #include "strokes/painters.h"
 #include "strokes/skeletal_strokes.h"
 #include "view/framing.h"
@@ -79,11 +80,13 @@ Image<uint8_t> low_cast_height(const FallField& field, const Image<float>& eleva
 StrokeLayer cliff_or_snow(Class k, const FallLines& lines, const FallField& field, const GBuffer& g,
                           const Image<Class>& classes, const ToneResult& tones,
                           const Image<float>& depth01, const Image<uint8_t>* height,
-                          Vec2 toward_light, const Brushes& brushes, const Config& c) {
+                          Vec2 toward_light, const Brushes& brushes, const PaletteShift& shift,
+                          const Config& c) {
   const std::vector<Brush>& b = brushes[size_t(k)];
   StrokeSet set = skeletal_strokes(k, lines, field, g, tones.tone, depth01, b.size(),
                                    c.stroke_colors[size_t(k)], k == Class::rock ? c.rock : c.snow,
                                    c.base.haze(), c.seed, height, toward_light);
+  follow_local_colour(set.strokes, shift, g, depth01, c.base.haze());
   return cliff_layer(k, std::move(set), b, g, classes);
 }
 
@@ -116,9 +119,10 @@ std::vector<PaintLayer> PaintLayers::named() const {
 }
 
 BaseLayer base_layer(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
-                     const Image<float>& depth01, const BaseOptions& o, bool exact) {
-  BaseLayer b{base_color(g, classes, tone, depth01, o), {}};
-  if (exact) b.exact = base_color_exact(g, classes, tone, depth01, o);
+                     const Image<float>& depth01, const BaseOptions& o, const PaletteShift& shift,
+                     bool exact) {
+  BaseLayer b{base_color(g, classes, tone, depth01, o, shift), {}};
+  if (exact) b.exact = base_color_exact(g, classes, tone, depth01, o, shift);
   soften_tone_edges(b.base, g, classes, tone, o.tone_blend_px);
   if (exact) soften_tone_edges(b.exact, g, classes, tone, o.tone_blend_px);
   auto apply = [&](const Image<float>& strength, Rgb color, double amount) {
@@ -151,6 +155,11 @@ PictureStats picture_stats(const GBuffer& g, const Image<Class>& classes, const 
   p.depth = depth_range(g);
   p.horizon_row = horizon_row(skyline(g));
   p.elevation = elevation_ranges(field, g.elevation);
+  std::array<int64_t, kClassCount> n{}, shade{};
+  for (size_t i = 0; i < classes.size(); ++i)
+    if (g.is_terrain(i)) ++n[size_t(classes[i])], shade[size_t(classes[i])] += g.in_shade(i);
+  for (size_t k = 0; k < size_t(kClassCount); ++k)
+    p.shade_share[k] = n[k] ? float(double(shade[k]) / double(n[k])) : 0.0f;
   return p;
 }
 
@@ -158,7 +167,7 @@ Strokes stroke_layers(const GBuffer& g, Image<float> elevation, const FallField&
                       const Image<Class>& classes, const ToneResult& tones,
                       const Image<float>& depth01, const ElevationRanges& ranges,
                       std::vector<Stroke> water, Vec2 toward_light, const Brushes& brushes,
-                      const OutputConfig& c, Progress& progress) {
+                      const PaletteShift& shift, const OutputConfig& c, Progress& progress) {
   Strokes st;
   const Image<uint8_t> snow_height = low_cast_height(field, elevation, ranges, c);
   const Image<uint8_t>* snow_cast = snow_height.empty() ? nullptr : &snow_height;
@@ -174,15 +183,16 @@ Strokes stroke_layers(const GBuffer& g, Image<float> elevation, const FallField&
         thin_by_tree_cover(st.seeds, g, c.seed);
         st.tree_records = tree_records(st.seeds, depth01, brush_counts(brushes), c.stroke_colors,
                                        c.trees, c.base.haze(), c.seed, toward_light);
+        follow_local_colour(st.tree_records, shift, g, depth01, c.base.haze());
         st.trees = paint_trees(st.tree_records, brushes, g.width, g.height);
       },
       [&] {
         st.rock = cliff_or_snow(Class::rock, st.lines, field, g, classes, tones, depth01, nullptr,
-                                toward_light, brushes, c);
+                                toward_light, brushes, shift, c);
       },
       [&] {
         st.snow = cliff_or_snow(Class::snow, st.lines, field, g, classes, tones, depth01, snow_cast,
-                                toward_light, brushes, c);
+                                toward_light, brushes, shift, c);
       });
   progress.stage("strokes");
   st.water = water_layer(g, classes, std::move(water));
@@ -195,8 +205,8 @@ Strokes seeded_layers(const GBuffer& g, const Image<float>& elevation, const Fal
                       const Image<float>& depth01, const ElevationRanges& ranges,
                       const ToneCuts& cuts, const Light& light, const Surface& surface,
                       const Camera& camera, const std::vector<SeenSeed>& seeds,
-                      const Image<Rgba8>& sky, const Brushes& brushes, const OutputConfig& c,
-                      SeedWinners& winners) {
+                      const Image<Rgba8>& sky, const Brushes& brushes, const PaletteShift& shift,
+                      const OutputConfig& c, SeedWinners& winners) {
   if (winners.light && (winners.light->azimuth_deg != light.azimuth_deg ||
                         winners.light->altitude_deg != light.altitude_deg))
     for (SeedLooks* l : {&winners.trees, &winners.rock, &winners.snow})
@@ -218,6 +228,7 @@ Strokes seeded_layers(const GBuffer& g, const Image<float>& elevation, const Fal
     winners.trees.sort();
     st.tree_records = tree_records(st.seeds, depth01, brush_counts(brushes), c.stroke_colors,
                                    c.trees, c.base.haze(), c.seed, toward);
+    follow_local_colour(st.tree_records, shift, g, depth01, c.base.haze());
     st.trees = paint_trees(st.tree_records, brushes, g.width, g.height);
   };
   const Image<uint8_t> snow_height = low_cast_height(field, elevation, ranges, c);
@@ -230,6 +241,7 @@ Strokes seeded_layers(const GBuffer& g, const Image<float>& elevation, const Fal
         k, seeds, won, painted, surface, camera, field, g, tones.tone, cuts, depth01, b.size(),
         c.stroke_colors[size_t(k)], k == Class::rock ? c.rock : c.snow, c.base.haze(), c.seed,
         c.cliff_length_px, k == Class::snow ? snow_cast : nullptr, toward);
+    follow_local_colour(set.strokes, shift, g, depth01, c.base.haze());
     won = std::move(painted);
     return cliff_layer(k, std::move(set), b, g, classes);
   };

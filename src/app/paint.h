@@ -43,7 +43,8 @@ struct BaseLayer {
   Image<RgbaF> exact;  // empty unless asked for
 };
 BaseLayer base_layer(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
-                     const Image<float>& depth01, const BaseOptions& o, bool exact);
+                     const Image<float>& depth01, const BaseOptions& o, const PaletteShift& shift,
+                     bool exact);
 
 // The sky layer (§4.2) from the picture's horizon; with `exact`, the unquantised base is put
 // over the sky too. In a filled frame whatever shows no terrain is sky (a sloping skyline's
@@ -102,6 +103,9 @@ struct PictureStats {
   DepthRange depth;
   double horizon_row = 0;  // the picture's row
   ElevationRanges elevation{};
+  // Each class's share of its pixels in shade: how a palette's light and shade colours mix in
+  // the picture, which the colours of the place match (issue 45).
+  std::array<float, kClassCount> shade_share{};
 };
 PictureStats picture_stats(const GBuffer& g, const Image<Class>& classes, const FallField& field);
 
@@ -112,7 +116,7 @@ Strokes stroke_layers(const GBuffer& g, Image<float> elevation, const FallField&
                       const Image<Class>& classes, const ToneResult& tones,
                       const Image<float>& depth01, const ElevationRanges& elevation_ranges,
                       std::vector<Stroke> water, Vec2 toward_light, const Brushes& brushes,
-                      const OutputConfig& c, Progress& progress);
+                      const PaletteShift& shift, const OutputConfig& c, Progress& progress);
 // The same layers from surface seeds (issue 19: strokes that stay on the terrain): trees and
 // cliff and snow strokes from the seeds the frame sees, in their fixed order; no fall lines
 // are traced but the strokes' own.
@@ -130,8 +134,8 @@ Strokes seeded_layers(const GBuffer& g, const Image<float>& elevation, const Fal
                       const Image<float>& depth01, const ElevationRanges& elevation_ranges,
                       const ToneCuts& cuts, const Light& light, const Surface& surface,
                       const Camera& camera, const std::vector<SeenSeed>& seeds,
-                      const Image<Rgba8>& sky, const Brushes& brushes, const OutputConfig& c,
-                      SeedWinners& winners);
+                      const Image<Rgba8>& sky, const Brushes& brushes, const PaletteShift& shift,
+                      const OutputConfig& c, SeedWinners& winners);
 // fall_lines, trees and strokes in the report.
 void add_stroke_reports(Json& j, const Strokes& st);
 

@@ -48,6 +48,7 @@ std::vector<NamedPath> inputs_of(const RenderRequest& rq) {
   for (const auto& d : rq.dem) in.push_back({"the input DEM", d});
   for (const auto& l : rq.landcover) in.push_back({"the --landcover file", l});
   in.push_back({"the --tree-cover raster", rq.tree_cover});
+  in.push_back({"the --imagery file", rq.imagery});
   in.push_back({"the --color-target image", rq.color_target});
   for (const auto& l : rq.labels)
     if (l != "auto") in.push_back({"the --labels file", l});
@@ -127,6 +128,8 @@ Report render_tiled(const RenderRequest& rq, Run& run, const Prepared& s, const 
   AmbientCache ao;
   const ViewScene view = view_of(s, brushes, ao);
   const PrePass pre = shared_pass(rq, s, view, c, j, run.progress());
+  j["palettes"] = palette_report(c.base.colors, s.terrain.imagery, c.base.imagery_strength,
+                                 pre.stats.shade_share);
   add_tally_reports(j, render_tiles(view, grid, pre, c, rq.output, rq.dpi, run.progress()));
   return {run.finish(std::move(j), c.seed, rq.stats_path), {}};
 }
@@ -186,6 +189,8 @@ Report render_whole(const RenderRequest& rq, Run& run, Prepared& s, const Output
   Json j = view_report(s.terrain, s.camera, s.light.light, shade_fraction(p.g.flags));
   j["image"] = {{"width", c.width}, {"height", c.height}};
   j["tones"] = tone_report(p.tones.stats);
+  j["palettes"] = palette_report(c.base.colors, s.terrain.imagery, c.base.imagery_strength,
+                                 p.stats.shade_share, image_colours_in_view(p.g, p.classes));
   add_stroke_reports(j, p.st);
   if (!rq.labels.empty()) j["labels"] = label_report(s.features, anchors, names);
   return {run.finish(std::move(j), c.seed, rq.stats_path), {}};

@@ -15,6 +15,7 @@ struct RenderRequest {
   std::vector<std::string> dem;        // one raster, or tiles to mosaic
   std::vector<std::string> landcover;  // --landcover, in order: later ones override earlier
   std::string tree_cover;              // --tree-cover: a canopy-cover raster in percent
+  std::string imagery;                 // --imagery: an image of the ground, for its colours
   Config config;                       // with the style applied (make_request, default_config())
   DemOptions dem_options;
   std::string output;               // .png or .tif; empty = none

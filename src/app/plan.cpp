@@ -87,10 +87,13 @@ Json stats_json(const PictureStats& s) {
       for (const ToneKey& k : set) cuts.push_back({num(k.luminance), num(k.distance), k.index});
   Json elev = Json::array();
   for (const auto& [lo, hi] : s.elevation) elev.push_back({num(lo), num(hi)});
+  Json shade = Json::array();
+  for (float f : s.shade_share) shade.push_back(num(f));
   return {{"tone_cuts", cuts},
           {"depth", {num(s.depth.lo), num(s.depth.hi), s.depth.any}},
           {"horizon_row", num(s.horizon_row)},
-          {"elevation", elev}};
+          {"elevation", elev},
+          {"shade_share", shade}};
 }
 PictureStats stats_of(const Json& j) {
   PictureStats s;
@@ -111,6 +114,8 @@ PictureStats stats_of(const Json& j) {
   for (size_t k = 0; k < s.elevation.size(); ++k)
     s.elevation[k] = {float(num_of(j.at("elevation").at(k).at(0))),
                       float(num_of(j.at("elevation").at(k).at(1)))};
+  for (size_t k = 0; k < s.shade_share.size(); ++k)
+    s.shade_share[k] = float(num_of(j.at("shade_share").at(k)));
   return s;
 }
 

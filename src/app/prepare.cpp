@@ -130,6 +130,11 @@ Terrain load_terrain(const RenderRequest& rq, Progress& progress) {
   classify(t, c.classify);
   source_shares(t, setter);
   progress.stage("classes");
+  // After the classes: each class's colour comes from its own cells (issue 45).
+  if (!rq.imagery.empty()) {
+    t.imagery = load_imagery(rq.imagery, t, c.imagery);
+    progress.stage("imagery");
+  }
   return t;
 }
 

@@ -27,6 +27,7 @@ void declare_all(Keys& keys, Config& c) {
                c.stroke_colors[size_t(Class::snow)]);
   declare_keys(keys, c.water);
   declare_keys(keys, c.landcover);
+  declare_keys(keys, c.imagery);
   declare_transfer_keys(keys, c.transfer_space, c.transfer_target);
   declare_keys(keys, c.labels);
 }

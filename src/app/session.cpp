@@ -401,6 +401,7 @@ std::string ViewSession::scene_toml(const ViewQuery& q) const {
   for (const std::string& d : rq.dem) cmd += " " + d;
   for (const std::string& l : rq.landcover) cmd += " --landcover " + l;
   if (!rq.tree_cover.empty()) cmd += " --tree-cover " + rq.tree_cover;
+  if (!rq.imagery.empty()) cmd += " --imagery " + rq.imagery;
   if (q.labels)
     for (const std::string& l : rq.labels) cmd += " --labels " + l;
   std::string out = fmt::format(

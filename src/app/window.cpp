@@ -103,13 +103,13 @@ Strokes stroke_stages(const ViewScene& v, const FallField& field, Image<float> e
         seen_seeds(v.surface, v.camera, p.g, kSeedsPerPixel, c.seed);
     Strokes st = seeded_layers(p.g, elevation, field, p.classes, p.tones, p.depth01,
                                p.stats.elevation, p.stats.tone_cuts, v.light, v.surface, v.camera,
-                               seeds, p.paint.sky, v.brushes, c, *rq.winners);
+                               seeds, p.paint.sky, v.brushes, p.shift, c, *rq.winners);
     progress.stage("strokes");
     return st;
   }
   return stroke_layers(p.g, std::move(elevation), field, p.classes, p.tones, p.depth01,
                        p.stats.elevation, window_water(rq.shared, p, c),
-                       light_in_picture(v.light, v.camera), v.brushes, c, progress);
+                       light_in_picture(v.light, v.camera), v.brushes, p.shift, c, progress);
 }
 
 }  // namespace
@@ -146,7 +146,9 @@ PaintedWindow paint_window(const ViewScene& v, WindowBuffers b, const WindowRequ
   }
   p.tones = tone(p.g, p.classes, p.stats.tone_cuts);
   p.depth01 = normalised_distance(p.g, p.stats.depth);
-  BaseLayer base = base_layer(p.g, p.classes, p.tones.tone, p.depth01, c.base, rq.exact16);
+  p.shift = palette_shift(c.base.colors, c.stroke_colors, p.stats.shade_share, v.surface.imagery,
+                          c.base.imagery_strength);
+  BaseLayer base = base_layer(p.g, p.classes, p.tones.tone, p.depth01, c.base, p.shift, rq.exact16);
   p.paint.base = rq.soften_base ? soften(base.base) : std::move(base.base);
   p.exact = std::move(base.exact);
   paint_sky(v, rq, c, p);

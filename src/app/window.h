@@ -94,6 +94,7 @@ struct PaintedWindow {
   PictureStats stats;  // what the window was painted with
   ToneResult tones;
   Image<float> depth01;
+  PaletteShift shift;  // the palettes' lean to the place's colours (issue 45)
   PaintLayers paint;
   Image<RgbaF> exact;  // the unquantised base over the sky, for the 16-bit painting
   Strokes st;          // records (the layers are in `paint`)

@@ -73,6 +73,14 @@ inline void paint_over(Rgba8& d, Rgb c, float a) {
   if (o.a > 0) d = to_rgba8(o.c, o.a);
 }
 
+// CIELAB (D65) of an sRGB-encoded colour, and back (clamped into the sRGB gamut): the space in
+// which an image's local colour is measured and a palette's hue and chroma are compared.
+struct Lab {
+  float L = 0, a = 0, b = 0;
+};
+Lab to_lab(Rgb c);
+Rgb from_lab(Lab c);
+
 // "#rrggbb" -> Rgb; returns false when the text is not of that form.
 bool parse_hex_color(const std::string& text, Rgb& out);
 std::string to_hex(Rgb c);

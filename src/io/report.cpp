@@ -81,6 +81,46 @@ Json view_report(const Terrain& t, const Camera& c, const Light& light, double s
   return j;
 }
 
+namespace {
+Json colour_json(Rgb c) {
+  const Lab l = to_lab(c);
+  double hue = std::atan2(l.b, l.a) * 180 / M_PI;
+  if (hue < 0) hue += 360;
+  return {{"hex", to_hex(c)},
+          {"L", num(l.L)},
+          {"hue_deg", num(hue)},
+          {"chroma", num(std::hypot(l.a, l.b))}};
+}
+}  // namespace
+
+Json palette_report(const std::array<Palette, kClassCount>& colors, const LocalColours& imagery,
+                    double strength, const std::array<float, kClassCount>& shade_share,
+                    const ClassColours& in_view) {
+  const PaletteShift s = palette_shift(colors, colors, shade_share, imagery, strength);
+  Json classes = Json::object();
+  for (int k = 1; k < kClassCount; ++k) {
+    Json e = {{"palette", colour_json(palette_means(colors, shade_share).near[size_t(k)])}};
+    if (s.any() && s.known[size_t(k)]) {
+      e["image"] = colour_json(imagery.regional[size_t(k)]);
+      e["image"]["cells"] = imagery.samples[size_t(k)];
+      e["with_imagery"] = colour_json(shifted_mid(s, Class(k)));
+      if (in_view.pixels[size_t(k)] > 0) {
+        e["image_in_view"] = colour_json(from_lab(in_view.mean[size_t(k)]));
+        e["image_in_view"]["pixels"] = in_view.pixels[size_t(k)];
+      }
+    }
+    classes[std::string(kClassNames[size_t(k)])] = std::move(e);
+  }
+  Json j = {{"classes", classes}};
+  if (!imagery.empty())
+    j["imagery"] = {{"path", imagery.path},
+                    {"stretch", imagery.stretch},
+                    {"coverage", num(imagery.coverage)},
+                    {"shade_left_out_by", imagery.shade_rule},
+                    {"strength", num(strength)}};
+  return j;
+}
+
 Json tone_report(const ToneStats& stats) {
   Json j = Json::object();
   for (int k = 1; k < kClassCount; ++k) {

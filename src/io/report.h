@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "labels/labels.h"
+#include "shade/local_colour.h"
 #include "shade/tone.h"
 #include "strokes/fall_lines.h"
 #include "strokes/trees.h"
@@ -20,6 +21,13 @@ using Json = nlohmann::ordered_json;
 // input, classes, class_codes, camera and light: what `info` and `render` both report.
 Json view_report(const Terrain& terrain, const Camera& camera, const Light& light,
                  double shade_fraction);
+// Each class's palette mean (near, light and shade by the picture's shade share), and with
+// --imagery the image's colour of the class, the palette mean leaning to it at the image's
+// full weight, and the image's colour where the picture shows the class (issue 45), as hex,
+// L*, hue and chroma.
+Json palette_report(const std::array<Palette, kClassCount>& colors, const LocalColours& imagery,
+                    double strength, const std::array<float, kClassCount>& shade_share,
+                    const ClassColours& in_view = {});
 // Per class, in light and in shade: pixels and the light/medium/dark shares.
 Json tone_report(const ToneStats& stats);
 Json fall_line_report(const FallLines& lines);

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <utility>
 
+#include "core/color.h"
 #include "core/image.h"
 #include "core/vec.h"
 #include "terrain/classes.h"
@@ -21,7 +22,7 @@ enum GFlag : uint8_t {
 // A depth step of more than this many pixel footprints between neighbours is a silhouette.
 constexpr double kDepthJumpFootprints = 40;
 
-// 38 bytes per pixel.
+// 38 bytes per pixel (42 with --imagery).
 struct GBuffer {
   int width = 0, height = 0;
   // The picture's pixels it holds: its pixel (x, y) is the picture's (window.x0 + x,
@@ -43,6 +44,9 @@ struct GBuffer {
   Image<Class> classes;       // land-cover class of the nearest grid vertex (not smoothed)
   Image<uint8_t> flags;       // GFlag bits
   Image<uint8_t> tree_cover;  // canopy cover of the nearest vertex, 0-100 %; empty: full
+  // The image's local colour of the nearest vertex's class, and its weight (alpha); empty
+  // without --imagery (issue 45).
+  Image<Rgba8> local_colour;
   // Depth continuity: neighbours `sep` pixels apart lie on one surface when their distances
   // differ by less than jump_per_px * distance * sep (a pixel's footprint times a margin
   // for grazing slopes). Silhouettes, smoothing and fall lines all use this one rule.

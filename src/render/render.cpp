@@ -115,6 +115,7 @@ bool record_hit(const Surface& s, const Camera& cam, Vec3 eye, Vec3 L, Vec3 d, f
   const int nj = std::clamp(int(grid.y + 0.5f), 0, s.height - 1);
   g.classes[i] = s.classes(ni, nj);
   if (!g.tree_cover.empty()) g.tree_cover[i] = s.tree_cover(ni, nj);
+  if (!g.local_colour.empty()) g.local_colour[i] = s.imagery.cells(ni, nj);
   g.flags[i] = s.state(ni, nj) == CellState::filled ? kFilled : 0;
   g.distance[i] = t;
   g.elevation[i] = bilerp<float>(s, c, [&](size_t v) { return s.elevation[v]; });
@@ -282,6 +283,7 @@ GBuffer render(const TerrainScene& scene, const Surface& s, const Camera& pictur
   const Camera cam = window_camera(picture, window);
   GBuffer g = empty_gbuffer(cam.width, cam.height, cam.focal_px, o.normal_channel);
   if (!s.tree_cover.empty()) g.tree_cover = Image<uint8_t>(cam.width, cam.height, 100);
+  if (!s.imagery.empty()) g.local_colour = Image<Rgba8>(cam.width, cam.height);
   g.window = window;
   g.picture_width = picture.width;
   g.picture_height = picture.height;

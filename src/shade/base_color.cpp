@@ -97,7 +97,8 @@ namespace {
 // Each terrain pixel's base colour (§4.2), handed to `put(i, colour)`.
 template <typename Put>
 void each_base_colour(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
-                      const Image<float>& depth01, const BaseOptions& o, Put&& put) {
+                      const Image<float>& depth01, const BaseOptions& o, const PaletteShift& shift,
+                      Put&& put) {
   tbb::parallel_for(0, g.height, [&](int y) {
     for (int x = 0; x < g.width; ++x) {
       const size_t i = g.flags.index(x, y);
@@ -114,6 +115,7 @@ void each_base_colour(const GBuffer& g, const Image<Class>& classes, const Image
           g.tree_cover[i] < 100)
         c = mix(o.colors[size_t(o.open_ground)].at(g.in_shade(i), tn, t), c,
                 float(g.tree_cover[i]) / 100.0f);
+      if (shift.any()) c = c + local_shift(shift, g, i, k, t);
       put(i, aerial(c, t, o.aerial, o.sky.horizon));
     }
   });
@@ -121,18 +123,21 @@ void each_base_colour(const GBuffer& g, const Image<Class>& classes, const Image
 }  // namespace
 
 Image<Rgba8> base_color(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
-                        const Image<float>& depth01, const BaseOptions& o) {
+                        const Image<float>& depth01, const BaseOptions& o,
+                        const PaletteShift& shift) {
   Image<Rgba8> out(g.width, g.height);
-  each_base_colour(g, classes, tone, depth01, o,
+  each_base_colour(g, classes, tone, depth01, o, shift,
                    [&](size_t i, Rgb c) { out[i] = to_rgba8(c, 1.0f); });
   return out;
 }
 
 Image<RgbaF> base_color_exact(const GBuffer& g, const Image<Class>& classes,
                               const Image<uint8_t>& tone, const Image<float>& depth01,
-                              const BaseOptions& o) {
+                              const BaseOptions& o, const PaletteShift& shift) {
   Image<RgbaF> out(g.width, g.height);
-  each_base_colour(g, classes, tone, depth01, o, [&](size_t i, Rgb c) { out[i] = {c, 1.0f}; });
+  each_base_colour(g, classes, tone, depth01, o, shift, [&](size_t i, Rgb c) {
+    out[i] = {c, 1.0f};
+  });
   return out;
 }
 
@@ -273,6 +278,9 @@ void declare_keys(Keys& keys, BaseOptions& o) {
               "colours show in the share the canopy leaves open (shrub for dry woodland)");
   keys.pixels("colors.tone_blend_px", o.tone_blend_px, 0, 100, PixelScale::offset, "4.2",
               "width of the blend between tone colours of a class (0 = the paper's hard bins)");
+  keys.real("imagery.strength", o.imagery_strength, 0, 1, "", "-",
+            "--imagery: how far each class's palette leans to the image's local colour of that "
+            "class (hue and chroma; its tones keep their lightness)");
   declare_keys(keys, o.coast);
 }
 

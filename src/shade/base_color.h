@@ -9,6 +9,7 @@
 #include "core/keys.h"
 #include "render/camera.h"
 #include "render/gbuffer.h"
+#include "shade/local_colour.h"
 #include "shade/palette.h"
 #include "shade/shore.h"
 
@@ -45,6 +46,7 @@ struct BaseOptions {
   SilhouetteOptions silhouette;
   SkyOptions sky;
   ShoreOptions coast;
+  double imagery_strength = 0.7;  // --imagery: how far the palettes lean to its colours (0-1)
   Haze haze() const { return {aerial, sky.horizon}; }
 };
 
@@ -62,15 +64,17 @@ inline Image<float> normalised_distance(const GBuffer& g) {
   return normalised_distance(g, depth_range(g));
 }
 
-// Base colour layer: terrain pixels opaque, sky transparent.
+// Base colour layer: terrain pixels opaque, sky transparent; `shift` leans each class's
+// palette towards the place's colours (issue 45; none by default).
 Image<Rgba8> base_color(const GBuffer& g, const Image<Class>& classes, const Image<uint8_t>& tone,
-                        const Image<float>& depth01, const BaseOptions& options);
+                        const Image<float>& depth01, const BaseOptions& options,
+                        const PaletteShift& shift = {});
 
 // The same base colours unquantised (alpha 0 where base_color leaves a pixel empty), for the
 // 16-bit TIFF painting.
 Image<RgbaF> base_color_exact(const GBuffer& g, const Image<Class>& classes,
                               const Image<uint8_t>& tone, const Image<float>& depth01,
-                              const BaseOptions& options);
+                              const BaseOptions& options, const PaletteShift& shift = {});
 
 // Silhouette strength per pixel in [0, 1] (0 = none): where depth jumps between overlapping
 // ridges, on the far side (halo) or on the near crest (line).

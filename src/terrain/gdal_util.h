@@ -10,6 +10,8 @@
 
 namespace panomap {
 
+struct Terrain;
+
 struct DatasetCloser {
   void operator()(GDALDataset* ds) const {
     if (ds) GDALClose(GDALDataset::ToHandle(ds));
@@ -50,6 +52,11 @@ DatasetPtr warp_to_memory(GDALDataset* src, const std::vector<std::string>& args
 // The raster as it is, but with `nodata` as its first band's nodata value (an in-memory VRT:
 // the file itself is never touched). For --nodata and undeclared sentinels.
 DatasetPtr with_nodata(GDALDataset* src, double nodata, const std::string& path);
+
+// gdalwarp's arguments that put a raster onto the terrain's grid in memory, as `type`, by
+// `resampling`, -1 where it has no data.
+std::vector<std::string> onto_grid_args(const Terrain& terrain, const char* type,
+                                        const char* resampling);
 
 std::string last_gdal_error();
 

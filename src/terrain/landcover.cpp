@@ -161,34 +161,6 @@ double pixels_per_cell(GDALDataset* src, const Terrain& terrain) {
   return std::min(across, down);
 }
 
-// gdalwarp's arguments that put a raster onto the terrain's grid in memory, as `type`, by
-// `resampling`, -1 where it has no data.
-std::vector<std::string> onto_grid_args(const Terrain& terrain, const char* type,
-                                        const char* resampling) {
-  const auto& g = terrain.georef.geotransform;
-  const int w = terrain.height.width(), h = terrain.height.height();
-  return {"-of",
-          "MEM",
-          "-ot",
-          type,
-          "-r",
-          resampling,
-          "-dstnodata",
-          "-1",
-          "-wo",
-          "INIT_DEST=NO_DATA",
-          "-t_srs",
-          terrain.georef.crs_wkt,
-          "-te",
-          fmt::format("{:.10g}", g[0]),
-          fmt::format("{:.10g}", g[3] + g[5] * h),
-          fmt::format("{:.10g}", g[0] + g[1] * w),
-          fmt::format("{:.10g}", g[3]),
-          "-ts",
-          std::to_string(w),
-          std::to_string(h)};
-}
-
 // The land cover's codes on the DEM's grid (-1 where it has none) from any CRS: each cell the
 // class most of its land cover is (GDAL's mode) where the land cover is twice as fine or more,
 // a WorldCover at 10 m on a 90 m DEM, so one stray pixel under a cell's centre does not decide
@@ -299,6 +271,34 @@ LandcoverResult load_landcover(const std::string& path, const Terrain& terrain,
                      ": the land cover does not overlap the DEM; expected a land cover "
                      "of the same area");
   return r;
+}
+
+// gdalwarp's arguments that put a raster onto the terrain's grid in memory, as `type`, by
+// `resampling`, -1 where it has no data.
+std::vector<std::string> onto_grid_args(const Terrain& terrain, const char* type,
+                                        const char* resampling) {
+  const auto& g = terrain.georef.geotransform;
+  const int w = terrain.height.width(), h = terrain.height.height();
+  return {"-of",
+          "MEM",
+          "-ot",
+          type,
+          "-r",
+          resampling,
+          "-dstnodata",
+          "-1",
+          "-wo",
+          "INIT_DEST=NO_DATA",
+          "-t_srs",
+          terrain.georef.crs_wkt,
+          "-te",
+          fmt::format("{:.10g}", g[0]),
+          fmt::format("{:.10g}", g[3] + g[5] * h),
+          fmt::format("{:.10g}", g[0] + g[1] * w),
+          fmt::format("{:.10g}", g[3]),
+          "-ts",
+          std::to_string(w),
+          std::to_string(h)};
 }
 
 Image<uint8_t> load_tree_cover(const std::string& path, const Terrain& terrain) {

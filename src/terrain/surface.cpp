@@ -164,6 +164,7 @@ Surface build_surface(const Terrain& t, const SurfaceOptions& o) {
   s.dy = t.dy;
   s.classes = t.classes;
   s.tree_cover = t.tree_cover;
+  s.imagery = t.imagery;
   s.state = t.state;
 
   Exaggeration ex{t.min_height, t.max_height, o.exaggeration_low, o.exaggeration_high};

@@ -53,6 +53,7 @@ struct Surface {
   std::vector<float> elevation;  // h', exaggerated metres (orders fall lines upstream-first)
   Image<Class> classes;
   Image<uint8_t> tree_cover;  // canopy cover per vertex, 0-100 %; empty: full
+  LocalColours imagery;       // the image's local colours per vertex (issue 45); empty: none
   Image<CellState> state;
   Vec2 forward{0, 1};  // horizontal view axis the base is bent along
   BaseBend bend;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/color.h"
 #include "core/image.h"
 #include "core/keys.h"
 #include "terrain/classes.h"
@@ -58,6 +59,22 @@ struct LandcoverSource {
   double share = 0;
 };
 
+// The colours of the place (issue 45, design notes §8): a satellite image's colour near each
+// cell, of the cell's own class, for the palettes to lean towards. Not a drape: one colour per
+// class over about a kilometre, from that class's cells only.
+struct LocalColours {
+  // rgb: the local colour (sRGB) of the cell's class; a: how much of the image lies near the
+  // cell, 0-255 (0 off the image: the style's palette). Empty: no imagery.
+  Image<Rgba8> cells;
+  std::array<Rgb, kClassCount> regional{};     // each class's colour over the whole image
+  std::array<int64_t, kClassCount> samples{};  // the cells that gave it (0: not taken)
+  std::string path;
+  std::string stretch;     // "8-bit" or "2-98 %" (reflectance)
+  double coverage = 0;     // share of the terrain's cells that the image covers
+  std::string shade_rule;  // how the image's shade was left out (--stats)
+  bool empty() const { return cells.empty(); }
+};
+
 struct Terrain {
   Image<float> height;  // metres above sea level
   Image<CellState> state;
@@ -82,6 +99,7 @@ struct Terrain {
   // Canopy cover per cell, 0-100 % (--tree-cover, or a legend's sparse codes); empty: full.
   // On forest it thins the trees; on shrub, where it is under 100, it grows scattered trees.
   Image<uint8_t> tree_cover;
+  LocalColours imagery;  // --imagery; empty without it
 };
 
 struct DemOptions {
@@ -156,6 +174,20 @@ LandcoverResult load_vector_landcover(const std::string& path, const Terrain& te
 // has no data (values above 100 are its nodata). InputError for a raster that does not overlap
 // the DEM or holds no percentages.
 Image<uint8_t> load_tree_cover(const std::string& path, const Terrain& terrain);
+
+// --imagery (issue 45): which bands are red, green and blue, and the regional scale.
+struct ImageryOptions {
+  std::string bands = "auto";  // "auto" or three 1-based band numbers, "4,3,2"
+  double scale_m = 1000;       // the window a local colour is the mean over
+};
+// A satellite or aerial image of the same ground, any CRS, onto the terrain's grid: each
+// class's colour near each cell from cells of that class alone, leaving out what is not the
+// ground's own colour (cells the image's sun leaves in shade, snow on other classes, water).
+// 8-bit bands are used as they are; others (16-bit reflectance) stretched 2-98 % per band.
+// InputError for no georeference, bands that are not there, or no overlap with the DEM.
+LocalColours load_imagery(const std::string& path, const Terrain& terrain,
+                          const ImageryOptions& options);
+void declare_keys(Keys& keys, ImageryOptions& options);
 
 // Grows the land cover's classes over uncovered cells up to `max_cells` away (nearest covered
 // cell, 4-connected rings): a sliver the land cover misses along the DEM's edge (grids and

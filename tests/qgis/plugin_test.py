@@ -58,6 +58,17 @@ def main():
         check(abs(s["camera"]["heading_deg"] - 200) < 1e-6, "the stats' heading is the one given")
         check(json.loads(r.stdout)["results"]["OUTPUT"] == png, "the OUTPUT result is the file")
 
+    # Imagery of the same ground (issue 45): the palettes lean to its colours.
+    img = os.path.join(SRC, "data", "test", "zion_landsat8_rgb_90m.tif")
+    png2, stats2 = os.path.join(out, "imagery.png"), os.path.join(out, "imagery.json")
+    r = qgis("panomap:paint", "--DEM=" + DEM, "--IMAGERY=" + img, "--SIZE=320x200",
+             "--OUTPUT=" + png2, "--STATS=" + stats2)
+    check(r.returncode == 0, "panomap:paint with IMAGERY runs (%s)" % r.stderr.strip()[-300:])
+    if r.returncode == 0:
+        s = json.load(open(stats2))
+        check(s["palettes"].get("imagery", {}).get("path", "").endswith(".tif"),
+              "the stats name the imagery")
+
     prev = os.path.join(out, "preview.png")
     r = qgis("panomap:preview", "--DEM=" + DEM, "--SIZE=320x180", "--OUTPUT=" + prev)
     check(r.returncode == 0, "panomap:preview runs (%s)" % r.stderr.strip()[-300:])
