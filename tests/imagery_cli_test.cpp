@@ -123,6 +123,18 @@ TEST(ImageryCli, TilesPaintTheSameColours) {
   EXPECT_LT(s.elsewhere, 3.0);
 }
 
+TEST(ImageryCli, InfoSaysWhatTheImageGave) {
+  const CliRun r = run("info " + kZion + " --landcover " + repo_data("zion_nlcd2011.tif") +
+                       " --imagery " + kImage);
+  ASSERT_EQ(r.code, 0);
+  const size_t at = r.out.find("imagery         ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const std::string line = r.out.substr(at, r.out.find('\n', at) - at);
+  EXPECT_NE(line.find("haze subtracted"), std::string::npos) << line;
+  EXPECT_NE(line.find("rock #"), std::string::npos) << line;
+  EXPECT_EQ(line.find("water #"), std::string::npos) << line;  // water keeps the painter's
+}
+
 TEST(ImageryCli, BadImageryIsOneLineAndNoFile) {
   const std::string dir = fresh_dir("imagery_bad");
   const std::string out = dir + "/p.png";

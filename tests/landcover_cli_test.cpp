@@ -148,6 +148,25 @@ TEST(LandcoverSources, TreeCoverScalesTheTreesDensity) {
   EXPECT_NE(bad.err[0].find("far_cover.tif"), std::string::npos) << bad.err[0];
 }
 
+// Dry ground reads as ground (issue 45): Zion's shrub takes a light stipple of bushes, in the
+// still and from surface seeds alike, none when the density is 0, and the grass none ever.
+TEST(LandcoverSources, ShrubIsStippledWithBushes) {
+  const std::string dir = fresh_dir("bushes");
+  auto bushes = [&](const std::string& lc, const std::string& extra) {
+    const CliRun r = run("render " + kZion + " --landcover " + lc + extra +
+                         " --size 400x270 --quiet --stats " + dir + "/s.json -o " + dir + "/p.png");
+    EXPECT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
+    return nlohmann::json::parse(slurp(dir + "/s.json"))["trees"]["bushes"].get<double>();
+  };
+  const std::string nlcd = repo_data("zion_nlcd2011.tif");
+  EXPECT_GT(bushes(nlcd, ""), 1000);
+  EXPECT_GT(bushes(nlcd, " --coherent"), 1000);
+  EXPECT_EQ(bushes(nlcd, " --set trees.bush_density=0"), 0);
+  EXPECT_EQ(bushes(over_zion("wc30b.tif", 30), " --set landcover.legend=worldcover"), 0);
+  // With a canopy cover the shrub grows scattered trees instead.
+  EXPECT_EQ(bushes(nlcd, " --tree-cover " + over_zion("c20b.tif", 20)), 0);
+}
+
 // A legend's sparse class (issue 40): WorldCover's shrubland (20) is shrub with scattered
 // trees, CORINE's transitional woodland-shrub (324) likewise; its grassland (30) has none.
 TEST(LandcoverSources, SparseClassesAreShrubWithScatteredTrees) {
@@ -165,6 +184,9 @@ TEST(LandcoverSources, SparseClassesAreShrubWithScatteredTrees) {
   EXPECT_GT(shrubland["classes"]["shrub"].get<double>(), 0.9);
   const double scattered = shrubland["trees"]["count"];
   EXPECT_GT(scattered, 50) << "scattered trees on the shrub";
+  // From surface seeds, as a fly-through paints (--coherent), the shrub grows them too.
+  const nlohmann::json coherent = painted(raster("wc20.tif", 20) + " --coherent", "worldcover");
+  EXPECT_GT(coherent["trees"]["count"].get<double>(), 0.5 * scattered) << "coherent: scattered";
   const nlohmann::json grassland = painted(raster("wc30.tif", 30), "worldcover");
   EXPECT_EQ(grassland["trees"]["count"].get<double>(), 0);
   const nlohmann::json transitional = painted(raster("clc324.tif", 29), "corine");

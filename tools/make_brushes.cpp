@@ -100,6 +100,24 @@ void tree_brushes(const std::string& dir) {
   }
 }
 
+// Bushes (issue 45's stipple on dry ground): low rounded dabs, wider than tall, flat at the
+// foot, lit from the left as the trees; Niehues' a little lumpier.
+void bush_brushes(const std::string& dir) {
+  for (const char* style : {"berann", "niehues"})
+    for (int k = 0; k < 2; ++k) {
+      const bool niehues = style[0] == 'n';
+      write(
+          dir + "/" + style + "/bush_" + std::to_string(k + 1) + ".png", 16, 11,
+          [=](double u, double v) {
+            const double bump =
+                (niehues ? 0.05 : 0.025) * std::sin(std::atan2(v - 0.7, u - 0.5) * (4 + k) + k);
+            const double r = 0.46 + bump - std::hypot(u - 0.5, (v - 0.72) * 1.25);
+            return smooth(0.06, r) * smooth(0.05, 0.97 - v);
+          },
+          lit);
+    }
+}
+
 // The tone gives each stroke a core and an edge (issue "Brushwork that reads"): the paint pools
 // along both edges, darker there, with streaks of drier paint along the core. A rim on both
 // sides is what one vector path can carry too (its fill and its stroke), so SVG and PDF keep it.
@@ -165,6 +183,7 @@ void snow_brushes(const std::string& dir) {
 int main(int argc, char** argv) {
   const std::string dir = argc > 1 ? argv[1] : "brushes";
   tree_brushes(dir);
+  bush_brushes(dir);
   cliff_brushes(dir);
   snow_brushes(dir);
   return 0;

@@ -171,8 +171,8 @@ Strokes stroke_layers(const GBuffer& g, Image<float> elevation, const FallField&
   Strokes st;
   const Image<uint8_t> snow_height = low_cast_height(field, elevation, ranges, c);
   const Image<uint8_t>* snow_cast = snow_height.empty() ? nullptr : &snow_height;
-  st.lines = fall_lines(field, std::move(elevation), g, fall_line_options(c, !g.tree_cover.empty()),
-                        ranges);
+  st.lines = fall_lines(field, std::move(elevation), g,
+                        fall_line_options(c, !g.tree_cover.empty() || grows_bushes(c)), ranges);
   progress.stage("fall_lines");
   // The trees, the cliffs and the snow each read the fall lines and write only their own
   // layer and occupancy, so they run side by side: the serial part of each (Algorithm 2's
@@ -181,6 +181,7 @@ Strokes stroke_layers(const GBuffer& g, Image<float> elevation, const FallField&
       [&] {
         st.seeds = tree_seeds(st.lines, g, classes, tones.tone, depth01, c.trees);
         thin_by_tree_cover(st.seeds, g, c.seed);
+        thin_bushes(st.seeds, c.trees.bush_density, c.seed);
         st.tree_records = tree_records(st.seeds, depth01, brush_counts(brushes), c.stroke_colors,
                                        c.trees, c.base.haze(), c.seed, toward_light);
         follow_local_colour(st.tree_records, shift, g, depth01, c.base.haze());
@@ -223,6 +224,7 @@ Strokes seeded_layers(const GBuffer& g, const Image<float>& elevation, const Fal
   auto trees = [&] {
     st.seeds = seeded_trees(seeds, winners.trees, g, cuts, depth01, c.trees);
     thin_by_tree_cover(st.seeds, g, c.seed);
+    thin_bushes(st.seeds, c.trees.bush_density, c.seed);
     winners.trees.looks.clear();
     for (const TreeSeed& t : st.seeds) winners.trees.looks.push_back({t.id, {t.tone, t.shade}});
     winners.trees.sort();
@@ -257,7 +259,10 @@ Strokes seeded_layers(const GBuffer& g, const Image<float>& elevation, const Fal
 
 void add_stroke_reports(Json& j, const Strokes& st) {
   j["fall_lines"] = fall_line_report(st.lines);
-  j["trees"] = forest_report(st.seeds.size(), st.forest);
+  const size_t bushes = size_t(std::count_if(
+      st.seeds.begin(), st.seeds.end(), [](const TreeSeed& t) { return t.cls == Class::shrub; }));
+  j["trees"] = forest_report(st.seeds.size() - bushes, st.forest);
+  j["trees"]["bushes"] = bushes;
   auto one = [](const StrokeLayer& l) {
     return stroke_report(l.count, l.coverage, l.mean_visible_length_px);
   };

@@ -55,6 +55,7 @@ PaintingTally& PaintingTally::operator+=(const PaintingTally& o) {
   fall_lines += o.fall_lines;
   fall_line_px += o.fall_line_px;
   trees += o.trees;
+  bushes += o.bushes;
   forest += o.forest;
   rock += o.rock;
   snow += o.snow;
@@ -76,7 +77,8 @@ PaintingTally painting_tally(const PaintedWindow& p, double focal_px, uint64_t s
     ++t.fall_lines;
     t.fall_line_px += int64_t(st.lines.length(k));
   }
-  for (const TreeSeed& s : st.seeds) t.trees += inside(own, int(s.x), int(s.y));
+  for (const TreeSeed& s : st.seeds)
+    (s.cls == Class::shrub ? t.bushes : t.trees) += inside(own, int(s.x), int(s.y));
   t.forest = forest_tally(st.seeds, g, classes, focal_px, seed, own);
   t.rock = layer_tally(st.rock, p.paint.rock, g, classes, Class::rock, own);
   t.snow = layer_tally(st.snow, p.paint.snow, g, classes, Class::snow, own);
@@ -88,6 +90,7 @@ void add_tally_reports(Json& j, const PaintingTally& t) {
   j["tones"] = tone_report(t.tones);
   j["fall_lines"] = fall_line_report(t.fall_lines, t.fall_line_px);
   j["trees"] = forest_report(size_t(t.trees), t.forest.stats());
+  j["trees"]["bushes"] = t.bushes;
   auto one = [](const PaintingTally::Layer& l) {
     return stroke_report(size_t(l.count),
                          l.class_px ? double(l.covered_px) / double(l.class_px) : 0.0,

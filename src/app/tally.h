@@ -17,7 +17,7 @@ namespace panomap {
 struct PaintingTally {
   ToneStats tones;
   int64_t fall_lines = 0, fall_line_px = 0;
-  int64_t trees = 0;
+  int64_t trees = 0, bushes = 0;  // bushes: on shrub (issue 45), not trees
   ForestTally forest;
   struct Layer {
     int64_t count = 0, visible = 0;  // strokes; those with a visible run

@@ -216,6 +216,16 @@ std::string info_text(const Terrain& t, const Camera& c, const Light& light, dou
   for (const LandcoverSource& src : t.sources)
     txt += fmt::format("land cover      {} ({} {}): {:.1f} % of the cells\n", src.path, src.kind,
                        src.legend, 100 * src.share);
+  if (!t.imagery.empty()) {
+    std::string taken;
+    for (int k = 1; k < kClassCount; ++k)
+      if (t.imagery.samples[size_t(k)] > 0)
+        taken += fmt::format("{}{} {}", taken.empty() ? "" : ", ", kClassNames[size_t(k)],
+                             to_hex(t.imagery.regional[size_t(k)]));
+    txt += fmt::format("imagery         {} ({}): {:.1f} % of the cells; shade left out by {}; {}\n",
+                       t.imagery.path, t.imagery.stretch, 100 * t.imagery.coverage,
+                       t.imagery.shade_rule, taken.empty() ? "no class took a colour" : taken);
+  }
   txt += fmt::format(
       "classifier      {:.1f} % of the cells, by the {} rule: treeline {:.0f} m, snowline "
       "{:.0f} m{}\n",

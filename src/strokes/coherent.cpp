@@ -173,7 +173,16 @@ std::vector<SeenSeed> winners_first(const std::vector<SeenSeed>& seeds,
 std::vector<TreeSeed> seeded_trees(const std::vector<SeenSeed>& all, const SeedLooks& previous,
                                    const GBuffer& g, const ToneCuts& cuts,
                                    const Image<float>& depth01, const TreeOptions& o, float keep) {
-  const std::vector<SeenSeed> seeds = winners_first(all, previous.ids(), is_forest);
+  // Open woodland (issue 40), as the still's tree_seeds: shrub with a canopy cover under 100 %
+  // grows scattered trees, drawn as evergreens and thinned to the cover (thin_by_tree_cover).
+  // Without a canopy cover, shrub grows bushes (TreeOptions::bush_density), as the still's.
+  const bool woodland = !g.tree_cover.empty();
+  const bool bushes = !woodland && o.bush_density > 0 && o.bush_scale > 0;
+  auto grows = [&](Class c) { return is_forest(c) || ((woodland || bushes) && c == Class::shrub); };
+  auto sparse = [&](uint32_t p) {
+    return bushes || (g.tree_cover[p] > 0 && g.tree_cover[p] < 100);
+  };
+  const std::vector<SeenSeed> seeds = winners_first(all, previous.ids(), grows);
   auto stood = [&](uint64_t id) { return previous.find(id) != nullptr; };
   // Algorithm 2's test in continuous image coordinates: a seed is refused when it lies in an
   // earlier tree's footprint ellipse. On a pixel raster the outcome of a near conflict would
@@ -196,7 +205,7 @@ std::vector<TreeSeed> seeded_trees(const std::vector<SeenSeed>& all, const SeedL
     const uint32_t p = s.pixel;
     // The seed's own class (its nearest DEM vertex's), not its pixel's: a pixel's class at a
     // boundary changes as the seed moves across pixels, and the tree would come and go.
-    if (!is_forest(s.cls)) continue;
+    if (!grows(s.cls) || (s.cls == Class::shrub && !sparse(p))) continue;
     const int cx = int(s.pos.x / cell), cy = int(s.pos.y / cell);
     const bool stands = stood(s.id);
     bool free = true;
@@ -212,7 +221,8 @@ std::vector<TreeSeed> seeded_trees(const std::vector<SeenSeed>& all, const SeedL
           }
         }
     if (!free) continue;
-    const float sc = tree_scale(o, depth01[p]);
+    const bool bush = bushes && s.cls == Class::shrub;
+    const float sc = tree_scale(o, depth01[p]) * (bush ? float(o.bush_scale) : 1.0f);
     const float r = tree_radius(o, sc), ry = tree_footprint_ry(o, r, g.facing[p]);
     TreeSeed t;
     t.x = s.pos.x;
@@ -220,7 +230,7 @@ std::vector<TreeSeed> seeded_trees(const std::vector<SeenSeed>& all, const SeedL
     t.distance = g.distance[p];
     t.facing = g.facing[p];
     t.scale = sc;
-    t.cls = s.cls;
+    t.cls = s.cls == Class::shrub && !bush ? Class::evergreen : s.cls;
     const SeedTone* was = previous.find(s.id);
     const SeedTone look = was && was->tone != kNoTone ? *was : seed_tone(s, g, cuts);
     t.tone = look.tone;

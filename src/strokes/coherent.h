@@ -76,11 +76,12 @@ std::vector<SeenSeed> winners_first(const std::vector<SeenSeed>& seeds,
 
 // Algorithm 2's occupancy on seeds, in continuous image coordinates: in priority order
 // (winners_first of `previous`, the last frame's trees), a seed whose own class is a forest
-// and that lies in no earlier tree's footprint (tree_footprint_ry) becomes a tree. Between two
-// of the last frame's trees the footprint is taken `keep` times as large (hysteresis): a tree
-// that stood goes only when its neighbour has come clearly closer, not when a conflict wavers
-// at the edge. A tree keeps the look it had (`previous`); its id keys its brush and colour
-// (tree_records).
+// (or shrub under a canopy cover below 100 %: open woodland's scattered trees, drawn as
+// evergreens, as the still's tree_seeds grows them) and that lies in no earlier tree's footprint
+// (tree_footprint_ry) becomes a tree. Between two of the last frame's trees the footprint is taken
+// `keep` times as large (hysteresis): a tree that stood goes only when its neighbour has come
+// clearly closer, not when a conflict wavers at the edge. A tree keeps the look it had
+// (`previous`); its id keys its brush and colour (tree_records).
 std::vector<TreeSeed> seeded_trees(const std::vector<SeenSeed>& seeds, const SeedLooks& previous,
                                    const GBuffer& g, const ToneCuts& cuts,
                                    const Image<float>& depth01, const TreeOptions& options,

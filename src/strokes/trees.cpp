@@ -23,19 +23,23 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
     return classes[p] == Class::shrub && !g.tree_cover.empty() && g.tree_cover[p] > 0 &&
            g.tree_cover[p] < 100;
   };
+  // Bushes on shrub where no canopy cover is given (TreeOptions::bush_density).
+  const bool bushes = g.tree_cover.empty() && o.bush_density > 0 && o.bush_scale > 0;
   for (size_t k = 0; k < lines.count(); ++k) {
     auto path = lines.path(k);
-    const bool shrub = lines.cls[k] == Class::shrub && !g.tree_cover.empty();
+    const bool shrub = lines.cls[k] == Class::shrub && (!g.tree_cover.empty() || bushes);
     if (!is_forest(lines.cls[k]) && !shrub) continue;
     size_t len = 0;
     while (len < path.size()) {
       const uint32_t p = path[len];
-      if (used[p] || (shrub && !sparse(p))) {  // CircleAvailable fails: try the next element
+      const bool bush = shrub && bushes;
+      if (used[p] || (shrub && !bush && !sparse(p)) ||
+          (bush && classes[p] != Class::shrub)) {  // CircleAvailable fails: the next element
         len += 1;
         continue;
       }
       const int x = int(p % uint32_t(W)), y = int(p / uint32_t(W));
-      const float s = tree_scale(o, depth01[p]);
+      const float s = tree_scale(o, depth01[p]) * (bush ? float(o.bush_scale) : 1.0f);
       const float r = tree_radius(o, s);
       TreeSeed t;
       t.x = float(x) + 0.5f;
@@ -43,7 +47,7 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
       t.distance = g.distance[p];
       t.facing = g.facing[p];
       t.scale = s;
-      t.cls = shrub ? Class::evergreen : classes[p];
+      t.cls = bush ? Class::shrub : shrub ? Class::evergreen : classes[p];
       t.tone = tone[p] == kNoTone ? uint8_t(kMedium) : tone[p];
       t.shade = g.in_shade(p);
       t.index = uint32_t(seeds.size());
@@ -206,7 +210,8 @@ ForestTally forest_tally(const std::vector<TreeSeed>& seeds, const GBuffer& g,
   std::vector<uint32_t> px;
   px.reserve(seeds.size());
   for (const auto& t : seeds)
-    if (int(t.x) >= own.x0 && int(t.x) < own.x1() && int(t.y) >= own.y0 && int(t.y) < own.y1())
+    if (t.cls != Class::shrub &&  // a bush is no tree of the forest's evenness
+        int(t.x) >= own.x0 && int(t.x) < own.x1() && int(t.y) >= own.y0 && int(t.y) < own.y1())
       px.push_back(uint32_t(g.flags.index(int(t.x), int(t.y))));
   const std::vector<uint32_t> jittered = jittered_tree_pixels(g, classes, px.size(), seed, own);
   return tally(px, jittered, g, classes, focal_px, own);
@@ -277,6 +282,22 @@ void declare_keys(Keys& keys, TreeOptions& o,
     keys.paths("trees." + n + "_brushes", brushes[size_t(k)], "4.3", n + " tree brushes");
     keys.palette("strokes." + n, colors[size_t(k)], n + " tree colours");
   }
+  keys.paths("trees.shrub_brushes", brushes[size_t(Class::shrub)], "-",
+             "bush brushes: a light stipple of bushes on shrub (none: the flat fill)");
+  keys.palette("strokes.shrub", colors[size_t(Class::shrub)], "bush colours");
+  keys.real("trees.bush_scale", o.bush_scale, 0.1, 1, "", "-",
+            "a bush's size against a tree's at the same distance");
+  keys.real("trees.bush_density", o.bush_density, 0, 1, "", "-",
+            "share of Algorithm 2's places on shrub that hold a bush, where no --tree-cover is "
+            "given (0: no bushes)");
+}
+
+void thin_bushes(std::vector<TreeSeed>& seeds, double density, uint64_t seed) {
+  constexpr uint64_t kBushSalt = 0x6275736865730000;  // "bushes"
+  const uint64_t keep = uint64_t(std::clamp(density, 0.0, 1.0) * 10000);
+  std::erase_if(seeds, [&](const TreeSeed& t) {
+    return t.cls == Class::shrub && hash(seed, t.id, kBushSalt) % 10000 >= keep;
+  });
 }
 
 void thin_by_tree_cover(std::vector<TreeSeed>& seeds, const GBuffer& g, uint64_t seed) {

@@ -25,6 +25,12 @@ struct TreeOptions {
   // The narrowest a foreground tree is drawn, in output pixels, however small the picture:
   // below it the brush, padding and spacing grow together (at_least_wide). Unset: as scaled.
   std::optional<double> min_width_px;
+  // Bushes on shrub (issue 45: dry ground reads as ground, not a flat fill), where no canopy
+  // cover is given (with one, shrub grows scattered trees instead): Algorithm 2's places on the
+  // shrub, `bush_density` of them holding a bush `bush_scale` of a tree's size. Painted with
+  // the shrub brushes (trees.shrub_brushes) in the shrub's stroke colours; none without them.
+  double bush_scale = 0.55;
+  double bush_density = 0.3;
 };
 
 // Options whose foreground brush is at least `min_width_px` wide: brush, padding and spacing
@@ -75,6 +81,9 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
 // probability of its pixel's cover, hash(seed, its id): a forest of 30 % cover keeps about
 // three trees in ten, the same ones in every tile and frame. Without one, all stay.
 void thin_by_tree_cover(std::vector<TreeSeed>& seeds, const GBuffer& g, uint64_t seed);
+// The bushes (class shrub) kept at `density`, each by its id: the same ones in every frame and
+// tile.
+void thin_bushes(std::vector<TreeSeed>& seeds, double density, uint64_t seed);
 
 // The trees to paint, back to front: per seed one of its class's brush_counts brushes and a
 // colour from the class's 12 tree colours (darkened at random, faded by aerial perspective),

@@ -267,3 +267,47 @@ TEST(TreeSeeds, TreesLitFromTheRightAreMirrored) {
 }
 
 }  // namespace panomap
+
+namespace panomap {
+using namespace test;
+
+// Bushes on dry ground (issue 45): on shrub, where no canopy cover is given, small bushes at
+// Algorithm 2's places, thinned to the density by their ids; none on grass; with a cover, the
+// shrub grows scattered trees instead.
+TEST(TreeSeeds, ShrubGrowsALightStippleOfBushes) {
+  Forest f = forest(200, 150);
+  for (int y = 0; y < 150; ++y)
+    for (int x = 0; x < 200; ++x) f.g.classes(x, y) = x < 100 ? Class::shrub : Class::grass;
+  FallLineOptions fo;
+  fo.max_length[size_t(Class::shrub)] = 50;
+  const FallField field = fall_field(f.g.gradient, f.g, f.g.classes, 0);
+  f.lines = fall_lines(field, f.g.elevation, f.g, fo);
+  TreeOptions o;
+  std::vector<TreeSeed> seeds = tree_seeds(f.lines, f.g, f.g.classes, f.tone, f.depth01, o);
+  ASSERT_GT(seeds.size(), 200u);
+  for (const TreeSeed& t : seeds) {
+    EXPECT_EQ(t.cls, Class::shrub);
+    EXPECT_LT(t.x, 100) << "no bush on the grass";
+    EXPECT_NEAR(t.scale, tree_scale(o, f.depth01(int(t.x), int(t.y))) * o.bush_scale, 1e-5);
+  }
+  const size_t all = seeds.size();
+  std::vector<TreeSeed> kept = seeds;
+  thin_bushes(kept, 0.3, 7);
+  EXPECT_NEAR(double(kept.size()) / double(all), 0.3, 0.05);
+  std::vector<TreeSeed> again = seeds;
+  thin_bushes(again, 0.3, 7);
+  ASSERT_EQ(again.size(), kept.size());
+  for (size_t k = 0; k < kept.size(); ++k) EXPECT_EQ(again[k].id, kept[k].id);
+  std::vector<TreeSeed> none = seeds;
+  thin_bushes(none, 0, 7);
+  EXPECT_TRUE(none.empty());
+  o.bush_density = 0;
+  EXPECT_TRUE(tree_seeds(f.lines, f.g, f.g.classes, f.tone, f.depth01, o).empty());
+  // A canopy cover given: the shrub's scattered trees, not bushes.
+  o.bush_density = 0.3;
+  f.g.tree_cover = Image<uint8_t>(200, 150, 20);
+  for (const TreeSeed& t : tree_seeds(f.lines, f.g, f.g.classes, f.tone, f.depth01, o))
+    EXPECT_EQ(t.cls, Class::evergreen);
+}
+
+}  // namespace panomap
