@@ -4,6 +4,9 @@
 #include <gdal_priv.h>
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
+
 #include <nlohmann/json.hpp>
 
 #include "cli_util.h"
@@ -165,6 +168,16 @@ TEST(LandcoverSources, ShrubIsStippledWithBushes) {
   EXPECT_EQ(bushes(over_zion("wc30b.tif", 30), " --set landcover.legend=worldcover"), 0);
   // With a canopy cover the shrub grows scattered trees instead.
   EXPECT_EQ(bushes(nlcd, " --tree-cover " + over_zion("c20b.tif", 20)), 0);
+  // A style with no bush brushes paints no bushes, and counts none, still or coherent.
+  std::string style = slurp(std::string(PANOMAP_SOURCE_DIR) + "/styles/berann.toml"), kept;
+  std::istringstream lines(style);
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("shrub_brushes", 0) != 0) kept += line + "\n";
+  for (size_t at; (at = kept.find("\"../brushes/")) != std::string::npos;)
+    kept.replace(at, 12, "\"" + std::string(PANOMAP_SOURCE_DIR) + "/brushes/");
+  std::ofstream(dir + "/bare.toml") << kept;
+  EXPECT_EQ(bushes(nlcd, " --style " + dir + "/bare.toml"), 0);
+  EXPECT_EQ(bushes(nlcd, " --coherent --style " + dir + "/bare.toml"), 0);
 }
 
 // A legend's sparse class (issue 40): WorldCover's shrubland (20) is shrub with scattered

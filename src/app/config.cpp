@@ -222,6 +222,8 @@ OutputConfig at_output_size(Config c) {
   registry::declare_all(scaler, c);
   c.water.max_length_px = std::max(c.water.min_length_px, c.water.max_length_px);
   c.trees = at_least_wide(c.trees);
+  // No shrub brushes, no bushes: nothing would paint their seeds (grows_bushes).
+  if (c.brushes[size_t(Class::shrub)].empty()) c.trees.bush_density = 0;
   // Strokes go on down the fall line to the cap.
   for (StrokeOptions* o : {&c.rock, &c.snow}) o->extend_to_px = c.cliff_length_px;
   return OutputConfig(std::move(c));

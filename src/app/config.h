@@ -67,11 +67,6 @@ OutputConfig at_output_size(const OutputConfig&) = delete;
 // The fall-line caps per class (paper §5: 50 px for forest, 70 px for rock and snow);
 // `shrub_trees`: shrub too, for the scattered trees of an open woodland (issue 40).
 FallLineOptions fall_line_options(const Config& c, bool shrub_trees = false);
-// Whether the style paints bushes on shrub (issue 45): it has shrub brushes and a density.
-inline bool grows_bushes(const Config& c) {
-  return !c.brushes[size_t(Class::shrub)].empty() && c.trees.bush_density > 0 &&
-         c.trees.bush_scale > 0;
-}
 
 // One documented key.
 struct KeyDoc {

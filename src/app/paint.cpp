@@ -171,8 +171,9 @@ Strokes stroke_layers(const GBuffer& g, Image<float> elevation, const FallField&
   Strokes st;
   const Image<uint8_t> snow_height = low_cast_height(field, elevation, ranges, c);
   const Image<uint8_t>* snow_cast = snow_height.empty() ? nullptr : &snow_height;
-  st.lines = fall_lines(field, std::move(elevation), g,
-                        fall_line_options(c, !g.tree_cover.empty() || grows_bushes(c)), ranges);
+  st.lines =
+      fall_lines(field, std::move(elevation), g,
+                 fall_line_options(c, !g.tree_cover.empty() || grows_bushes(c.trees)), ranges);
   progress.stage("fall_lines");
   // The trees, the cliffs and the snow each read the fall lines and write only their own
   // layer and occupancy, so they run side by side: the serial part of each (Algorithm 2's

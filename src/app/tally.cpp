@@ -72,8 +72,8 @@ PaintingTally painting_tally(const PaintedWindow& p, double focal_px, uint64_t s
   PaintingTally t;
   t.tones = tone_stats(g, classes, tones.tone, own);
   for (size_t k = 0; k < st.lines.count(); ++k) {
-    const uint32_t p = st.lines.path(k)[0];
-    if (!inside(own, int(p % uint32_t(g.width)), int(p / uint32_t(g.width)))) continue;
+    const uint32_t origin = st.lines.path(k)[0];
+    if (!inside(own, int(origin % uint32_t(g.width)), int(origin / uint32_t(g.width)))) continue;
     ++t.fall_lines;
     t.fall_line_px += int64_t(st.lines.length(k));
   }

@@ -177,7 +177,7 @@ std::vector<TreeSeed> seeded_trees(const std::vector<SeenSeed>& all, const SeedL
   // grows scattered trees, drawn as evergreens and thinned to the cover (thin_by_tree_cover).
   // Without a canopy cover, shrub grows bushes (TreeOptions::bush_density), as the still's.
   const bool woodland = !g.tree_cover.empty();
-  const bool bushes = !woodland && o.bush_density > 0 && o.bush_scale > 0;
+  const bool bushes = !woodland && grows_bushes(o);
   auto grows = [&](Class c) { return is_forest(c) || ((woodland || bushes) && c == Class::shrub); };
   auto sparse = [&](uint32_t p) {
     return bushes || (g.tree_cover[p] > 0 && g.tree_cover[p] < 100);

@@ -24,7 +24,7 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
            g.tree_cover[p] < 100;
   };
   // Bushes on shrub where no canopy cover is given (TreeOptions::bush_density).
-  const bool bushes = g.tree_cover.empty() && o.bush_density > 0 && o.bush_scale > 0;
+  const bool bushes = g.tree_cover.empty() && grows_bushes(o);
   for (size_t k = 0; k < lines.count(); ++k) {
     auto path = lines.path(k);
     const bool shrub = lines.cls[k] == Class::shrub && (!g.tree_cover.empty() || bushes);

@@ -37,6 +37,11 @@ struct TreeOptions {
 // scaled by one factor, so the forest keeps its proportions with fewer, larger trees. A tree
 // two pixels wide is pixel noise, which in a fly-through shimmers as the camera moves.
 TreeOptions at_least_wide(TreeOptions o);
+// Whether shrub grows bushes where no canopy cover is given: the one test of stills, tiles and
+// fly-throughs. A style without shrub brushes has its density set to 0 (at_output_size).
+inline bool grows_bushes(const TreeOptions& o) {
+  return o.bush_density > 0 && o.bush_scale > 0;
+}
 
 struct TreeSeed {
   float x = 0, y = 0;  // pixel position (the seed pixel's centre)
