@@ -27,6 +27,8 @@ pkg_check_modules(PANGOCAIRO REQUIRED IMPORTED_TARGET pangocairo cairo)
 # panomap serve's HTTP (issue 41): Debian's cpp-httplib is a compiled library (with TLS, zlib
 # and brotli, which its pkg-config flags switch on in the header too).
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+# 8-bit PNGs (issue 44): libdeflate deflates, libpng frames the chunks.
+pkg_check_modules(PNGENC REQUIRED IMPORTED_TARGET libdeflate libpng)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
@@ -94,7 +96,7 @@ panomap_layer(labels core terrain render view)
 target_link_libraries(panomap_labels PUBLIC PkgConfig::PANGOCAIRO)
 panomap_layer(strokes core terrain render view shade)
 panomap_layer(io core terrain render view shade compose labels strokes)
-target_link_libraries(panomap_io PUBLIC PkgConfig::OIIO PkgConfig::PANGOCAIRO
+target_link_libraries(panomap_io PUBLIC PkgConfig::OIIO PkgConfig::PANGOCAIRO PkgConfig::PNGENC
                       nlohmann_json::nlohmann_json)
 panomap_layer(app core terrain render view shade compose labels strokes io)
 add_dependencies(panomap_app panomap_git_commit)

@@ -19,7 +19,12 @@ using namespace test;
 std::string box(const std::string& name, const std::string& props, double lon0, double lat0,
                 double lon1, double lat1) {
   auto p = [](double x, double y) {
-    return "[" + std::to_string(x) + "," + std::to_string(y) + "]";
+    // Appended: GCC 12 warns (-Wrestrict, a false positive) on "[" + std::string.
+    return std::string(1, '[')
+        .append(std::to_string(x))
+        .append(",")
+        .append(std::to_string(y))
+        .append("]");
   };
   return write_text_file(
       name, R"({"type":"FeatureCollection","features":[{"type":"Feature","properties":)" + props +
@@ -172,9 +177,11 @@ TEST(LandcoverSources, ShrubIsStippledWithBushes) {
   std::string style = slurp(std::string(PANOMAP_SOURCE_DIR) + "/styles/berann.toml"), kept;
   std::istringstream lines(style);
   for (std::string line; std::getline(lines, line);)
-    if (line.rfind("shrub_brushes", 0) != 0) kept += line + "\n";
+    if (line.rfind("shrub_brushes", 0) != 0) kept.append(line).append("\n");
+  std::string brushes(1, '"');  // appended: GCC 12 warns (-Wrestrict) on "\"" + std::string
+  brushes.append(PANOMAP_SOURCE_DIR).append("/brushes/");
   for (size_t at; (at = kept.find("\"../brushes/")) != std::string::npos;)
-    kept.replace(at, 12, "\"" + std::string(PANOMAP_SOURCE_DIR) + "/brushes/");
+    kept.replace(at, 12, brushes);
   std::ofstream(dir + "/bare.toml") << kept;
   EXPECT_EQ(bushes(nlcd, " --style " + dir + "/bare.toml"), 0);
   EXPECT_EQ(bushes(nlcd, " --coherent --style " + dir + "/bare.toml"), 0);

@@ -45,7 +45,8 @@ struct Flags {
                                    layers, stats, color_target, labels_lang, svg_trees = "vector";
   std::vector<std::string> sets, labels;
   // Numbers are kept as text and parsed strictly (whole, finite, in range, no overflow).
-  std::string seed, threads, dem_max, pixel_size, max_memory, nodata, print, dpi, tile_size;
+  std::string seed, threads, dem_max, pixel_size, max_memory, nodata, print, dpi, tile_size,
+      png_level;
   bool quiet = false, preview = false, coherent = false, progress = false;
   std::string plan, tile;  // render --plan PLAN --tile K
 };
@@ -107,6 +108,7 @@ RenderRequest make_request(const Flags& f, bool for_render) {
     parse_print(f.print, dpi > 0 ? dpi : 300, c);
   }
   rq.dpi = !f.print.empty() && dpi == 0 ? 300 : dpi;
+  if (!f.png_level.empty()) rq.png_level = whole_flag("--png-level", f.png_level, 1, 12);
   if (!f.seed.empty()) {
     const auto seed = whole<uint64_t>(f.seed, 0, std::numeric_limits<uint64_t>::max());
     if (!seed)
@@ -201,6 +203,8 @@ CLI::App* add_render(CLI::App& app, Flags& f, const char* name = "render",
       "paper size WIDTHxHEIGHT in cm, mm or in (e.g. 50x35cm): sets --size at --dpi");
   render->add_option("--dpi", f.dpi,
                      "print resolution (default 300 with --print), written into the file");
+  render->add_option("--png-level", f.png_level,
+                     "PNG compression: 1 (fastest, the default) to 12 (smallest file)");
   return render;
 }
 

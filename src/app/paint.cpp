@@ -316,7 +316,8 @@ void write_paintings(const RenderRequest& rq, PaintLayers& paint, Image<RgbaF> e
   }
   const Image<Rgba8> final_img = compose(paint, layers);
   progress.stage("compose");
-  if (!exact16 && !vector && !rq.output.empty()) write_rgba(rq.output, final_img, false, rq.dpi);
+  if (!exact16 && !vector && !rq.output.empty())
+    write_rgba(rq.output, final_img, false, rq.dpi, rq.png_level);
   if (layers)
     write_paint_layers(rq.layers_dir, paint.named(), final_img, st.lines, st.seeds, c.seed);
   progress.stage("write");

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "app/config.h"
+#include "io/png.h"
 #include "io/progress.h"
 
 namespace panomap {
@@ -18,18 +19,19 @@ struct RenderRequest {
   std::string imagery;                 // --imagery: an image of the ground, for its colours
   Config config;                       // with the style applied (make_request, default_config())
   DemOptions dem_options;
-  std::string output;               // .png or .tif; empty = none
-  std::string layers_dir;           // --layers
-  std::string stats_path;           // --stats
-  std::string color_target;         // --color-target (overrides transfer.target)
-  std::vector<std::string> labels;  // --labels: names files, or "auto" (the DEM's summits)
-  std::string labels_lang;          // --labels-lang: prefer name:<lang>
-  bool svg_trees_raster = false;    // --svg-trees raster: the trees as one image in the SVG
-  int threads = 0;                  // 0 = all cores
-  double max_memory_gb = 0;         // 0 = what the machine has; only ever refuses (issue 43)
-  int tile_size = 0;                // --tile-size: paint in tiles of this size; 0 = only for a
-                                    // picture of more than kAutoTilePixels (app/run.h)
-  double dpi = 0;                   // --dpi / --print: the painting's resolution, written into it
+  std::string output;                // .png or .tif; empty = none
+  std::string layers_dir;            // --layers
+  std::string stats_path;            // --stats
+  std::string color_target;          // --color-target (overrides transfer.target)
+  std::vector<std::string> labels;   // --labels: names files, or "auto" (the DEM's summits)
+  std::string labels_lang;           // --labels-lang: prefer name:<lang>
+  bool svg_trees_raster = false;     // --svg-trees raster: the trees as one image in the SVG
+  int threads = 0;                   // 0 = all cores
+  double max_memory_gb = 0;          // 0 = what the machine has; only ever refuses (issue 43)
+  int tile_size = 0;                 // --tile-size: paint in tiles of this size; 0 = only for a
+                                     // picture of more than kAutoTilePixels (app/run.h)
+  double dpi = 0;                    // --dpi / --print: the painting's resolution, written into it
+  int png_level = kDefaultPngLevel;  // --png-level: libdeflate's, 1 fastest .. 12 smallest
   // --coherent: trees and strokes from seeds on the terrain surface, as a fly-through paints
   // them (issue 19), instead of the paper's image-space placement.
   bool coherent = false;

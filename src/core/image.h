@@ -69,6 +69,19 @@ void prefault(void* data, size_t bytes);
 // Advises huge pages for a large block (before its first touch), where the system allows them.
 void huge_pages(void* data, size_t bytes);
 
+// A large array of plain values, such as a surface's per-vertex data: zero from calloc, its
+// pages mapped huge and over the threads before the first write (prefault), which on this
+// kind of machine saves about 0.1 s per 40 MB against one fault per 4 KB.
+template <typename T>
+using PixelVector = std::vector<T, PixelAllocator<T>>;
+template <typename T>
+PixelVector<T> pixel_vector(size_t n) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  PixelVector<T> v(n);
+  prefault(v.data(), n * sizeof(T));
+  return v;
+}
+
 template <typename T>
 class Image {
  public:

@@ -1,6 +1,5 @@
 #include "io/image_io.h"
 
-#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <unistd.h>
 
@@ -112,7 +111,8 @@ void check_output_path(const std::string& path) {
     throw InputError(path + ": the output folder " + dir.string() + " does not exist");
 }
 
-void write_rgba(const std::string& path, const Image<Rgba8>& img, bool with_alpha, double dpi) {
+void write_rgba(const std::string& path, const Image<Rgba8>& img, bool with_alpha, double dpi,
+                int png_level) {
   const std::string ext = lower_ext(path);
   const bool tiff = ext == ".tif" || ext == ".tiff";
   if (ext != ".png" && !tiff)
@@ -129,40 +129,13 @@ void write_rgba(const std::string& path, const Image<Rgba8>& img, bool with_alph
                OIIO::TypeDesc::UINT16, dpi);
     return;
   }
-  if (with_alpha) {
-    write_oiio(path, img.width(), img.height(), 4, OIIO::TypeDesc::UINT8, img.data(),
-               OIIO::TypeDesc::UINT8, dpi);
-  } else {
-    std::vector<uint8_t> px(img.size() * 3);
-    for (size_t i = 0; i < img.size(); ++i) {
-      px[3 * i] = img[i].r;
-      px[3 * i + 1] = img[i].g;
-      px[3 * i + 2] = img[i].b;
-    }
-    write_oiio(path, img.width(), img.height(), 3, OIIO::TypeDesc::UINT8, px.data(),
-               OIIO::TypeDesc::UINT8, dpi);
-  }
-}
-
-std::string encode_png(const Image<Rgba8>& img, int level) {
-  std::vector<uint8_t> px(img.size() * 3);
-  for (size_t i = 0; i < img.size(); ++i) {
-    px[3 * i] = img[i].r;
-    px[3 * i + 1] = img[i].g;
-    px[3 * i + 2] = img[i].b;
-  }
-  std::vector<unsigned char> buf;
-  OIIO::Filesystem::IOVecOutput proxy(buf);
-  auto out = OIIO::ImageOutput::create("png");
-  PANOMAP_CHECK(out != nullptr);
-  OIIO::ImageSpec spec(img.width(), img.height(), 3, OIIO::TypeDesc::UINT8);
-  spec.attribute("png:compressionLevel", level);
-  spec.attribute("png:filter", 0x20);  // Up only, as write_rgba
-  out->set_ioproxy(&proxy);
-  if (!out->open("preview.png", spec) || !out->write_image(OIIO::TypeDesc::UINT8, px.data()) ||
-      !out->close())
-    throw InternalError("could not encode a PNG (" + out->geterror() + ")");
-  return std::string(buf.begin(), buf.end());
+  const std::string png = encode_png(img, {with_alpha, png_level, dpi});
+  atomic_write(path, [&](const std::string& tmp) {
+    std::ofstream f(tmp, std::ios::binary);
+    f.write(png.data(), std::streamsize(png.size()));
+    f.close();
+    if (!f) throw InputError(path + ": could not write the image (disk full or not writable?)");
+  });
 }
 
 void write_rgb16(const std::string& path, const Image<Rgb16>& img, double dpi) {

@@ -8,6 +8,7 @@
 #include "core/color.h"
 #include "core/image.h"
 #include "core/vec.h"
+#include "io/png.h"
 
 namespace panomap {
 
@@ -25,11 +26,10 @@ bool is_pdf(const std::string& path);
 void write_atomically(const std::string& path,
                       const std::function<void(const std::string&)>& write);
 
-// PNG (8-bit) or TIFF (16-bit container) by extension; RGB or RGBA; dpi > 0 is written as
-// the file's resolution (PNG pHYs, TIFF XResolution/YResolution in inches).
-void write_rgba(const std::string& path, const Image<Rgba8>& img, bool with_alpha, double dpi = 0);
-// An 8-bit RGB PNG in memory (`panomap serve`'s previews); `level` is zlib's (1 fast - 9 small).
-std::string encode_png(const Image<Rgba8>& img, int level = 1);
+// PNG (8-bit, io/png.h, deflated at `png_level`) or TIFF (16-bit container) by extension; RGB
+// or RGBA; dpi > 0 is written as the file's resolution (PNG pHYs, TIFF X/YResolution in inches).
+void write_rgba(const std::string& path, const Image<Rgba8>& img, bool with_alpha, double dpi = 0,
+                int png_level = kDefaultPngLevel);
 // A 16-bit RGB TIFF (the painting from composite16).
 void write_rgb16(const std::string& path, const Image<Rgb16>& img, double dpi = 0);
 void write_gray8(const std::string& path, const Image<uint8_t>& img);

@@ -3,6 +3,9 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -79,8 +82,13 @@ TerrainScene::TerrainScene(const Surface& s) : width_(s.width), height_(s.height
   rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);
   // Embree may read 16 bytes from the last vertex: pad the shared buffer.
-  vertices_.resize(s.position.size() + 2);
-  std::copy(s.position.begin(), s.position.end(), vertices_.begin());
+  vertices_ = pixel_vector<Vec3>(s.position.size() + 2);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, s.position.size(), size_t(1) << 16),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      std::copy(s.position.begin() + long(r.begin()),
+                                s.position.begin() + long(r.end()),
+                                vertices_.begin() + long(r.begin()));
+                    });
   std::vector<Tile> clean, mixed;
   for (int y0 = 0; y0 < s.height - 1; y0 += kTileCells)
     for (int x0 = 0; x0 < s.width - 1; x0 += kTileCells) {

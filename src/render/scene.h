@@ -58,7 +58,7 @@ class TerrainScene {
   int width_ = 0, height_ = 0;
   std::vector<uint8_t> outside_;            // per vertex: left out of the picture
   std::array<std::vector<Tile>, 2> tiles_;  // by geometry ID
-  std::vector<Vec3> vertices_;              // the surface's positions, padded for Embree
+  PixelVector<Vec3> vertices_;              // the surface's positions, padded for Embree
   mutable std::atomic<int> first_error_{RTC_ERROR_NONE};  // set by the error callback
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;

@@ -2,6 +2,7 @@
 
 #include <ogr_spatialref.h>
 
+#include <algorithm>
 #include <memory>
 
 #include "gdal_fixtures.h"
@@ -296,6 +297,28 @@ TEST(Classify, RealLakeCutByTheEdgeIsWater) {
     at_edge += cut.classes(cut.classes.width() - 1, y) == Class::water;
   EXPECT_GE(at_edge, 3) << "the lake reaches the cut";
   EXPECT_GT(double(lake_cells(cut)) * cut.dx * cut.dy, 2e6) << "its western part, in m^2";
+}
+
+// The ice's routing order is a stable sort by height, highest first: the same cells in the
+// same order on a grid full of ties (a quarter of the heights equal, -0 and +0 among them),
+// with the cells outside the data left out.
+TEST(Glaciers, HighestFirstIsAStableSortByHeight) {
+  const int w = 300, h = 200;
+  Image<float> z(w, h);
+  Image<CellState> state(w, h, CellState::valid);
+  uint64_t r = 12345;
+  for (size_t i = 0; i < z.size(); ++i) {
+    r = r * 6364136223846793005ull + 1442695040888963407ull;
+    const int q = int(r >> 40) % 1000;
+    z[i] = q < 250 ? (q % 2 ? 0.0f : -0.0f) : float(q % 97) - 40.5f + float(q) * 1e-3f;
+    if (q % 53 == 0) state[i] = CellState::outside;
+  }
+  std::vector<uint32_t> expected;
+  for (size_t i = 0; i < z.size(); ++i)
+    if (state[i] != CellState::outside) expected.push_back(uint32_t(i));
+  std::stable_sort(expected.begin(), expected.end(),
+                   [&](uint32_t a, uint32_t b) { return z[a] > z[b]; });
+  EXPECT_EQ(highest_first(z, state), expected);
 }
 
 }  // namespace panomap

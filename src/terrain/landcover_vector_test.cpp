@@ -134,7 +134,7 @@ TEST(VectorLandcover, CellsTakeAPolygonWhereTheirCentreLies) {
   ring.closeRings();
   poly.addRing(&ring);
   f.SetGeometry(&poly);
-  l->CreateFeature(&f);
+  EXPECT_EQ(l->CreateFeature(&f), OGRERR_NONE);
   GDALClose(ds);
   CPLFree(wkt);
   LandcoverTable table;

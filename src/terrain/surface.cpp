@@ -48,7 +48,7 @@ double BaseBend::x_of_arc(double s) const {
   return x;
 }
 
-Vec3 flat_gradient(const std::vector<float>& e, int w, int h, double dx, double dy, int i, int j) {
+Vec3 flat_gradient(const PixelVector<float>& e, int w, int h, double dx, double dy, int i, int j) {
   int ia = std::max(0, i - 1), ib = std::min(w - 1, i + 1);
   int ja = std::max(0, j - 1), jb = std::min(h - 1, j + 1);
   // rows run north to south, so +y (north) is -j
@@ -57,19 +57,19 @@ Vec3 flat_gradient(const std::vector<float>& e, int w, int h, double dx, double 
   return {float(hx), float(hy), float(hx * hx + hy * hy)};
 }
 
-std::vector<Vec3> flat_gradients(const std::vector<float>& e, int w, int h, double dx, double dy) {
-  std::vector<Vec3> g(e.size());
+PixelVector<Vec3> flat_gradients(const PixelVector<float>& e, int w, int h, double dx, double dy) {
+  PixelVector<Vec3> g = pixel_vector<Vec3>(e.size());
   tbb::parallel_for(0, h, [&](int j) {
     for (int i = 0; i < w; ++i) g[size_t(j) * w + i] = flat_gradient(e, w, h, dx, dy, i, j);
   });
   return g;
 }
 
-std::vector<Vec3> vertex_normals(const std::vector<Vec3>& p, int w, int h) {
+PixelVector<Vec3> vertex_normals(const PixelVector<Vec3>& p, int w, int h) {
   // Neighbours counter-clockwise seen from above (grid j runs south).
   static const int di[8] = {1, 1, 0, -1, -1, -1, 0, 1};
   static const int dj[8] = {0, -1, -1, -1, 0, 1, 1, 1};
-  std::vector<Vec3> n(p.size());
+  PixelVector<Vec3> n = pixel_vector<Vec3>(p.size());
   tbb::parallel_for(0, h, [&](int j) {
     for (int i = 0; i < w; ++i) {
       const Vec3 c = p[size_t(j) * w + i];
@@ -168,9 +168,9 @@ Surface build_surface(const Terrain& t, const SurfaceOptions& o) {
   s.state = t.state;
 
   Exaggeration ex{t.min_height, t.max_height, o.exaggeration_low, o.exaggeration_high};
-  s.elevation.resize(size_t(w) * h);
+  s.elevation = pixel_vector<float>(size_t(w) * h);
   for (size_t k = 0; k < s.elevation.size(); ++k) s.elevation[k] = float(ex(t.height[k]));
-  const std::vector<Vec3> g_flat = flat_gradients(s.elevation, w, h, t.dx, t.dy);
+  const PixelVector<Vec3> g_flat = flat_gradients(s.elevation, w, h, t.dx, t.dy);
 
   const Bend b(t, o);
   const Vec2 f = b.f, l = b.l;
@@ -178,8 +178,8 @@ Surface build_surface(const Terrain& t, const SurfaceOptions& o) {
   s.near_u = b.umin;
   s.bend = b.bend;
 
-  s.position.resize(s.elevation.size());
-  s.gradient.resize(s.elevation.size());
+  s.position = pixel_vector<Vec3>(s.elevation.size());
+  s.gradient = pixel_vector<Vec3>(s.elevation.size());
   tbb::parallel_for(0, h, [&](int j) {
     for (int i = 0; i < w; ++i) {
       const size_t k = s.index(i, j);

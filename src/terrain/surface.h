@@ -47,10 +47,10 @@ struct BaseBend {
 struct Surface {
   int width = 0, height = 0;     // grid vertices
   double dx = 1, dy = 1;         // metres
-  std::vector<Vec3> position;    // curved, exaggerated, world (x east, y north, z up)
-  std::vector<Vec3> normal;      // unit, from the 8 triangles around each vertex
-  std::vector<Vec3> gradient;    // g = (h'x, h'y, |grad h'|^2), carried through the bend
-  std::vector<float> elevation;  // h', exaggerated metres (orders fall lines upstream-first)
+  PixelVector<Vec3> position;    // curved, exaggerated, world (x east, y north, z up)
+  PixelVector<Vec3> normal;      // unit, from the 8 triangles around each vertex
+  PixelVector<Vec3> gradient;    // g = (h'x, h'y, |grad h'|^2), carried through the bend
+  PixelVector<float> elevation;  // h', exaggerated metres (orders fall lines upstream-first)
   Image<Class> classes;
   Image<uint8_t> tree_cover;  // canopy cover per vertex, 0-100 %; empty: full
   LocalColours imagery;       // the image's local colours per vertex (issue 45); empty: none
@@ -88,13 +88,13 @@ T bilerp(const Surface& s, const Interp& c, F&& at) {
 // The paper's first-order derivatives at vertex (i, j): central differences (one-sided at the
 // edges) in metres per metre on the exaggerated heights, g = (h'x, h'y, h'x^2 + h'y^2), the
 // uphill tangent (notes §1.1); +y is north, so -j.
-Vec3 flat_gradient(const std::vector<float>& elevation, int width, int height, double dx, double dy,
+Vec3 flat_gradient(const PixelVector<float>& elevation, int width, int height, double dx, double dy,
                    int i, int j);
 // flat_gradient at every vertex.
-std::vector<Vec3> flat_gradients(const std::vector<float>& elevation, int width, int height,
+PixelVector<Vec3> flat_gradients(const PixelVector<float>& elevation, int width, int height,
                                  double dx, double dy);
 // Per-vertex normals: the average of the unit normals of the 8 triangles around each vertex.
-std::vector<Vec3> vertex_normals(const std::vector<Vec3>& position, int width, int height);
+PixelVector<Vec3> vertex_normals(const PixelVector<Vec3>& position, int width, int height);
 
 // Scene keys of the surface stage (terrain.*).
 void declare_keys(Keys& keys, SurfaceOptions& o);

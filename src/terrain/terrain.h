@@ -3,6 +3,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -217,6 +218,11 @@ struct ClassifyOptions {
 // and Paulsen (2004), and the glacier equilibrium line, the permanent snowline.
 double climatic_treeline(double lat_deg);
 double climatic_snowline(double lat_deg);
+// The cells of `z` not outside the data with heights in [lo, hi), highest first, ties in raster
+// order (so the same on every machine and thread count): the order glacier_ice routes ice in.
+std::vector<uint32_t> highest_first(const Image<float>& z, const Image<CellState>& state,
+                                    float lo = -std::numeric_limits<float>::infinity(),
+                                    float hi = std::numeric_limits<float>::infinity());
 // Where glaciers reach (issue 40): ice gained above the local snowline (per cell) and lost
 // `ablation_ratio` times as fast below it, routed down the fall lines of the heights `z`; 1
 // where the flux stays positive.
