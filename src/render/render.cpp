@@ -75,6 +75,63 @@ float vertex_ao(const TerrainScene& scene, const Surface& s, size_t v, const Ren
   return float(open) / float(total);
 }
 
+// AO is traced on the lattice of every other vertex (even column and row) and interpolated
+// between, where the lattice values around a vertex agree within RenderOptions::ao_refine (4
+// of 16 rays); where they do not, at a crease or a cliff's foot, the vertex is traced itself
+// (issue 44). A third of the rays, and the shade's tones less salt-and-pepper (notes A7).
+// The lattice vertices that vertex v's AO is the mean of: 2 or 4; 0 where v is on the
+// lattice, or where one of them is off the grid or outside the data (v is traced itself).
+int lattice_of(const Surface& s, size_t v, size_t out[4]) {
+  const int i = int(v % size_t(s.width)), j = int(v / size_t(s.width));
+  const int di = i & 1, dj = j & 1;
+  if (!di && !dj) return 0;
+  if (i + di >= s.width || j + dj >= s.height) return 0;
+  int n = 0;
+  // The two ends of a lattice edge, or the four corners of a lattice cell.
+  for (int b = -dj; b <= dj; b += 2)
+    for (int a = -di; a <= di; a += 2) out[n++] = s.index(i + a, j + b);
+  for (int k = 0; k < n; ++k)
+    if (s.state[out[k]] == CellState::outside) return 0;
+  return n;
+}
+
+// Fills ao[v] (-1: not yet) for every vertex with need[v]: first the lattice vertices they are
+// interpolated from, and those traced themselves; then the rest from the lattice. Each value
+// depends on its vertex and the seed only, whoever needs it first.
+void compute_ao(const TerrainScene& scene, const Surface& s, const RenderOptions& o, uint64_t seed,
+                const std::vector<uint8_t>& need, std::vector<float>& ao) {
+  std::vector<uint8_t> traced(need.size(), 0);
+  for (size_t v = 0; v < need.size(); ++v) {
+    if (!need[v] || ao[v] >= 0) continue;
+    size_t from[4];
+    const int n = lattice_of(s, v, from);
+    if (n == 0) traced[v] = 1;
+    for (int k = 0; k < n; ++k) traced[from[k]] = 1;
+  }
+  auto each = [&](auto&& fn) {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, need.size(), 1024),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                        for (size_t v = r.begin(); v < r.end(); ++v) fn(v);
+                      });
+  };
+  each([&](size_t v) {
+    if (traced[v] && ao[v] < 0) ao[v] = vertex_ao(scene, s, v, o, seed);
+  });
+  each([&](size_t v) {
+    if (!need[v] || ao[v] >= 0) return;
+    size_t from[4];
+    const int n = lattice_of(s, v, from);
+    float lo = 1, hi = 0, sum = 0;
+    for (int k = 0; k < n; ++k) {
+      lo = std::min(lo, ao[from[k]]);
+      hi = std::max(hi, ao[from[k]]);
+      sum += ao[from[k]];
+    }
+    const bool traced_too = o.ao_refine <= 0 || hi - lo > float(o.ao_refine);
+    ao[v] = traced_too ? vertex_ao(scene, s, v, o, seed) : sum / float(n);
+  });
+}
+
 // Rotates the reflected direction r away from n by `lower` radians in the plane of n and r
 // (the paper's "lowered" reflection, §4.1), clamped at 89 degrees from the normal.
 Vec3 lowered_reflection(Vec3 d, Vec3 n, double lower) {
@@ -204,11 +261,7 @@ void ambient_pass(const TerrainScene& scene, const Surface& s, const RenderOptio
   std::vector<float> own;
   if (cache && cache->ao.size() != s.position.size()) cache->ao.assign(s.position.size(), -1.0f);
   std::vector<float>& ao = cache ? cache->ao : (own = std::vector<float>(s.position.size(), -1.0f));
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, need.size(), 1024),
-                    [&](const tbb::blocked_range<size_t>& r) {
-                      for (size_t v = r.begin(); v < r.end(); ++v)
-                        if (need[v] && ao[v] < 0) ao[v] = vertex_ao(scene, s, v, o, seed);
-                    });
+  compute_ao(scene, s, o, seed, need, ao);
   tbb::parallel_for(0, g.height, [&](int y) {
     for (int x = 0; x < g.width; ++x) {
       const size_t i = g.flags.index(x, y);
@@ -265,13 +318,9 @@ void water_pass(const TerrainScene& scene, const Surface& s, const Camera& cam, 
 void fill_ambient(const TerrainScene& scene, const Surface& s, const RenderOptions& o,
                   uint64_t seed, AmbientCache& cache) {
   if (cache.ao.size() != s.position.size()) cache.ao.assign(s.position.size(), -1.0f);
-  std::vector<float>& ao = cache.ao;
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, ao.size(), 1024),
-                    [&](const tbb::blocked_range<size_t>& r) {
-                      for (size_t v = r.begin(); v < r.end(); ++v)
-                        if (ao[v] < 0 && s.state[v] != CellState::outside)
-                          ao[v] = vertex_ao(scene, s, v, o, seed);
-                    });
+  std::vector<uint8_t> need(cache.ao.size());
+  for (size_t v = 0; v < need.size(); ++v) need[v] = s.state[v] != CellState::outside;
+  compute_ao(scene, s, o, seed, need, cache.ao);
   scene.check_device("ambient occlusion");
 }
 
@@ -348,6 +397,9 @@ void declare_keys(Keys& keys, RenderOptions& o) {
                "ambient-occlusion rays per DEM vertex in shade");
   keys.real("render.ao_distance_m", o.ao_distance_m, 1, 1e7, "m", "4.1",
             "ambient-occlusion rays stop at this distance");
+  keys.real("render.ao_refine", o.ao_refine, 0, 1, "", "4.1",
+            "AO is traced on every other vertex and interpolated between where the traced "
+            "values around agree within this; 0: every vertex traced");
   keys.real("render.ambient", o.ambient, 0, 1, "", "4.1", "shade luminance = ambient x AO");
   keys.real("render.reflection_lowering_deg", o.reflection_lowering_deg, 0, 45, "deg", "4.1",
             "water: reflection rays lowered by this angle (paper: 10-15)");

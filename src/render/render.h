@@ -17,6 +17,7 @@ class TerrainScene;
 struct RenderOptions {
   int ao_samples = 16;                  // cosine-weighted rays per DEM vertex in shade
   double ao_distance_m = 2000;          // AO rays stop here
+  double ao_refine = 0.2;               // interpolated between lattice vertices within this
   double ambient = 0.35;                // shade luminance = ambient * AO (notes A7)
   double reflection_lowering_deg = 12;  // water: angle to the normal increased by this
   double sky_luminance = 0.85;          // what a reflection ray that escapes sees

@@ -146,6 +146,49 @@ TEST(GBuffer, AmbientOcclusionOpenPlaneVersusValley) {
   EXPECT_LT(vsum / vn, 0.8);
 }
 
+// AO on every other vertex, interpolated between (issue 44): about as close to the converged
+// AO (256 rays at every vertex) as 16 rays traced at every vertex are, on a terrain of ridges
+// and gullies a few cells wide; and the same values whether filled ahead or lazily.
+TEST(GBuffer, LatticeAmbientOcclusionIsAsCloseAsTracingEveryVertex) {
+  RenderOptions truth, every, lattice;
+  truth.ambient = every.ambient = lattice.ambient = 1.0;
+  truth.ao_refine = every.ao_refine = 0;
+  truth.ao_samples = 256;
+  const Light below{0, -30};  // everything in shade: luminance is AO
+  Terrain t = synthetic_terrain(121, 121, 25, [](double x, double y) {
+    return 500 + 120 * std::sin(x / 60) * std::cos(y / 90) + 40 * std::sin((x + 2 * y) / 50);
+  });
+  Rig r = rig(t, 30, 45, 240, 180);
+  const GBuffer c = render(*r.scene, r.surface, r.camera, below, truth, 3);
+  const GBuffer a = render(*r.scene, r.surface, r.camera, below, every, 3);
+  const GBuffer b = render(*r.scene, r.surface, r.camera, below, lattice, 3);
+  double err_every = 0, err_lattice = 0, spread = 0, mean = 0;
+  int n = 0;
+  for (size_t i = 0; i < c.flags.size(); ++i)
+    if (c.is_terrain(i)) {
+      err_every += std::abs(a.luminance[i] - c.luminance[i]);
+      err_lattice += std::abs(b.luminance[i] - c.luminance[i]);
+      mean += c.luminance[i];
+      ++n;
+    }
+  ASSERT_GT(n, 1000);
+  mean /= n;
+  for (size_t i = 0; i < c.flags.size(); ++i)
+    if (c.is_terrain(i)) spread += std::abs(c.luminance[i] - mean);
+  EXPECT_GT(spread / n, 0.05) << "the terrain's AO varies";
+  // Within a fifth of the error of 16 rays at every vertex (1.15x here; with no vertex traced
+  // between the lattice, ao_refine 1, it is 1.4x).
+  EXPECT_LT(err_lattice, 1.2 * err_every) << "the lattice is about as close to the converged AO";
+  AmbientCache filled;
+  fill_ambient(*r.scene, r.surface, lattice, 3, filled);
+  AmbientCache lazy;
+  (void)render(*r.scene, r.surface, r.camera, {0, 0, 240, 180}, below, lattice, 3, &lazy);
+  for (size_t v = 0; v < lazy.ao.size(); ++v) {
+    if (lazy.ao[v] < 0) continue;
+    ASSERT_EQ(lazy.ao[v], filled.ao[v]) << "vertex " << v;
+  }
+}
+
 TEST(GBuffer, SameSceneOneAndTwoThreadsIdentical) {
   Terrain t = synthetic_terrain(90, 90, 30, [](double x, double y) {
     return 800 + 300 * std::sin(x / 300) * std::cos(y / 400) + 0.2 * x;
