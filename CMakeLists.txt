@@ -114,8 +114,13 @@ add_library(panomap_lib INTERFACE)
 target_link_libraries(panomap_lib INTERFACE panomap_app)
 target_include_directories(panomap_lib INTERFACE src)
 
-add_executable(panomap src/app/main.cpp)
-target_link_libraries(panomap PRIVATE panomap_lib panomap_warnings)
+# The program is panomap-core; `panomap` (src/launcher) starts it with malloc's huge pages.
+add_executable(panomap-core src/app/main.cpp)
+target_link_libraries(panomap-core PRIVATE panomap_lib panomap_warnings)
+add_executable(panomap src/launcher/main.cpp)
+target_link_libraries(panomap PRIVATE panomap_warnings)
+target_link_options(panomap PRIVATE -Wl,--as-needed)
+add_dependencies(panomap panomap-core)
 
 if(PANOMAP_TESTS)
   enable_testing()
@@ -177,7 +182,7 @@ target_include_directories(panomap_figures PRIVATE src)
 
 # Install layout (the Debian package): bin/panomap, share/panomap/{styles,brushes,data},
 # share/doc/panomap.
-install(TARGETS panomap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS panomap panomap-core RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY styles brushes web DESTINATION ${CMAKE_INSTALL_DATADIR}/panomap)
 # The QGIS plugin (issue 42), in QGIS's system plugin folder.
 install(DIRECTORY qgis/panomap DESTINATION ${CMAKE_INSTALL_DATADIR}/qgis/python/plugins

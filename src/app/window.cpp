@@ -128,6 +128,7 @@ WindowBuffers window_buffers(const ViewScene& v, PixelWindow w, const OutputConf
   b.keep_channels = keep_channels;
   b.field = fall_field(keep_channels ? Image<Vec2>(b.g.gradient) : b.g.take_gradient(), b.g,
                        b.classes, or_auto(c.field_smoothing_px, auto_radius));
+  progress.stage("field");  // the fall lines' direction field (§4.3), its own line since issue 44
   return b;
 }
 
