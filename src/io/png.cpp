@@ -4,6 +4,7 @@
 #include <png.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <csetjmp>
 #include <memory>

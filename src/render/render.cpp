@@ -79,6 +79,7 @@ float vertex_ao(const TerrainScene& scene, const Surface& s, size_t v, const Ren
 // between, where the lattice values around a vertex agree within RenderOptions::ao_refine (4
 // of 16 rays); where they do not, at a crease or a cliff's foot, the vertex is traced itself
 // (issue 44). A third of the rays, and the shade's tones less salt-and-pepper (notes A7).
+
 // The lattice vertices that vertex v's AO is the mean of: 2 or 4; 0 where v is on the
 // lattice, or where one of them is off the grid or outside the data (v is traced itself).
 int lattice_of(const Surface& s, size_t v, size_t out[4]) {
@@ -104,7 +105,8 @@ void compute_ao(const TerrainScene& scene, const Surface& s, const RenderOptions
   for (size_t v = 0; v < need.size(); ++v) {
     if (!need[v] || ao[v] >= 0) continue;
     size_t from[4];
-    const int n = lattice_of(s, v, from);
+    // With no interpolation every needed vertex is traced, and no lattice vertex for it.
+    const int n = o.ao_refine > 0 ? lattice_of(s, v, from) : 0;
     if (n == 0) traced[v] = 1;
     for (int k = 0; k < n; ++k) traced[from[k]] = 1;
   }
