@@ -83,20 +83,28 @@ function(panomap_layer name)
 endfunction()
 
 panomap_layer(core)
-target_link_libraries(panomap_core PUBLIC TBB::tbb spdlog::spdlog fmt::fmt)
+target_link_libraries(panomap_core PUBLIC TBB::tbb spdlog::spdlog fmt::fmt ${CMAKE_DL_LIBS})
+target_compile_definitions(panomap_core PRIVATE PANOMAP_INSTALL_BINDIR="${CMAKE_INSTALL_BINDIR}"
+                           PANOMAP_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
+# Every OpenImageIO call is in this module, opened when a TIFF, EXR, JPEG or sky image needs
+# it (core/oiio.h): linked into the program, its 260 libraries cost every run 0.24 s to bind.
+add_library(panomap-oiio MODULE src/oiio/module.cpp)
+set_target_properties(panomap-oiio PROPERTIES PREFIX "")
+target_include_directories(panomap-oiio PRIVATE src)
+target_link_libraries(panomap-oiio PRIVATE PkgConfig::OIIO panomap_warnings panomap_sanitize)
+add_dependencies(panomap_core panomap-oiio)
 panomap_layer(terrain core)
 target_link_libraries(panomap_terrain PUBLIC GDAL::GDAL tomlplusplus::tomlplusplus)
 panomap_layer(render core terrain)
 target_link_libraries(panomap_render PUBLIC embree)
 panomap_layer(view core terrain render)
 panomap_layer(compose core render)
-target_link_libraries(panomap_compose PUBLIC PkgConfig::OIIO)
 panomap_layer(shade core terrain render view compose)
 panomap_layer(labels core terrain render view)
 target_link_libraries(panomap_labels PUBLIC PkgConfig::PANGOCAIRO)
 panomap_layer(strokes core terrain render view shade)
 panomap_layer(io core terrain render view shade compose labels strokes)
-target_link_libraries(panomap_io PUBLIC PkgConfig::OIIO PkgConfig::PANGOCAIRO PkgConfig::PNGENC
+target_link_libraries(panomap_io PUBLIC PkgConfig::PANGOCAIRO PkgConfig::PNGENC
                       nlohmann_json::nlohmann_json)
 panomap_layer(app core terrain render view shade compose labels strokes io)
 add_dependencies(panomap_app panomap_git_commit)
@@ -127,7 +135,9 @@ if(PANOMAP_TESTS)
   file(GLOB PANOMAP_TEST_SOURCES CONFIGURE_DEPENDS
        src/*/*_test.cpp tests/*_test.cpp tests/*/*_test.cpp)
   add_executable(panomap_tests ${PANOMAP_TEST_SOURCES})
-  target_link_libraries(panomap_tests PRIVATE panomap_lib panomap_warnings GTest::gtest_main)
+  # The tests read images back through OpenImageIO themselves.
+  target_link_libraries(panomap_tests PRIVATE panomap_lib panomap_warnings GTest::gtest_main
+                        PkgConfig::OIIO)
   target_include_directories(panomap_tests PRIVATE tests)
   target_compile_definitions(panomap_tests PRIVATE PANOMAP_BINARY="$<TARGET_FILE:panomap>"
                              PANOMAP_FIGURES_BINARY="$<TARGET_FILE:panomap_figures>")
@@ -180,9 +190,10 @@ add_executable(panomap_figures tools/figures.cpp)
 target_link_libraries(panomap_figures PRIVATE PkgConfig::OIIO panomap_warnings)
 target_include_directories(panomap_figures PRIVATE src)
 
-# Install layout (the Debian package): bin/panomap, share/panomap/{styles,brushes,data},
-# share/doc/panomap.
+# Install layout (the Debian package): bin/panomap, lib/<arch>/panomap/panomap-oiio.so,
+# share/panomap/{styles,brushes,data}, share/doc/panomap.
 install(TARGETS panomap panomap-core RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS panomap-oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/panomap)
 install(DIRECTORY styles brushes web DESTINATION ${CMAKE_INSTALL_DATADIR}/panomap)
 # The QGIS plugin (issue 42), in QGIS's system plugin folder.
 install(DIRECTORY qgis/panomap DESTINATION ${CMAKE_INSTALL_DATADIR}/qgis/python/plugins

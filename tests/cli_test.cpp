@@ -32,26 +32,6 @@ TEST(Cli, HelpAndVersionExitZero) {
   EXPECT_EQ(run("info --help").code, 0);
 }
 
-// `panomap` starts panomap-core beside it with malloc's huge pages (issue 44), the arguments
-// as given; a user's own tunables stand, and one line says when the program is missing.
-TEST(Cli, TheLauncherStartsTheProgramWithHugePages) {
-  const std::string dir = fresh_dir("launcher");
-  fs::copy_file(PANOMAP_BINARY, dir + "/panomap");
-  std::ofstream(dir + "/panomap-core") << "#!/bin/sh\necho \"$GLIBC_TUNABLES|$*\"\n";
-  fs::permissions(dir + "/panomap-core", fs::perms::owner_all);
-  const std::string launcher = "env -u GLIBC_TUNABLES " + dir + "/panomap";
-  EXPECT_EQ(run_binary(launcher, "render 'a b'").out, "glibc.malloc.hugetlb=1|render a b\n");
-  EXPECT_EQ(run_binary("env GLIBC_TUNABLES=glibc.rtld.x=1 " + dir + "/panomap", "info").out,
-            "glibc.rtld.x=1:glibc.malloc.hugetlb=1|info\n");
-  EXPECT_EQ(run_binary("env GLIBC_TUNABLES=glibc.malloc.hugetlb=0 " + dir + "/panomap", "x").out,
-            "glibc.malloc.hugetlb=0|x\n");
-  fs::remove(dir + "/panomap-core");
-  const CliRun gone = run_binary(launcher, "--version");
-  EXPECT_EQ(gone.code, 1);
-  ASSERT_EQ(gone.err.size(), 1u);
-  EXPECT_NE(gone.err[0].find("panomap-core"), std::string::npos) << gone.err[0];
-}
-
 // --version and --help read no data files, and a missing data folder is one line and exit 1,
 // never an exception out of main (issue 43).
 TEST(Cli, VersionAndHelpNeedNoDataFolder) {

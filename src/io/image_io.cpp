@@ -1,6 +1,5 @@
 #include "io/image_io.h"
 
-#include <OpenImageIO/imageio.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,6 +9,7 @@
 
 #include "core/check.h"
 #include "core/fs.h"
+#include "core/oiio.h"
 #include "terrain/gdal_util.h"
 
 namespace panomap {
@@ -46,31 +46,12 @@ void atomic_write(const std::string& path, Fn&& write) {
   }
 }
 
-void write_oiio(const std::string& path, int w, int h, int nch, OIIO::TypeDesc type,
-                const void* data, OIIO::TypeDesc file_type, double dpi = 0) {
+// Through OpenImageIO's module (core/oiio.h), opened only for the files that need it.
+void write_oiio(const std::string& path, int w, int h, int nch, oiio::Pixel type, const void* data,
+                double dpi = 0) {
   atomic_write(path, [&](const std::string& tmp) {
-    auto out = OIIO::ImageOutput::create(path);  // format from the real name's extension
-    if (!out) throw InputError(path + ": unsupported output format; use .png or .tif");
-    OIIO::ImageSpec spec(w, h, nch, file_type);
-    if (nch == 4) {
-      spec.alpha_channel = 3;
-      spec.attribute("oiio:UnassociatedAlpha", 1);  // our layers are straight alpha
-    }
-    const std::string ext = lower_ext(path);
-    if (ext == ".png") {
-      spec.attribute("png:compressionLevel", 2);  // level 6 costs 1 s more at poster size
-      // The Up filter alone, not libpng's per-row search over all five: at poster size it
-      // writes in 0.68 s instead of 0.93 s, and the file is smaller (19.8 vs 20.0 MB).
-      spec.attribute("png:filter", 0x20);
-    }
-    if (ext == ".tif" || ext == ".tiff") spec.attribute("compression", "lzw");
-    if (dpi > 0) {  // PNG pHYs (OIIO converts to pixels per metre), TIFF X/YResolution
-      spec.attribute("XResolution", float(dpi));
-      spec.attribute("YResolution", float(dpi));
-      spec.attribute("ResolutionUnit", "inch");
-    }
-    if (!out->open(tmp, spec) || !out->write_image(type, data) || !out->close())
-      throw InputError(path + ": could not write the image (" + out->geterror() + ")");
+    const std::string err = oiio::api().write(path, tmp, w, h, nch, type, data, dpi);
+    if (!err.empty()) throw InputError(path + ": could not write the image (" + err + ")");
   });
 }
 
@@ -125,8 +106,7 @@ void write_rgba(const std::string& path, const Image<Rgba8>& img, bool with_alph
       const uint8_t v[4] = {p.r, p.g, p.b, p.a};
       for (int c = 0; c < nch; ++c) px[i * size_t(nch) + size_t(c)] = uint16_t(v[c] * 257);
     }
-    write_oiio(path, img.width(), img.height(), nch, OIIO::TypeDesc::UINT16, px.data(),
-               OIIO::TypeDesc::UINT16, dpi);
+    write_oiio(path, img.width(), img.height(), nch, oiio::Pixel::u16, px.data(), dpi);
     return;
   }
   const std::string png = encode_png(img, {with_alpha, png_level, dpi});
@@ -140,17 +120,14 @@ void write_rgba(const std::string& path, const Image<Rgba8>& img, bool with_alph
 
 void write_rgb16(const std::string& path, const Image<Rgb16>& img, double dpi) {
   if (!is_tiff(path)) throw InputError(path + ": 16-bit paintings are written as .tif");
-  write_oiio(path, img.width(), img.height(), 3, OIIO::TypeDesc::UINT16, img.data(),
-             OIIO::TypeDesc::UINT16, dpi);
+  write_oiio(path, img.width(), img.height(), 3, oiio::Pixel::u16, img.data(), dpi);
 }
 
 void write_gray8(const std::string& path, const Image<uint8_t>& img) {
-  write_oiio(path, img.width(), img.height(), 1, OIIO::TypeDesc::UINT8, img.data(),
-             OIIO::TypeDesc::UINT8);
+  write_oiio(path, img.width(), img.height(), 1, oiio::Pixel::u8, img.data());
 }
 void write_float(const std::string& path, const Image<float>& img) {
-  write_oiio(path, img.width(), img.height(), 1, OIIO::TypeDesc::FLOAT, img.data(),
-             OIIO::TypeDesc::FLOAT);
+  write_oiio(path, img.width(), img.height(), 1, oiio::Pixel::f32, img.data());
 }
 // Through GDAL, which tags the second sample as an extra sample (OIIO leaves the TIFF's
 // photometric channels and ExtraSamples disagreeing, and every GDAL reader warns).
@@ -178,8 +155,7 @@ void write_float2(const std::string& path, const Image<Vec2>& img) {
   });
 }
 void write_uint32(const std::string& path, const Image<uint32_t>& img) {
-  write_oiio(path, img.width(), img.height(), 1, OIIO::TypeDesc::UINT32, img.data(),
-             OIIO::TypeDesc::UINT32);
+  write_oiio(path, img.width(), img.height(), 1, oiio::Pixel::u32, img.data());
 }
 
 void write_text(const std::string& path, const std::string& text) {
@@ -192,42 +168,27 @@ void write_text(const std::string& path, const std::string& text) {
 }
 
 void write_channels(const std::string& path, int w, int h, const std::vector<NamedChannel>& ch) {
+  std::vector<std::string> names;
+  for (const auto& c : ch) names.push_back(c.name);
+  const size_t n = ch.size();
   atomic_write(path, [&](const std::string& tmp) {
-    auto out = OIIO::ImageOutput::create(path);
-    if (!out)
-      throw InputError(path + ": this build of OpenImageIO cannot write " + lower_ext(path));
-    OIIO::ImageSpec spec(w, h, int(ch.size()), OIIO::TypeDesc::FLOAT);
-    spec.channelnames.clear();
-    for (const auto& c : ch) spec.channelnames.push_back(c.name);
-    spec.attribute("compression", "zip");
-    if (!out->open(tmp, spec))
-      throw InputError(path + ": could not write the image (" + out->geterror() + ")");
-    std::vector<float> row(size_t(w) * ch.size());
-    for (int y = 0; y < h; ++y) {
+    const std::string err = oiio::api().write_rows(path, tmp, w, h, names, [&](int y, float* row) {
       for (int x = 0; x < w; ++x) {
         const size_t i = size_t(y) * size_t(w) + size_t(x);
-        for (size_t c = 0; c < ch.size(); ++c) row[size_t(x) * ch.size() + c] = ch[c].value(i);
+        for (size_t c = 0; c < n; ++c) row[size_t(x) * n + c] = ch[c].value(i);
       }
-      if (!out->write_scanline(y, 0, OIIO::TypeDesc::FLOAT, row.data()))
-        throw InputError(path + ": could not write the image (" + out->geterror() + ")");
-    }
-    if (!out->close())
-      throw InputError(path + ": could not write the image (" + out->geterror() + ")");
+    });
+    if (!err.empty()) throw InputError(path + ": could not write the image (" + err + ")");
   });
 }
 
 Image<Rgba8> read_rgba(const std::string& path) {
   if (!is_file(path)) throw InputError(path + ": image not found");
-  OIIO::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);  // keep straight alpha as stored
-  auto in = OIIO::ImageInput::open(path, &config);
-  if (!in) throw InputError(path + ": could not read the image (" + OIIO::geterror() + ")");
-  const OIIO::ImageSpec& spec = in->spec();
-  const int nc = spec.nchannels;
-  std::vector<uint8_t> px(size_t(spec.width) * size_t(spec.height) * size_t(nc));
-  if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::UINT8, px.data()))
-    throw InputError(path + ": could not read the image (" + in->geterror() + ")");
-  Image<Rgba8> img(spec.width, spec.height);
+  int w = 0, h = 0, nc = 0;
+  std::vector<uint8_t> px;
+  if (const std::string err = oiio::api().read8(path, &w, &h, &nc, &px); !err.empty())
+    throw InputError(path + ": could not read the image (" + err + ")");
+  Image<Rgba8> img(w, h);
   for (size_t i = 0; i < img.size(); ++i) {
     const uint8_t* p = &px[i * size_t(nc)];
     if (nc >= 3)

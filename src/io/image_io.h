@@ -1,5 +1,6 @@
-// Image files through OpenImageIO. Every file is written to a temporary name in the target
-// folder and renamed, so a failed run never leaves a half-written file.
+// Image files: PNG through io/png.h, TIFF and EXR through OpenImageIO (core/oiio.h). Every
+// file is written to a temporary name in the target folder and renamed, so a failed run never
+// leaves a half-written file.
 #pragma once
 #include <functional>
 #include <string>

@@ -1,14 +1,13 @@
 // The painting as PDF through Cairo (issue "Vector output"): the SVG's content in its order,
 // the continuous-tone layers as full-resolution images, strokes as filled outlines, names as
 // real text (Pango draws them, so the PDF carries the fonts and the text can be searched).
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
 #include <cairo-pdf.h>
 #include <tbb/parallel_for.h>
 
 #include <memory>
 
 #include "core/check.h"
+#include "core/oiio.h"
 #include "io/image_io.h"
 #include "io/vector.h"
 
@@ -80,16 +79,9 @@ void attach_jpeg(cairo_surface_t* s, int quality) {
     }
   });
   auto jpeg = std::make_unique<std::vector<unsigned char>>();
-  OIIO::Filesystem::IOVecOutput proxy(*jpeg);
-  auto out = OIIO::ImageOutput::create("jpg");
-  OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::UINT8);
-  spec.attribute("Compression", "jpeg:" + std::to_string(quality));
-  // Full-resolution colour: 4:2:0 blurred the trees' colour into the ground's.
-  spec.attribute("jpeg:subsampling", "4:4:4");
-  if (!out) throw InternalError("OpenImageIO has no JPEG writer");
-  if (!out->set_ioproxy(&proxy) || !out->open("layer.jpg", spec) ||
-      !out->write_image(OIIO::TypeDesc::UINT8, rgb.data()) || !out->close())
-    throw InternalError("OpenImageIO could not encode a layer as JPEG: " + out->geterror());
+  if (const std::string err = oiio::api().encode_jpeg(w, h, rgb.data(), quality, jpeg.get());
+      !err.empty())
+    throw InternalError("OpenImageIO could not encode a layer as JPEG: " + err);
   std::vector<unsigned char>* bytes = jpeg.release();
   cairo_surface_set_mime_data(
       s, CAIRO_MIME_TYPE_JPEG, bytes->data(), bytes->size(),

@@ -1,13 +1,13 @@
 #include "shade/base_color.h"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
 #include <vector>
+
+#include "core/oiio.h"
 
 namespace panomap {
 
@@ -184,31 +184,13 @@ Image<Rgba8> sky(const Camera& cam, PixelWindow w, const SkyOptions& o, double h
                  const Image<uint8_t>& beyond) {
   Image<Rgba8> out(w.width, w.height);
   if (!o.image.empty()) {
-    OIIO::ImageBuf src(o.image);
-    if (!src.read(0, 0, true, OIIO::TypeDesc::FLOAT))
-      throw InputError(o.image + ": could not read the sky image (" + src.geterror() + ")");
-    const auto& spec = src.spec();
-    // Cover the picture, keeping the image's aspect (crop the excess, centred); only the
-    // window's part of the resized image is computed.
-    double sc = std::max(double(cam.width) / spec.width, double(cam.height) / spec.height);
-    int rw = std::max(cam.width, int(std::ceil(spec.width * sc)));
-    int rh = std::max(cam.height, int(std::ceil(spec.height * sc)));
-    const int ox = (rw - cam.width) / 2 + w.x0, oy = (rh - cam.height) / 2 + w.y0;
-    OIIO::ImageSpec part(w.width, w.height, spec.nchannels, OIIO::TypeDesc::FLOAT);
-    part.x = ox;
-    part.y = oy;
-    part.full_x = part.full_y = 0;
-    part.full_width = rw;
-    part.full_height = rh;
-    OIIO::ImageBuf resized(part);
-    OIIO::ImageBufAlgo::resize(resized, src);
-    std::vector<float> px(size_t(std::max(3, spec.nchannels)));
-    for (int y = 0; y < w.height; ++y)
-      for (int x = 0; x < w.width; ++x) {
-        resized.getpixel(x + ox, y + oy, px.data(), spec.nchannels);
-        Rgb c = spec.nchannels >= 3 ? Rgb{px[0], px[1], px[2]} : Rgb{px[0], px[0], px[0]};
-        out(x, y) = to_rgba8(c, 1.0f);
-      }
+    std::vector<float> rgb;
+    if (const std::string err =
+            oiio::api().cover(o.image, cam.width, cam.height, w.x0, w.y0, w.width, w.height, &rgb);
+        !err.empty())
+      throw InputError(o.image + ": could not read the sky image (" + err + ")");
+    for (size_t i = 0; i < out.size(); ++i)
+      out[i] = to_rgba8(Rgb{rgb[3 * i], rgb[3 * i + 1], rgb[3 * i + 2]}, 1.0f);
     return out;
   }
   const SkyGradient grad = sky_gradient(o, horizon);

@@ -1,6 +1,6 @@
 #include "strokes/brush.h"
 
-#include <OpenImageIO/imagebuf.h>
+#include <gdal_priv.h>
 
 #include <algorithm>
 #include <cmath>
@@ -8,6 +8,7 @@
 
 #include "core/check.h"
 #include "core/fs.h"
+#include "terrain/gdal_util.h"
 
 namespace panomap {
 
@@ -44,34 +45,62 @@ float core_tone_of(const Brush& b) {
   return n && peak > 0 ? float(sum / n) : 1;
 }
 
+// Through GDAL, which every run has loaded for the DEM: OpenImageIO's libraries would cost
+// 0.24 s to load (core/oiio.h). Values as stored, 8- and 16-bit scaled to 0-1, straight alpha
+// (a PNG's is), a palette expanded.
 Brush load_brush(const std::string& path) {
   if (!is_file(path)) throw InputError(path + ": brush image not found");
-  OIIO::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);  // tone must not be premultiplied by alpha
-  OIIO::ImageBuf buf(path, 0, 0, nullptr, &config);
-  if (!buf.read(0, 0, true, OIIO::TypeDesc::FLOAT))
-    throw InputError(path + ": could not read the brush image (" + buf.geterror() + ")");
-  const auto& spec = buf.spec();
-  if (spec.width < 1 || spec.height < 1 || spec.width > 4096 || spec.height > 4096)
+  gdal_init();
+  DatasetPtr ds(GDALDataset::FromHandle(
+      GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
+  if (!ds) throw InputError(path + ": could not read the brush image (" + last_gdal_error() + ")");
+  const int width = ds->GetRasterXSize(), height = ds->GetRasterYSize();
+  if (width < 1 || height < 1 || width > 4096 || height > 4096)
     throw InputError(path + ": brush image must be between 1x1 and 4096x4096 pixels");
+  const size_t n = size_t(width) * size_t(height);
+  std::vector<std::vector<float>> bands;
+  int ai = -1;
+  for (int b = 1; b <= ds->GetRasterCount(); ++b) {
+    GDALRasterBand* band = ds->GetRasterBand(b);
+    std::vector<float> v(n);
+    if (band->RasterIO(GF_Read, 0, 0, width, height, v.data(), width, height, GDT_Float32, 0, 0) !=
+        CE_None)
+      throw InputError(path + ": could not read the brush image (" + last_gdal_error() + ")");
+    const GDALDataType t = band->GetRasterDataType();
+    if (const GDALColorTable* ct = band->GetColorTable(); ct && ds->GetRasterCount() == 1) {
+      bands.assign(4, std::vector<float>(n));
+      for (size_t i = 0; i < n; ++i) {
+        const GDALColorEntry* e = ct->GetColorEntry(int(v[i]));
+        const short c[4] = {e ? e->c1 : short(0), e ? e->c2 : short(0), e ? e->c3 : short(0),
+                            e ? e->c4 : short(0)};
+        for (int k = 0; k < 4; ++k) bands[size_t(k)][i] = float(c[k]) * (1 / 255.0f);
+      }
+      ai = 3;
+      break;
+    }
+    const float scale = t == GDT_Byte ? 1 / 255.0f : t == GDT_UInt16 ? 1 / 65535.0f : 1.0f;
+    if (scale != 1.0f)
+      for (float& x : v) x *= scale;
+    if (band->GetColorInterpretation() == GCI_AlphaBand) ai = b - 1;
+    bands.push_back(std::move(v));
+  }
+  const int nc = int(bands.size());
+  if (ai < 0 && (nc == 2 || nc == 4)) ai = nc - 1;
   Brush b;
   b.path = path;
-  b.alpha = Image<float>(spec.width, spec.height);
-  b.tone = Image<float>(spec.width, spec.height, 1.0f);
-  const int nc = spec.nchannels;
-  const int ai = spec.alpha_channel >= 0 ? spec.alpha_channel : (nc == 2 || nc == 4 ? nc - 1 : -1);
-  std::vector<float> px(static_cast<size_t>(nc), 0.0f);
-  for (int y = 0; y < spec.height; ++y)
-    for (int x = 0; x < spec.width; ++x) {
-      buf.getpixel(x, y, px.data(), nc);
-      float lum = nc >= 3 ? 0.2126f * px[0] + 0.7152f * px[1] + 0.0722f * px[2] : px[0];
-      if (ai >= 0) {
-        b.alpha(x, y) = std::clamp(px[size_t(ai)], 0.0f, 1.0f);
-        b.tone(x, y) = std::clamp(lum, 0.0f, 1.5f);
-      } else {
-        b.alpha(x, y) = std::clamp(lum, 0.0f, 1.0f);
-      }
+  b.alpha = Image<float>(width, height);
+  b.tone = Image<float>(width, height, 1.0f);
+  for (size_t i = 0; i < n; ++i) {
+    const float lum = nc >= 3
+                          ? 0.2126f * bands[0][i] + 0.7152f * bands[1][i] + 0.0722f * bands[2][i]
+                          : bands[0][i];
+    if (ai >= 0) {
+      b.alpha[i] = std::clamp(bands[size_t(ai)][i], 0.0f, 1.0f);
+      b.tone[i] = std::clamp(lum, 0.0f, 1.5f);
+    } else {
+      b.alpha[i] = std::clamp(lum, 0.0f, 1.0f);
     }
+  }
   b.core_tone = core_tone_of(b);
   return b;
 }
