@@ -176,7 +176,9 @@ Json paint_frames(const AnimateRequest& a, const Shot& shot, const Prepared& s,
     FrameView f = paint_frame(shot, v.camera, v.light, c, ao, winners);
     write_rgba(frame_file(a.frames_dir, k), f.picture, false);
     Json fj = {{"index", int64_t(k)}, {"time_s", times[k]}};
-    if (prev) {
+    // Flicker is a figure for the report only: measured when --stats asks for one.
+    const bool measure = !a.render.stats_path.empty();
+    if (prev && measure) {
       const Flicker fl = flicker(*prev, f);
       fj["flicker"] = fl.mean;
       fj["flicker_pixels"] = fl.pixels;
@@ -189,7 +191,7 @@ Json paint_frames(const AnimateRequest& a, const Shot& shot, const Prepared& s,
     fj["seconds"] = sec;
     if (!a.render.quiet) spdlog::info("frame {:4d}/{}  {:.2f} s", k + 1, times.size(), sec);
     frames.push_back(std::move(fj));
-    prev = std::move(f);
+    if (measure) prev = std::move(f);
   }
   return frames;
 }

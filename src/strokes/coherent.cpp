@@ -1,6 +1,8 @@
 #include "strokes/coherent.h"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <array>
@@ -95,12 +97,12 @@ std::vector<SeenSeed> seen_seeds(const Surface& S, const Camera& cam, const GBuf
   });
   std::vector<Candidate> all;
   for (auto& r : rows) all.insert(all.end(), r.begin(), r.end());
-  std::sort(all.begin(), all.end(), [](const Candidate& a, const Candidate& b) {
+  // Ids are unique, so the order is total and a parallel sort gives the one answer.
+  tbb::parallel_sort(all.begin(), all.end(), [](const Candidate& a, const Candidate& b) {
     return a.rank != b.rank ? a.rank < b.rank : a.s.id < b.s.id;
   });
-  std::vector<SeenSeed> out;
-  out.reserve(all.size());
-  for (const Candidate& c : all) out.push_back(c.s);
+  std::vector<SeenSeed> out(all.size());
+  tbb::parallel_for(size_t(0), all.size(), [&](size_t k) { out[k] = all[k].s; });
   return out;
 }
 
@@ -160,13 +162,27 @@ void SeedLooks::sort() {
 
 std::vector<SeenSeed> winners_first(const std::vector<SeenSeed>& seeds,
                                     const std::vector<uint64_t>& previous,
-                                    const std::function<bool(Class)>& of_class) {
-  std::vector<SeenSeed> out, rest;
-  for (const SeenSeed& s : seeds) {
-    if (of_class && !of_class(s.cls)) continue;
-    (std::binary_search(previous.begin(), previous.end(), s.id) ? out : rest).push_back(s);
+                                    const std::function<bool(Class)>& of_class, size_t* winners) {
+  // Each seed's lot looked up in parallel (the binary searches are the cost), then the two
+  // groups copied out in order.
+  enum : uint8_t { kLeftOut, kWinner, kRest };
+  std::vector<uint8_t> lot(seeds.size());
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, seeds.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t k = r.begin(); k < r.end(); ++k) {
+          const SeenSeed& s = seeds[k];
+          lot[k] = of_class && !of_class(s.cls)                                 ? kLeftOut
+                   : std::binary_search(previous.begin(), previous.end(), s.id) ? kWinner
+                                                                                : kRest;
+        }
+      });
+  std::vector<SeenSeed> out;
+  out.reserve(size_t(std::count_if(lot.begin(), lot.end(), [](uint8_t l) { return l; })));
+  for (uint8_t want : {kWinner, kRest}) {
+    if (want == kRest && winners) *winners = out.size();
+    for (size_t k = 0; k < seeds.size(); ++k)
+      if (lot[k] == want) out.push_back(seeds[k]);
   }
-  out.insert(out.end(), rest.begin(), rest.end());
   return out;
 }
 
@@ -182,8 +198,8 @@ std::vector<TreeSeed> seeded_trees(const std::vector<SeenSeed>& all, const SeedL
   auto sparse = [&](uint32_t p) {
     return bushes || (g.tree_cover[p] > 0 && g.tree_cover[p] < 100);
   };
-  const std::vector<SeenSeed> seeds = winners_first(all, previous.ids(), grows);
-  auto stood = [&](uint64_t id) { return previous.find(id) != nullptr; };
+  size_t winners = 0;  // the first `winners` seeds are the last frame's trees
+  const std::vector<SeenSeed> seeds = winners_first(all, previous.ids(), grows, &winners);
   // Algorithm 2's test in continuous image coordinates: a seed is refused when it lies in an
   // earlier tree's footprint ellipse. On a pixel raster the outcome of a near conflict would
   // flip as the seeds' pixels change from frame to frame, and every flip cascades down the
@@ -201,18 +217,19 @@ std::vector<TreeSeed> seeded_trees(const std::vector<SeenSeed>& all, const SeedL
   std::vector<Footprint> feet;
   std::vector<TreeSeed> out;
   const int span = int(std::ceil(reach / cell));
-  for (const SeenSeed& s : seeds) {
+  for (size_t k = 0; k < seeds.size(); ++k) {
+    const SeenSeed& s = seeds[k];
     const uint32_t p = s.pixel;
     // The seed's own class (its nearest DEM vertex's), not its pixel's: a pixel's class at a
     // boundary changes as the seed moves across pixels, and the tree would come and go.
     if (!grows(s.cls) || (s.cls == Class::shrub && !sparse(p))) continue;
     const int cx = int(s.pos.x / cell), cy = int(s.pos.y / cell);
-    const bool stands = stood(s.id);
+    const bool stands = k < winners;
     bool free = true;
     for (int y = std::max(0, cy - span); free && y <= std::min(gh - 1, cy + span); ++y)
       for (int x = std::max(0, cx - span); free && x <= std::min(gw - 1, cx + span); ++x)
-        for (uint32_t k : grid[size_t(y) * size_t(gw) + size_t(x)]) {
-          const Footprint& f = feet[k];
+        for (uint32_t e : grid[size_t(y) * size_t(gw) + size_t(x)]) {
+          const Footprint& f = feet[e];
           const float dx = (s.pos.x - f.c.x) / f.r, dy = (s.pos.y - f.c.y) / f.ry;
           const float h = stands && f.stood ? keep : 1.0f;
           if (dx * dx + dy * dy <= h * h) {
@@ -231,7 +248,7 @@ std::vector<TreeSeed> seeded_trees(const std::vector<SeenSeed>& all, const SeedL
     t.facing = g.facing[p];
     t.scale = sc;
     t.cls = s.cls == Class::shrub && !bush ? Class::evergreen : s.cls;
-    const SeedTone* was = previous.find(s.id);
+    const SeedTone* was = stands ? previous.find(s.id) : nullptr;
     const SeedTone look = was && was->tone != kNoTone ? *was : seed_tone(s, g, cuts);
     t.tone = look.tone;
     t.shade = look.shade;

@@ -69,10 +69,12 @@ std::vector<SeenSeed> seen_seeds(const Surface& surface, const Camera& camera, c
 // keeps its tree or stroke until its own conflicts change, and a conflict that flips does not
 // cascade down the order. `previous` holds sorted ids; with the previous frame's own winners
 // the order gives that frame's set again, so a still camera repeats its frame exactly. Only
-// the seeds whose class passes `of_class` (all, when it is empty).
+// the seeds whose class passes `of_class` (all, when it is empty). `winners`, when given, is
+// set to how many of the returned seeds are in `previous` (they come first).
 std::vector<SeenSeed> winners_first(const std::vector<SeenSeed>& seeds,
                                     const std::vector<uint64_t>& previous,
-                                    const std::function<bool(Class)>& of_class = {});
+                                    const std::function<bool(Class)>& of_class = {},
+                                    size_t* winners = nullptr);
 
 // Algorithm 2's occupancy on seeds, in continuous image coordinates: in priority order
 // (winners_first of `previous`, the last frame's trees), a seed whose own class is a forest

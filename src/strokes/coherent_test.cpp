@@ -81,6 +81,32 @@ TEST(SurfaceSeeds, TheSameFrameGivesTheSameSeedsInTheSameOrder) {
 
 // The trees of one frame stand again in the next: the same seeds win (the last frame's
 // winners go first), so a one-degree turn keeps nearly all of them.
+// The last frame's winners first, each group in its given order, the class filter applied;
+// `winners` counts the first group (issue 44 looks the lots up in parallel).
+TEST(SurfaceSeeds, WinnersFirstKeepsEachGroupsOrder) {
+  std::vector<SeenSeed> seeds;
+  for (uint64_t id = 0; id < 20000; ++id) {
+    SeenSeed s;
+    s.id = (id * 7919) % 20000;  // a shuffled order of distinct ids
+    s.cls = id % 5 == 0 ? Class::rock : Class::evergreen;
+    seeds.push_back(s);
+  }
+  std::vector<uint64_t> previous;
+  for (uint64_t id = 0; id < 20000; id += 3) previous.push_back(id);
+  size_t winners = 0;
+  const auto out = winners_first(
+      seeds, previous, [](Class c) { return c != Class::rock; }, &winners);
+  std::vector<uint64_t> want_won, want_rest;
+  for (const SeenSeed& s : seeds) {
+    if (s.cls == Class::rock) continue;
+    (s.id % 3 == 0 ? want_won : want_rest).push_back(s.id);
+  }
+  ASSERT_EQ(out.size(), want_won.size() + want_rest.size());
+  EXPECT_EQ(winners, want_won.size());
+  for (size_t k = 0; k < out.size(); ++k)
+    ASSERT_EQ(out[k].id, k < want_won.size() ? want_won[k] : want_rest[k - want_won.size()]) << k;
+}
+
 TEST(SeededTrees, ATurnKeepsTheTrees) {
   const Hills h = hills();
   const Image<float> depth01(320, 200, 0.5f);
