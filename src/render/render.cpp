@@ -253,13 +253,20 @@ void primary_pass(const TerrainScene& scene, const Surface& s, const Camera& cam
 // independent of the output size and thread count.
 void ambient_pass(const TerrainScene& scene, const Surface& s, const RenderOptions& o,
                   uint64_t seed, const Image<Vec2>& grid_hit, GBuffer& g, AmbientCache* cache) {
+  // Marked over the rows in parallel: every writer stores the same 1, as relaxed atomics.
   std::vector<uint8_t> need(s.position.size(), 0);
-  for (size_t i = 0; i < g.flags.size(); ++i) {
-    if ((g.flags[i] & (kShade | kSky)) != kShade) continue;
-    const Interp c = cell_of(s, grid_hit[i].x, grid_hit[i].y);
-    need[s.index(c.i0, c.j0)] = need[s.index(c.i0 + 1, c.j0)] = 1;
-    need[s.index(c.i0, c.j0 + 1)] = need[s.index(c.i0 + 1, c.j0 + 1)] = 1;
-  }
+  tbb::parallel_for(0, g.height, [&](int y) {
+    auto mark = [&](size_t v) {
+      std::atomic_ref<uint8_t>(need[v]).store(1, std::memory_order_relaxed);
+    };
+    for (int x = 0; x < g.width; ++x) {
+      const size_t i = g.flags.index(x, y);
+      if ((g.flags[i] & (kShade | kSky)) != kShade) continue;
+      const Interp c = cell_of(s, grid_hit[i].x, grid_hit[i].y);
+      mark(s.index(c.i0, c.j0)), mark(s.index(c.i0 + 1, c.j0));
+      mark(s.index(c.i0, c.j0 + 1)), mark(s.index(c.i0 + 1, c.j0 + 1));
+    }
+  });
   std::vector<float> own;
   if (cache && cache->ao.size() != s.position.size()) cache->ao.assign(s.position.size(), -1.0f);
   std::vector<float>& ao = cache ? cache->ao : (own = std::vector<float>(s.position.size(), -1.0f));
