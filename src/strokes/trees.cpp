@@ -25,6 +25,14 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
   };
   // Bushes on shrub where no canopy cover is given (TreeOptions::bush_density).
   const bool bushes = g.tree_cover.empty() && grows_bushes(o);
+  // Room for every seed at once: no seed lands on a used pixel, so there are at most as many as
+  // the walked paths' pixels (or the picture's). Grown by doubling, the copies and the fresh
+  // pages of each larger buffer had been most of the walk's time. Reserved, unused pages are
+  // never touched.
+  size_t bound = 0;
+  for (size_t k = 0; k < lines.count(); ++k)
+    if (is_forest(lines.cls[k]) || lines.cls[k] == Class::shrub) bound += lines.length(k);
+  seeds.reserve(std::min(bound, size_t(W) * size_t(H)));
   for (size_t k = 0; k < lines.count(); ++k) {
     auto path = lines.path(k);
     const bool shrub = lines.cls[k] == Class::shrub && (!g.tree_cover.empty() || bushes);
