@@ -1,7 +1,7 @@
 // `panomap`: starts the program, panomap-core beside it, with glibc's malloc asking for huge
 // pages (issue 44). glibc reads its tunables only when a process starts, so they are set
-// here, in a program that loads no library but the C one; panomap-core itself loads 265
-// (GDAL's and OpenImageIO's), which takes 0.26 s, and restarting it would pay that twice.
+// here, in a program that loads no library but the C one; panomap-core itself loads 150
+// (GDAL's, Pango's, Embree's), and restarting it would pay that twice.
 //
 // With glibc.malloc.hugetlb=1 the memory malloc maps (GDAL's warp buffers, the stages'
 // containers) comes in 2 MB pages: one fault where there were 512, and on a virtual machine a
