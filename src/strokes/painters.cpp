@@ -143,6 +143,23 @@ struct BrushIntegral {
   }
 };
 
+// The items that reach into each band, in item order; reach[k] is item k's first and last
+// band (last < first: none). A pass over the items per group of bands, in parallel, where one
+// serial pass binning them all had been a large part of painting a preview's trees.
+std::vector<std::vector<uint32_t>> band_lists(const std::vector<std::pair<int, int>>& reach,
+                                              int bands) {
+  std::vector<std::vector<uint32_t>> in_band(size_t(std::max(0, bands)));
+  constexpr int kGroup = 8;
+  tbb::parallel_for(0, (bands + kGroup - 1) / kGroup, [&](int grp) {
+    const int b0 = grp * kGroup, b1 = std::min(bands, b0 + kGroup);
+    for (uint32_t k = 0; k < reach.size(); ++k) {
+      const int lo = std::max(b0, reach[k].first), hi = std::min(b1 - 1, reach[k].second);
+      for (int band = lo; band <= hi; ++band) in_band[size_t(band)].push_back(k);
+    }
+  });
+  return in_band;
+}
+
 }  // namespace
 
 Image<Rgba8> paint_strokes(const std::vector<Stroke>& strokes, const std::vector<Brush>& brushes,
@@ -153,19 +170,20 @@ Image<Rgba8> paint_strokes(const std::vector<Stroke>& strokes, const std::vector
   // sees the same strokes composited in the same order as one serial pass.
   constexpr int kBand = 64;
   const int bands = (H + kBand - 1) / kBand;
-  std::vector<std::vector<uint32_t>> in_band(size_t(std::max(0, bands)));
-  for (uint32_t k = 0; k < strokes.size(); ++k) {
+  // Each stroke's bands (its reach, in parallel), then each band's strokes in record order.
+  std::vector<std::pair<int, int>> reach(strokes.size(), {0, -1});
+  tbb::parallel_for(size_t(0), strokes.size(), [&](size_t k) {
     const Stroke& st = strokes[k];
-    if (st.path.empty() || st.brush >= brushes.size()) continue;
+    if (st.path.empty() || st.brush >= brushes.size()) return;
     float lo = 1e30f, hi = -1e30f;
     for (size_t i = 0; i < st.path.size(); ++i) {
       const float r = point_reach(std::max(1e-3f, length(step_of(st.path, i))), st.width / 2);
       lo = std::min(lo, st.path[i].y - r), hi = std::max(hi, st.path[i].y + r);
     }
-    const int b0 = std::clamp(int(std::floor(lo / kBand)), 0, bands - 1);
-    const int b1 = std::clamp(int(std::floor(hi / kBand)), 0, bands - 1);
-    for (int b = b0; b <= b1; ++b) in_band[size_t(b)].push_back(k);
-  }
+    reach[k] = {std::clamp(int(std::floor(lo / kBand)), 0, bands - 1),
+                std::clamp(int(std::floor(hi / kBand)), 0, bands - 1)};
+  });
+  const std::vector<std::vector<uint32_t>> in_band = band_lists(reach, bands);
   tbb::parallel_for(0, bands, [&](int band) {
     const int y0 = band * kBand, h = std::min(H, y0 + kBand) - y0;
     Scratch scratch{Image<float>(W, h, 0.0f), Image<float>(W, h, 0.0f), y0, {}};
@@ -212,31 +230,44 @@ Image<Rgba8> paint_trees(const std::vector<Tree>& trees,
   for (size_t k = 0; k < kClassCount; ++k)
     for (const Brush& b : brushes[k]) integrals[k].emplace_back(b);
   struct Stamp {
-    const BrushIntegral* brush;
+    const BrushIntegral* brush = nullptr;  // none: the tree paints nothing
     Rgb col, lift;
     float x0, y0, bw, bh;
     int ix0, iy0, ix1, iy1;
     bool mirrored;
   };
-  std::vector<Stamp> stamps;
-  stamps.reserve(trees.size());
-  for (const Tree& t : trees) {
+  // The stamps in the trees' order (empty ones kept, so each is found by its tree's index):
+  // set up in parallel, as the bands then take theirs.
+  std::vector<Stamp> stamps(trees.size());
+  tbb::parallel_for(size_t(0), trees.size(), [&](size_t k) {
+    const Tree& t = trees[k];
     const auto& set = brushes[size_t(t.cls)];
-    if (t.brush >= set.size() || set[t.brush].alpha.empty()) continue;
+    if (t.brush >= set.size() || set[t.brush].alpha.empty()) return;
     const float bw = t.width, bh = bw * set[t.brush].aspect();
     const float x0 = t.x - bw / 2, y0 = t.y - bh;  // anchored bottom-centre on the seed
     const int ix0 = std::max(0, int(std::floor(x0))), iy0 = std::max(0, int(std::floor(y0)));
     const int ix1 = std::min(W, int(std::ceil(x0 + bw))), iy1 = std::min(H, int(std::ceil(t.y)));
     if (ix0 < ix1 && iy0 < iy1)
-      stamps.push_back({&integrals[size_t(t.cls)][t.brush], t.color, t.lift, x0, y0, bw, bh, ix0,
-                        iy0, ix1, iy1, t.mirrored});
-  }
+      stamps[k] = {&integrals[size_t(t.cls)][t.brush],
+                   t.color,
+                   t.lift,
+                   x0,
+                   y0,
+                   bw,
+                   bh,
+                   ix0,
+                   iy0,
+                   ix1,
+                   iy1,
+                   t.mirrored};
+  });
   constexpr int kBand = 32;
   const int bands = (H + kBand - 1) / kBand;
-  std::vector<std::vector<uint32_t>> in_band(size_t(std::max(0, bands)));
-  for (uint32_t k = 0; k < stamps.size(); ++k)
-    for (int band = stamps[k].iy0 / kBand; band <= (stamps[k].iy1 - 1) / kBand; ++band)
-      in_band[size_t(band)].push_back(k);
+  std::vector<std::pair<int, int>> reach(stamps.size(), {0, -1});
+  tbb::parallel_for(size_t(0), stamps.size(), [&](size_t k) {
+    if (stamps[k].brush) reach[k] = {stamps[k].iy0 / kBand, (stamps[k].iy1 - 1) / kBand};
+  });
+  const std::vector<std::vector<uint32_t>> in_band = band_lists(reach, bands);
   tbb::parallel_for(0, bands, [&](int band) {
     const int by0 = band * kBand, by1 = std::min(H, by0 + kBand);
     // The tables at the pixel corners of one corner row, for alpha and alpha x tone: each
