@@ -2,10 +2,12 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -365,9 +367,10 @@ double shade_fraction(const Image<uint8_t>& flags) {
 }
 
 std::vector<SurfaceHit> probe_hits(const TerrainScene& scene, const Surface& s, const Camera& cam) {
-  std::vector<SurfaceHit> hits;
+  // Row by row in parallel, then joined in row order: the same list as one serial pass.
+  std::vector<std::vector<SurfaceHit>> rows(size_t(std::max(0, cam.height)));
   const Vec3 eye = to_f(cam.eye);
-  for (int y = 0; y < cam.height; ++y)
+  tbb::parallel_for(0, cam.height, [&](int y) {
     for (int x = 0; x < cam.width; ++x) {
       Vec3 d = to_f(cam.ray(x + 0.5, y + 0.5));
       GridHit h = scene.intersect(eye, d);
@@ -376,8 +379,11 @@ std::vector<SurfaceHit> probe_hits(const TerrainScene& scene, const Surface& s, 
       Vec3 n = normalize(bilerp<Vec3>(s, c, [&](size_t v) { return s.normal[v]; }));
       Vec3 ng = normalize(h.ng);
       if (dot(ng, d) > 0) ng = -ng;
-      hits.push_back({eye + d * h.t, n, ng});
+      rows[size_t(y)].push_back({eye + d * h.t, n, ng});
     }
+  });
+  std::vector<SurfaceHit> hits;
+  for (const auto& r : rows) hits.insert(hits.end(), r.begin(), r.end());
   scene.check_device("probing the terrain");
   return hits;
 }
@@ -390,12 +396,37 @@ double probe_shade(const TerrainScene& scene, const std::vector<SurfaceHit>& hit
                    const Light& light) {
   if (hits.empty()) return 0.0;
   const Vec3 L = to_f(light.direction()), eye = to_f(eye_d);
-  std::atomic<int> shade{0};
-  tbb::parallel_for(size_t(0), hits.size(), [&](size_t k) {
-    const SurfaceHit& q = hits[k];
-    float t = length(q.p - eye);
-    if (dot(q.n, L) <= 0 || scene.occluded(q.p + q.ng * (1e-4f * t + 0.05f), L)) ++shade;
-  });
+  // Shadow rays in packets of 16 neighbouring hits (one direction: coherent), as the G-buffer's;
+  // counted per chunk and summed.
+  const size_t packets = (hits.size() + 15) / 16;
+  const int64_t shade = tbb::parallel_reduce(
+      tbb::blocked_range<size_t>(0, packets, 16), int64_t(0),
+      [&](const tbb::blocked_range<size_t>& r, int64_t n) {
+        RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        for (size_t p = r.begin(); p < r.end(); ++p) {
+          alignas(64) RTCRay16 rays;
+          alignas(64) int valid[16];
+          for (int k = 0; k < 16; ++k) {
+            const size_t i = p * 16 + size_t(k);
+            valid[k] = 0;
+            if (i >= hits.size()) continue;
+            const SurfaceHit& q = hits[i];
+            if (dot(q.n, L) <= 0) {
+              ++n;  // facing away: in shade without a ray
+              continue;
+            }
+            const float t = length(q.p - eye);
+            valid[k] = -1;
+            set_ray(rays, k, q.p + q.ng * (1e-4f * t + 0.05f), L,
+                    std::numeric_limits<float>::infinity());
+          }
+          rtcOccluded16(valid, scene.handle(), &ctx, &rays);
+          for (int k = 0; k < 16; ++k) n += valid[k] && rays.tfar[k] < 0;
+        }
+        return n;
+      },
+      std::plus<int64_t>());
   scene.check_device("probing the light");
   return double(shade) / double(hits.size());
 }
