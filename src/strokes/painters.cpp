@@ -160,6 +160,46 @@ std::vector<std::vector<uint32_t>> band_lists(const std::vector<std::pair<int, i
   return in_band;
 }
 
+// A tree's brush placed in the picture: its box in pixels and texels.
+struct TreeStamp {
+  const BrushIntegral* brush = nullptr;  // none: the tree paints nothing
+  Rgb col, lift;
+  float x0, y0, bw, bh;
+  int ix0, iy0, ix1, iy1;
+  bool mirrored;
+};
+
+// The stamps in the trees' order (empty ones kept, so each is found by its tree's index), set
+// up in parallel.
+std::vector<TreeStamp> tree_stamps(
+    const std::vector<Tree>& trees, const std::array<std::vector<Brush>, kClassCount>& brushes,
+    const std::array<std::vector<BrushIntegral>, kClassCount>& integrals, int W, int H) {
+  std::vector<TreeStamp> stamps(trees.size());
+  tbb::parallel_for(size_t(0), trees.size(), [&](size_t k) {
+    const Tree& t = trees[k];
+    const auto& set = brushes[size_t(t.cls)];
+    if (t.brush >= set.size() || set[t.brush].alpha.empty()) return;
+    const float bw = t.width, bh = bw * set[t.brush].aspect();
+    const float x0 = t.x - bw / 2, y0 = t.y - bh;  // anchored bottom-centre on the seed
+    const int ix0 = std::max(0, int(std::floor(x0))), iy0 = std::max(0, int(std::floor(y0)));
+    const int ix1 = std::min(W, int(std::ceil(x0 + bw))), iy1 = std::min(H, int(std::ceil(t.y)));
+    if (ix0 < ix1 && iy0 < iy1)
+      stamps[k] = TreeStamp{&integrals[size_t(t.cls)][t.brush],
+                            t.color,
+                            t.lift,
+                            x0,
+                            y0,
+                            bw,
+                            bh,
+                            ix0,
+                            iy0,
+                            ix1,
+                            iy1,
+                            t.mirrored};
+  });
+  return stamps;
+}
+
 }  // namespace
 
 Image<Rgba8> paint_strokes(const std::vector<Stroke>& strokes, const std::vector<Brush>& brushes,
@@ -229,38 +269,7 @@ Image<Rgba8> paint_trees(const std::vector<Tree>& trees,
   std::array<std::vector<BrushIntegral>, kClassCount> integrals;
   for (size_t k = 0; k < kClassCount; ++k)
     for (const Brush& b : brushes[k]) integrals[k].emplace_back(b);
-  struct Stamp {
-    const BrushIntegral* brush = nullptr;  // none: the tree paints nothing
-    Rgb col, lift;
-    float x0, y0, bw, bh;
-    int ix0, iy0, ix1, iy1;
-    bool mirrored;
-  };
-  // The stamps in the trees' order (empty ones kept, so each is found by its tree's index):
-  // set up in parallel, as the bands then take theirs.
-  std::vector<Stamp> stamps(trees.size());
-  tbb::parallel_for(size_t(0), trees.size(), [&](size_t k) {
-    const Tree& t = trees[k];
-    const auto& set = brushes[size_t(t.cls)];
-    if (t.brush >= set.size() || set[t.brush].alpha.empty()) return;
-    const float bw = t.width, bh = bw * set[t.brush].aspect();
-    const float x0 = t.x - bw / 2, y0 = t.y - bh;  // anchored bottom-centre on the seed
-    const int ix0 = std::max(0, int(std::floor(x0))), iy0 = std::max(0, int(std::floor(y0)));
-    const int ix1 = std::min(W, int(std::ceil(x0 + bw))), iy1 = std::min(H, int(std::ceil(t.y)));
-    if (ix0 < ix1 && iy0 < iy1)
-      stamps[k] = {&integrals[size_t(t.cls)][t.brush],
-                   t.color,
-                   t.lift,
-                   x0,
-                   y0,
-                   bw,
-                   bh,
-                   ix0,
-                   iy0,
-                   ix1,
-                   iy1,
-                   t.mirrored};
-  });
+  const std::vector<TreeStamp> stamps = tree_stamps(trees, brushes, integrals, W, H);
   constexpr int kBand = 32;
   const int bands = (H + kBand - 1) / kBand;
   std::vector<std::pair<int, int>> reach(stamps.size(), {0, -1});
@@ -275,7 +284,7 @@ Image<Rgba8> paint_trees(const std::vector<Tree>& trees,
     std::vector<double> top_a, top_s, bot_a, bot_s;
     std::vector<BrushIntegral::Axis> columns;
     for (uint32_t k : in_band[size_t(band)]) {
-      const Stamp& st = stamps[k];
+      const TreeStamp& st = stamps[k];
       const BrushIntegral& b = *st.brush;
       // Texels per pixel, and the pixel's area in texels.
       const double sx = b.w / double(st.bw), sy = b.h / double(st.bh), area = sx * sy;
