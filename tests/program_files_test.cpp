@@ -44,7 +44,9 @@ TEST(Cli, OpenImageIoIsLoadedOnlyForTheFilesThatNeedIt) {
   const std::string without = "env PANOMAP_OIIO_MODULE=" + dir + "/none.so " + PANOMAP_BINARY;
   EXPECT_EQ(run_binary(without, "render " + kZion + kSmall + " -o " + dir + "/a.png").code, 0);
   EXPECT_TRUE(fs::exists(dir + "/a.png"));
-  const CliRun tif = run_binary(without, "render " + kZion + kSmall + " -o " + dir + "/a.tif");
+  // Not --quiet: the one line comes before any stage's, as the module is opened first.
+  const CliRun tif =
+      run_binary(without, "render " + kZion + " --size 160x110 -o " + dir + "/a.tif");
   EXPECT_EQ(tif.code, 1);
   ASSERT_EQ(tif.err.size(), 1u);
   EXPECT_NE(tif.err[0].find(dir + "/none.so"), std::string::npos) << tif.err[0];

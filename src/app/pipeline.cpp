@@ -15,6 +15,7 @@
 #include "app/tiles.h"
 #include "app/window.h"
 #include "core/fs.h"
+#include "core/oiio.h"
 #include "git_commit.h"
 #include "io/image_io.h"
 #include "io/layers.h"
@@ -66,6 +67,9 @@ void check_outputs(const RenderRequest& rq) {
     for (const std::string& n : layer_file_names())
       out.push_back({"--layers", (std::filesystem::path(rq.layers_dir) / n).string()});
   Run::check_clashes(inputs_of(rq), out);
+  // A TIFF, a PDF and the layers are written through OpenImageIO's module: opened now, so that
+  // an install without it fails before the painting, not after it.
+  if (is_tiff(rq.output) || is_pdf(rq.output) || !rq.layers_dir.empty()) oiio::api();
 }
 
 // The memory guard for a picture painted whole or in the grid's tiles.
