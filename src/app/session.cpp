@@ -300,7 +300,8 @@ Image<Rgba8> ViewSession::paint(const ViewQuery& q, Progress& progress) {
   }
   std::optional<PrePass> pre;
   if (needs_pre_pass(c.width)) pre = pre_pass(view, cfg, {}, progress);
-  WindowBuffers b = window_buffers(view, {0, 0, c.width, c.height}, c, false, progress);
+  WindowBuffers b = window_buffers(view, {0, 0, c.width, c.height}, c, false, progress,
+                                   q.depth == WindowDepth::full);
   SeedWinners winners;
   WindowRequest wr;
   wr.window = {0, 0, c.width, c.height};

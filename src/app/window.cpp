@@ -115,7 +115,7 @@ Strokes stroke_stages(const ViewScene& v, const FallField& field, Image<float> e
 }  // namespace
 
 WindowBuffers window_buffers(const ViewScene& v, PixelWindow w, const OutputConfig& c,
-                             bool keep_channels, Progress& progress) {
+                             bool keep_channels, Progress& progress, bool directions) {
   PANOMAP_CHECK(v.scene != nullptr);
   RenderOptions ro = c.render;
   ro.normal_channel = keep_channels;
@@ -126,8 +126,11 @@ WindowBuffers window_buffers(const ViewScene& v, PixelWindow w, const OutputConf
   b.classes = smooth_class_boundaries(b.g, or_auto(c.smoothing_radius_px, auto_radius));
   progress.stage("smoothing");
   b.keep_channels = keep_channels;
-  b.field = fall_field(keep_channels ? Image<Vec2>(b.g.gradient) : b.g.take_gradient(), b.g,
-                       b.classes, or_auto(c.field_smoothing_px, auto_radius));
+  if (!directions)
+    b.field = fall_field_labels(b.g, b.classes);
+  else
+    b.field = fall_field(keep_channels ? Image<Vec2>(b.g.gradient) : b.g.take_gradient(), b.g,
+                         b.classes, or_auto(c.field_smoothing_px, auto_radius));
   progress.stage("field");  // the fall lines' direction field (§4.3), its own line since issue 44
   return b;
 }

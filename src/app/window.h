@@ -40,8 +40,10 @@ struct WindowBuffers {
   bool keep_channels = false;
 };
 // `keep_channels`: the normals, gradient and elevation stay in the G-buffer for --layers.
+// `directions`: the field's smoothed directions, which only the strokes follow; without them
+// (a pre-pass, a coarse frame) the field holds the class labels the statistics read.
 WindowBuffers window_buffers(const ViewScene& view, PixelWindow window, const OutputConfig& c,
-                             bool keep_channels, Progress& progress);
+                             bool keep_channels, Progress& progress, bool directions = true);
 
 // What depends on the whole picture (design notes §7): the statistics, the water strokes
 // (horizontal dashes, decided as coarsely as they are drawn) and, in a frame that is not
@@ -105,7 +107,9 @@ PaintedWindow paint_window(const ViewScene& view, WindowBuffers buffers, const W
                            const OutputConfig& c, Progress& progress);
 inline PaintedWindow paint_window(const ViewScene& view, const WindowRequest& rq,
                                   const OutputConfig& c, Progress& progress) {
-  return paint_window(view, window_buffers(view, rq.window, c, false, progress), rq, c, progress);
+  return paint_window(
+      view, window_buffers(view, rq.window, c, false, progress, rq.depth == WindowDepth::full), rq,
+      c, progress);
 }
 
 // The pre-pass: the view at kPrePassWidth (or its own width, if smaller), painted to its

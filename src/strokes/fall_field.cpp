@@ -144,6 +144,14 @@ void mark_clean(FallField& f) {
 
 }  // namespace
 
+FallField fall_field_labels(const GBuffer& g, const Image<Class>& classes) {
+  FallField f;
+  f.width = g.width;
+  f.height = g.height;
+  f.label = field_labels(g, classes);
+  return f;
+}
+
 FallField fall_field(Image<Vec2> gradient, const GBuffer& g, const Image<Class>& classes,
                      int radius) {
   FallField f;

@@ -33,6 +33,9 @@ struct FallField {
 // sky flags and the (smoothed) classes.
 FallField fall_field(Image<Vec2> gradient, const GBuffer& g, const Image<Class>& classes,
                      int smoothing_radius);
+// The field's class labels alone (no directions): what a window's statistics read, for a
+// pre-pass or a coarse frame, which paint no strokes.
+FallField fall_field_labels(const GBuffer& g, const Image<Class>& classes);
 
 struct FallLineOptions {
   std::array<int, kClassCount> max_length{};  // path length cap per class, pixels; 0 = none
