@@ -114,7 +114,6 @@ target_link_libraries(panomap_app PUBLIC CLI11::CLI11 PkgConfig::HTTPLIB)
 # from a build folder, the source tree.
 target_compile_definitions(panomap_app PUBLIC PANOMAP_VERSION="${PROJECT_VERSION}"
                            PANOMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                           PANOMAP_INSTALL_BINDIR="${CMAKE_INSTALL_BINDIR}"
                            PANOMAP_INSTALL_DATADIR="${CMAKE_INSTALL_DATADIR}/panomap")
 
 # Everything, for the tests, benchmarks and tools, which may look at any layer.

@@ -141,12 +141,9 @@ std::string data_dir() {
           env));
     return env;
   }
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  const fs::path exe = program_path();
   // Installed: <prefix>/bin/panomap finds <prefix>/share/panomap, wherever the prefix is.
-  fs::path prefix = exe.parent_path();
-  for (const auto& part : fs::path(PANOMAP_INSTALL_BINDIR))
-    if (!part.empty()) prefix = prefix.parent_path();
+  const fs::path prefix = install_prefix();
   if (has_data(prefix / PANOMAP_INSTALL_DATADIR))
     return (prefix / PANOMAP_INSTALL_DATADIR).string();
   // Run from a build folder inside the source tree.

@@ -15,4 +15,10 @@ inline bool is_dir(const std::filesystem::path& p) {
   return std::filesystem::is_directory(p, ec);
 }
 
+// The running program's file (/proc/self/exe; empty where there is none).
+std::filesystem::path program_path();
+// The install prefix the program runs from: <prefix>/bin/panomap-core -> <prefix>, wherever
+// the prefix is. Its data and modules lie below it.
+std::filesystem::path install_prefix();
+
 }  // namespace panomap

@@ -17,14 +17,9 @@ const Api& open_module() {
   if (const char* env = std::getenv("PANOMAP_OIIO_MODULE"); env && *env) {
     tried.emplace_back(env);
   } else {
-    std::error_code ec;
-    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    // A build folder: beside the program. Installed: <prefix>/bin/.. + lib/panomap.
-    tried.push_back(exe.parent_path() / "panomap-oiio.so");
-    fs::path prefix = exe.parent_path();
-    for (const auto& part : fs::path(PANOMAP_INSTALL_BINDIR))
-      if (!part.empty()) prefix = prefix.parent_path();
-    tried.push_back(prefix / PANOMAP_INSTALL_LIBDIR / "panomap" / "panomap-oiio.so");
+    // A build folder: beside the program. Installed: <prefix>/lib/<arch>/panomap.
+    tried.push_back(program_path().parent_path() / "panomap-oiio.so");
+    tried.push_back(install_prefix() / PANOMAP_INSTALL_LIBDIR / "panomap" / "panomap-oiio.so");
   }
   std::string why;
   for (const fs::path& p : tried) {
@@ -44,8 +39,10 @@ const Api& open_module() {
     }
     return *a;  // never closed: its functions are used until the process ends
   }
-  if (why.empty()) why = "not found at " + tried.front().string();
-  for (size_t i = 1; i < tried.size(); ++i) why += " nor " + tried[i].string();
+  if (why.empty()) {
+    why = "not found at " + tried.front().string();
+    for (size_t i = 1; i < tried.size(); ++i) why += " nor " + tried[i].string();
+  }
   throw InternalError("OpenImageIO's module panomap-oiio.so could not be opened (" + why +
                       "); reinstall panomap");
 }
