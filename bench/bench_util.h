@@ -23,6 +23,12 @@ inline void median_of_3(benchmark::internal::Benchmark* b) {
   b->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true)->UseRealTime();
 }
 
+// A run of eight in a row per repetition (each further preview, each frame while dragging):
+// the mean of the eight, the median of three repetitions, wall time.
+inline void eight_in_a_row(benchmark::internal::Benchmark* b) {
+  b->Iterations(8)->Repetitions(3)->ReportAggregatesOnly(true)->UseRealTime();
+}
+
 // The Rainier tile resampled to w x h cells (the paper's 1889 x 1880 Yellowstone DEM size).
 inline std::string rainier_resampled(int w, int h) {
   gdal_init();

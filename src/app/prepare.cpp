@@ -165,8 +165,8 @@ SurfaceOptions surface_options(const Config& c, double heading_deg) {
   return so;
 }
 
-Framing frame_view(const TerrainScene& scene, const Surface& surface, const Config& c,
-                   double heading_deg, Progress& progress) {
+Framing frame_camera(const TerrainScene& scene, const Surface& surface, const Config& c,
+                     double heading_deg, Progress& progress) {
   CameraOptions co = c.camera;
   co.heading_deg = heading_deg;
   Framing f;
@@ -174,6 +174,12 @@ Framing frame_view(const TerrainScene& scene, const Surface& surface, const Conf
   f.frame_filled = filled.has_value();
   f.camera = filled ? *filled : make_camera(surface, c.width, c.height, co);
   progress.stage("framing");
+  return f;
+}
+
+Framing frame_view(const TerrainScene& scene, const Surface& surface, const Config& c,
+                   double heading_deg, Progress& progress) {
+  Framing f = frame_camera(scene, surface, c, heading_deg, progress);
   f.light = choose_light(scene, surface, f.camera, c.light);
   progress.stage("light");
   return f;

@@ -42,6 +42,9 @@ struct Framing {
 };
 Framing frame_view(const TerrainScene& scene, const Surface& surface, const Config& config,
                    double heading_deg, Progress& progress);
+// Its camera only (the light left unset): what a change of the light alone keeps.
+Framing frame_camera(const TerrainScene& scene, const Surface& surface, const Config& config,
+                     double heading_deg, Progress& progress);
 // Terrain, surface, scene, the automatic view and light.
 Prepared prepare(const RenderRequest& request, Progress& progress);
 // The surface and scene for a view that is already chosen (a tile of a plan).

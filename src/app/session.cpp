@@ -182,6 +182,7 @@ std::shared_ptr<ViewSession::Geometry> ViewSession::geometry(const Config& c, do
   for (auto it = geometries_.rbegin(); it != geometries_.rend(); ++it)
     if (same_shape(**it) && ((*it)->options.heading_deg == heading || nearest)) return *it;
   auto g = std::make_shared<Geometry>();
+  g->serial = ++serials_;
   g->options = so;
   g->ao_samples = c.render.ao_samples;
   g->ao_distance_m = c.render.ao_distance_m;
@@ -213,28 +214,53 @@ ViewSession::View ViewSession::view_of(const Config& c, bool nearest, Progress& 
   }
   v.geometry = geometry(c, v.heading_deg, nearest);
   progress.stage("surface");
-  // The framing and the automatic light depend on these only: kept for the next view that
-  // changes nothing but colours, strokes or names.
+  // The framing depends on the camera's keys only, the automatic light on those and the
+  // light's: each kept for the next view that changes nothing it reads (a light slider keeps
+  // the framing; colours, strokes or names keep both).
   const CameraOptions& co = c.camera;
   const LightOptions& lo = c.light;
   const auto opt = [](const std::optional<double>& o) { return o ? fmt::format("{}", *o) : "-"; };
-  const std::string key =
-      fmt::format("{} {} {}x{} {} {} {} {} {} {} {} {} {} {}", fmt::ptr(v.geometry.get()),
-                  v.heading_deg, c.width, c.height, co.tilt_deg, opt(co.fov_deg),
-                  opt(co.distance_m), co.distance_factor, co.sky_band, co.fill, co.crop_foreground,
-                  opt(lo.azimuth_deg), opt(lo.altitude_deg), lo.target_shade);
+  const std::string camera_key =
+      fmt::format("{} {} {}x{} {} {} {} {} {} {} {}", v.geometry->serial, v.heading_deg, c.width,
+                  c.height, co.tilt_deg, opt(co.fov_deg), opt(co.distance_m), co.distance_factor,
+                  co.sky_band, co.fill, co.crop_foreground);
+  const std::string light_key = fmt::format("{} {} {} {}", camera_key, opt(lo.azimuth_deg),
+                                            opt(lo.altitude_deg), lo.target_shade);
+  v.camera_key = camera_key;
+  std::optional<Framing> camera;
   {
     std::lock_guard lock(mutex_);
-    if (auto it = framings_.find(key); it != framings_.end()) {
+    if (auto it = framings_.find(light_key); it != framings_.end()) {
       v.framing = it->second;
       return v;
     }
+    if (auto it = framings_.find(camera_key); it != framings_.end()) camera = it->second;
   }
-  v.framing = frame_view(*v.geometry->scene, v.geometry->surface, c, v.heading_deg, progress);
+  if (!camera)
+    camera = frame_camera(*v.geometry->scene, v.geometry->surface, c, v.heading_deg, progress);
+  v.framing = *camera;
+  v.framing.light =
+      choose_light(*v.geometry->scene, v.geometry->surface, v.framing.camera, c.light);
+  progress.stage("light");
   std::lock_guard lock(mutex_);
   if (framings_.size() > 64) framings_.clear();
-  framings_[key] = v.framing;
+  framings_[camera_key] = *camera;
+  framings_[light_key] = v.framing;
   return v;
+}
+
+std::shared_ptr<const PrimaryHits> ViewSession::primary_of(const View& v) {
+  {
+    std::lock_guard lock(mutex_);
+    if (primary_ && primary_key_ == v.camera_key) return primary_;
+  }
+  const Camera& cam = v.framing.camera;
+  auto hits = std::make_shared<const PrimaryHits>(primary_hits(
+      *v.geometry->scene, v.geometry->surface, cam, PixelWindow{0, 0, cam.width, cam.height}));
+  std::lock_guard lock(mutex_);
+  primary_key_ = v.camera_key;
+  primary_ = hits;
+  return hits;
 }
 
 const Brushes& ViewSession::brushes_of(const Config& c, const std::string& style) {
@@ -291,6 +317,11 @@ Image<Rgba8> ViewSession::paint(const ViewQuery& q, Progress& progress) {
                  std::sqrt(terrain_.dx * terrain_.dy),
                  brushes,
                  &v.geometry->ao};
+  std::shared_ptr<const PrimaryHits> primary;  // a coarse frame's camera moves with the mouse
+  if (!coarse) {
+    primary = primary_of(v);
+    view.primary = primary.get();
+  }
   // The sequence render_whole() runs (pipeline.cpp), so the preview is render's picture.
   LabelResult names;
   if (!coarse && q.labels && !features_.empty()) {

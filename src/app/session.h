@@ -97,6 +97,7 @@ class ViewSession {
   // A surface bent for one heading, its BVH and its AO cache: built for the first view that
   // needs it and kept for the next (orbiting at one heading, changing light or colours).
   struct Geometry {
+    uint64_t serial = 0;  // the cache keys' name for it (an address can be reused)
     SurfaceOptions options;
     int ao_samples = 0;  // the AO cache holds values for these only
     double ao_distance_m = 0;
@@ -109,8 +110,10 @@ class ViewSession {
     std::shared_ptr<Geometry> geometry;
     Framing framing;
     double heading_deg = 0;
+    std::string camera_key;  // what the camera was framed from
   };
   View view_of(const Config& c, bool nearest, Progress& progress);
+  std::shared_ptr<const PrimaryHits> primary_of(const View& v);
   View coarse_view(const Config& c, const View& last) const;
   const Brushes& brushes_of(const Config& c, const std::string& style);
   Config style_config(const std::string& style) const;
@@ -127,7 +130,13 @@ class ViewSession {
   // The last full preview's view: a coarse frame while dragging orbits its camera and keeps
   // its automatic light, so it costs no framing and no light probe (as animate's frames).
   std::optional<View> last_;
-  std::map<std::string, Framing> framings_;  // by geometry, heading, size, camera and light keys
+  // By geometry, heading, size and camera keys (the camera only), and with the light keys too.
+  std::map<std::string, Framing> framings_;
+  uint64_t serials_ = 0;  // geometries built so far
+  // The last full preview's primary hits, by its camera key: a preview that changes only the
+  // light, colours, strokes or names traces no primary ray.
+  std::string primary_key_;
+  std::shared_ptr<const PrimaryHits> primary_;
 };
 
 }  // namespace panomap

@@ -120,7 +120,9 @@ WindowBuffers window_buffers(const ViewScene& v, PixelWindow w, const OutputConf
   RenderOptions ro = c.render;
   ro.normal_channel = keep_channels;
   WindowBuffers b;
-  b.g = render(*v.scene, v.surface, v.camera, w, v.light, ro, c.seed, v.ambient);
+  b.g = v.primary && v.primary->g.window == w
+            ? render(*v.primary, *v.scene, v.surface, v.camera, v.light, ro, c.seed, v.ambient)
+            : render(*v.scene, v.surface, v.camera, w, v.light, ro, c.seed, v.ambient);
   progress.stage("gbuffer");
   const int auto_radius = one_cell_px(v.camera, v.cell_m);
   b.classes = smooth_class_boundaries(b.g, or_auto(c.smoothing_radius_px, auto_radius));

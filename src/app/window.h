@@ -29,6 +29,9 @@ struct ViewScene {
   double cell_m = 1;          // the DEM's cell size, for the automatic smoothing radii
   const Brushes& brushes;
   AmbientCache* ambient = nullptr;  // AO per DEM vertex kept across frames and previews
+  // The primary hits of this camera, kept while only the light or the painting changes (panomap
+  // serve); used by the window they were traced for, with the same values render() gives.
+  const PrimaryHits* primary = nullptr;
 };
 
 // The picture pixels of a window as the G-buffer sees them, with the smoothed classes and the

@@ -13,28 +13,11 @@
 
 #include "core/check.h"
 #include "core/hash.h"
+#include "render/hits.h"
 #include "render/scene.h"
 
 namespace panomap {
 namespace {
-
-constexpr int kTile = 4;  // 4x4 pixel packets for rtcIntersect16
-
-// Lane k of a 16-wide ray packet.
-void set_ray(RTCRay16& r, int k, Vec3 o, Vec3 d, float tfar) {
-  r.org_x[k] = o.x;
-  r.org_y[k] = o.y;
-  r.org_z[k] = o.z;
-  r.dir_x[k] = d.x;
-  r.dir_y[k] = d.y;
-  r.dir_z[k] = d.z;
-  r.tnear[k] = 0;
-  r.tfar[k] = tfar;
-  r.mask[k] = ~0u;
-  r.time[k] = 0;
-  r.id[k] = unsigned(k);
-  r.flags[k] = 0;
-}
 
 // Orthonormal basis around n, for cosine-weighted hemisphere samples.
 void basis(Vec3 n, Vec3& t, Vec3& b) {
@@ -148,109 +131,6 @@ Vec3 lowered_reflection(Vec3 d, Vec3 n, double lower) {
   return normalize(n * float(std::cos(th)) + tang * float(std::sin(th)));
 }
 
-GBuffer empty_gbuffer(int W, int H, double focal_px, bool normals) {
-  GBuffer g;
-  g.width = W;
-  g.height = H;
-  g.luminance = Image<float>(W, H, 0);
-  if (normals) g.normal = Image<Vec3>(W, H);
-  g.gradient = Image<Vec2>(W, H);
-  g.distance = Image<float>(W, H, std::numeric_limits<float>::infinity());
-  g.elevation = Image<float>(W, H, 0);
-  g.facing = Image<float>(W, H, 0);
-  g.classes = Image<Class>(W, H, Class::none);
-  g.flags = Image<uint8_t>(W, H, kSky);
-  g.jump_per_px = float(kDepthJumpFootprints / focal_px);
-  return g;
-}
-
-// One primary hit: every channel of pixel i. Returns false where the pixel faces away from
-// the light (in shade without a shadow ray).
-bool record_hit(const Surface& s, const Camera& cam, Vec3 eye, Vec3 L, Vec3 d, float t, Vec2 grid,
-                size_t i, GBuffer& g) {
-  const Vec3 p = eye + d * t;
-  const Interp c = cell_of(s, grid.x, grid.y);
-  const Vec3 n = normalize(bilerp<Vec3>(s, c, [&](size_t v) { return s.normal[v]; }));
-  const Vec3 gr = bilerp<Vec3>(s, c, [&](size_t v) { return s.gradient[v]; });
-  const int ni = std::clamp(int(grid.x + 0.5f), 0, s.width - 1);
-  const int nj = std::clamp(int(grid.y + 0.5f), 0, s.height - 1);
-  g.classes[i] = s.classes(ni, nj);
-  if (!g.tree_cover.empty()) g.tree_cover[i] = s.tree_cover(ni, nj);
-  if (!g.local_colour.empty()) g.local_colour[i] = s.imagery.cells(ni, nj);
-  g.flags[i] = s.state(ni, nj) == CellState::filled ? kFilled : 0;
-  g.distance[i] = t;
-  g.elevation[i] = bilerp<float>(s, c, [&](size_t v) { return s.elevation[v]; });
-  if (!g.normal.empty()) g.normal[i] = n;
-  g.facing[i] = -dot(d, n);
-  // Projected negative gradient through the camera Jacobian at the hit (notes §1.2).
-  // g's horizontal length is the slope; below 1e-4 the downhill direction is noise.
-  const float slope = std::sqrt(gr.x * gr.x + gr.y * gr.y + gr.z * gr.z);
-  if (slope > 1e-4f) {
-    Vec2 dir = cam.project_direction(to_d(p), to_d(-gr));
-    float len = length(dir);
-    if (len > 0) g.gradient[i] = dir * (1.0f / len);
-  }
-  const float ndl = dot(n, L);
-  g.luminance[i] = std::max(0.0f, ndl);
-  if (ndl <= 0) g.flags[i] |= kShade;
-  return ndl > 0;
-}
-
-// Primary and shadow rays in 4x4 packets (rtcIntersect16, rtcOccluded16).
-void primary_pass(const TerrainScene& scene, const Surface& s, const Camera& cam, Vec3 L,
-                  GBuffer& g, Image<Vec2>& grid_hit) {
-  const int W = cam.width, H = cam.height;
-  const Vec3 eye = to_f(cam.eye);
-  const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
-  tbb::parallel_for(tbb::blocked_range<int>(0, tiles_y), [&](const tbb::blocked_range<int>& r) {
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
-    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    RTCIntersectContext sctx;
-    rtcInitIntersectContext(&sctx);
-    for (int ty = r.begin(); ty < r.end(); ++ty)
-      for (int tx = 0; tx < tiles_x; ++tx) {
-        alignas(64) RTCRayHit16 rh;
-        alignas(64) int valid[16];
-        int px[16], py[16];
-        for (int k = 0; k < 16; ++k) {
-          px[k] = tx * kTile + k % kTile;
-          py[k] = ty * kTile + k / kTile;
-          valid[k] = (px[k] < W && py[k] < H) ? -1 : 0;
-          Vec3 d = to_f(cam.ray(px[k] + 0.5, py[k] + 0.5));
-          set_ray(rh.ray, k, eye, d, std::numeric_limits<float>::infinity());
-          rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-        }
-        rtcIntersect16(valid, scene.handle(), &ctx, &rh);
-
-        alignas(64) RTCRay16 sh;
-        alignas(64) int svalid[16];
-        bool any = false;
-        for (int k = 0; k < 16; ++k) {
-          svalid[k] = 0;
-          if (!valid[k] || rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;
-          const size_t i = g.flags.index(px[k], py[k]);
-          const float t = rh.ray.tfar[k];
-          const Vec3 d{rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]};
-          float gx, gy;
-          scene.grid_coords(rh.hit.geomID[k], rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], gx, gy);
-          grid_hit[i] = {gx, gy};
-          if (!record_hit(s, cam, eye, L, d, t, {gx, gy}, i, g)) continue;
-          Vec3 ng = normalize(Vec3{rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]});
-          if (dot(ng, d) > 0) ng = -ng;
-          const Vec3 so = eye + d * t + ng * (1e-4f * t + 0.05f);
-          svalid[k] = -1;
-          any = true;
-          set_ray(sh, k, so, L, std::numeric_limits<float>::infinity());
-        }
-        if (!any) continue;
-        rtcOccluded16(svalid, scene.handle(), &sctx, &sh);
-        for (int k = 0; k < 16; ++k)
-          if (svalid[k] && sh.tfar[k] < 0) g.flags(px[k], py[k]) |= kShade;
-      }
-  });
-}
-
 // Ambient occlusion per DEM vertex, only where shade needs it (notes A7): smooth, cheap and
 // independent of the output size and thread count.
 void ambient_pass(const TerrainScene& scene, const Surface& s, const RenderOptions& o,
@@ -335,23 +215,61 @@ void fill_ambient(const TerrainScene& scene, const Surface& s, const RenderOptio
   scene.check_device("ambient occlusion");
 }
 
+namespace {
+// An empty G-buffer for a window of the picture, with the surface's optional channels.
+GBuffer window_gbuffer(const Surface& s, const Camera& picture, const Camera& cam,
+                       PixelWindow window, bool normals) {
+  GBuffer g = empty_gbuffer(cam.width, cam.height, cam.focal_px, normals);
+  if (!s.tree_cover.empty()) g.tree_cover = Image<uint8_t>(cam.width, cam.height, 100);
+  if (!s.imagery.empty()) g.local_colour = Image<Rgba8>(cam.width, cam.height);
+  g.window = window;
+  g.picture_width = picture.width;
+  g.picture_height = picture.height;
+  return g;
+}
+}  // namespace
+
 GBuffer render(const TerrainScene& scene, const Surface& s, const Camera& picture,
                PixelWindow window, const Light& light, const RenderOptions& o, uint64_t seed,
                AmbientCache* ambient) {
   PANOMAP_CHECK_EQ(scene.grid_width(), s.width);
   PANOMAP_CHECK_EQ(scene.grid_height(), s.height);
   const Camera cam = window_camera(picture, window);
-  GBuffer g = empty_gbuffer(cam.width, cam.height, cam.focal_px, o.normal_channel);
-  if (!s.tree_cover.empty()) g.tree_cover = Image<uint8_t>(cam.width, cam.height, 100);
-  if (!s.imagery.empty()) g.local_colour = Image<Rgba8>(cam.width, cam.height);
-  g.window = window;
-  g.picture_width = picture.width;
-  g.picture_height = picture.height;
+  GBuffer g = window_gbuffer(s, picture, cam, window, o.normal_channel);
   Image<Vec2> grid_hit(cam.width, cam.height);  // transient: where each pixel met the grid
   const Vec3 L = to_f(light.direction());
-  primary_pass(scene, s, cam, L, g, grid_hit);
+  primary_pass(scene, s, cam, L, g, grid_hit, nullptr);
   ambient_pass(scene, s, o, seed, grid_hit, g, ambient);
   water_pass(scene, s, cam, L, o, grid_hit, g);
+  scene.check_device("rendering the G-buffer");
+  return g;
+}
+
+PrimaryHits primary_hits(const TerrainScene& scene, const Surface& s, const Camera& picture,
+                         PixelWindow window) {
+  PANOMAP_CHECK_EQ(scene.grid_width(), s.width);
+  PANOMAP_CHECK_EQ(scene.grid_height(), s.height);
+  const Camera cam = window_camera(picture, window);
+  PrimaryHits h;
+  h.g = window_gbuffer(s, picture, cam, window, true);
+  h.grid_hit = Image<Vec2>(cam.width, cam.height);
+  h.geometric = Image<Vec3>(cam.width, cam.height);
+  primary_pass(scene, s, cam, Vec3{0, 0, 0}, h.g, h.grid_hit, &h.geometric);
+  scene.check_device("rendering the G-buffer");
+  return h;
+}
+
+GBuffer render(const PrimaryHits& h, const TerrainScene& scene, const Surface& s,
+               const Camera& picture, const Light& light, const RenderOptions& o, uint64_t seed,
+               AmbientCache* ambient) {
+  const Camera cam = window_camera(picture, h.g.window);
+  PANOMAP_CHECK(cam.width == h.g.width && cam.height == h.g.height);
+  GBuffer g = h.g;
+  const Vec3 L = to_f(light.direction());
+  shadow_pass(scene, cam, L, h.geometric, g);
+  if (!o.normal_channel) g.normal = {};
+  ambient_pass(scene, s, o, seed, h.grid_hit, g, ambient);
+  water_pass(scene, s, cam, L, o, h.grid_hit, g);
   scene.check_device("rendering the G-buffer");
   return g;
 }

@@ -47,6 +47,21 @@ inline GBuffer render(const TerrainScene& scene, const Surface& surface, const C
   return render(scene, surface, camera, {0, 0, camera.width, camera.height}, light, options, seed);
 }
 
+// The part of a window's G-buffer that no light changes (issue 41): its primary hits, with
+// their normals. panomap serve keeps it while only the light, colours, strokes or names change.
+struct PrimaryHits {
+  GBuffer g;              // every channel but the light's (luminance, the shade flag), normals kept
+  Image<Vec2> grid_hit;   // where each pixel met the grid
+  Image<Vec3> geometric;  // the hit's geometric normal, towards the eye
+};
+PrimaryHits primary_hits(const TerrainScene& scene, const Surface& surface, const Camera& camera,
+                         PixelWindow window);
+// The G-buffer render() gives, from kept primary hits of the same camera and window: the very
+// values, pixel for pixel.
+GBuffer render(const PrimaryHits& hits, const TerrainScene& scene, const Surface& surface,
+               const Camera& camera, const Light& light, const RenderOptions& options,
+               uint64_t seed, AmbientCache* ambient = nullptr);
+
 // A primary hit of a probe camera: position, interpolated and geometric normal.
 struct SurfaceHit {
   Vec3 p, n, ng;

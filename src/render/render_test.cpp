@@ -35,6 +35,14 @@ Rig rig(const Terrain& t, double heading, double tilt, int w = 160, int h = 120,
   return r;
 }
 
+void expect_same_channels(const GBuffer& a, const GBuffer& b) {
+  EXPECT_EQ(a.luminance, b.luminance);
+  EXPECT_EQ(a.flags, b.flags);
+  EXPECT_EQ(a.gradient, b.gradient);
+  EXPECT_EQ(a.distance, b.distance);
+  EXPECT_EQ(a.classes, b.classes);
+}
+
 Vec3 hit_point(const Camera& c, const GBuffer& g, int x, int y) {
   Vec3d d = c.ray(x + 0.5, y + 0.5);
   return to_f(c.eye + d * double(g.distance(x, y)));
@@ -203,11 +211,47 @@ TEST(GBuffer, SameSceneOneAndTwoThreadsIdentical) {
     tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
     b = render(*r.scene, r.surface, r.camera, Light{240, 25}, RenderOptions{}, 1);
   }
-  EXPECT_EQ(a.luminance, b.luminance);
-  EXPECT_EQ(a.flags, b.flags);
-  EXPECT_EQ(a.gradient, b.gradient);
-  EXPECT_EQ(a.distance, b.distance);
-  EXPECT_EQ(a.classes, b.classes);
+  expect_same_channels(a, b);
+}
+
+// Kept primary hits lit by another light give render()'s G-buffer exactly (issue 41: serve's
+// previews that change only the light): every channel, in the whole picture and in a window,
+// with cast shadows, shade facing away, water's reflections and AO.
+TEST(GBuffer, KeptPrimaryHitsLitAgainAreRendersGBuffer) {
+  Terrain t = synthetic_terrain(120, 120, 30, [](double x, double y) {
+    return std::abs(x - 300) < 40 ? 600.0 : 500 + 250 * std::sin(x / 350) * std::cos(y / 300);
+  });
+  for (int j = 0; j < 120; ++j)
+    for (int i = 0; i < 120; ++i)
+      if (t.height(i, j) < 330) {
+        t.height(i, j) = 330;
+        t.classes(i, j) = Class::water;
+      }
+  Rig r = rig(t, 20, 35, 150, 100);
+  RenderOptions o;
+  o.ao_samples = 8;
+  int water = 0, shade = 0;
+  for (const PixelWindow w : {PixelWindow{0, 0, 150, 100}, PixelWindow{37, 21, 70, 45}}) {
+    const PrimaryHits hits = primary_hits(*r.scene, r.surface, r.camera, w);
+    for (const Light light : {Light{240, 25}, Light{80, 12}})
+      for (const bool normals : {true, false}) {
+        o.normal_channel = normals;
+        const GBuffer a = render(*r.scene, r.surface, r.camera, w, light, o, 7);
+        const GBuffer b = render(hits, *r.scene, r.surface, r.camera, light, o, 7);
+        expect_same_channels(a, b);
+        EXPECT_EQ(a.normal, b.normal);
+        EXPECT_EQ(a.elevation, b.elevation);
+        EXPECT_EQ(a.facing, b.facing);
+        EXPECT_EQ(a.window, b.window);
+        EXPECT_EQ(normals, !b.normal.empty());
+        for (size_t i = 0; i < a.flags.size(); ++i) {
+          water += a.is_terrain(i) && a.classes[i] == Class::water;
+          shade += a.is_terrain(i) && a.in_shade(i);
+        }
+      }
+  }
+  EXPECT_GT(water, 100);  // the test sees water, shade and light
+  EXPECT_GT(shade, 100);
 }
 
 TEST(Light, AutomaticLightBalancesShade) {

@@ -1,6 +1,7 @@
 #include "strokes/trees.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numeric>
 
@@ -80,20 +81,38 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
   return seeds;
 }
 
+namespace {
+// A float's bits as an unsigned key that orders as the floats do (negatives below positives);
+// -0 is taken as +0, which compares equal to it.
+uint32_t ordered_bits(float f) {
+  const uint32_t u = std::bit_cast<uint32_t>(f + 0.0f);
+  return (u & 0x80000000u) ? ~u : (u | 0x80000000u);
+}
+}  // namespace
+
 std::vector<Tree> tree_records(const std::vector<TreeSeed>& seeds, const Image<float>& depth01,
                                const std::array<size_t, kClassCount>& brush_counts,
                                const std::array<Palette, kClassCount>& colors, const TreeOptions& o,
                                const Haze& haze, uint64_t seed, Vec2 toward_light) {
   // Back to front: far trees first, so near ones overlap them (texel occlusion, principle 3).
   // Ids are unique, so the order is total and a parallel sort gives the one answer.
-  std::vector<uint32_t> order;
-  order.reserve(seeds.size());
+  // The keys sit beside the indices, so the sort reads no seed: a distance's bits, made to
+  // order as the floats do and inverted (far first), then the id.
+  struct Key {
+    uint32_t far_first;
+    uint32_t k;
+    uint64_t id;
+  };
+  std::vector<Key> keys;
+  keys.reserve(seeds.size());
   for (uint32_t k = 0; k < uint32_t(seeds.size()); ++k)
-    if (brush_counts[size_t(seeds[k].cls)] > 0) order.push_back(k);
-  tbb::parallel_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
-    if (seeds[a].distance != seeds[b].distance) return seeds[a].distance > seeds[b].distance;
-    return seeds[a].id < seeds[b].id;
+    if (brush_counts[size_t(seeds[k].cls)] > 0)
+      keys.push_back({~ordered_bits(seeds[k].distance), k, seeds[k].id});
+  tbb::parallel_sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
+    return a.far_first != b.far_first ? a.far_first < b.far_first : a.id < b.id;
   });
+  std::vector<uint32_t> order(keys.size());
+  for (size_t r = 0; r < keys.size(); ++r) order[r] = keys[r].k;
   // Its pages mapped by the threads first: a poster's 27 MB of records, value-initialised on
   // fresh pages, took one slow fault per 4 KB, serially.
   std::vector<Tree> trees;

@@ -217,6 +217,33 @@ TEST(TreeOptions, AMinimumWidthGrowsTheForestTogether) {
 // The tree brushes are drawn lit from the left (§3.2: light from the front-left, principle 7):
 // a tree whose light comes from the right in the picture is mirrored, painted as the exact
 // mirror image of the unmirrored tree, and the switch goes tree by tree near straight up.
+// Back to front (principle 3): far trees first, ties by id, whatever order the seeds came in;
+// classes without brushes are left out. -0 and +0 are one distance.
+TEST(TreeSeeds, RecordsRunFarToNearThenById) {
+  std::vector<TreeSeed> seeds;
+  const float distances[] = {5, 0.0f, -0.0f, 120, 5, 1e6f, 0.5f, 5, 120, 3e-3f};
+  for (int k = 0; k < 400; ++k) {
+    TreeSeed t{float(k % 20) + 0.5f, float(k / 20) + 0.5f};
+    t.cls = k % 13 == 0 ? Class::deciduous : Class::evergreen;
+    t.distance = distances[(k * 7) % 10];
+    t.id = uint64_t((k * 7919) % 401);
+    seeds.push_back(t);
+  }
+  const Image<float> d01(20, 20, 0.0f);
+  const std::array<Palette, kClassCount> colors{};
+  const std::vector<Tree> trees =
+      tree_records(seeds, d01, {0, 0, 0, 0, 1, 0, 0}, colors, TreeOptions{}, Haze{}, 1, {-1, 0});
+  size_t evergreens = 0;
+  for (const TreeSeed& t : seeds) evergreens += t.cls == Class::evergreen;
+  ASSERT_EQ(trees.size(), evergreens);
+  for (size_t r = 1; r < trees.size(); ++r) {
+    EXPECT_EQ(trees[r].cls, Class::evergreen);
+    const Tree &a = trees[r - 1], &b = trees[r];
+    ASSERT_TRUE(a.distance > b.distance || (a.distance == b.distance && a.id < b.id))
+        << r << ": " << a.distance << "/" << a.id << " before " << b.distance << "/" << b.id;
+  }
+}
+
 TEST(TreeSeeds, TreesLitFromTheRightAreMirrored) {
   std::vector<TreeSeed> seeds;
   for (int k = 0; k < 400; ++k) {
