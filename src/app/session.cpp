@@ -250,16 +250,23 @@ ViewSession::View ViewSession::view_of(const Config& c, bool nearest, Progress& 
 }
 
 std::shared_ptr<const PrimaryHits> ViewSession::primary_of(const View& v) {
+  // Kept from a camera's second preview on: the first of a camera (another tilt, field of view
+  // or distance) traces its primary and shadow rays in one pass, which costs less than tracing
+  // the hits to keep and then lighting them.
   {
     std::lock_guard lock(mutex_);
-    if (primary_ && primary_key_ == v.camera_key) return primary_;
+    if (primary_key_ != v.camera_key) {
+      primary_key_ = v.camera_key;
+      primary_.reset();
+      return nullptr;
+    }
+    if (primary_) return primary_;
   }
   const Camera& cam = v.framing.camera;
   auto hits = std::make_shared<const PrimaryHits>(primary_hits(
       *v.geometry->scene, v.geometry->surface, cam, PixelWindow{0, 0, cam.width, cam.height}));
   std::lock_guard lock(mutex_);
-  primary_key_ = v.camera_key;
-  primary_ = hits;
+  if (primary_key_ == v.camera_key) primary_ = hits;
   return hits;
 }
 

@@ -133,8 +133,9 @@ class ViewSession {
   // By geometry, heading, size and camera keys (the camera only), and with the light keys too.
   std::map<std::string, Framing> framings_;
   uint64_t serials_ = 0;  // geometries built so far
-  // The last full preview's primary hits, by its camera key: a preview that changes only the
-  // light, colours, strokes or names traces no primary ray.
+  // The last full preview's camera key, and its primary hits once a second preview has the
+  // same camera: a preview that changes only the light, colours, strokes or names then traces
+  // no primary ray.
   std::string primary_key_;
   std::shared_ptr<const PrimaryHits> primary_;
 };

@@ -310,43 +310,53 @@ bool terrain_at(const TerrainScene& scene, const Camera& camera, double x, doubl
   return scene.intersect(to_f(camera.eye), to_f(camera.ray(x, y))).t > 0;
 }
 
-double probe_shade(const TerrainScene& scene, const std::vector<SurfaceHit>& hits, Vec3d eye_d,
-                   const Light& light) {
-  if (hits.empty()) return 0.0;
-  const Vec3 L = to_f(light.direction()), eye = to_f(eye_d);
+std::vector<double> probe_shade(const TerrainScene& scene, const std::vector<SurfaceHit>& hits,
+                                Vec3d eye_d, const std::vector<Light>& lights) {
+  std::vector<double> share(lights.size(), 0.0);
+  if (hits.empty()) return share;
+  std::vector<Vec3> Ls;
+  for (const Light& l : lights) Ls.push_back(to_f(l.direction()));
+  const Vec3 eye = to_f(eye_d);
   // Shadow rays in packets of 16 neighbouring hits (one direction: coherent), as the G-buffer's;
-  // counted per chunk and summed.
+  // every light's in one pass over the hits, counted per chunk and summed.
   const size_t packets = (hits.size() + 15) / 16;
-  const int64_t shade = tbb::parallel_reduce(
-      tbb::blocked_range<size_t>(0, packets, 16), int64_t(0),
-      [&](const tbb::blocked_range<size_t>& r, int64_t n) {
+  using Counts = std::vector<int64_t>;
+  const Counts shade = tbb::parallel_reduce(
+      tbb::blocked_range<size_t>(0, packets, 16), Counts(lights.size(), 0),
+      [&](const tbb::blocked_range<size_t>& r, Counts n) {
         RTCIntersectContext ctx;
         rtcInitIntersectContext(&ctx);
-        for (size_t p = r.begin(); p < r.end(); ++p) {
-          alignas(64) RTCRay16 rays;
-          alignas(64) int valid[16];
-          for (int k = 0; k < 16; ++k) {
-            const size_t i = p * 16 + size_t(k);
-            valid[k] = 0;
-            if (i >= hits.size()) continue;
-            const SurfaceHit& q = hits[i];
-            if (dot(q.n, L) <= 0) {
-              ++n;  // facing away: in shade without a ray
-              continue;
+        for (size_t p = r.begin(); p < r.end(); ++p)
+          for (size_t l = 0; l < Ls.size(); ++l) {
+            const Vec3 L = Ls[l];
+            alignas(64) RTCRay16 rays;
+            alignas(64) int valid[16];
+            for (int k = 0; k < 16; ++k) {
+              const size_t i = p * 16 + size_t(k);
+              valid[k] = 0;
+              if (i >= hits.size()) continue;
+              const SurfaceHit& q = hits[i];
+              if (dot(q.n, L) <= 0) {
+                ++n[l];  // facing away: in shade without a ray
+                continue;
+              }
+              const float t = length(q.p - eye);
+              valid[k] = -1;
+              set_ray(rays, k, q.p + q.ng * (1e-4f * t + 0.05f), L,
+                      std::numeric_limits<float>::infinity());
             }
-            const float t = length(q.p - eye);
-            valid[k] = -1;
-            set_ray(rays, k, q.p + q.ng * (1e-4f * t + 0.05f), L,
-                    std::numeric_limits<float>::infinity());
+            rtcOccluded16(valid, scene.handle(), &ctx, &rays);
+            for (int k = 0; k < 16; ++k) n[l] += valid[k] && rays.tfar[k] < 0;
           }
-          rtcOccluded16(valid, scene.handle(), &ctx, &rays);
-          for (int k = 0; k < 16; ++k) n += valid[k] && rays.tfar[k] < 0;
-        }
         return n;
       },
-      std::plus<int64_t>());
+      [](Counts a, const Counts& b) {
+        for (size_t l = 0; l < a.size(); ++l) a[l] += b[l];
+        return a;
+      });
   scene.check_device("probing the light");
-  return double(shade) / double(hits.size());
+  for (size_t l = 0; l < lights.size(); ++l) share[l] = double(shade[l]) / double(hits.size());
+  return share;
 }
 
 void declare_keys(Keys& keys, RenderOptions& o) {

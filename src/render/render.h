@@ -72,9 +72,9 @@ std::vector<SurfaceHit> probe_hits(const TerrainScene& scene, const Surface& sur
 // framing's probe).
 bool terrain_at(const TerrainScene& scene, const Camera& camera, double x, double y);
 
-// Share of the hits in shade under `light` (facing away, or a blocked shadow ray).
-double probe_shade(const TerrainScene& scene, const std::vector<SurfaceHit>& hits, Vec3d eye,
-                   const Light& light);
+// Share of the hits in shade under each light (facing away, or a blocked shadow ray).
+std::vector<double> probe_shade(const TerrainScene& scene, const std::vector<SurfaceHit>& hits,
+                                Vec3d eye, const std::vector<Light>& lights);
 
 // Scene keys of the ray tracer (render.*).
 void declare_keys(Keys& keys, RenderOptions& o);

@@ -58,20 +58,25 @@ LightChoice choose_light(const TerrainScene& scene, const Surface& s, const Came
   else
     altitudes = {20, 30, 40, 50};
 
+  std::vector<Light> lights;
+  for (double az : azimuths)
+    for (double alt : altitudes) lights.push_back(Light{az, alt});
+  const std::vector<double> shade = probe_shade(scene, hits, camera.eye, lights);
   LightChoice best;
   double best_score = 1e300;
-  for (double az : azimuths)
-    for (double alt : altitudes) {
-      Light l{az, alt};
-      double sf = probe_shade(scene, hits, camera.eye, l);
-      // Imhof: diagonal to the dominant direction, weighted by how dominant it is.
-      double diag = std::abs(std::cos(2 * deg2rad(az - grad_az))) * std::min(1.0, 4 * anisotropy);
-      double score = std::abs(sf - o.target_shade) / std::max(0.05, o.target_shade) + 0.5 * diag;
-      if (score < best_score) {
-        best_score = score;
-        best = {l, sf};
-      }
+  for (size_t k = 0; k < lights.size(); ++k) {
+    const Light& l = lights[k];
+    const double sf = shade[k];
+    // Imhof: diagonal to the dominant direction, weighted by how dominant it is.
+    const double diag =
+        std::abs(std::cos(2 * deg2rad(l.azimuth_deg - grad_az))) * std::min(1.0, 4 * anisotropy);
+    const double score =
+        std::abs(sf - o.target_shade) / std::max(0.05, o.target_shade) + 0.5 * diag;
+    if (score < best_score) {
+      best_score = score;
+      best = {l, sf};
     }
+  }
   return best;
 }
 
