@@ -47,17 +47,36 @@ struct Crop {
   double y0 = 0;
 };
 
+// The tops of a run of columns, counted by row (a probe's rows are few): the crops of one width
+// slide along the columns, one column in and one out, so each crop's horizon costs a walk over
+// the rows instead of a sort of its columns.
+class RunTops {
+ public:
+  explicit RunTops(int rows) : count_(size_t(rows) + 1, 0) {}
+  void add(int top) { ++count_[size_t(top)]; }
+  void remove(int top) { --count_[size_t(top)]; }
+  // The k-th lowest top (0-based), as std::nth_element gives it.
+  int kth(int k) const {
+    int seen = 0;
+    for (size_t r = 0; r < count_.size(); ++r)
+      if ((seen += count_[r]) > k) return int(r);
+    return int(count_.size()) - 1;
+  }
+  int lowest() const {  // the largest row
+    for (size_t r = count_.size(); r-- > 0;)
+      if (count_[r] > 0) return int(r);
+    return 0;
+  }
+
+ private:
+  std::vector<int> count_;
+};
+
 // The crop of width s starting at column x0, placed so the horizon (the median top of its
 // columns, or with `lowest` the lowest: a skyline that slopes, as a rotated outline's far edge
 // does) sits `sky_band` of its height below its top; nullopt unless its borders, one probe cell
 // outside, are terrain all along (the margin covers the probe's coarseness).
-std::optional<Crop> place(const Probe& p, int x0, int s, double sky_band, bool lowest,
-                          std::vector<int>& tops) {
-  tops.assign(p.top.begin() + x0, p.top.begin() + x0 + s);
-  const int horizon = lowest ? *std::max_element(tops.begin(), tops.end()) : [&] {
-    std::nth_element(tops.begin(), tops.begin() + long(tops.size() / 2), tops.end());
-    return tops[tops.size() / 2];
-  }();
+std::optional<Crop> place(const Probe& p, int x0, int s, double sky_band, int horizon) {
   if (horizon >= p.h) return {};
   const double hs = double(s) * p.h / p.w;
   const double y0 = horizon - sky_band * hs;
@@ -102,7 +121,6 @@ double frame_fill(const Camera& c, const TerrainAt& terrain_at, double horizon_r
 std::optional<Camera> fill_frame(const Camera& whole, const TerrainAt& terrain_at, double sky_band,
                                  std::optional<std::pair<double, double>> subject) {
   const Probe p = probe(whole, terrain_at);
-  std::vector<int> tops;
   std::vector<Crop> feasible;
   // The widest crops (down to 90 % of the widest that fits).
   // A level skyline first; a sloping one (the far edge of a rotated outline) by its lowest
@@ -112,11 +130,19 @@ std::optional<Camera> fill_frame(const Camera& whole, const TerrainAt& terrain_a
     if (!feasible.empty()) break;
     for (int s = p.w - 2; s >= p.w / 10; s -= std::max(1, p.w / 200)) {
       if (widest > 0 && s < 0.9 * widest) break;
-      for (int x0 = 1; x0 + s < p.w; ++x0)
-        if (const auto c = place(p, x0, s, sky_band, lowest, tops)) {
+      RunTops run(p.h);  // columns [x0, x0 + s)
+      for (int i = 1; i < std::min(p.w, 1 + s); ++i) run.add(p.top[size_t(i)]);
+      for (int x0 = 1; x0 + s < p.w; ++x0) {
+        if (x0 > 1) {
+          run.remove(p.top[size_t(x0 - 1)]);
+          run.add(p.top[size_t(x0 + s - 1)]);
+        }
+        const int horizon = lowest ? run.lowest() : run.kth(s / 2);
+        if (const auto c = place(p, x0, s, sky_band, horizon)) {
           widest = std::max(widest, s);
           feasible.push_back(*c);
         }
+      }
     }
   }
   if (feasible.empty()) return {};
