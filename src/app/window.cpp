@@ -178,6 +178,7 @@ PrePass pre_pass(const ViewScene& v, const Config& request_config, std::vector<L
   const OutputConfig c = at_output_size(pc);
   ViewScene pv = v;
   pv.camera = scaled_camera(v.camera, c.width, c.height);
+  pv.primary = nullptr;  // kept hits are the picture camera's, not this one's
   Progress quiet(true);
   WindowRequest rq;
   rq.window = {0, 0, c.width, c.height};
