@@ -73,6 +73,11 @@ TEST(Serve, TheWarmedUpDefaultViewIsRendersPicture) {
   Served s;
   EXPECT_LE(preview_against_render(s, "size=320x180", "serve_default"), 1.0);
   EXPECT_LE(preview_against_render(s, "size=320x180&light.azimuth_deg=80", "serve_light"), 1.0);
+  // Wider than the pre-pass: its statistics come from a smaller camera, while the second
+  // preview of the camera paints from the kept primary hits.
+  EXPECT_LE(preview_against_render(s, "size=1700x240", "serve_wide"), 1.0);
+  EXPECT_LE(preview_against_render(s, "size=1700x240&light.azimuth_deg=80", "serve_wide_light"),
+            1.0);
 }
 
 TEST(Serve, PreviewIsTheRenderOfItsSceneFile) {
