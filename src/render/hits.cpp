@@ -143,8 +143,8 @@ void primary_pass(const TerrainScene& scene, const Surface& s, const Camera& cam
   });
 }
 
-void shadow_pass(const TerrainScene& scene, const Camera& cam, Vec3 L,
-                 const Image<Vec3>& geometric, GBuffer& g) {
+void shadow_pass(const TerrainScene& scene, const Camera& cam, Vec3 L, const Image<Vec3>& geometric,
+                 GBuffer& g) {
   const int W = cam.width, H = cam.height;
   const Vec3 eye = to_f(cam.eye);
   const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;

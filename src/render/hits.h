@@ -25,7 +25,7 @@ void primary_pass(const TerrainScene& scene, const Surface& s, const Camera& cam
 
 // The luminance n.l and the shade flag of primary hits recorded without a light: the very
 // values, and the very shadow rays in the same packets, that primary_pass() gives with L.
-void shadow_pass(const TerrainScene& scene, const Camera& cam, Vec3 L,
-                 const Image<Vec3>& geometric, GBuffer& g);
+void shadow_pass(const TerrainScene& scene, const Camera& cam, Vec3 L, const Image<Vec3>& geometric,
+                 GBuffer& g);
 
 }  // namespace panomap
