@@ -249,25 +249,24 @@ ViewSession::View ViewSession::view_of(const Config& c, bool nearest, Progress& 
   return v;
 }
 
-std::shared_ptr<const PrimaryHits> ViewSession::primary_of(const View& v) {
-  // Kept from a camera's second preview on: the first of a camera (another tilt, field of view
-  // or distance) traces its primary and shadow rays in one pass, which costs less than tracing
-  // the hits to keep and then lighting them.
-  {
-    std::lock_guard lock(mutex_);
-    if (primary_key_ != v.camera_key) {
-      primary_key_ = v.camera_key;
-      primary_.reset();
-      return nullptr;
-    }
-    if (primary_) return primary_;
-  }
-  const Camera& cam = v.framing.camera;
-  auto hits = std::make_shared<const PrimaryHits>(primary_hits(
-      *v.geometry->scene, v.geometry->surface, cam, PixelWindow{0, 0, cam.width, cam.height}));
+std::shared_ptr<const PrimaryHits> ViewSession::kept_hits(const View& v) {
   std::lock_guard lock(mutex_);
-  if (primary_key_ == v.camera_key) primary_ = hits;
-  return hits;
+  return primary_key_ == v.camera_key ? primary_ : nullptr;
+}
+
+std::shared_ptr<PrimaryHits> ViewSession::spare_hits() {
+  // The kept hits of another camera, when no preview still reads them: their buffers take the
+  // new camera's (a copy into pages already mapped).
+  std::lock_guard lock(mutex_);
+  std::shared_ptr<PrimaryHits> spare = std::move(primary_);
+  primary_key_.clear();
+  return spare && spare.use_count() == 1 ? spare : std::make_shared<PrimaryHits>();
+}
+
+void ViewSession::keep_hits(const View& v, std::shared_ptr<PrimaryHits> hits) {
+  std::lock_guard lock(mutex_);
+  primary_key_ = v.camera_key;
+  primary_ = std::move(hits);
 }
 
 const Brushes& ViewSession::brushes_of(const Config& c, const std::string& style) {
@@ -324,11 +323,12 @@ Image<Rgba8> ViewSession::paint(const ViewQuery& q, Progress& progress) {
                  std::sqrt(terrain_.dx * terrain_.dy),
                  brushes,
                  &v.geometry->ao};
-  std::shared_ptr<const PrimaryHits> primary;  // a coarse frame's camera moves with the mouse
-  if (!coarse) {
-    primary = primary_of(v);
-    view.primary = primary.get();
-  }
+  // The last full preview's primary hits, when it had this camera; otherwise this one keeps
+  // its own. A coarse frame's camera moves with the mouse: it keeps none.
+  std::shared_ptr<const PrimaryHits> kept = coarse ? nullptr : kept_hits(v);
+  std::shared_ptr<PrimaryHits> fresh = coarse || kept ? nullptr : spare_hits();
+  view.primary = kept.get();
+  view.keep = fresh.get();
   // The sequence render_whole() runs (pipeline.cpp), so the preview is render's picture.
   LabelResult names;
   if (!coarse && q.labels && !features_.empty()) {
@@ -351,6 +351,7 @@ Image<Rgba8> ViewSession::paint(const ViewQuery& q, Progress& progress) {
   }
   if (!names.records.empty()) wr.names = &names.records;
   PaintedWindow p = paint_window(view, std::move(b), wr, c, progress);
+  if (view.keep) keep_hits(v, std::move(fresh));
   Image<Rgba8> out = compose(p.paint, false);
   progress.stage("compose");
   return out;

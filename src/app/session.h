@@ -113,7 +113,9 @@ class ViewSession {
     std::string camera_key;  // what the camera was framed from
   };
   View view_of(const Config& c, bool nearest, Progress& progress);
-  std::shared_ptr<const PrimaryHits> primary_of(const View& v);
+  std::shared_ptr<const PrimaryHits> kept_hits(const View& v);  // null: none of this camera
+  std::shared_ptr<PrimaryHits> spare_hits();
+  void keep_hits(const View& v, std::shared_ptr<PrimaryHits> hits);
   View coarse_view(const Config& c, const View& last) const;
   const Brushes& brushes_of(const Config& c, const std::string& style);
   Config style_config(const std::string& style) const;
@@ -133,11 +135,10 @@ class ViewSession {
   // By geometry, heading, size and camera keys (the camera only), and with the light keys too.
   std::map<std::string, Framing> framings_;
   uint64_t serials_ = 0;  // geometries built so far
-  // The last full preview's camera key, and its primary hits once a second preview has the
-  // same camera: a preview that changes only the light, colours, strokes or names then traces
-  // no primary ray.
+  // The last full preview's camera key and primary hits: a preview that changes only the
+  // light, colours, strokes or names traces no primary ray.
   std::string primary_key_;
-  std::shared_ptr<const PrimaryHits> primary_;
+  std::shared_ptr<PrimaryHits> primary_;
 };
 
 }  // namespace panomap

@@ -122,7 +122,7 @@ WindowBuffers window_buffers(const ViewScene& v, PixelWindow w, const OutputConf
   WindowBuffers b;
   b.g = v.primary && v.primary->g.window == w
             ? render(*v.primary, *v.scene, v.surface, v.camera, v.light, ro, c.seed, v.ambient)
-            : render(*v.scene, v.surface, v.camera, w, v.light, ro, c.seed, v.ambient);
+            : render(*v.scene, v.surface, v.camera, w, v.light, ro, c.seed, v.ambient, v.keep);
   progress.stage("gbuffer");
   const int auto_radius = one_cell_px(v.camera, v.cell_m);
   b.classes = smooth_class_boundaries(b.g, or_auto(c.smoothing_radius_px, auto_radius));
@@ -179,6 +179,7 @@ PrePass pre_pass(const ViewScene& v, const Config& request_config, std::vector<L
   ViewScene pv = v;
   pv.camera = scaled_camera(v.camera, c.width, c.height);
   pv.primary = nullptr;  // kept hits are the picture camera's, not this one's
+  pv.keep = nullptr;
   Progress quiet(true);
   WindowRequest rq;
   rq.window = {0, 0, c.width, c.height};

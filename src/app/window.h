@@ -32,6 +32,7 @@ struct ViewScene {
   // The primary hits of this camera, kept while only the light or the painting changes (panomap
   // serve); used by the window they were traced for, with the same values render() gives.
   const PrimaryHits* primary = nullptr;
+  PrimaryHits* keep = nullptr;  // gets the hits of the whole picture's window, to be kept
 };
 
 // The picture pixels of a window as the G-buffer sees them, with the smoothed classes and the

@@ -231,32 +231,31 @@ GBuffer window_gbuffer(const Surface& s, const Camera& picture, const Camera& ca
 
 GBuffer render(const TerrainScene& scene, const Surface& s, const Camera& picture,
                PixelWindow window, const Light& light, const RenderOptions& o, uint64_t seed,
-               AmbientCache* ambient) {
+               AmbientCache* ambient, PrimaryHits* keep) {
   PANOMAP_CHECK_EQ(scene.grid_width(), s.width);
   PANOMAP_CHECK_EQ(scene.grid_height(), s.height);
   const Camera cam = window_camera(picture, window);
-  GBuffer g = window_gbuffer(s, picture, cam, window, o.normal_channel);
-  Image<Vec2> grid_hit(cam.width, cam.height);  // transient: where each pixel met the grid
+  GBuffer g = window_gbuffer(s, picture, cam, window, o.normal_channel || keep);
+  Image<Vec2> grid_hit(cam.width, cam.height);  // where each pixel met the grid
+  // A kept buffer of the window's size is written again (its fresh pages would cost more than
+  // the writes); only the hits' pixels are read back.
+  Image<Vec3> geometric = keep ? std::move(keep->geometric) : Image<Vec3>();
+  if (keep && (geometric.width() != cam.width || geometric.height() != cam.height))
+    geometric = Image<Vec3>(cam.width, cam.height);
   const Vec3 L = to_f(light.direction());
-  primary_pass(scene, s, cam, L, g, grid_hit, nullptr);
+  primary_pass(scene, s, cam, L, g, grid_hit, keep ? &geometric : nullptr);
   ambient_pass(scene, s, o, seed, grid_hit, g, ambient);
   water_pass(scene, s, cam, L, o, grid_hit, g);
   scene.check_device("rendering the G-buffer");
+  if (keep) {
+    // The light's channels go with it: another light rewrites every terrain pixel's. Copied
+    // into the kept buffers where their sizes match.
+    keep->g = g;
+    keep->grid_hit = std::move(grid_hit);
+    keep->geometric = std::move(geometric);
+    if (!o.normal_channel) g.normal = {};
+  }
   return g;
-}
-
-PrimaryHits primary_hits(const TerrainScene& scene, const Surface& s, const Camera& picture,
-                         PixelWindow window) {
-  PANOMAP_CHECK_EQ(scene.grid_width(), s.width);
-  PANOMAP_CHECK_EQ(scene.grid_height(), s.height);
-  const Camera cam = window_camera(picture, window);
-  PrimaryHits h;
-  h.g = window_gbuffer(s, picture, cam, window, true);
-  h.grid_hit = Image<Vec2>(cam.width, cam.height);
-  h.geometric = Image<Vec3>(cam.width, cam.height);
-  primary_pass(scene, s, cam, Vec3{0, 0, 0}, h.g, h.grid_hit, &h.geometric);
-  scene.check_device("rendering the G-buffer");
-  return h;
 }
 
 GBuffer render(const PrimaryHits& h, const TerrainScene& scene, const Surface& s,

@@ -232,7 +232,8 @@ TEST(GBuffer, KeptPrimaryHitsLitAgainAreRendersGBuffer) {
   o.ao_samples = 8;
   int water = 0, shade = 0;
   for (const PixelWindow w : {PixelWindow{0, 0, 150, 100}, PixelWindow{37, 21, 70, 45}}) {
-    const PrimaryHits hits = primary_hits(*r.scene, r.surface, r.camera, w);
+    PrimaryHits hits;  // kept from a render under a third light
+    render(*r.scene, r.surface, r.camera, w, Light{300, 40}, o, 7, nullptr, &hits);
     for (const Light light : {Light{240, 25}, Light{80, 12}})
       for (const bool normals : {true, false}) {
         o.normal_channel = normals;
