@@ -3,9 +3,13 @@
 // says what the palettes were and became; tiles agree; bad input is one line and no file.
 #include <gdal_priv.h>
 #include <gtest/gtest.h>
+#include <ogr_spatialref.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "app/tiles.h"
@@ -133,6 +137,65 @@ TEST(ImageryCli, InfoSaysWhatTheImageGave) {
   EXPECT_NE(line.find("haze subtracted"), std::string::npos) << line;
   EXPECT_NE(line.find("rock #"), std::string::npos) << line;
   EXPECT_EQ(line.find("water #"), std::string::npos) << line;  // water keeps the painter's
+}
+
+// Debris-covered ice (issue 40), on real ground: the RGI outlines the Khumbu Glacier's tongue as
+// ice, and the Landsat 7 image shows the rubble on it. With the image, the tongue below
+// Lobuche is rock and the Western Cwm stays snow; with imagery.debris_on_ice off,
+// both are snow, as the inventory says.
+TEST(ImageryCli, TheKhumbuTonguesRubbleIsRockItsCleanIceSnow) {
+  auto classes_at = [](const std::string& dir, std::vector<std::pair<double, double>> lonlat) {
+    gdal_init();
+    GDALDataset* ds =
+        static_cast<GDALDataset*>(GDALOpen((dir + "/landcover.tif").c_str(), GA_ReadOnly));
+    std::vector<int> out;
+    if (!ds) return out;
+    double gt[6];
+    ds->GetGeoTransform(gt);
+    OGRSpatialReference grid, wgs;
+    grid.importFromWkt(ds->GetProjectionRef());
+    wgs.SetWellKnownGeogCS("WGS84");
+    grid.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+    wgs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+    std::unique_ptr<OGRCoordinateTransformation> ct(OGRCreateCoordinateTransformation(&wgs, &grid));
+    for (auto [x, y] : lonlat) {
+      ct->Transform(1, &x, &y);
+      const int px = int((x - gt[0]) / gt[1]), py = int((y - gt[3]) / gt[5]);
+      // The class most of the 3 x 3 cells around it have.
+      std::vector<uint8_t> v(9);
+      if (ds->GetRasterBand(1)->RasterIO(GF_Read, px - 1, py - 1, 3, 3, v.data(), 3, 3, GDT_Byte, 0,
+                                         0) != CE_None)
+        ADD_FAILURE() << "the point " << x << ", " << y << " is off landcover.tif";
+      std::array<int, 256> n{};
+      for (uint8_t c : v) ++n[c];
+      out.push_back(int(std::max_element(n.begin(), n.end()) - n.begin()));
+    }
+    GDALClose(ds);
+    return out;
+  };
+  const std::vector<std::pair<double, double>> points = {{86.8222, 27.9577}, {86.90, 27.975}};
+  const std::string args = "render " + repo_data("mt_everest_srtm3.tif") +
+                           " --crop 86.75,27.9,87.0,28.0 --landcover " +
+                           repo_data("everest_rgi60_glacier_outlines.gpkg") + " --imagery " +
+                           repo_data("everest_landsat7_rgb_khumbu.tif") + " --size 320x200 --quiet";
+  for (const bool on : {true, false}) {
+    const std::string dir = fresh_dir(on ? "debris_on" : "debris_off");
+    const CliRun r = run(args + " --set imagery.debris_on_ice=" + (on ? "true" : "false") +
+                         " --layers " + dir + " --stats " + dir + "/s.json -o " + dir + "/p.png");
+    ASSERT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
+    const double share =
+        nlohmann::json::parse(slurp(dir + "/s.json"))["palettes"]["imagery"]["debris_share"];
+    const std::vector<int> k = classes_at(dir, points);
+    ASSERT_EQ(k.size(), 2u);
+    EXPECT_EQ(k[0], on ? int(Class::rock) : int(Class::snow)) << "the tongue below Lobuche";
+    EXPECT_EQ(k[1], int(Class::snow)) << "the Western Cwm";
+    if (on) {
+      EXPECT_GT(share, 0.02);
+      EXPECT_LT(share, 0.3);
+    } else {
+      EXPECT_EQ(share, 0.0);
+    }
+  }
 }
 
 TEST(ImageryCli, BadImageryIsOneLineAndNoFile) {

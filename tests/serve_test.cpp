@@ -122,6 +122,7 @@ TEST(Serve, BadParametersGet400WithTheClisMessageAndServingGoesOn) {
       {"transfer.target=/etc/passwd", "names a file"},
       {"rock.brushes=%5B%22/etc/passwd%22%5D", "names a file"},
       {"classify.treeline_m=2000", "--set classify.treeline_m"},
+      {"imagery.debris_on_ice=false", "--set imagery.debris_on_ice"},
       {"labels=maybe", "expected on or off"},
       {"depth=deep", "expected full or base"},
   };

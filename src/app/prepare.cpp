@@ -132,7 +132,19 @@ Terrain load_terrain(const RenderRequest& rq, Progress& progress) {
   progress.stage("classes");
   // After the classes: each class's colour comes from its own cells (issue 45).
   if (!rq.imagery.empty()) {
-    t.imagery = load_imagery(rq.imagery, t, c.imagery);
+    const ImageOnGrid image = image_on_grid(rq.imagery, t, c.imagery);
+    // What the image shows of the ground over what was guessed or surveyed as ice: a glacier
+    // inventory outlines a tongue under its rubble as ice, and a painter paints rubble.
+    int64_t n = 0, cells = 0;
+    if (c.imagery.debris_on_ice) {
+      const Image<uint8_t> debris = debris_on_ice(image, t);
+      for (size_t i = 0; i < debris.size(); ++i) {
+        cells += t.state[i] != CellState::outside;
+        if (debris[i]) t.classes[i] = Class::rock, ++n;
+      }
+    }
+    t.imagery = local_colours(image, t, c.imagery);
+    t.imagery.debris_share = double(n) / double(std::max<int64_t>(1, cells));
     progress.stage("imagery");
   }
   return t;

@@ -32,7 +32,9 @@ std::string refused(const std::string& key) {
     return key +
            ": names a file, which panomap serve never opens for a client; set it in the "
            "--scene given to panomap serve";
-  if (key.rfind("landcover.", 0) == 0 || key.rfind("classify.", 0) == 0)
+  // The image is read onto the grid with the classes (imagery.strength is a style's).
+  if (key.rfind("landcover.", 0) == 0 || key.rfind("classify.", 0) == 0 ||
+      (key.rfind("imagery.", 0) == 0 && key != "imagery.strength"))
     return key +
            ": the land cover is classified once, when panomap serve starts; give it to "
            "panomap serve with --set " +

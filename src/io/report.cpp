@@ -117,6 +117,7 @@ Json palette_report(const std::array<Palette, kClassCount>& colors, const LocalC
                     {"stretch", imagery.stretch},
                     {"coverage", num(imagery.coverage)},
                     {"shade_left_out_by", imagery.shade_rule},
+                    {"debris_share", num(imagery.debris_share)},
                     {"strength", num(strength)}};
   return j;
 }
@@ -222,9 +223,11 @@ std::string info_text(const Terrain& t, const Camera& c, const Light& light, dou
       if (t.imagery.samples[size_t(k)] > 0)
         taken += fmt::format("{}{} {}", taken.empty() ? "" : ", ", kClassNames[size_t(k)],
                              to_hex(t.imagery.regional[size_t(k)]));
-    txt += fmt::format("imagery         {} ({}): {:.1f} % of the cells; shade left out by {}; {}\n",
-                       t.imagery.path, t.imagery.stretch, 100 * t.imagery.coverage,
-                       t.imagery.shade_rule, taken.empty() ? "no class took a colour" : taken);
+    txt += fmt::format(
+        "imagery         {} ({}): {:.1f} % of the cells; shade left out by {}; debris on ice "
+        "{:.1f} % of the cells (rock); {}\n",
+        t.imagery.path, t.imagery.stretch, 100 * t.imagery.coverage, t.imagery.shade_rule,
+        100 * t.imagery.debris_share, taken.empty() ? "no class took a colour" : taken);
   }
   txt += fmt::format(
       "classifier      {:.1f} % of the cells, by the {} rule: treeline {:.0f} m, snowline "

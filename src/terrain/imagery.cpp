@@ -53,13 +53,6 @@ std::array<int, 3> rgb_bands(GDALDataset* ds, const std::string& text, const std
   return b;
 }
 
-// The three bands on the terrain's grid, 0-1 (NaN where the image has no data): 8-bit as it
-// is, anything else stretched 2-98 % per band, as a reflectance product needs.
-struct GridImage {
-  std::array<std::vector<float>, 3> band;
-  std::string stretch;
-};
-
 // The q quantile of a band's cells with data (a sample of half a million at most).
 float quantile(const std::vector<float>& v, double q) {
   std::vector<float> sample;
@@ -80,7 +73,9 @@ void stretch(std::vector<float>& v, double lo_q, double hi_q) {
     if (!std::isnan(x)) x = std::clamp((x - lo) * inv, 0.0f, 1.0f);
 }
 
-GridImage image_on_grid(const std::string& path, const Terrain& t, const ImageryOptions& o) {
+}  // namespace
+
+ImageOnGrid image_on_grid(const std::string& path, const Terrain& t, const ImageryOptions& o) {
   DatasetPtr src = open_raster(path, "imagery");
   if (!t.georef.has_crs)
     throw InputError(path + ": the DEM has no georeference, so an image cannot be placed on it");
@@ -98,7 +93,8 @@ GridImage image_on_grid(const std::string& path, const Terrain& t, const Imagery
                      "ground");
   }
   const int w = t.height.width(), h = t.height.height();
-  GridImage g;
+  ImageOnGrid g;
+  g.path = path;
   g.stretch = eight_bit ? "8-bit, haze subtracted" : "2-98 %";
   for (size_t k = 0; k < 3; ++k) {
     g.band[k].resize(size_t(w) * size_t(h));
@@ -135,6 +131,8 @@ GridImage image_on_grid(const std::string& path, const Terrain& t, const Imagery
       if (!std::isnan(x)) x = std::clamp((x - haze[k]) / 255.0f, 0.0f, 1.0f);
   return g;
 }
+
+namespace {
 
 // The unit normal of cell (x, y) from central differences.
 Vec3 cell_normal(const Terrain& t, int x, int y) {
@@ -297,7 +295,7 @@ struct CellColours {
   int64_t terrain = 0, covered = 0;
 };
 
-CellColours cell_colours(const GridImage& img, const Terrain& t) {
+CellColours cell_colours(const ImageOnGrid& img, const Terrain& t) {
   const size_t cells = t.state.size();
   CellColours c{std::vector<Lab>(cells), std::vector<uint8_t>(cells, 0),
                 std::vector<uint8_t>(cells, 0)};
@@ -346,15 +344,45 @@ BlockSums block_sums(const CellColours& c, const Terrain& t, double scale_m,
 
 }  // namespace
 
-LocalColours load_imagery(const std::string& path, const Terrain& t, const ImageryOptions& o) {
-  const GridImage img = image_on_grid(path, t, o);
+// Debris-covered ice (issue 40): snow in light is white (L* over 80 in an 8-bit image, less
+// its haze) and snow in shade blue (b* under -5; cell_colours' test); a glacier's tongue under
+// rubble is neither, a grey-brown about L* 40-60, as is a snowfield the image shows melted out.
+// Deep shadow (L* under 25) tells nothing. A lone cell is left as it is: a cell of mixed
+// pixels at the edge of an ice field is no tongue.
+Image<uint8_t> debris_on_ice(const ImageOnGrid& img, const Terrain& t) {
+  const int w = t.height.width(), h = t.height.height();
+  Image<uint8_t> bare(w, h, 0);
+  tbb::parallel_for(0, h, [&](int y) {
+    for (int x = 0; x < w; ++x) {
+      const size_t i = size_t(y) * size_t(w) + size_t(x);
+      if (t.classes[i] != Class::snow || t.state[i] == CellState::outside ||
+          std::isnan(img.band[0][i]))
+        continue;
+      const Lab l = to_lab({img.band[0][i], img.band[1][i], img.band[2][i]});
+      bare[i] = l.L >= 25 && l.L < 70 && l.b > -2;
+    }
+  });
+  Image<uint8_t> debris(w, h, 0);
+  tbb::parallel_for(0, h, [&](int y) {
+    for (int x = 0; x < w; ++x) {
+      if (!bare(x, y)) continue;
+      int n = 0;
+      for (int yy = std::max(0, y - 1); yy <= std::min(h - 1, y + 1); ++yy)
+        for (int xx = std::max(0, x - 1); xx <= std::min(w - 1, x + 1); ++xx) n += bare(xx, yy);
+      debris(x, y) = n >= 4;  // itself and three neighbours
+    }
+  });
+  return debris;
+}
+
+LocalColours local_colours(const ImageOnGrid& img, const Terrain& t, const ImageryOptions& o) {
   CellColours c = cell_colours(img, t);
   if (c.covered == 0)
-    throw InputError(path +
+    throw InputError(img.path +
                      ": the image has no data over the DEM; expected an image of the "
                      "same ground");
   LocalColours out;
-  out.path = path;
+  out.path = img.path;
   out.stretch = img.stretch;
   out.coverage = c.terrain ? double(c.covered) / double(c.terrain) : 0;
   out.shade_rule = leave_out_shade(c.lab, c.used, t);
@@ -392,6 +420,10 @@ LocalColours load_imagery(const std::string& path, const Terrain& t, const Image
   return out;
 }
 
+LocalColours load_imagery(const std::string& path, const Terrain& t, const ImageryOptions& o) {
+  return local_colours(image_on_grid(path, t, o), t, o);
+}
+
 void declare_keys(Keys& keys, ImageryOptions& o) {
   keys.text("imagery.bands", o.bands, "-",
             "the --imagery file's red, green and blue bands, as \"4,3,2\" (auto: by their colour "
@@ -399,6 +431,9 @@ void declare_keys(Keys& keys, ImageryOptions& o) {
   keys.real("imagery.scale_m", o.scale_m, 100, 20000, "m", "-",
             "--imagery: the regional scale of a class's local colour (its mean over cells of that "
             "class about this far across)");
+  keys.boolean("imagery.debris_on_ice", o.debris_on_ice, "-",
+               "--imagery: snow or glacier cells that the image shows as bare ground (rubble on a "
+               "glacier's tongue, a melted-out snowfield) are painted as rock");
 }
 
 }  // namespace panomap

@@ -3,6 +3,7 @@
 // and its bad inputs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <string>
@@ -212,6 +213,37 @@ TEST(Imagery, TheImagesSunIsFoundFromItsShading) {
   // A flat image shows no sun: each class's darkest third goes instead.
   const LocalColours flat = load_imagery(image("flat.tif", 3, GDT_Byte, red_and_green), t, {});
   EXPECT_EQ(flat.shade_rule, "each class's darkest third");
+}
+
+// Debris-covered ice (issue 40): of ground classed as snow, the image's grey-brown rubble is
+// rock, its white snow and its blue shaded snow stay snow, and a lone bare cell stays too.
+TEST(Imagery, DebrisOnIceIsTheSnowTheImageShowsBare) {
+  Terrain t = dem();
+  t.classes = Image<Class>(t.height.width(), t.height.height(), Class::snow);
+  const std::string img = image("debris.tif", 3, GDT_Byte, [](int x, int y, int b) {
+    const double white[3] = {245, 245, 245}, rubble[3] = {125, 110, 95}, shade[3] = {85, 100, 150};
+    if (x < 40) return x == 20 && y == 40 ? rubble[b - 1] : white[b - 1];
+    return x < 80 ? rubble[b - 1] : shade[b - 1];
+  });
+  const ImageOnGrid g = image_on_grid(img, t, ImageryOptions{});
+  const Image<uint8_t> debris = debris_on_ice(g, t);
+  int64_t left = 0, middle = 0, right = 0;
+  for (int y = 2; y < 78; ++y)
+    for (int x = 2; x < 118; ++x) {
+      if (x < 38)
+        left += debris(x, y);
+      else if (x >= 42 && x < 78)
+        middle += !debris(x, y);
+      else if (x >= 82)
+        right += debris(x, y);
+    }
+  EXPECT_EQ(left, 0) << "white snow, and a lone bare cell in it, stay snow";
+  EXPECT_EQ(middle, 0) << "rubble on ice is debris";
+  EXPECT_EQ(right, 0) << "snow in shade is blue, not debris";
+  // Only snow is asked: rubble-coloured rock or forest is no debris on ice.
+  t.classes = Image<Class>(t.height.width(), t.height.height(), Class::rock);
+  const Image<uint8_t> none = debris_on_ice(g, t);
+  EXPECT_EQ(std::count(none.data(), none.data() + none.size(), uint8_t(1)), 0);
 }
 
 }  // namespace

@@ -70,9 +70,10 @@ struct LocalColours {
   std::array<Rgb, kClassCount> regional{};     // each class's colour over the whole image
   std::array<int64_t, kClassCount> samples{};  // the cells that gave it (0: not taken)
   std::string path;
-  std::string stretch;     // "8-bit" or "2-98 %" (reflectance)
-  double coverage = 0;     // share of the terrain's cells that the image covers
-  std::string shade_rule;  // how the image's shade was left out (--stats)
+  std::string stretch;      // "8-bit" or "2-98 %" (reflectance)
+  double coverage = 0;      // share of the terrain's cells that the image covers
+  std::string shade_rule;   // how the image's shade was left out (--stats)
+  double debris_share = 0;  // share of the terrain's cells it showed as debris on ice (rock)
   bool empty() const { return cells.empty(); }
 };
 
@@ -180,12 +181,29 @@ Image<uint8_t> load_tree_cover(const std::string& path, const Terrain& terrain);
 struct ImageryOptions {
   std::string bands = "auto";  // "auto" or three 1-based band numbers, "4,3,2"
   double scale_m = 1000;       // the window a local colour is the mean over
+  bool debris_on_ice = true;   // snow the image shows bare becomes rock (debris_on_ice())
 };
-// A satellite or aerial image of the same ground, any CRS, onto the terrain's grid: each
-// class's colour near each cell from cells of that class alone, leaving out what is not the
-// ground's own colour (cells the image's sun leaves in shade, snow on other classes, water).
-// 8-bit bands are used as they are; others (16-bit reflectance) stretched 2-98 % per band.
-// InputError for no georeference, bands that are not there, or no overlap with the DEM.
+// A satellite or aerial image's red, green and blue on the terrain's grid, 0-1 sRGB (NaN where
+// it has no data): 8-bit bands as they are, less the image's haze; others (16-bit reflectance)
+// stretched 2-98 % per band. InputError for no georeference, bands that are not there, or no
+// overlap with the DEM.
+struct ImageOnGrid {
+  std::array<std::vector<float>, 3> band;
+  std::string path;
+  std::string stretch;  // "8-bit", "8-bit, haze subtracted" or "2-98 %"
+};
+ImageOnGrid image_on_grid(const std::string& path, const Terrain& terrain,
+                          const ImageryOptions& options);
+// Debris-covered ice (issue 40): the snow cells that the image shows as bare ground, lit or in
+// shade (darker than snow in light, and not blue as snow in shade is), such as a Himalayan
+// glacier's tongue under its rubble: 1 there. A painter paints that ground as rock.
+Image<uint8_t> debris_on_ice(const ImageOnGrid& image, const Terrain& terrain);
+// Each class's colour near each cell from cells of that class alone, leaving out what is not
+// the ground's own colour (cells the image's sun leaves in shade, snow on other classes,
+// water). InputError when the image has no data over the DEM.
+LocalColours local_colours(const ImageOnGrid& image, const Terrain& terrain,
+                           const ImageryOptions& options);
+// image_on_grid, then local_colours.
 LocalColours load_imagery(const std::string& path, const Terrain& terrain,
                           const ImageryOptions& options);
 void declare_keys(Keys& keys, ImageryOptions& options);
