@@ -95,51 +95,57 @@ struct ShadowPacket {
   }
 };
 
+// The picture in 4x4 packets (kTile square), rows of packets over the threads: f(tx, ty).
+template <typename F>
+void for_each_packet(int W, int H, const F& f) {
+  const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
+  tbb::parallel_for(tbb::blocked_range<int>(0, tiles_y), [&](const tbb::blocked_range<int>& r) {
+    for (int ty = r.begin(); ty < r.end(); ++ty)
+      for (int tx = 0; tx < tiles_x; ++tx) f(tx, ty);
+  });
+}
+
 }  // namespace
 
 void primary_pass(const TerrainScene& scene, const Surface& s, const Camera& cam, Vec3 L,
                   GBuffer& g, Image<Vec2>& grid_hit, Image<Vec3>* geometric) {
   const int W = cam.width, H = cam.height;
   const Vec3 eye = to_f(cam.eye);
-  const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
-  tbb::parallel_for(tbb::blocked_range<int>(0, tiles_y), [&](const tbb::blocked_range<int>& r) {
+  for_each_packet(W, H, [&](int tx, int ty) {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     RTCIntersectContext sctx;
     rtcInitIntersectContext(&sctx);
-    for (int ty = r.begin(); ty < r.end(); ++ty)
-      for (int tx = 0; tx < tiles_x; ++tx) {
-        alignas(64) RTCRayHit16 rh;
-        alignas(64) int valid[16];
-        int px[16], py[16];
-        for (int k = 0; k < 16; ++k) {
-          px[k] = tx * kTile + k % kTile;
-          py[k] = ty * kTile + k / kTile;
-          valid[k] = (px[k] < W && py[k] < H) ? -1 : 0;
-          Vec3 d = to_f(cam.ray(px[k] + 0.5, py[k] + 0.5));
-          set_ray(rh.ray, k, eye, d, std::numeric_limits<float>::infinity());
-          rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-        }
-        rtcIntersect16(valid, scene.handle(), &ctx, &rh);
+    alignas(64) RTCRayHit16 rh;
+    alignas(64) int valid[16];
+    int px[16], py[16];
+    for (int k = 0; k < 16; ++k) {
+      px[k] = tx * kTile + k % kTile;
+      py[k] = ty * kTile + k / kTile;
+      valid[k] = (px[k] < W && py[k] < H) ? -1 : 0;
+      Vec3 d = to_f(cam.ray(px[k] + 0.5, py[k] + 0.5));
+      set_ray(rh.ray, k, eye, d, std::numeric_limits<float>::infinity());
+      rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(valid, scene.handle(), &ctx, &rh);
 
-        ShadowPacket sh;
-        for (int k = 0; k < 16; ++k) {
-          if (!valid[k] || rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;
-          const size_t i = g.flags.index(px[k], py[k]);
-          const float t = rh.ray.tfar[k];
-          const Vec3 d{rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]};
-          float gx, gy;
-          scene.grid_coords(rh.hit.geomID[k], rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], gx, gy);
-          grid_hit[i] = {gx, gy};
-          const bool lit = record_hit(s, cam, eye, L, d, t, {gx, gy}, i, g);
-          Vec3 ng = normalize(Vec3{rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]});
-          if (dot(ng, d) > 0) ng = -ng;
-          if (geometric) (*geometric)[i] = ng;
-          if (lit) sh.add(k, i, eye + d * t + ng * (1e-4f * t + 0.05f), L);
-        }
-        sh.trace(scene, sctx, g);
-      }
+    ShadowPacket sh;
+    for (int k = 0; k < 16; ++k) {
+      if (!valid[k] || rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;
+      const size_t i = g.flags.index(px[k], py[k]);
+      const float t = rh.ray.tfar[k];
+      const Vec3 d{rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]};
+      float gx, gy;
+      scene.grid_coords(rh.hit.geomID[k], rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], gx, gy);
+      grid_hit[i] = {gx, gy};
+      const bool lit = record_hit(s, cam, eye, L, d, t, {gx, gy}, i, g);
+      Vec3 ng = normalize(Vec3{rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]});
+      if (dot(ng, d) > 0) ng = -ng;
+      if (geometric) (*geometric)[i] = ng;
+      if (lit) sh.add(k, i, eye + d * t + ng * (1e-4f * t + 0.05f), L);
+    }
+    sh.trace(scene, sctx, g);
   });
 }
 
@@ -147,29 +153,25 @@ void shadow_pass(const TerrainScene& scene, const Camera& cam, Vec3 L, const Ima
                  GBuffer& g) {
   const int W = cam.width, H = cam.height;
   const Vec3 eye = to_f(cam.eye);
-  const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
-  tbb::parallel_for(tbb::blocked_range<int>(0, tiles_y), [&](const tbb::blocked_range<int>& r) {
+  for_each_packet(W, H, [&](int tx, int ty) {
     RTCIntersectContext sctx;
     rtcInitIntersectContext(&sctx);
-    for (int ty = r.begin(); ty < r.end(); ++ty)
-      for (int tx = 0; tx < tiles_x; ++tx) {
-        ShadowPacket sh;
-        for (int k = 0; k < 16; ++k) {
-          const int x = tx * kTile + k % kTile, y = ty * kTile + k / kTile;
-          if (x >= W || y >= H) continue;
-          const size_t i = g.flags.index(x, y);
-          if (!g.is_terrain(i)) continue;
-          // As record_hit() and primary_pass() with the light.
-          const float ndl = dot(g.normal[i], L);
-          g.luminance[i] = std::max(0.0f, ndl);
-          g.flags[i] = uint8_t((g.flags[i] & ~kShade) | (ndl <= 0 ? kShade : 0));
-          if (ndl <= 0) continue;
-          const Vec3 d = to_f(cam.ray(x + 0.5, y + 0.5));
-          const float t = g.distance[i];
-          sh.add(k, i, eye + d * t + geometric[i] * (1e-4f * t + 0.05f), L);
-        }
-        sh.trace(scene, sctx, g);
-      }
+    ShadowPacket sh;
+    for (int k = 0; k < 16; ++k) {
+      const int x = tx * kTile + k % kTile, y = ty * kTile + k / kTile;
+      if (x >= W || y >= H) continue;
+      const size_t i = g.flags.index(x, y);
+      if (!g.is_terrain(i)) continue;
+      // As record_hit() and primary_pass() with the light.
+      const float ndl = dot(g.normal[i], L);
+      g.luminance[i] = std::max(0.0f, ndl);
+      g.flags[i] = uint8_t((g.flags[i] & ~kShade) | (ndl <= 0 ? kShade : 0));
+      if (ndl <= 0) continue;
+      const Vec3 d = to_f(cam.ray(x + 0.5, y + 0.5));
+      const float t = g.distance[i];
+      sh.add(k, i, eye + d * t + geometric[i] * (1e-4f * t + 0.05f), L);
+    }
+    sh.trace(scene, sctx, g);
   });
 }
 

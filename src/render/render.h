@@ -35,12 +35,19 @@ struct AmbientCache {
 void fill_ambient(const TerrainScene& scene, const Surface& surface, const RenderOptions& options,
                   uint64_t seed, AmbientCache& cache);
 
+// The part of a window's G-buffer that no light changes (issue 41): its primary hits, with
+// their normals. panomap serve keeps them while only the light, colours, strokes or names change.
+struct PrimaryHits {
+  GBuffer g;  // every channel, normals too; the light's (luminance, shade flag) are rewritten
+  Image<Vec2> grid_hit;   // where each pixel met the grid
+  Image<Vec3> geometric;  // the hit's geometric normal, towards the eye
+};
+
 // Primary rays in 4x4 packets, shadow rays, AO per DEM vertex in shade, lowered reflections
 // on water. Randomness (AO directions) is hash(seed, vertex): independent of the threads.
 // `window` is the part of the picture rendered (a tile and its halo, issue 18): its pixels get
 // the very rays, and so the very values, they get in the whole picture.
 // `keep`, if given, gets the window's primary hits, for render(const PrimaryHits&, ...).
-struct PrimaryHits;
 GBuffer render(const TerrainScene& scene, const Surface& surface, const Camera& camera,
                PixelWindow window, const Light& light, const RenderOptions& options, uint64_t seed,
                AmbientCache* ambient = nullptr, PrimaryHits* keep = nullptr);
@@ -49,13 +56,6 @@ inline GBuffer render(const TerrainScene& scene, const Surface& surface, const C
   return render(scene, surface, camera, {0, 0, camera.width, camera.height}, light, options, seed);
 }
 
-// The part of a window's G-buffer that no light changes (issue 41): its primary hits, with
-// their normals. panomap serve keeps them while only the light, colours, strokes or names change.
-struct PrimaryHits {
-  GBuffer g;  // every channel, normals too; the light's (luminance, shade flag) are rewritten
-  Image<Vec2> grid_hit;   // where each pixel met the grid
-  Image<Vec3> geometric;  // the hit's geometric normal, towards the eye
-};
 // The G-buffer render() gives, from kept primary hits of the same camera and window under
 // another light: the very values, pixel for pixel.
 GBuffer render(const PrimaryHits& hits, const TerrainScene& scene, const Surface& surface,
