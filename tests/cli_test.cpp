@@ -272,7 +272,9 @@ TEST(Cli, WorldCoverLegendMapsItsCodes) {
 
 TEST(Cli, StatsValidateAgainstTheSchema) {
   const std::string dir = fresh_dir("stats");
+  // With imagery, so that its report is checked too.
   CliRun r = run("render " + kZion + " --landcover " + repo_data("zion_nlcd2011.tif") +
+                 " --imagery " + repo_data("zion_landsat8_rgb_90m.tif") +
                  " --size 320x220 --quiet --stats " + dir + "/s.json -o " + dir + "/p.png");
   ASSERT_EQ(r.code, 0) << (r.err.empty() ? "" : r.err[0]);
   const std::string cmd = "/usr/bin/python3 -m jsonschema -i " + dir + "/s.json " +

@@ -4,6 +4,8 @@
 #include <gdal_priv.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include <fstream>
 #include <sstream>
 
@@ -137,6 +139,16 @@ TEST(LandcoverSources, TreeCoverScalesTheTreesDensity) {
   };
   const double full = trees("", "full");
   const double fifth = trees(" --tree-cover " + cover("c20.tif", 20), "fifth");
+  // The report names the canopy cover, and what the forest has of it.
+  const nlohmann::json tc = nlohmann::json::parse(slurp(dir + "/fifth.json"))["landcover"];
+  EXPECT_FALSE(
+      nlohmann::json::parse(slurp(dir + "/full.json"))["landcover"].contains("tree_cover"));
+  ASSERT_TRUE(tc.contains("tree_cover")) << tc.dump();
+  EXPECT_NE(tc["tree_cover"]["path"].get<std::string>().find("c20.tif"), std::string::npos);
+  EXPECT_NEAR(tc["tree_cover"]["forest_mean_percent"].get<double>(), 20, 2);  // edge cells mix
+  const std::string valid = "/usr/bin/python3 -m jsonschema -i " + dir + "/fifth.json " +
+                            std::string(PANOMAP_SOURCE_DIR) + "/docs/stats.schema.json 2>&1";
+  EXPECT_EQ(std::system(valid.c_str()), 0) << valid;
   // 255 (no data) but for the northern edge's row: the trees all stay, but for that row's.
   const double unknown = trees(" --tree-cover " + cover("c255.tif", 255, 0), "unknown");
   ASSERT_GT(full, 1000);

@@ -107,6 +107,10 @@ class _Base(QgsProcessingAlgorithm):
                 "LANDCOVER", "Land cover: rasters or polygons, in order (later ones override)",
                 QgsProcessing.TypeMapLayer, optional=True))
             self.addParameter(QgsProcessingParameterRasterLayer(
+                "TREE_COVER", "Tree canopy cover in percent (NLCD Tree Canopy Cover, Hansen "
+                "et al.'s global tree cover): thins the forest's trees cell by cell",
+                optional=True))
+            self.addParameter(QgsProcessingParameterRasterLayer(
                 "IMAGERY", "Imagery of the same ground (satellite or aerial RGB): the "
                 "palettes lean to its colours", optional=True))
             self.addParameter(QgsProcessingParameterMultipleLayers(
@@ -147,6 +151,9 @@ class _Base(QgsProcessingAlgorithm):
         if layers:
             for i, l in enumerate(self.parameterAsLayerList(parameters, "LANDCOVER", context)):
                 args += ["--landcover", layer_file(l, workdir, feedback, 100 + i)]
+            cover = self.parameterAsRasterLayer(parameters, "TREE_COVER", context)
+            if cover is not None:
+                args += ["--tree-cover", layer_file(cover, workdir, feedback, 400)]
             imagery = self.parameterAsRasterLayer(parameters, "IMAGERY", context)
             if imagery is not None:
                 args += ["--imagery", layer_file(imagery, workdir, feedback, 300)]

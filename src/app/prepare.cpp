@@ -125,7 +125,10 @@ Terrain load_terrain(const RenderRequest& rq, Progress& progress) {
       }
   }
   // Measured canopy cover over what a legend's sparse codes say.
-  if (!rq.tree_cover.empty()) t.tree_cover = load_tree_cover(rq.tree_cover, t);
+  if (!rq.tree_cover.empty()) {
+    t.tree_cover = load_tree_cover(rq.tree_cover, t);
+    t.tree_cover_path = rq.tree_cover;
+  }
   if (!rq.landcover.empty() || !rq.tree_cover.empty()) progress.stage("landcover");
   classify(t, c.classify);
   source_shares(t, setter);

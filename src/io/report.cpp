@@ -22,6 +22,18 @@ Json vec3(Vec3d v) {
   return Json::array({num(v.x), num(v.y), num(v.z)});
 }
 
+// The mean canopy cover of the forest's cells (--tree-cover), percent.
+double forest_cover_percent(const Terrain& t) {
+  double sum = 0;
+  int64_t n = 0;
+  for (size_t i = 0; i < t.classes.size(); ++i)
+    if (is_forest(t.classes[i]) && t.state[i] != CellState::outside) {
+      sum += t.tree_cover.empty() ? 100 : t.tree_cover[i];
+      ++n;
+    }
+  return n ? sum / double(n) : 0;
+}
+
 }  // namespace
 
 std::array<double, kClassCount> class_shares(const Terrain& t) {
@@ -69,6 +81,9 @@ Json view_report(const Terrain& t, const Camera& c, const Light& light, double s
                        {"legend", src.legend},
                        {"share", num(src.share)}});
   j["landcover"] = {{"sources", sources}, {"classifier_share", num(t.classifier_share)}};
+  if (!t.tree_cover_path.empty())
+    j["landcover"]["tree_cover"] = {{"path", t.tree_cover_path},
+                                    {"forest_mean_percent", num(forest_cover_percent(t))}};
   j["camera"] = {{"heading_deg", num(c.heading_deg)},
                  {"tilt_deg", num(c.tilt_deg)},
                  {"fov_deg", num(c.fov_deg)},
@@ -217,6 +232,9 @@ std::string info_text(const Terrain& t, const Camera& c, const Light& light, dou
   for (const LandcoverSource& src : t.sources)
     txt += fmt::format("land cover      {} ({} {}): {:.1f} % of the cells\n", src.path, src.kind,
                        src.legend, 100 * src.share);
+  if (!t.tree_cover_path.empty())
+    txt += fmt::format("tree cover      {}: {:.1f} % on average over the forest\n",
+                       t.tree_cover_path, forest_cover_percent(t));
   if (!t.imagery.empty()) {
     std::string taken;
     for (int k = 1; k < kClassCount; ++k)

@@ -101,7 +101,8 @@ struct Terrain {
   // Canopy cover per cell, 0-100 % (--tree-cover, or a legend's sparse codes); empty: full.
   // On forest it thins the trees; on shrub, where it is under 100, it grows scattered trees.
   Image<uint8_t> tree_cover;
-  LocalColours imagery;  // --imagery; empty without it
+  std::string tree_cover_path;  // --tree-cover, if given
+  LocalColours imagery;         // --imagery; empty without it
 };
 
 struct DemOptions {

@@ -10,6 +10,7 @@ usage: plugin_test.py SOURCE_DIR BUILD_DIR
 """
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -69,6 +70,24 @@ def main():
         check(s["palettes"].get("imagery", {}).get("path", "").endswith(".tif"),
               "the stats name the imagery")
 
+    # A canopy cover of 20 % (issue 40): the forest keeps about a fifth of its trees.
+    cover = os.path.join(out, "cover20.tif")
+    zion = gdal.Open(DEM)
+    c = gdal.GetDriverByName("GTiff").Create(cover, zion.RasterXSize, zion.RasterYSize, 1,
+                                             gdal.GDT_Byte)
+    c.SetGeoTransform(zion.GetGeoTransform())
+    c.SetProjection(zion.GetProjection())
+    c.GetRasterBand(1).Fill(20)
+    c = None
+    png3, stats3 = os.path.join(out, "cover.png"), os.path.join(out, "cover.json")
+    r = qgis("panomap:paint", "--DEM=" + DEM, "--TREE_COVER=" + cover, "--SIZE=320x200",
+             "--OUTPUT=" + png3, "--STATS=" + stats3)
+    check(r.returncode == 0, "panomap:paint with TREE_COVER runs (%s)" % r.stderr.strip()[-300:])
+    if r.returncode == 0:
+        tc = json.load(open(stats3))["landcover"].get("tree_cover", {})
+        check(tc.get("path", "").endswith(".tif") and abs(tc.get("forest_mean_percent", 0) - 20) < 2,
+              "the stats name the tree cover, 20 %% over the forest (%s)" % tc)
+
     prev = os.path.join(out, "preview.png")
     r = qgis("panomap:preview", "--DEM=" + DEM, "--SIZE=320x180", "--OUTPUT=" + prev)
     check(r.returncode == 0, "panomap:preview runs (%s)" % r.stderr.strip()[-300:])
@@ -125,7 +144,9 @@ def main():
           "scripts/qgis-plugin-zip packs the plugin folder for the plugin manager")
 
     if failures:
+        print("the outputs are kept in " + out)
         sys.exit(1)
+    shutil.rmtree(out, ignore_errors=True)
 
 
 if __name__ == "__main__":
