@@ -171,9 +171,8 @@ Strokes stroke_layers(const GBuffer& g, Image<float> elevation, const FallField&
   Strokes st;
   const Image<uint8_t> snow_height = low_cast_height(field, elevation, ranges, c);
   const Image<uint8_t>* snow_cast = snow_height.empty() ? nullptr : &snow_height;
-  st.lines =
-      fall_lines(field, std::move(elevation), g,
-                 fall_line_options(c, !g.tree_cover.empty() || grows_bushes(c.trees)), ranges);
+  st.lines = fall_lines(field, std::move(elevation), g, fall_line_options(c, !g.tree_cover.empty()),
+                        ranges);
   progress.stage("fall_lines");
   // The trees, the cliffs and the snow each read the fall lines and write only their own
   // layer and occupancy, so they run side by side: the serial part of each (Algorithm 2's
@@ -181,6 +180,11 @@ Strokes stroke_layers(const GBuffer& g, Image<float> elevation, const FallField&
   tbb::parallel_invoke(
       [&] {
         st.seeds = tree_seeds(st.lines, g, classes, tones.tone, depth01, c.trees);
+        if (g.tree_cover.empty() && grows_bushes(c.trees))
+          for (TreeSeed& t : bush_seeds(g, classes, tones.tone, depth01, c.trees, c.seed)) {
+            t.index = uint32_t(st.seeds.size());
+            st.seeds.push_back(t);
+          }
         thin_by_tree_cover(st.seeds, g, c.seed);
         thin_bushes(st.seeds, c.trees.bush_density, c.seed);
         st.tree_records = tree_records(st.seeds, depth01, brush_counts(brushes), c.stroke_colors,

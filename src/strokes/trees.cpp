@@ -24,8 +24,6 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
     return classes[p] == Class::shrub && !g.tree_cover.empty() && g.tree_cover[p] > 0 &&
            g.tree_cover[p] < 100;
   };
-  // Bushes on shrub where no canopy cover is given (TreeOptions::bush_density).
-  const bool bushes = g.tree_cover.empty() && grows_bushes(o);
   // Room for every seed at once: no seed lands on a used pixel, so there are at most as many as
   // the walked paths' pixels (or the picture's). Grown by doubling, the copies and the fresh
   // pages of each larger buffer had been most of the walk's time. Reserved, unused pages are
@@ -36,19 +34,17 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
   seeds.reserve(std::min(bound, size_t(W) * size_t(H)));
   for (size_t k = 0; k < lines.count(); ++k) {
     auto path = lines.path(k);
-    const bool shrub = lines.cls[k] == Class::shrub && (!g.tree_cover.empty() || bushes);
+    const bool shrub = lines.cls[k] == Class::shrub && !g.tree_cover.empty();
     if (!is_forest(lines.cls[k]) && !shrub) continue;
     size_t len = 0;
     while (len < path.size()) {
       const uint32_t p = path[len];
-      const bool bush = shrub && bushes;
-      if (used[p] || (shrub && !bush && !sparse(p)) ||
-          (bush && classes[p] != Class::shrub)) {  // CircleAvailable fails: the next element
+      if (used[p] || (shrub && !sparse(p))) {  // CircleAvailable fails: the next element
         len += 1;
         continue;
       }
       const int x = int(p % uint32_t(W)), y = int(p / uint32_t(W));
-      const float s = tree_scale(o, depth01[p]) * (bush ? float(o.bush_scale) : 1.0f);
+      const float s = tree_scale(o, depth01[p]);
       const float r = tree_radius(o, s);
       TreeSeed t;
       t.x = float(x) + 0.5f;
@@ -56,7 +52,7 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
       t.distance = g.distance[p];
       t.facing = g.facing[p];
       t.scale = s;
-      t.cls = bush ? Class::shrub : shrub ? Class::evergreen : classes[p];
+      t.cls = shrub ? Class::evergreen : classes[p];
       t.tone = tone[p] == kNoTone ? uint8_t(kMedium) : tone[p];
       t.shade = g.in_shade(p);
       t.index = uint32_t(seeds.size());
@@ -78,6 +74,39 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
       len += size_t(tree_stride(o, s, g.facing[p]));
     }
   }
+  return seeds;
+}
+
+std::vector<TreeSeed> bush_seeds(const GBuffer& g, const Image<Class>& classes,
+                                 const Image<uint8_t>& tone, const Image<float>& depth01,
+                                 const TreeOptions& o, uint64_t seed) {
+  constexpr uint64_t kPlaceSalt = 0x706c616365000000;  // "place"
+  const int W = g.width, H = g.height;
+  std::vector<std::vector<TreeSeed>> rows(size_t(std::max(0, H)));
+  tbb::parallel_for(0, H, [&](int y) {
+    auto& row = rows[size_t(y)];
+    for (int x = 0; x < W; ++x) {
+      const size_t p = size_t(y) * size_t(W) + size_t(x);
+      if (classes[p] != Class::shrub || !g.is_terrain(p)) continue;
+      const float s = tree_scale(o, depth01[p]) * float(o.bush_scale);
+      const float r = tree_radius(o, s), ry = tree_footprint_ry(o, r, g.facing[p]);
+      // Algorithm 2 packs about one place per footprint; a pixel holds that share of one.
+      if (hash_float(seed, g.picture_index(p), kPlaceSalt) * kBushPacking * r * ry >= 1) continue;
+      TreeSeed t;
+      t.x = float(x) + 0.5f;
+      t.y = float(y) + 0.5f;
+      t.distance = g.distance[p];
+      t.facing = g.facing[p];
+      t.scale = s;
+      t.cls = Class::shrub;
+      t.tone = tone[p] == kNoTone ? uint8_t(kMedium) : tone[p];
+      t.shade = g.in_shade(p);
+      t.id = g.picture_index(p);
+      row.push_back(t);
+    }
+  });
+  std::vector<TreeSeed> seeds;
+  for (auto& row : rows) seeds.insert(seeds.end(), row.begin(), row.end());
   return seeds;
 }
 

@@ -82,6 +82,16 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
                                  const Image<Class>& classes, const Image<uint8_t>& tone,
                                  const Image<float>& depth01, const TreeOptions& options);
 
+// Bushes on shrub (issue 45), where no canopy cover is given: a stipple, as a painter dabs
+// scrub, not a forest's rows, so no fall lines are traced for them. Each shrub pixel is a
+// place with the chance hash(seed, its picture index) that Algorithm 2's packing gives a
+// pixel: one over kBushPacking times r * ry, the footprint's half axes. The same places in
+// every tile. Not yet thinned to bush_density (thin_bushes, as for fly-throughs).
+constexpr float kBushPacking = 1.6f;
+std::vector<TreeSeed> bush_seeds(const GBuffer& g, const Image<Class>& classes,
+                                 const Image<uint8_t>& tone, const Image<float>& depth01,
+                                 const TreeOptions& options, uint64_t seed);
+
 // Open woodland (issue 40): with a canopy cover (g.tree_cover), each seed stays with the
 // probability of its pixel's cover, hash(seed, its id): a forest of 30 % cover keeps about
 // three trees in ten, the same ones in every tile and frame. Without one, all stay.

@@ -3,7 +3,9 @@
 #include "strokes/painters.h"
 
 #include <gtest/gtest.h>
+
 #include <tbb/global_control.h>
+#include <algorithm>
 
 #include "synthetic.h"
 
@@ -298,25 +300,60 @@ TEST(TreeSeeds, TreesLitFromTheRightAreMirrored) {
 namespace panomap {
 using namespace test;
 
-// Bushes on dry ground (issue 45): on shrub, where no canopy cover is given, small bushes at
-// Algorithm 2's places, thinned to the density by their ids; none on grass; with a cover, the
-// shrub grows scattered trees instead.
+// Bushes on dry ground (issue 45): on shrub, where no canopy cover is given, a stipple of small
+// bushes with no fall lines, as many per area as Algorithm 2 packs (more where they are smaller:
+// far, or on slopes turned away), the same places in a tile as in the whole picture, and other
+// places for another seed; thinned to the density by their ids; none on grass. With a cover,
+// the shrub grows scattered trees along its fall lines instead.
 TEST(TreeSeeds, ShrubGrowsALightStippleOfBushes) {
   Forest f = forest(200, 150);
   for (int y = 0; y < 150; ++y)
     for (int x = 0; x < 200; ++x) f.g.classes(x, y) = x < 100 ? Class::shrub : Class::grass;
-  FallLineOptions fo;
-  fo.max_length[size_t(Class::shrub)] = 50;
-  const FallField field = fall_field(f.g.gradient, f.g, f.g.classes, 0);
-  f.lines = fall_lines(field, f.g.elevation, f.g, fo);
   TreeOptions o;
-  std::vector<TreeSeed> seeds = tree_seeds(f.lines, f.g, f.g.classes, f.tone, f.depth01, o);
+  const std::vector<TreeSeed> seeds = bush_seeds(f.g, f.g.classes, f.tone, f.depth01, o, 7);
   ASSERT_GT(seeds.size(), 200u);
+  size_t near = 0, far = 0;
   for (const TreeSeed& t : seeds) {
     EXPECT_EQ(t.cls, Class::shrub);
     EXPECT_LT(t.x, 100) << "no bush on the grass";
     EXPECT_NEAR(t.scale, tree_scale(o, f.depth01(int(t.x), int(t.y))) * o.bush_scale, 1e-5);
+    (t.y < 75 ? far : near) += 1;
   }
+  // Places per pixel: about one per kBushPacking r ry, so the far half (smaller) holds more.
+  double expected = 0;
+  for (int y = 0; y < 150; ++y)
+    for (int x = 0; x < 100; ++x) {
+      const float r = tree_radius(o, tree_scale(o, f.depth01(x, y)) * float(o.bush_scale));
+      expected += 1.0 / (kBushPacking * r * tree_footprint_ry(o, r, f.g.facing(x, y)));
+    }
+  EXPECT_NEAR(double(seeds.size()) / expected, 1.0, 0.1);
+  EXPECT_GT(far, near);
+  // A window of the picture (a tile and its halo) holds the very places the whole one has there.
+  GBuffer w = blank_gbuffer(60, 40, Class::shrub);
+  w.window = {70, 50, 60, 40};
+  w.picture_width = 200, w.picture_height = 150;
+  Image<float> d(60, 40);
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 60; ++x) {
+      w.facing(x, y) = f.g.facing(70 + x, 50 + y);
+      w.classes(x, y) = f.g.classes(70 + x, 50 + y);
+      d(x, y) = f.depth01(70 + x, 50 + y);
+    }
+  std::vector<uint64_t> in_tile, in_whole;
+  for (const TreeSeed& t : bush_seeds(w, w.classes, Image<uint8_t>(60, 40, kMedium), d, o, 7))
+    in_tile.push_back(t.id);
+  for (const TreeSeed& t : seeds)
+    if (t.x >= 70 && t.x < 130 && t.y >= 50 && t.y < 90) in_whole.push_back(t.id);
+  std::sort(in_tile.begin(), in_tile.end());
+  std::sort(in_whole.begin(), in_whole.end());
+  ASSERT_FALSE(in_whole.empty());
+  EXPECT_EQ(in_tile, in_whole);
+  // Another seed, other places.
+  const std::vector<TreeSeed> other = bush_seeds(f.g, f.g.classes, f.tone, f.depth01, o, 8);
+  size_t same = 0;
+  for (size_t k = 0; k < std::min(other.size(), seeds.size()); ++k)
+    same += other[k].id == seeds[k].id;
+  EXPECT_LT(same, seeds.size() / 10);
   const size_t all = seeds.size();
   std::vector<TreeSeed> kept = seeds;
   thin_bushes(kept, 0.3, 7);
@@ -328,13 +365,16 @@ TEST(TreeSeeds, ShrubGrowsALightStippleOfBushes) {
   std::vector<TreeSeed> none = seeds;
   thin_bushes(none, 0, 7);
   EXPECT_TRUE(none.empty());
-  o.bush_density = 0;
+  // No bushes from Algorithm 2's walk; a canopy cover given: the shrub's scattered trees.
+  FallLineOptions fo;
+  fo.max_length[size_t(Class::shrub)] = 50;
+  const FallField field = fall_field(f.g.gradient, f.g, f.g.classes, 0);
+  f.lines = fall_lines(field, f.g.elevation, f.g, fo);
   EXPECT_TRUE(tree_seeds(f.lines, f.g, f.g.classes, f.tone, f.depth01, o).empty());
-  // A canopy cover given: the shrub's scattered trees, not bushes.
-  o.bush_density = 0.3;
   f.g.tree_cover = Image<uint8_t>(200, 150, 20);
-  for (const TreeSeed& t : tree_seeds(f.lines, f.g, f.g.classes, f.tone, f.depth01, o))
-    EXPECT_EQ(t.cls, Class::evergreen);
+  const auto trees = tree_seeds(f.lines, f.g, f.g.classes, f.tone, f.depth01, o);
+  EXPECT_FALSE(trees.empty());
+  for (const TreeSeed& t : trees) EXPECT_EQ(t.cls, Class::evergreen);
 }
 
 }  // namespace panomap
