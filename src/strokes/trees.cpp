@@ -11,6 +11,24 @@
 #include "core/hash.h"
 
 namespace panomap {
+namespace {
+
+// A seed at pixel p of the G-buffer, its centre, of brush scale s and class cls.
+TreeSeed seed_at(const GBuffer& g, const Image<uint8_t>& tone, size_t p, float s, Class cls) {
+  TreeSeed t;
+  t.x = float(p % size_t(g.width)) + 0.5f;
+  t.y = float(p / size_t(g.width)) + 0.5f;
+  t.distance = g.distance[p];
+  t.facing = g.facing[p];
+  t.scale = s;
+  t.cls = cls;
+  t.tone = tone[p] == kNoTone ? uint8_t(kMedium) : tone[p];
+  t.shade = g.in_shade(p);
+  t.id = g.picture_index(p);
+  return t;
+}
+
+}  // namespace
 
 std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
                                  const Image<Class>& classes, const Image<uint8_t>& tone,
@@ -46,17 +64,8 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
       const int x = int(p % uint32_t(W)), y = int(p / uint32_t(W));
       const float s = tree_scale(o, depth01[p]);
       const float r = tree_radius(o, s);
-      TreeSeed t;
-      t.x = float(x) + 0.5f;
-      t.y = float(y) + 0.5f;
-      t.distance = g.distance[p];
-      t.facing = g.facing[p];
-      t.scale = s;
-      t.cls = shrub ? Class::evergreen : classes[p];
-      t.tone = tone[p] == kNoTone ? uint8_t(kMedium) : tone[p];
-      t.shade = g.in_shade(p);
+      TreeSeed t = seed_at(g, tone, p, s, shrub ? Class::evergreen : classes[p]);
       t.index = uint32_t(seeds.size());
-      t.id = g.picture_index(p);
       seeds.push_back(t);
       const float ry = tree_footprint_ry(o, r, g.facing[p]);
       const int ri = int(std::ceil(r)), rj = int(std::ceil(ry));
@@ -92,17 +101,7 @@ std::vector<TreeSeed> bush_seeds(const GBuffer& g, const Image<Class>& classes,
       const float r = tree_radius(o, s), ry = tree_footprint_ry(o, r, g.facing[p]);
       // Algorithm 2 packs about one place per footprint; a pixel holds that share of one.
       if (hash_float(seed, g.picture_index(p), kPlaceSalt) * kBushPacking * r * ry >= 1) continue;
-      TreeSeed t;
-      t.x = float(x) + 0.5f;
-      t.y = float(y) + 0.5f;
-      t.distance = g.distance[p];
-      t.facing = g.facing[p];
-      t.scale = s;
-      t.cls = Class::shrub;
-      t.tone = tone[p] == kNoTone ? uint8_t(kMedium) : tone[p];
-      t.shade = g.in_shade(p);
-      t.id = g.picture_index(p);
-      row.push_back(t);
+      row.push_back(seed_at(g, tone, p, s, Class::shrub));
     }
   });
   std::vector<TreeSeed> seeds;
