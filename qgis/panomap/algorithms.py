@@ -107,8 +107,7 @@ class _Base(QgsProcessingAlgorithm):
                 "LANDCOVER", "Land cover: rasters or polygons, in order (later ones override)",
                 QgsProcessing.TypeMapLayer, optional=True))
             self.addParameter(QgsProcessingParameterRasterLayer(
-                "TREE_COVER", "Tree canopy cover in percent (NLCD Tree Canopy Cover, Hansen "
-                "et al.'s global tree cover): thins the forest's trees cell by cell",
+                "TREE_COVER", "Tree canopy cover in percent: thins the forest's trees",
                 optional=True))
             self.addParameter(QgsProcessingParameterRasterLayer(
                 "IMAGERY", "Imagery of the same ground (satellite or aerial RGB): the "
