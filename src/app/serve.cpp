@@ -19,6 +19,7 @@
 
 #include "app/flags.h"
 #include "core/fs.h"
+#include "core/image.h"
 #include "io/image_io.h"
 
 namespace panomap {
@@ -228,6 +229,7 @@ void PreviewServer::State::start_render(const httplib::Request& req, httplib::Re
       state = "failed";
       error = e.what();
     }
+    release_kept_blocks();  // the painting's channels go back to the system (core/image.h)
     std::lock_guard lock(job->m);
     job->state = state;
     job->error = error;

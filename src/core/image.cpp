@@ -3,9 +3,110 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <mutex>
+#include <new>
+#include <vector>
 
 namespace panomap {
+
+namespace {
+
+// AddressSanitizer keeps freed memory from reuse to catch use after free: blocks go straight
+// back to it there.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kKeepBlocks = false;
+#else
+constexpr bool kKeepBlocks = true;
+#endif
+
+// The freed large blocks kept for reuse, oldest first; the bytes handed out (live) and the
+// most ever held, live and kept together (the high-water mark).
+struct KeptBlocks {
+  struct Block {
+    void* p;
+    size_t bytes;
+  };
+  std::mutex m;
+  std::vector<Block> kept;
+  size_t live = 0, kept_bytes = 0, high = 0;
+};
+KeptBlocks& kept_blocks() {
+  static auto* k = new KeptBlocks;  // never destroyed: rasters may outlive static destructors
+  return *k;
+}
+
+}  // namespace
+
+void* large_block(size_t bytes) {
+  if (!kKeepBlocks) return std::calloc(1, bytes);
+  KeptBlocks& k = kept_blocks();
+  void* reused = nullptr;
+  std::vector<KeptBlocks::Block> drop;
+  {
+    std::lock_guard lock(k.m);
+    const auto same = std::find_if(k.kept.begin(), k.kept.end(),
+                                   [&](const KeptBlocks::Block& b) { return b.bytes == bytes; });
+    if (same != k.kept.end()) {
+      reused = same->p;
+      k.kept.erase(same);
+      k.kept_bytes -= bytes;
+    } else {
+      // A fresh block: first free the oldest kept ones that would take the process past its
+      // high-water mark (their pages are the system's again, and often this block's).
+      size_t n = 0;
+      while (n < k.kept.size() && k.live + k.kept_bytes + bytes > k.high) {
+        k.kept_bytes -= k.kept[n].bytes;
+        drop.push_back(k.kept[n++]);
+      }
+      k.kept.erase(k.kept.begin(), k.kept.begin() + long(n));
+    }
+    k.live += bytes;
+    k.high = std::max(k.high, k.live + k.kept_bytes);
+  }
+  for (const KeptBlocks::Block& b : drop) std::free(b.p);
+  if (!reused) return std::calloc(1, bytes);
+  char* c = static_cast<char*>(reused);
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, bytes, size_t(4) << 20),
+      [&](const tbb::blocked_range<size_t>& r) { std::memset(c + r.begin(), 0, r.size()); });
+  return reused;
+}
+
+void free_large_block(void* p, size_t bytes) noexcept {
+  if (!p) return;
+  if (!kKeepBlocks) return std::free(p);
+  KeptBlocks& k = kept_blocks();
+  std::lock_guard lock(k.m);
+  k.live -= bytes;
+  try {
+    k.kept.push_back({p, bytes});
+    k.kept_bytes += bytes;
+  } catch (const std::bad_alloc&) {
+    std::free(p);
+  }
+}
+
+void release_kept_blocks() noexcept {
+  KeptBlocks& k = kept_blocks();
+  std::vector<KeptBlocks::Block> drop;
+  {
+    std::lock_guard lock(k.m);
+    drop.swap(k.kept);
+    k.kept_bytes = 0;
+    k.high = k.live;
+  }
+  for (const KeptBlocks::Block& b : drop) std::free(b.p);
+}
+
+size_t kept_block_bytes() {
+  KeptBlocks& k = kept_blocks();
+  std::lock_guard lock(k.m);
+  return k.kept_bytes;
+}
 
 void huge_pages(void* data, size_t bytes) {
   if (bytes < kLargeBlock) return;

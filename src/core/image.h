@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <new>
 #include <span>
@@ -24,10 +25,25 @@ struct PixelWindow {
   bool operator==(const PixelWindow&) const = default;
 };
 
-// Pixel storage from calloc, with plain pixel values left as the zero bytes it returns. A
-// poster-sized channel comes as fresh pages from the system, which are zero already; zeroing
-// them again in user space would take one page fault per 4 KB, serially, which costs more
-// than the writes themselves.
+// Blocks of kLargeBlock or more (a poster's channels and layers) come from large_block():
+// fresh zero pages from the system, or a block of the same size an earlier raster freed,
+// zeroed again. A poster allocates and frees 19 Mpx channels in turn, about 3.5 GB against a
+// peak of 1.4 GB; on a virtual machine that reports free pages to its host (as this one does)
+// pages handed back cost ~2 s/GB to touch again, a kept block 0.03 s/GB to zero (issue 44).
+// Kept blocks never take the process past its own high-water mark: a fresh block beyond it
+// frees them first.
+inline constexpr size_t kLargeBlock = size_t(8) << 20;
+void* large_block(size_t bytes);
+void free_large_block(void* p, size_t bytes) noexcept;
+// Frees the kept blocks (panomap serve, after a final render: a server keeps no poster's
+// worth of memory between requests).
+void release_kept_blocks() noexcept;
+size_t kept_block_bytes();  // what is kept now
+
+// Pixel storage from calloc (or large_block), with plain pixel values left as the zero bytes
+// it returns. A poster-sized channel comes as fresh pages from the system, which are zero
+// already; zeroing them again in user space would take one page fault per 4 KB, serially,
+// which costs more than the writes themselves.
 template <typename T>
 struct PixelAllocator : std::allocator<T> {
   template <typename U>
@@ -39,11 +55,17 @@ struct PixelAllocator : std::allocator<T> {
   template <typename U>
   PixelAllocator(const PixelAllocator<U>&) noexcept {}
   T* allocate(size_t n) {
-    void* p = std::calloc(n, sizeof(T));
+    if (n > std::numeric_limits<size_t>::max() / sizeof(T)) throw std::bad_alloc();
+    void* p = n * sizeof(T) >= kLargeBlock ? large_block(n * sizeof(T)) : std::calloc(n, sizeof(T));
     if (!p && n) throw std::bad_alloc();
     return static_cast<T*>(p);
   }
-  void deallocate(T* p, size_t) noexcept { std::free(p); }
+  void deallocate(T* p, size_t n) noexcept {
+    if (n * sizeof(T) >= kLargeBlock)
+      free_large_block(p, n * sizeof(T));
+    else
+      std::free(p);
+  }
   template <typename U>
   bool operator==(const PixelAllocator<U>&) const noexcept {
     return true;
@@ -64,7 +86,6 @@ struct PixelAllocator : std::allocator<T> {
 // (compositing over, occupancy tests), and a read of an untouched page would map the shared
 // zero page only for the write after it to fault again. Both leave a block under
 // kLargeBlock alone: there the system calls cost more than the faults.
-inline constexpr size_t kLargeBlock = size_t(8) << 20;
 void prefault(void* data, size_t bytes);
 // Advises huge pages for a large block (before its first touch), where the system allows them.
 void huge_pages(void* data, size_t bytes);

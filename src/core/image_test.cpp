@@ -63,12 +63,54 @@ TEST(Image, PosterSizedRastersAskForHugePages) {
   GTEST_SKIP() << "AddressSanitizer's allocator maps its own pages";
 #endif
   for (const float fill : {0.0f, 1.0f}) {  // prefaulted, and filled in parallel
+    release_kept_blocks();                 // a fresh block, not the last round's
     const size_t before = anon_huge_kb();
     Image<float> im(4096, 4096, fill);  // 64 MB
     // At least one: the kernel falls back to small pages where memory is fragmented.
     EXPECT_GE(anon_huge_kb(), before + 2048) << "fill " << fill;
     EXPECT_EQ(im[im.size() / 2], fill);
   }
+}
+
+// A freed poster-sized block is kept and handed out again for the same size, zeroed; kept
+// blocks never take the process past its high-water mark: a fresh block beyond it first frees
+// them (core/image.h).
+TEST(Image, FreedLargeBlocksAreReusedZeroedWithinTheHighWaterMark) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "under AddressSanitizer large blocks go straight back to it";
+#endif
+  release_kept_blocks();
+  const Rgba8* first = nullptr;
+  {
+    Image<Rgba8> a(3000, 1000, Rgba8{9, 9, 9, 9});  // 12 MB
+    first = a.data();
+  }
+  EXPECT_EQ(kept_block_bytes(), size_t(3000) * 1000 * sizeof(Rgba8));
+  {
+    Image<Rgba8> b(3000, 1000);  // the same size: the kept block, zeroed
+    EXPECT_EQ(b.data(), first);
+    for (size_t i = 0; i < b.size(); i += 997) ASSERT_EQ(b[i], Rgba8{}) << i;
+    EXPECT_EQ(kept_block_bytes(), 0u);
+    Image<float> c(3000, 1000);  // 12 MB too, as bytes: the same block size is the key
+  }
+  EXPECT_EQ(kept_block_bytes(), 2 * size_t(3000) * 1000 * 4);
+  {
+    // 36 MB more than the 24 MB ever held: the kept blocks are freed first.
+    Image<float> d(3000, 3000);
+    EXPECT_EQ(kept_block_bytes(), 0u);
+  }
+  {
+    // 12 MB beside the kept 36 MB would pass the 36 MB mark: the kept block is freed first.
+    Image<float> e(3000, 1000);
+    EXPECT_EQ(kept_block_bytes(), 0u);
+  }
+  {
+    // 24 MB beside the kept 12 MB stays within the mark: that block is kept meanwhile.
+    Image<float> f(3000, 2000);
+    EXPECT_EQ(kept_block_bytes(), size_t(3000) * 1000 * 4);
+  }
+  release_kept_blocks();
+  EXPECT_EQ(kept_block_bytes(), 0u);
 }
 
 TEST(Hash, DeterministicAndUniform) {
