@@ -185,8 +185,7 @@ Strokes stroke_layers(const GBuffer& g, Image<float> elevation, const FallField&
             t.index = uint32_t(st.seeds.size());
             st.seeds.push_back(t);
           }
-        thin_by_tree_cover(st.seeds, g, c.seed);
-        thin_bushes(st.seeds, c.trees.bush_density, c.seed);
+        thin_by_tree_cover(st.seeds, g, c.seed);  // the bushes came thinned already
         st.tree_records = tree_records(st.seeds, depth01, brush_counts(brushes), c.stroke_colors,
                                        c.trees, c.base.haze(), c.seed, toward_light);
         follow_local_colour(st.tree_records, shift, g, depth01, c.base.haze());

@@ -100,7 +100,11 @@ std::vector<TreeSeed> bush_seeds(const GBuffer& g, const Image<Class>& classes,
       const float s = tree_scale(o, depth01[p]) * float(o.bush_scale);
       const float r = tree_radius(o, s), ry = tree_footprint_ry(o, r, g.facing[p]);
       // Algorithm 2 packs about one place per footprint; a pixel holds that share of one.
-      if (hash_float(seed, g.picture_index(p), kPlaceSalt) * kBushPacking * r * ry >= 1) continue;
+      const uint64_t id = g.picture_index(p);
+      if (hash_float(seed, id, kPlaceSalt) * kBushPacking * r * ry >= 1) continue;
+      // Thinned to bush_density here, by the rule thin_bushes keeps, so no place is made only
+      // to be dropped (seven in ten at the default).
+      if (!bush_kept(seed, id, o.bush_density)) continue;
       row.push_back(seed_at(g, tone, p, s, Class::shrub));
     }
   });
@@ -347,11 +351,14 @@ void declare_keys(Keys& keys, TreeOptions& o,
             "given (0: no bushes)");
 }
 
-void thin_bushes(std::vector<TreeSeed>& seeds, double density, uint64_t seed) {
+bool bush_kept(uint64_t seed, uint64_t id, double density) {
   constexpr uint64_t kBushSalt = 0x6275736865730000;  // "bushes"
-  const uint64_t keep = uint64_t(std::clamp(density, 0.0, 1.0) * 10000);
+  return hash(seed, id, kBushSalt) % 10000 < uint64_t(std::clamp(density, 0.0, 1.0) * 10000);
+}
+
+void thin_bushes(std::vector<TreeSeed>& seeds, double density, uint64_t seed) {
   std::erase_if(seeds, [&](const TreeSeed& t) {
-    return t.cls == Class::shrub && hash(seed, t.id, kBushSalt) % 10000 >= keep;
+    return t.cls == Class::shrub && !bush_kept(seed, t.id, density);
   });
 }
 

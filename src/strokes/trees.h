@@ -85,8 +85,8 @@ std::vector<TreeSeed> tree_seeds(const FallLines& lines, const GBuffer& g,
 // Bushes on shrub (issue 45), where no canopy cover is given: a stipple, as a painter dabs
 // scrub, not a forest's rows, so no fall lines are traced for them. Each shrub pixel is a
 // place with the chance hash(seed, its picture index) that Algorithm 2's packing gives a
-// pixel: one over kBushPacking times r * ry, the footprint's half axes. The same places in
-// every tile. Not yet thinned to bush_density (thin_bushes, as for fly-throughs).
+// pixel: one over kBushPacking times r * ry, the footprint's half axes; of those, the ones
+// bush_kept() keeps at options.bush_density. The same places in every tile.
 constexpr float kBushPacking = 1.6f;
 std::vector<TreeSeed> bush_seeds(const GBuffer& g, const Image<Class>& classes,
                                  const Image<uint8_t>& tone, const Image<float>& depth01,
@@ -97,7 +97,8 @@ std::vector<TreeSeed> bush_seeds(const GBuffer& g, const Image<Class>& classes,
 // three trees in ten, the same ones in every tile and frame. Without one, all stay.
 void thin_by_tree_cover(std::vector<TreeSeed>& seeds, const GBuffer& g, uint64_t seed);
 // The bushes (class shrub) kept at `density`, each by its id: the same ones in every frame and
-// tile.
+// tile (bush_kept: hash(seed, id) against the density).
+bool bush_kept(uint64_t seed, uint64_t id, double density);
 void thin_bushes(std::vector<TreeSeed>& seeds, double density, uint64_t seed);
 
 // The trees to paint, back to front: per seed one of its class's brush_counts brushes and a

@@ -310,6 +310,7 @@ TEST(TreeSeeds, ShrubGrowsALightStippleOfBushes) {
   for (int y = 0; y < 150; ++y)
     for (int x = 0; x < 200; ++x) f.g.classes(x, y) = x < 100 ? Class::shrub : Class::grass;
   TreeOptions o;
+  o.bush_density = 1;  // every place Algorithm 2's packing gives, first
   const std::vector<TreeSeed> seeds = bush_seeds(f.g, f.g.classes, f.tone, f.depth01, o, 7);
   ASSERT_GT(seeds.size(), 200u);
   size_t near = 0, far = 0;
@@ -365,6 +366,12 @@ TEST(TreeSeeds, ShrubGrowsALightStippleOfBushes) {
   std::vector<TreeSeed> none = seeds;
   thin_bushes(none, 0, 7);
   EXPECT_TRUE(none.empty());
+  // At a density, bush_seeds makes just the places thin_bushes would keep of them all.
+  TreeOptions thin = o;
+  thin.bush_density = 0.3;
+  const std::vector<TreeSeed> born = bush_seeds(f.g, f.g.classes, f.tone, f.depth01, thin, 7);
+  ASSERT_EQ(born.size(), kept.size());
+  for (size_t k = 0; k < kept.size(); ++k) EXPECT_EQ(born[k].id, kept[k].id);
   // No bushes from Algorithm 2's walk; a canopy cover given: the shrub's scattered trees.
   FallLineOptions fo;
   fo.max_length[size_t(Class::shrub)] = 50;
