@@ -48,6 +48,7 @@ void* large_block(size_t bytes) {
   std::vector<KeptBlocks::Block> drop;
   {
     std::lock_guard lock(k.m);
+    drop.reserve(k.kept.size());  // the one allocation here, before anything changes
     const auto same = std::find_if(k.kept.begin(), k.kept.end(),
                                    [&](const KeptBlocks::Block& b) { return b.bytes == bytes; });
     if (same != k.kept.end()) {
@@ -68,7 +69,14 @@ void* large_block(size_t bytes) {
     k.high = std::max(k.high, k.live + k.kept_bytes);
   }
   for (const KeptBlocks::Block& b : drop) std::free(b.p);
-  if (!reused) return std::calloc(1, bytes);
+  if (!reused) {
+    void* fresh = std::calloc(1, bytes);
+    if (!fresh) {
+      std::lock_guard lock(k.m);
+      k.live -= bytes;
+    }
+    return fresh;
+  }
   char* c = static_cast<char*>(reused);
   tbb::parallel_for(
       tbb::blocked_range<size_t>(0, bytes, size_t(4) << 20),
