@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Side by side against another commit (issue 44): builds COMMIT in a worktree, then paints the
 # same scene with both binaries in turn, A B A B ..., and prints per stage the median seconds of
-# each (from --stats timings_s), the median ratio pair by pair, wall time and peak memory.
+# each (from --stats timings_s), the median ratio pair by pair, wall time, user and system CPU
+# time (on a virtual machine first-touched memory shows as system time) and peak memory.
 #   bench/ab.sh COMMIT [PAIRS] [-- RENDER ARGS...]
 # Default scene: the README's poster (Rainier resampled to 1889 x 1880, 5284 x 3587); PAIRS 3.
 # Timings are the machine's of the hour: quote the ratios, measured the same day.
@@ -35,7 +36,7 @@ rm -rf "$runs" && mkdir -p "$runs"
 for i in $(seq 1 "$pairs"); do
   for side in a b; do
     bin=$([ $side = a ] && echo "$new" || echo "$old/build/release/panomap")
-    /usr/bin/time -f "%e %M" -o "$runs/$side$i.time" \
+    /usr/bin/time -f "%e %M %U %S" -o "$runs/$side$i.time" \
       "$bin" render "$@" --quiet --stats "$runs/$side$i.json" -o "$runs/$side$i.png"
   done
 done
@@ -44,9 +45,11 @@ import json, statistics, sys
 runs, pairs, commit = sys.argv[1], int(sys.argv[2]), sys.argv[3]
 def load(side, i):
     j = json.load(open(f"{runs}/{side}{i}.json"))
-    wall, rss = open(f"{runs}/{side}{i}.time").read().split()
+    wall, rss, user, system = open(f"{runs}/{side}{i}.time").read().split()[-4:]
     t = {k: v for k, v in j["timings_s"].items() if isinstance(v, (int, float))}
     t["wall (process)"] = float(wall)
+    t["user CPU (process)"] = float(user)
+    t["system CPU (process)"] = float(system)
     t["peak memory (MB)"] = float(rss) / 1024
     return t
 a = [load("a", i) for i in range(1, pairs + 1)]
