@@ -15,6 +15,7 @@
 #include "app/tiles.h"
 #include "app/window.h"
 #include "core/fs.h"
+#include "core/image.h"
 #include "core/oiio.h"
 #include "git_commit.h"
 #include "io/image_io.h"
@@ -275,6 +276,7 @@ Report render_plan_tile(const RenderRequest& request, const Plan& plan, size_t k
   AmbientCache ao;
   const TilePainting p =
       paint_tile(view_of(s, brushes, ao), plan.shared, plan.grid, k, c, run.progress());
+  release_kept_blocks();  // before the writer's buffers, as render_tiles does
   write_tile(rq.output, p.pixels, plan.grid.tiles[k]);
   run.progress().stage("write");
   Json j = tiles_report(s, c, plan.grid);

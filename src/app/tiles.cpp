@@ -6,6 +6,7 @@
 #include "app/paint.h"
 #include "compose/composite.h"
 #include "core/check.h"
+#include "core/image.h"
 #include "io/tiled_output.h"
 
 namespace panomap {
@@ -113,6 +114,10 @@ PaintingTally render_tiles(const ViewScene& v, const TileGrid& grid, const PrePa
   for (size_t k = 0; k < grid.tiles.size(); ++k) {
     const PixelWindow t = grid.tiles[k];
     TilePainting p = paint_tile(v, pre, grid, k, c, progress);
+    // The tile's channels go back before the writer's buffers come: kept, they would sit on
+    // top of them (1.98 against 1.77 GB at the 390 Mpx print); the next tile's, mapped again
+    // within seconds, are still cheap (core/image.h).
+    release_kept_blocks();
     out.write(p.pixels, t.x0, t.y0);
     all += p.tally;
     progress.stage("write");
