@@ -36,8 +36,6 @@ std::array<size_t, kClassCount> brush_counts(const Brushes& b) {
   return n;
 }
 
-namespace {
-
 // The exact base over the sky, unquantised where the sky is a gradient (a sky image is 8-bit
 // already): the bottom of the 16-bit painting.
 void under_sky(Image<RgbaF>& exact, const Image<Rgba8>& sky_layer, const SkyOptions& o,
@@ -54,6 +52,8 @@ void under_sky(Image<RgbaF>& exact, const Image<Rgba8>& sky_layer, const SkyOpti
     }
   });
 }
+
+namespace {
 
 // A cliff or snow stroke set painted with its class's brushes, and what the report says of it.
 StrokeLayer cliff_layer(Class k, StrokeSet set, const std::vector<Brush>& b, const GBuffer& g,
@@ -136,17 +136,6 @@ BaseLayer base_layer(const GBuffer& g, const Image<Class>& classes, const Image<
           o.silhouette.mode == SilhouetteMode::halo ? o.sky.horizon : o.silhouette.line_color,
           o.silhouette.strength);
   return b;
-}
-
-Image<Rgba8> sky_layer(const GBuffer& g, const Camera& camera, const SkyOptions& o, double horizon,
-                       bool frame_filled, Image<uint8_t> beyond, Image<RgbaF>* exact) {
-  if (frame_filled)
-    beyond = {};
-  else if (beyond.empty())
-    beyond = beyond_terrain(g, horizon - g.window.y0);
-  Image<Rgba8> layer = sky(camera, g.window, o, horizon, beyond);
-  if (exact) under_sky(*exact, layer, o, horizon, g.window.y0, beyond);
-  return layer;
 }
 
 PictureStats picture_stats(const GBuffer& g, const Image<Class>& classes, const FallField& field) {

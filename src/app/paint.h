@@ -46,13 +46,10 @@ BaseLayer base_layer(const GBuffer& g, const Image<Class>& classes, const Image<
                      const Image<float>& depth01, const BaseOptions& o, const PaletteShift& shift,
                      bool exact);
 
-// The sky layer (§4.2) from the picture's horizon; with `exact`, the unquantised base is put
-// over the sky too. In a filled frame whatever shows no terrain is sky (a sloping skyline's
-// wedge too); otherwise what lies beyond the terrain is the style's outside (paper or sky).
-// horizon_row is the picture's; `beyond` (empty = computed from g) the window's.
-Image<Rgba8> sky_layer(const GBuffer& g, const Camera& camera, const SkyOptions& o,
-                       double horizon_row, bool frame_filled, Image<uint8_t> beyond,
-                       Image<RgbaF>* exact);
+// The unquantised base (of the 16-bit painting) put over the sky layer, as compositing puts
+// the base over the sky; `row0` is the window's first row in the picture.
+void under_sky(Image<RgbaF>& exact, const Image<Rgba8>& sky_layer, const SkyOptions& o,
+               double horizon_row, int row0, const Image<uint8_t>& beyond);
 
 // The paint layers (paper §4.4), bottom to top, and the names over them.
 struct PaintLayers {

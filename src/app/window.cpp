@@ -1,8 +1,11 @@
 #include "app/window.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <utility>
+
+#include <tbb/task_group.h>
 
 #include "compose/composite.h"
 #include "core/check.h"
@@ -82,8 +85,16 @@ void paint_sky(const ViewScene& v, const WindowRequest& rq, const OutputConfig& 
   if (!v.frame_filled)
     p.beyond = rq.shared ? beyond_in(*rq.shared, p.g)
                          : beyond_terrain(p.g, p.stats.horizon_row - p.g.window.y0);
-  p.paint.sky = sky_layer(p.g, v.camera, c.base.sky, p.stats.horizon_row, v.frame_filled,
-                          Image<uint8_t>(p.beyond), rq.exact16 ? &p.exact : nullptr);
+  p.paint.sky = sky(v.camera, p.g.window, c.base.sky, p.stats.horizon_row, p.beyond);
+}
+
+// The base layer (§4.2) and, for the 16-bit painting, its unquantised twin over the sky.
+void paint_base(const WindowRequest& rq, const OutputConfig& c, PaintedWindow& p) {
+  BaseLayer base = base_layer(p.g, p.classes, p.tones.tone, p.depth01, c.base, p.shift, rq.exact16);
+  p.paint.base = rq.soften_base ? soften(base.base) : std::move(base.base);
+  p.exact = std::move(base.exact);
+  if (rq.exact16)
+    under_sky(p.exact, p.paint.sky, c.base.sky, p.stats.horizon_row, p.g.window.y0, p.beyond);
 }
 
 // The water strokes (§4.3) in the window's pixels: the shared ones, or its own.
@@ -154,13 +165,31 @@ PaintedWindow paint_window(const ViewScene& v, WindowBuffers b, const WindowRequ
   p.depth01 = normalised_distance(p.g, p.stats.depth);
   p.shift = palette_shift(c.base.colors, c.stroke_colors, p.stats.shade_share, v.surface.imagery,
                           c.base.imagery_strength);
-  BaseLayer base = base_layer(p.g, p.classes, p.tones.tone, p.depth01, c.base, p.shift, rq.exact16);
-  p.paint.base = rq.soften_base ? soften(base.base) : std::move(base.base);
-  p.exact = std::move(base.exact);
   paint_sky(v, rq, c, p);
-  progress.stage("base");
-  if (rq.depth == WindowDepth::base) return p;
-  p.st = stroke_stages(v, b.field, std::move(elevation), rq, c, p, progress);
+  if (rq.depth == WindowDepth::base) {
+    paint_base(rq, c, p);
+    progress.stage("base");
+    return p;
+  }
+  progress.stage("tones");
+  // The base is painted beside the strokes, which read none of it (they read the sky): their
+  // serial parts (Algorithm 2's walk, the strokes' occupancy passes) leave a core free for it.
+  // The strokes stay on this thread, where `progress` may cancel a stale preview.
+  tbb::task_group beside;
+  double base_s = 0;
+  beside.run([&] {
+    const auto t0 = std::chrono::steady_clock::now();
+    paint_base(rq, c, p);
+    base_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  });
+  try {
+    p.st = stroke_stages(v, b.field, std::move(elevation), rq, c, p, progress);
+  } catch (...) {
+    beside.wait();  // the base's task reads p: it ends before p does
+    throw;
+  }
+  beside.wait();
+  progress.beside("base", base_s);
   p.paint.trees = std::move(p.st.trees);
   p.paint.rock = std::move(p.st.rock.layer);
   p.paint.snow = std::move(p.st.snow.layer);

@@ -15,9 +15,9 @@ namespace {
 // Each stage's typical share of a poster render, for the ETA.
 double weight(const std::string& n) {
   static const std::map<std::string, double> w = {
-      {"dem", .06},     {"classes", .01},   {"surface", .03}, {"bvh", .02},  {"light", .01},
-      {"gbuffer", .23}, {"smoothing", .03}, {"field", .03},   {"base", .03}, {"fall_lines", .18},
-      {"strokes", .25}, {"water", .01},     {"compose", .03}, {"write", .08}};
+      {"dem", .06},        {"classes", .01},   {"surface", .03}, {"bvh", .02},     {"light", .01},
+      {"gbuffer", .23},    {"smoothing", .03}, {"field", .03},   {"base", .03},    {"tones", .01},
+      {"fall_lines", .18}, {"strokes", .25},   {"water", .01},   {"compose", .03}, {"write", .08}};
   auto it = w.find(n);
   return it == w.end() ? 0.0 : it->second;
 }
@@ -51,6 +51,12 @@ void Progress::stage(const std::string& name) {
                std::string(size_t(width - fill), '.').c_str(), name.c_str(), elapsed, eta);
   std::fflush(stderr);
   drawn_ = true;
+}
+
+void Progress::beside(const std::string& name, double seconds) {
+  stages_.push_back({name, seconds});
+  done_ += weight(name);
+  if (!quiet_ && !tty_) spdlog::info("{:<14} {:7.2f} s, beside the others", name, seconds);
 }
 
 double Progress::total() const {

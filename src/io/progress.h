@@ -18,6 +18,9 @@ class Progress {
   Progress& operator=(const Progress&) = delete;
   // Marks the end of stage `name`: its time is the time since the previous mark.
   void stage(const std::string& name);
+  // Records stage `name`, which took `seconds` beside the others (on another core): its time
+  // is not counted in the next stage's, and it does not notify the observer.
+  void beside(const std::string& name, double seconds);
   double total() const;
   // Called at the end of each stage with its name and the share of a poster render done so
   // far (0-1, by the stages' typical weights): `panomap serve` streams it to the page, and

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numeric>
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
@@ -151,7 +152,7 @@ std::vector<Tree> tree_records(const std::vector<TreeSeed>& seeds, const Image<f
   trees.reserve(order.size());
   prefault(trees.data(), order.size() * sizeof(Tree));
   trees.resize(order.size());
-  tbb::parallel_for(size_t(0), order.size(), [&](size_t r) {
+  auto record = [&](size_t r) {
     const TreeSeed& t = seeds[order[r]];
     const size_t n = brush_counts[size_t(t.cls)];
     const float d01 = depth01[depth01.index(int(t.x), int(t.y))];
@@ -171,7 +172,23 @@ std::vector<Tree> tree_records(const std::vector<TreeSeed>& seeds, const Image<f
                      d01, haze);
     tree.color = c.color;
     tree.lift = c.lift;
-  });
+  };
+  // In the painter's order the seeds, and their depths, are read scattered over megabytes:
+  // each is asked for some records ahead, so the loads overlap instead of waiting in turn
+  // (the records 0.033-0.044 -> 0.020-0.025 s at 960 x 540, issue 44).
+  constexpr size_t kSeedAhead = 16, kDepthAhead = 8;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, order.size()),
+                    [&](const tbb::blocked_range<size_t>& rows) {
+                      for (size_t r = rows.begin(); r < rows.end(); ++r) {
+                        if (r + kSeedAhead < order.size())
+                          __builtin_prefetch(&seeds[order[r + kSeedAhead]]);
+                        if (r + kDepthAhead < order.size()) {
+                          const TreeSeed& a = seeds[order[r + kDepthAhead]];
+                          __builtin_prefetch(&depth01[depth01.index(int(a.x), int(a.y))]);
+                        }
+                        record(r);
+                      }
+                    });
   return trees;
 }
 
