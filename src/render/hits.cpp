@@ -130,14 +130,30 @@ void primary_pass(const TerrainScene& scene, const Surface& s, const Camera& cam
     }
     rtcIntersect16(valid, scene.handle(), &ctx, &rh);
 
+    // Where the 16 rays met the grid, and the surface's vertices there asked for at once: the
+    // hits' reads of the per-vertex channels are the pass's own cost, and mostly misses.
+    Vec2 grid[16];
+    for (int k = 0; k < 16; ++k) {
+      if (!valid[k] || rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;
+      scene.grid_coords(rh.hit.geomID[k], rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], grid[k].x,
+                        grid[k].y);
+      const Interp c = cell_of(s, grid[k].x, grid[k].y);
+      for (int row = 0; row < 2; ++row) {
+        const size_t v = s.index(c.i0, c.j0 + row);
+        __builtin_prefetch(&s.normal[v]);
+        __builtin_prefetch(&s.gradient[v]);
+        __builtin_prefetch(&s.elevation[v]);
+        __builtin_prefetch(&s.classes[v]);
+        __builtin_prefetch(&s.state[v]);
+      }
+    }
     ShadowPacket sh;
     for (int k = 0; k < 16; ++k) {
       if (!valid[k] || rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;
       const size_t i = g.flags.index(px[k], py[k]);
       const float t = rh.ray.tfar[k];
       const Vec3 d{rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]};
-      float gx, gy;
-      scene.grid_coords(rh.hit.geomID[k], rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], gx, gy);
+      const float gx = grid[k].x, gy = grid[k].y;
       grid_hit[i] = {gx, gy};
       const bool lit = record_hit(s, cam, eye, L, d, t, {gx, gy}, i, g);
       Vec3 ng = normalize(Vec3{rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]});
