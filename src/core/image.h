@@ -26,12 +26,12 @@ struct PixelWindow {
 };
 
 // Blocks of kLargeBlock or more (a poster's channels and layers) come from large_block():
-// fresh zero pages from the system, or a block of the same size an earlier raster freed,
-// zeroed again. A poster allocates and frees 19 Mpx channels in turn, about 3.5 GB against a
-// peak of 1.4 GB; on a virtual machine that reports free pages to its host (as this one does)
-// pages handed back cost ~2 s/GB to touch again, a kept block 0.03 s/GB to zero (issue 44).
-// Kept blocks never take the process past its own high-water mark: a fresh block beyond it
-// frees them first.
+// fresh zero pages from the system, or cut from a region earlier rasters freed, zeroed again
+// (whole 2 MB pieces, so a freed Vec2 channel serves two float ones). A poster allocates and frees
+// 19 Mpx channels in turn, about 3.5 GB against a peak of 1.4 GB; on a virtual machine that reports
+// free pages to its host (as this one does) pages handed back cost ~2 s/GB to touch again, a kept
+// block 0.03 s/GB to zero (issue 44). Kept blocks never take the process past its own high-water
+// mark: a fresh block beyond it frees them first.
 inline constexpr size_t kLargeBlock = size_t(8) << 20;
 void* large_block(size_t bytes);
 void free_large_block(void* p, size_t bytes) noexcept;

@@ -72,7 +72,7 @@ TEST(Image, PosterSizedRastersAskForHugePages) {
   }
 }
 
-// A freed poster-sized block is kept and handed out again for the same size, zeroed; kept
+// A freed poster-sized block is kept and handed out again, whole or cut, zeroed; kept
 // blocks never take the process past its high-water mark: a fresh block beyond it first frees
 // them (core/image.h).
 TEST(Image, FreedLargeBlocksAreReusedZeroedWithinTheHighWaterMark) {
@@ -80,34 +80,58 @@ TEST(Image, FreedLargeBlocksAreReusedZeroedWithinTheHighWaterMark) {
   GTEST_SKIP() << "under AddressSanitizer large blocks go straight back to it";
 #endif
   release_kept_blocks();
+  // Blocks are whole 2 MB pieces: 12 MB of pixels hold 6 of them.
+  const size_t piece = size_t(2) << 20, mb12 = size_t(3000) * 1000 * 4;
+  const size_t kept12 = (mb12 + piece - 1) / piece * piece;
   const Rgba8* first = nullptr;
   {
-    Image<Rgba8> a(3000, 1000, Rgba8{9, 9, 9, 9});  // 12 MB
+    Image<Rgba8> a(3000, 1000, Rgba8{9, 9, 9, 9});
     first = a.data();
   }
-  EXPECT_EQ(kept_block_bytes(), size_t(3000) * 1000 * sizeof(Rgba8));
+  EXPECT_EQ(kept_block_bytes(), kept12);
   {
     Image<Rgba8> b(3000, 1000);  // the same size: the kept block, zeroed
     EXPECT_EQ(b.data(), first);
     for (size_t i = 0; i < b.size(); i += 997) ASSERT_EQ(b[i], Rgba8{}) << i;
     EXPECT_EQ(kept_block_bytes(), 0u);
-    Image<float> c(3000, 1000);  // 12 MB too, as bytes: the same block size is the key
+    Image<float> c(3000, 1000);
   }
-  EXPECT_EQ(kept_block_bytes(), 2 * size_t(3000) * 1000 * 4);
+  EXPECT_EQ(kept_block_bytes(), 2 * kept12);
   {
     // 36 MB more than the 24 MB ever held: the kept blocks are freed first.
     Image<float> d(3000, 3000);
     EXPECT_EQ(kept_block_bytes(), 0u);
   }
   {
-    // 12 MB beside the kept 36 MB would pass the 36 MB mark: the kept block is freed first.
-    Image<float> e(3000, 1000);
+    // 12 MB beside the kept 36 MB would stay within the mark: it is cut from the kept block.
+    Image<float> e(3000, 1000, 5.0f);
+    EXPECT_GT(kept_block_bytes(), 0u);
+  }
+  release_kept_blocks();
+  // One freed block serves two smaller ones, each zeroed, without a fresh mapping; freed again,
+  // the two are joined and serve a block of the first size whole.
+  const char* region = nullptr;
+  {
+    Image<Vec2> wide(3000, 1000, Vec2{7, 7});  // 24 MB
+    region = reinterpret_cast<const char*>(wide.data());
+  }
+  const size_t kept24 = kept_block_bytes();
+  EXPECT_EQ(kept24, 2 * kept12);
+  {
+    Image<float> h1(3000, 1000), h2(3000, 1000);
+    const char* p1 = reinterpret_cast<const char*>(h1.data());
+    const char* p2 = reinterpret_cast<const char*>(h2.data());
+    EXPECT_EQ(p1, region);
+    EXPECT_EQ(p2, region + kept12);
+    for (size_t i = 0; i < h1.size(); i += 997) ASSERT_EQ(h1[i], 0.0f) << i;
+    for (size_t i = 0; i < h2.size(); i += 997) ASSERT_EQ(h2[i], 0.0f) << i;
     EXPECT_EQ(kept_block_bytes(), 0u);
   }
+  EXPECT_EQ(kept_block_bytes(), kept24);
   {
-    // 24 MB beside the kept 12 MB stays within the mark: that block is kept meanwhile.
-    Image<float> f(3000, 2000);
-    EXPECT_EQ(kept_block_bytes(), size_t(3000) * 1000 * 4);
+    Image<Vec2> again(3000, 1000);
+    EXPECT_EQ(reinterpret_cast<const char*>(again.data()), region);
+    EXPECT_EQ(kept_block_bytes(), 0u);
   }
   release_kept_blocks();
   EXPECT_EQ(kept_block_bytes(), 0u);
