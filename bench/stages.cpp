@@ -1,6 +1,6 @@
 // Per-stage benchmarks on the Rainier DEM (1201 x 1201) at 5284 x 3587:
-// BVH + G-buffer (target <= 5 s), base shading (<= 0.5 s), fall lines (<= 3 s), the trees' walk
-// and painting, names for 500 features (<= 0.3 s), and kernels.
+// BVH + G-buffer (target <= 5 s), the surface, base shading (<= 0.5 s), fall lines (<= 3 s), the
+// trees' walk and painting, names for 500 features (<= 0.3 s), and kernels.
 #include <benchmark/benchmark.h>
 #include <spdlog/spdlog.h>
 
@@ -59,6 +59,19 @@ void BM_SceneAndGBuffer(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_SceneAndGBuffer)->Unit(benchmark::kSecond)->Apply(panomap::bench::median_of_3);
+
+// The curved, exaggerated surface of the poster's 1889 x 1880 grid (§4.1): the bend per vertex
+// (Newton on the arc length, its angle), the gradients and the normals.
+void BM_Surface(benchmark::State& state) {
+  Config config = default_config();
+  Terrain t = load_dem(bench::rainier_resampled(1889, 1880), DemOptions{});
+  classify(t, config.classify);
+  for (auto _ : state) {
+    Surface s = build_surface(t, config.surface);
+    benchmark::DoNotOptimize(s.normal.data());
+  }
+}
+BENCHMARK(BM_Surface)->Unit(benchmark::kMillisecond)->Apply(panomap::bench::median_of_3);
 
 void BM_BaseShading(benchmark::State& state) {
   Poster& p = poster();

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/check.h"
+#include "core/lanes.h"
 
 namespace panomap {
 
@@ -37,8 +38,11 @@ BaseBend BaseBend::from_angle(double far_angle_deg, double length) {
 }
 
 double BaseBend::x_of_arc(double s) const {
+  return x_of_arc(s, s);
+}
+
+double BaseBend::x_of_arc(double s, double x) const {
   if (a <= 0) return s;
-  double x = s;
   for (int k = 0; k < 8; ++k) {
     double q = std::sqrt(1 + 4 * a * a * x * x);
     double f = x * q / 2 + std::asinh(2 * a * x) / (4 * a) - s;
@@ -65,24 +69,72 @@ PixelVector<Vec3> flat_gradients(const PixelVector<float>& e, int w, int h, doub
   return g;
 }
 
+namespace {
+
+// Neighbours counter-clockwise seen from above (grid j runs south).
+constexpr int kDi[8] = {1, 1, 0, -1, -1, -1, 0, 1};
+constexpr int kDj[8] = {0, -1, -1, -1, 0, 1, 1, 1};
+
+Vec3 vertex_normal(const PixelVector<Vec3>& p, int w, int h, int i, int j) {
+  const Vec3 c = p[size_t(j) * w + i];
+  Vec3 sum{0, 0, 0};
+  for (int k = 0; k < 8; ++k) {
+    int i0 = i + kDi[k], j0 = j + kDj[k], i1 = i + kDi[(k + 1) % 8], j1 = j + kDj[(k + 1) % 8];
+    if (i0 < 0 || j0 < 0 || i0 >= w || j0 >= h || i1 < 0 || j1 < 0 || i1 >= w || j1 >= h) continue;
+    Vec3 t = cross(p[size_t(j0) * w + i0] - c, p[size_t(j1) * w + i1] - c);
+    sum += normalize(t);
+  }
+  return normalize(sum);
+}
+
+// Four vertices of one row side by side, as lanes.
+struct Lanes3 {
+  F4 x, y, z;
+};
+Lanes3 load4(const Vec3* q) {
+  return {F4{q[0].x, q[1].x, q[2].x, q[3].x}, F4{q[0].y, q[1].y, q[2].y, q[3].y},
+          F4{q[0].z, q[1].z, q[2].z, q[3].z}};
+}
+// normalize() per lane: the same sum of squares, root, reciprocal and products.
+Lanes3 normalize4(Lanes3 a) {
+  const F4 l = sqrt4(a.x * a.x + a.y * a.y + a.z * a.z);
+  const F4 inv = F4{1, 1, 1, 1} / l;
+  const I4 zero = l > F4{0, 0, 0, 0};  // all ones where l > 0
+  return {F4((I4)(a.x * inv) & zero), F4((I4)(a.y * inv) & zero), F4((I4)(a.z * inv) & zero)};
+}
+
+// vertex_normal() of four interior vertices (i .. i + 3, all 8 triangles present), lane by lane
+// the same operations in the same order: the same bits.
+void vertex_normals4(const PixelVector<Vec3>& p, int w, int i, int j, Vec3* out) {
+  const Lanes3 c = load4(&p[size_t(j) * w + i]);
+  Lanes3 n[8];
+  for (int k = 0; k < 8; ++k) {
+    const Lanes3 q = load4(&p[size_t(j + kDj[k]) * w + i + kDi[k]]);
+    n[k] = {q.x - c.x, q.y - c.y, q.z - c.z};
+  }
+  Lanes3 sum{F4{0, 0, 0, 0}, F4{0, 0, 0, 0}, F4{0, 0, 0, 0}};
+  for (int k = 0; k < 8; ++k) {
+    const Lanes3 &a = n[k], &b = n[(k + 1) % 8];
+    const Lanes3 t =
+        normalize4({a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x});
+    sum = {sum.x + t.x, sum.y + t.y, sum.z + t.z};
+  }
+  const Lanes3 r = normalize4(sum);
+  for (int l = 0; l < 4; ++l) out[l] = {r.x[l], r.y[l], r.z[l]};
+}
+
+}  // namespace
+
 PixelVector<Vec3> vertex_normals(const PixelVector<Vec3>& p, int w, int h) {
-  // Neighbours counter-clockwise seen from above (grid j runs south).
-  static const int di[8] = {1, 1, 0, -1, -1, -1, 0, 1};
-  static const int dj[8] = {0, -1, -1, -1, 0, 1, 1, 1};
   PixelVector<Vec3> n = pixel_vector<Vec3>(p.size());
   tbb::parallel_for(0, h, [&](int j) {
-    for (int i = 0; i < w; ++i) {
-      const Vec3 c = p[size_t(j) * w + i];
-      Vec3 sum{0, 0, 0};
-      for (int k = 0; k < 8; ++k) {
-        int i0 = i + di[k], j0 = j + dj[k], i1 = i + di[(k + 1) % 8], j1 = j + dj[(k + 1) % 8];
-        if (i0 < 0 || j0 < 0 || i0 >= w || j0 >= h || i1 < 0 || j1 < 0 || i1 >= w || j1 >= h)
-          continue;
-        Vec3 t = cross(p[size_t(j0) * w + i0] - c, p[size_t(j1) * w + i1] - c);
-        sum += normalize(t);
-      }
-      n[size_t(j) * w + i] = normalize(sum);
+    Vec3* row = &n[size_t(j) * w];
+    int i = 0;
+    if (j > 0 && j < h - 1) {  // interior rows: the edge vertices alone, the rest four at a time
+      row[0] = vertex_normal(p, w, h, 0, j);
+      for (i = 1; i + 4 <= w - 1; i += 4) vertex_normals4(p, w, i, j, row + i);
     }
+    for (; i < w; ++i) row[i] = vertex_normal(p, w, h, i, j);
   });
   return n;
 }
@@ -114,17 +166,26 @@ struct Bend {
     bend = BaseBend::from_angle(o.curvature_deg, umax - umin);
   }
   Vec2 plan(int i, int j) const { return {float((i - cx) * dx), float((cy - j) * dy)}; }
-  // Position of grid vertex (i, j) at exaggerated elevation e; also the bend angle and
-  // curvature there.
-  Vec3 position(int i, int j, double e, double& th, double& kap) const {
-    const Vec2 q = plan(i, j);
-    const double u = dot(q, f), v = dot(q, l);
-    const double X = bend.x_of_arc(u - umin);
-    th = bend.angle(X);
-    kap = bend.curvature(X);
+  // The arc length from the near edge at grid vertex (i, j).
+  double arc(int i, int j) const { return dot(plan(i, j), f) - umin; }
+  // Where the base lies at arc length s (§4.1 "Geometry curving"; X from Newton, started at x0),
+  // with its angle's cosine and sine and its curvature: tan(th) = 2aX, so cos = 1/sqrt(1 +
+  // 4a^2X^2) and kappa = 2a cos^3, without atan, sin and cos (equal to a double's rounding, which
+  // no float position shows: test Curving.NewtonFromTheLastVertexFindsTheSameBase).
+  struct At {
+    double X, cos, sin, kappa;
+  };
+  At at(double s, double x0) const {
+    const double X = bend.x_of_arc(s, x0), t = 2 * bend.a * X;
+    const double c = 1 / std::sqrt(1 + t * t);
+    return {X, c, t * c, 2 * bend.a * c * c * c};
+  }
+  // Position of grid vertex (i, j) at exaggerated elevation e on the base at `b`.
+  Vec3 position(int i, int j, double e, const At& b) const {
+    const double v = dot(plan(i, j), l);
     // Base point (along, up) = (X, aX^2); base normal N = (-sin, cos).
-    const double along = umin + X - e * std::sin(th);
-    const double up = bend.a * X * X + e * std::cos(th);
+    const double along = umin + b.X - e * b.sin;
+    const double up = bend.a * b.X * b.X + e * b.cos;
     return {float(f.x * along + l.x * v), float(f.y * along + l.y * v), float(up)};
   }
 };
@@ -136,10 +197,11 @@ std::vector<Vec3> framing_points(const Terrain& t, const SurfaceOptions& o, int 
   const Exaggeration ex{t.min_height, t.max_height, o.exaggeration_low, o.exaggeration_high};
   const int w = t.height.width(), h = t.height.height();
   std::vector<Vec3> pts;
-  double th, kap;
   auto add = [&](int i, int j) {
-    if (t.state(i, j) != CellState::outside)
-      pts.push_back(b.position(i, j, ex(t.height(i, j)), th, kap));
+    if (t.state(i, j) != CellState::outside) {
+      const double s = b.arc(i, j);
+      pts.push_back(b.position(i, j, ex(t.height(i, j)), b.at(s, s)));
+    }
   };
   for (int j = 0; j < h; j += step)
     for (int i = 0; i < w; i += step) add(i, j);
@@ -169,7 +231,10 @@ Surface build_surface(const Terrain& t, const SurfaceOptions& o) {
 
   Exaggeration ex{t.min_height, t.max_height, o.exaggeration_low, o.exaggeration_high};
   s.elevation = pixel_vector<float>(size_t(w) * h);
-  for (size_t k = 0; k < s.elevation.size(); ++k) s.elevation[k] = float(ex(t.height[k]));
+  tbb::parallel_for(0, h, [&](int j) {
+    for (size_t k = size_t(j) * w; k < size_t(j + 1) * w; ++k)
+      s.elevation[k] = float(ex(t.height[k]));
+  });
   const PixelVector<Vec3> g_flat = flat_gradients(s.elevation, w, h, t.dx, t.dy);
 
   const Bend b(t, o);
@@ -181,12 +246,20 @@ Surface build_surface(const Terrain& t, const SurfaceOptions& o) {
   s.position = pixel_vector<Vec3>(s.elevation.size());
   s.gradient = pixel_vector<Vec3>(s.elevation.size());
   tbb::parallel_for(0, h, [&](int j) {
+    // Along a row the arc length moves a little from vertex to vertex: Newton starts from the
+    // last vertex's X moved by ds / (ds/dX), and ends in one step where from X = s it took 2-4
+    // (each step an asinh). Rows are whole tasks, so the start never depends on the threads.
+    double last_s = b.arc(0, j), last_X = last_s, last_cos = 1;
     for (int i = 0; i < w; ++i) {
       const size_t k = s.index(i, j);
       const double e = s.elevation[k];
-      double th, kap;
-      s.position[k] = b.position(i, j, e, th, kap);
-      const double ct = std::cos(th), st = std::sin(th);
+      const double arc = b.arc(i, j);
+      const Bend::At at = b.at(arc, last_X + (arc - last_s) * last_cos);
+      last_s = arc;
+      last_X = at.X;
+      last_cos = at.cos;  // dX/ds = 1 / sqrt(1 + 4a^2X^2)
+      s.position[k] = b.position(i, j, e, at);
+      const double ct = at.cos, st = at.sin, kap = at.kappa;
       // Exact Jacobian of (s, v, h') -> P: R(theta) * diag(1 - h'kappa, 1, 1) (notes §1.3).
       const Vec3 g = g_flat[k];
       const double gu = g.x * f.x + g.y * f.y, gv = g.x * l.x + g.y * l.y, gz = g.z;

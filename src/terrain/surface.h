@@ -36,6 +36,7 @@ struct BaseBend {
   // Along-axis position X for arc length s (Newton on s(X) = X*sqrt(1+4a^2X^2)/2 +
   // asinh(2aX)/(4a)).
   double x_of_arc(double s) const;
+  double x_of_arc(double s, double x0) const;  // Newton started at x0 (a nearby vertex's X)
   double angle(double x) const { return std::atan(2 * a * x); }
   double curvature(double x) const {
     double q = 1 + 4 * a * a * x * x;

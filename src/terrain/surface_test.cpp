@@ -76,6 +76,39 @@ TEST(Normals, SphereCapAndCone) {
   EXPECT_LT(worst, 3.0);  // 8-triangle fans on a cone: the error is at the grid diagonals
 }
 
+// The interior normals are taken four at a time in lanes (surface.cpp): each is still the
+// average of its 8 fan triangles' unit normals, one vertex at a time, to the bit. Widths 5 to 12
+// put the last lanes at every distance from the edge.
+TEST(Normals, FourAtATimeAreTheSameBitsAsOneAtATime) {
+  static const int di[8] = {1, 1, 0, -1, -1, -1, 0, 1};
+  static const int dj[8] = {0, -1, -1, -1, 0, 1, 1, 1};
+  for (int w : {2, 5, 6, 7, 8, 12, 61}) {
+    Terrain t = synthetic_terrain(w, 9, 30, [](double x, double y) {
+      return 900 + 300 * std::sin(x / 41) * std::cos(y / 37) + 0.01 * x * y;
+    });
+    SurfaceOptions o;
+    o.curvature_deg = 20;
+    o.heading_deg = 31;
+    const Surface s = build_surface(t, o);
+    for (int j = 0; j < s.height; ++j)
+      for (int i = 0; i < s.width; ++i) {
+        const Vec3 c = s.position[s.index(i, j)];
+        Vec3 sum{0, 0, 0};
+        for (int k = 0; k < 8; ++k) {
+          const int i0 = i + di[k], j0 = j + dj[k], i1 = i + di[(k + 1) % 8],
+                    j1 = j + dj[(k + 1) % 8];
+          if (std::min({i0, j0, i1, j1}) < 0 || std::max(i0, i1) >= s.width ||
+              std::max(j0, j1) >= s.height)
+            continue;
+          sum += normalize(cross(s.position[s.index(i0, j0)] - c, s.position[s.index(i1, j1)] - c));
+        }
+        const Vec3 want = normalize(sum), got = s.normal[s.index(i, j)];
+        ASSERT_TRUE(got.x == want.x && got.y == want.y && got.z == want.z)
+            << "w " << w << " vertex " << i << "," << j;
+      }
+  }
+}
+
 TEST(Curving, ZeroIsIdentity) {
   Terrain t = synthetic_terrain(11, 13, 50,
                                 [](double x, double y) { return 100 + x * 0.1 + y * y * 1e-4; });
@@ -131,6 +164,39 @@ TEST(Curving, CarriedGradientsStayTangent) {
       worst = std::max(worst, off);
     }
   EXPECT_LT(worst, 0.1);
+}
+
+// Newton along a row starts from the last vertex's base (surface.cpp): each vertex still lies
+// where the base's closed form puts it, X from Newton started at X = s, the angle from atan.
+TEST(Curving, NewtonFromTheLastVertexFindsTheSameBase) {
+  Terrain t = synthetic_terrain(201, 161, 500, [](double x, double y) {
+    return 2000 + 900 * std::sin(x / 7000) * std::cos(y / 5000);
+  });
+  SurfaceOptions o;
+  o.exaggeration_low = 1.5;
+  o.exaggeration_high = 3;
+  o.curvature_deg = 55;
+  o.heading_deg = 37;  // the arc length changes along rows and columns
+  const Surface s = build_surface(t, o);
+  ASSERT_GT(s.bend.a, 0);
+  const Vec2 f = s.forward, l{f.y, -f.x};
+  double worst = 0;
+  for (int j = 0; j < s.height; ++j)
+    for (int i = 0; i < s.width; ++i) {
+      const Vec2 q{float((i - (s.width - 1) / 2.0) * s.dx),
+                   float(((s.height - 1) / 2.0 - j) * s.dy)};
+      const double X = s.bend.x_of_arc(dot(q, f) - s.near_u), th = s.bend.angle(X);
+      const double e = s.elevation[s.index(i, j)], v = dot(q, l);
+      const double along = s.near_u + X - e * std::sin(th),
+                   up = s.bend.a * X * X + e * std::cos(th);
+      const Vec3 want{float(f.x * along + l.x * v), float(f.y * along + l.y * v), float(up)};
+      worst = std::max(worst, double(length(s.position[s.index(i, j)] - want)));
+    }
+  EXPECT_LT(worst, 0.02);  // metres, on a 100 km base: a float's rounding at most
+  // From any start near the answer, the same X.
+  for (double arc : {0.0, 1e3, 4e4, 9e4})
+    for (double x0 : {arc, 0.9 * arc, arc + 50})
+      EXPECT_NEAR(s.bend.x_of_arc(arc, x0), s.bend.x_of_arc(arc), 1e-6) << arc << " " << x0;
 }
 
 }  // namespace panomap
