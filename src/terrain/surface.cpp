@@ -61,14 +61,6 @@ Vec3 flat_gradient(const PixelVector<float>& e, int w, int h, double dx, double 
   return {float(hx), float(hy), float(hx * hx + hy * hy)};
 }
 
-PixelVector<Vec3> flat_gradients(const PixelVector<float>& e, int w, int h, double dx, double dy) {
-  PixelVector<Vec3> g = pixel_vector<Vec3>(e.size());
-  tbb::parallel_for(0, h, [&](int j) {
-    for (int i = 0; i < w; ++i) g[size_t(j) * w + i] = flat_gradient(e, w, h, dx, dy, i, j);
-  });
-  return g;
-}
-
 namespace {
 
 // Neighbours counter-clockwise seen from above (grid j runs south).
@@ -235,7 +227,6 @@ Surface build_surface(const Terrain& t, const SurfaceOptions& o) {
     for (size_t k = size_t(j) * w; k < size_t(j + 1) * w; ++k)
       s.elevation[k] = float(ex(t.height[k]));
   });
-  const PixelVector<Vec3> g_flat = flat_gradients(s.elevation, w, h, t.dx, t.dy);
 
   const Bend b(t, o);
   const Vec2 f = b.f, l = b.l;
@@ -247,21 +238,23 @@ Surface build_surface(const Terrain& t, const SurfaceOptions& o) {
   s.gradient = pixel_vector<Vec3>(s.elevation.size());
   tbb::parallel_for(0, h, [&](int j) {
     // Along a row the arc length moves a little from vertex to vertex: Newton starts from the
-    // last vertex's X moved by ds / (ds/dX), and ends in one step where from X = s it took 2-4
-    // (each step an asinh). Rows are whole tasks, so the start never depends on the threads.
-    double last_s = b.arc(0, j), last_X = last_s, last_cos = 1;
+    // last vertex's X carried by the Taylor step dX/ds = cos, d2X/ds2 = -sin * kappa, and ends
+    // in one step where from X = s it took 2-4 (each an asinh). Rows are whole tasks, so the
+    // start never depends on the threads.
+    const double s0 = b.arc(0, j);
+    Bend::At last = b.at(s0, s0);
+    double last_s = s0;
     for (int i = 0; i < w; ++i) {
       const size_t k = s.index(i, j);
       const double e = s.elevation[k];
-      const double arc = b.arc(i, j);
-      const Bend::At at = b.at(arc, last_X + (arc - last_s) * last_cos);
+      const double arc = b.arc(i, j), ds = arc - last_s;
+      const Bend::At at = b.at(arc, last.X + ds * last.cos - 0.5 * ds * ds * last.sin * last.kappa);
       last_s = arc;
-      last_X = at.X;
-      last_cos = at.cos;  // dX/ds = 1 / sqrt(1 + 4a^2X^2)
+      last = at;
       s.position[k] = b.position(i, j, e, at);
       const double ct = at.cos, st = at.sin, kap = at.kappa;
       // Exact Jacobian of (s, v, h') -> P: R(theta) * diag(1 - h'kappa, 1, 1) (notes §1.3).
-      const Vec3 g = g_flat[k];
+      const Vec3 g = flat_gradient(s.elevation, w, h, t.dx, t.dy, i, j);  // never stored
       const double gu = g.x * f.x + g.y * f.y, gv = g.x * l.x + g.y * l.y, gz = g.z;
       const double ga = gu * (1 - e * kap);
       const double g_along = ga * ct - gz * st;

@@ -91,9 +91,6 @@ T bilerp(const Surface& s, const Interp& c, F&& at) {
 // uphill tangent (notes §1.1); +y is north, so -j.
 Vec3 flat_gradient(const PixelVector<float>& elevation, int width, int height, double dx, double dy,
                    int i, int j);
-// flat_gradient at every vertex.
-PixelVector<Vec3> flat_gradients(const PixelVector<float>& elevation, int width, int height,
-                                 double dx, double dy);
 // Per-vertex normals: the average of the unit normals of the 8 triangles around each vertex.
 PixelVector<Vec3> vertex_normals(const PixelVector<Vec3>& position, int width, int height);
 
