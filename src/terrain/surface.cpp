@@ -160,20 +160,8 @@ struct Bend {
   Vec2 plan(int i, int j) const { return {float((i - cx) * dx), float((cy - j) * dy)}; }
   // The arc length from the near edge at grid vertex (i, j).
   double arc(int i, int j) const { return dot(plan(i, j), f) - umin; }
-  // Where the base lies at arc length s (§4.1 "Geometry curving"; X from Newton, started at x0),
-  // with its angle's cosine and sine and its curvature: tan(th) = 2aX, so cos = 1/sqrt(1 +
-  // 4a^2X^2) and kappa = 2a cos^3, without atan, sin and cos (equal to a double's rounding, which
-  // no float position shows: test Curving.NewtonFromTheLastVertexFindsTheSameBase).
-  struct At {
-    double X, cos, sin, kappa;
-  };
-  At at(double s, double x0) const {
-    const double X = bend.x_of_arc(s, x0), t = 2 * bend.a * X;
-    const double c = 1 / std::sqrt(1 + t * t);
-    return {X, c, t * c, 2 * bend.a * c * c * c};
-  }
   // Position of grid vertex (i, j) at exaggerated elevation e on the base at `b`.
-  Vec3 position(int i, int j, double e, const At& b) const {
+  Vec3 position(int i, int j, double e, const BaseBend::At& b) const {
     const double v = dot(plan(i, j), l);
     // Base point (along, up) = (X, aX^2); base normal N = (-sin, cos).
     const double along = umin + b.X - e * b.sin;
@@ -192,7 +180,7 @@ std::vector<Vec3> framing_points(const Terrain& t, const SurfaceOptions& o, int 
   auto add = [&](int i, int j) {
     if (t.state(i, j) != CellState::outside) {
       const double s = b.arc(i, j);
-      pts.push_back(b.position(i, j, ex(t.height(i, j)), b.at(s, s)));
+      pts.push_back(b.position(i, j, ex(t.height(i, j)), b.bend.at(s, s)));
     }
   };
   for (int j = 0; j < h; j += step)
@@ -242,13 +230,14 @@ Surface build_surface(const Terrain& t, const SurfaceOptions& o) {
     // in one step where from X = s it took 2-4 (each an asinh). Rows are whole tasks, so the
     // start never depends on the threads.
     const double s0 = b.arc(0, j);
-    Bend::At last = b.at(s0, s0);
+    BaseBend::At last = b.bend.at(s0, s0);
     double last_s = s0;
     for (int i = 0; i < w; ++i) {
       const size_t k = s.index(i, j);
       const double e = s.elevation[k];
       const double arc = b.arc(i, j), ds = arc - last_s;
-      const Bend::At at = b.at(arc, last.X + ds * last.cos - 0.5 * ds * ds * last.sin * last.kappa);
+      const BaseBend::At at =
+          b.bend.at(arc, last.X + ds * last.cos - 0.5 * ds * ds * last.sin * last.kappa);
       last_s = arc;
       last = at;
       s.position[k] = b.position(i, j, e, at);

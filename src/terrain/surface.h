@@ -38,9 +38,17 @@ struct BaseBend {
   double x_of_arc(double s) const;
   double x_of_arc(double s, double x0) const;  // Newton started at x0 (a nearby vertex's X)
   double angle(double x) const { return std::atan(2 * a * x); }
-  double curvature(double x) const {
-    double q = 1 + 4 * a * a * x * x;
-    return 2 * a / (q * std::sqrt(q));
+  // Where the base lies at arc length s (X from Newton, started at x0), with its angle's cosine
+  // and sine and its curvature: tan(th) = 2aX, so cos = 1/sqrt(1 + 4a^2X^2) and kappa =
+  // 2a cos^3, without atan, sin and cos (equal to a double's rounding, which no float position
+  // shows: test Curving.NewtonFromTheLastVertexFindsTheSameBase).
+  struct At {
+    double X, cos, sin, kappa;
+  };
+  At at(double s, double x0) const {
+    const double X = x_of_arc(s, x0), t = 2 * a * X;
+    const double c = 1 / std::sqrt(1 + t * t);
+    return {X, c, t * c, 2 * a * c * c * c};
   }
   static BaseBend from_angle(double far_angle_deg, double length);
 };
